@@ -1,0 +1,24 @@
+//! The engine role: the serialized trait and the tabulated map the power-flow code uses.
+
+mod map;
+mod tabulated;
+mod willans;
+
+pub use map::{EngineLimit, EngineMap, Ool, OolPoint};
+pub use tabulated::TabulatedEngine;
+pub use willans::WillansEngine;
+
+use crate::error::FieldError;
+
+/// An internal-combustion engine, as written in a vehicle file.
+///
+/// Each kind checks its own data ([`Engine::validate`]) and produces the tabulated
+/// [`EngineMap`] that the drivetrain's hot loops use, so no trait object is called per
+/// operating point.
+#[typetag::serde(tag = "type")]
+pub trait Engine: Send + Sync + std::fmt::Debug {
+    /// Checks the data; paths in the error are relative to the component.
+    fn validate(&self) -> Result<(), FieldError>;
+    /// The tabulated form (fuel map, WOT and drag curves), after validation.
+    fn map(&self) -> Result<EngineMap, FieldError>;
+}

@@ -1,0 +1,149 @@
+//! `tabulated_engine`: an engine given as measured tables (ADVISOR-style fuel map).
+
+use super::{Engine, EngineMap};
+use crate::error::{check, FieldError};
+use crate::registry::Kind;
+use crate::table::{Curve, Map2};
+use serde::{Deserialize, Serialize};
+
+/// An engine from measured data: fuel rate on a speed × torque grid, WOT and drag curves.
+///
+/// Operating points outside the grid are infeasible; add a zero-torque column to the map if
+/// the engine is to idle through it, or give `idle_fuel_g_s`.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct TabulatedEngine {
+    /// Speed breakpoints, strictly increasing.
+    pub speed_breakpoints_rad_s: Vec<f64>,
+    /// Torque breakpoints, strictly increasing.
+    pub torque_breakpoints_nm: Vec<f64>,
+    /// `fuel_map_g_s[i][j]`: fuel flow at speed `i`, torque `j`; finite and >= 0.
+    pub fuel_map_g_s: Vec<Vec<f64>>,
+    /// Wide-open-throttle torque at each speed breakpoint.
+    pub wot_torque_nm: Vec<f64>,
+    /// Closed-throttle drag torque (positive) at each speed breakpoint.
+    pub drag_torque_nm: Vec<f64>,
+    /// Share of the drag left when cylinder idling is active, in (0, 1]; 1 without it.
+    #[serde(default = "one")]
+    pub cylinder_idling_drag_factor: f64,
+    /// Crank and flywheel inertia.
+    pub inertia_kg_m2: f64,
+    /// Lower heating value of the fuel.
+    #[serde(default = "gasoline_lhv")]
+    pub lhv_j_g: f64,
+    /// Fuel density.
+    #[serde(default = "gasoline_density")]
+    pub fuel_density_kg_l: f64,
+    /// Idle speed (inside the speed range).
+    pub idle_speed_rad_s: f64,
+    /// Fuel flow when idling; default: the map at zero torque and idle speed.
+    #[serde(default)]
+    pub idle_fuel_g_s: Option<f64>,
+}
+
+fn one() -> f64 {
+    1.0
+}
+pub(crate) fn gasoline_lhv() -> f64 {
+    44_000.0
+}
+pub(crate) fn gasoline_density() -> f64 {
+    0.745
+}
+
+#[typetag::serde(name = "tabulated_engine")]
+impl Engine for TabulatedEngine {
+    fn validate(&self) -> Result<(), FieldError> {
+        self.map().map(|_| ())
+    }
+
+    fn map(&self) -> Result<EngineMap, FieldError> {
+        let fuel = Map2::new(
+            "fuel_map_g_s",
+            "speed_breakpoints_rad_s",
+            self.speed_breakpoints_rad_s.clone(),
+            "torque_breakpoints_nm",
+            self.torque_breakpoints_nm.clone(),
+            &self.fuel_map_g_s,
+            |p, v| {
+                if v.is_finite() && v >= 0.0 {
+                    Ok(())
+                } else {
+                    Err(FieldError::new(p, "fuel rate must be finite and >= 0", v))
+                }
+            },
+        )?;
+        check::positive(
+            "speed_breakpoints_rad_s[0]",
+            self.speed_breakpoints_rad_s[0],
+        )?;
+        let n = self.speed_breakpoints_rad_s.len();
+        check::len(
+            "wot_torque_nm",
+            self.wot_torque_nm.len(),
+            n,
+            "speed breakpoint",
+        )?;
+        check::len(
+            "drag_torque_nm",
+            self.drag_torque_nm.len(),
+            n,
+            "speed breakpoint",
+        )?;
+        for (i, t) in self.wot_torque_nm.iter().enumerate() {
+            check::positive(&format!("wot_torque_nm[{i}]"), *t)?;
+        }
+        for (i, t) in self.drag_torque_nm.iter().enumerate() {
+            check::non_negative(&format!("drag_torque_nm[{i}]"), *t)?;
+        }
+        check::efficiency(
+            "cylinder_idling_drag_factor",
+            self.cylinder_idling_drag_factor,
+        )?;
+        check::positive("inertia_kg_m2", self.inertia_kg_m2)?;
+        check::positive("lhv_j_g", self.lhv_j_g)?;
+        check::positive("fuel_density_kg_l", self.fuel_density_kg_l)?;
+        let (lo, hi) = (
+            self.speed_breakpoints_rad_s[0],
+            self.speed_breakpoints_rad_s[n - 1],
+        );
+        check::within("idle_speed_rad_s", self.idle_speed_rad_s, lo, hi)?;
+        let xs = self.speed_breakpoints_rad_s.clone();
+        let wot = Curve::new("wot_torque_nm", xs.clone(), self.wot_torque_nm.clone())?;
+        let drag = Curve::new("drag_torque_nm", xs.clone(), self.drag_torque_nm.clone())?;
+        let cis: Vec<f64> = self
+            .drag_torque_nm
+            .iter()
+            .map(|t| t * self.cylinder_idling_drag_factor)
+            .collect();
+        let drag_cis = Curve::new("drag_torque_nm", xs, cis)?;
+        let idle_fuel = match self.idle_fuel_g_s {
+            Some(f) => {
+                check::non_negative("idle_fuel_g_s", f)?;
+                f
+            }
+            None => fuel.eval(self.idle_speed_rad_s, 0.0).ok_or_else(|| {
+                FieldError::new(
+                    "idle_fuel_g_s",
+                    "is required when the fuel map has no zero-torque point at idle speed",
+                    "none",
+                )
+            })?,
+        };
+        Ok(EngineMap {
+            fuel_g_s: fuel,
+            wot_nm: wot,
+            drag_nm: drag,
+            drag_cis_nm: drag_cis,
+            inertia_kg_m2: self.inertia_kg_m2,
+            lhv_j_g: self.lhv_j_g,
+            fuel_density_kg_l: self.fuel_density_kg_l,
+            idle_speed_rad_s: self.idle_speed_rad_s,
+            idle_fuel_g_s: idle_fuel,
+        })
+    }
+}
+
+inventory::submit! {
+    Kind { tag: "tabulated_engine", role: "engine", summary: "engine from measured tables: fuel map (g/s) over speed x torque, WOT and drag curves" }
+}

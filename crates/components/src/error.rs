@@ -1,0 +1,133 @@
+//! Validation errors that name the JSON path, the rule and the offending value.
+
+use std::fmt;
+
+/// One violated rule in a component description.
+///
+/// `path` is relative to the component (`fuel_map_g_s[3][7]`) until a caller that knows where
+/// the component sits prefixes it (`engine.fuel_map_g_s[3][7]`).
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[error("{path}: {rule}, got {value}")]
+pub struct FieldError {
+    /// JSON path of the field, e.g. `engine.fuel_map_g_s[3][7]`.
+    pub path: String,
+    /// The rule in words, e.g. `fuel rate must be finite and >= 0`.
+    pub rule: String,
+    /// The value that broke it, as text.
+    pub value: String,
+}
+
+impl FieldError {
+    /// A new error at `path`.
+    pub fn new(path: impl Into<String>, rule: impl Into<String>, value: impl fmt::Display) -> Self {
+        Self {
+            path: path.into(),
+            rule: rule.into(),
+            value: value.to_string(),
+        }
+    }
+
+    /// The same error one level further out: `prefix.path`.
+    #[must_use]
+    pub fn within(mut self, prefix: &str) -> Self {
+        if prefix.is_empty() {
+            return self;
+        }
+        self.path = if self.path.is_empty() {
+            prefix.to_string()
+        } else if self.path.starts_with('[') {
+            format!("{prefix}{}", self.path)
+        } else {
+            format!("{prefix}.{}", self.path)
+        };
+        self
+    }
+}
+
+/// Checks shared by every component kind. Each returns the first violation.
+pub mod check {
+    use super::FieldError;
+
+    /// `x` must be finite and strictly positive.
+    pub fn positive(path: &str, x: f64) -> Result<(), FieldError> {
+        if x.is_finite() && x > 0.0 {
+            Ok(())
+        } else {
+            Err(FieldError::new(path, "must be finite and > 0", x))
+        }
+    }
+
+    /// `x` must be finite and >= 0.
+    pub fn non_negative(path: &str, x: f64) -> Result<(), FieldError> {
+        if x.is_finite() && x >= 0.0 {
+            Ok(())
+        } else {
+            Err(FieldError::new(path, "must be finite and >= 0", x))
+        }
+    }
+
+    /// `x` must be finite.
+    pub fn finite(path: &str, x: f64) -> Result<(), FieldError> {
+        if x.is_finite() {
+            Ok(())
+        } else {
+            Err(FieldError::new(path, "must be finite", x))
+        }
+    }
+
+    /// An efficiency must lie in (0, 1].
+    pub fn efficiency(path: &str, x: f64) -> Result<(), FieldError> {
+        if x.is_finite() && x > 0.0 && x <= 1.0 {
+            Ok(())
+        } else {
+            Err(FieldError::new(path, "efficiency must be in (0, 1]", x))
+        }
+    }
+
+    /// `x` must lie in the closed interval `[lo, hi]`.
+    pub fn within(path: &str, x: f64, lo: f64, hi: f64) -> Result<(), FieldError> {
+        if x.is_finite() && x >= lo && x <= hi {
+            Ok(())
+        } else {
+            Err(FieldError::new(path, format!("must be in [{lo}, {hi}]"), x))
+        }
+    }
+
+    /// Breakpoints: at least two, finite, strictly increasing.
+    pub fn breakpoints(path: &str, xs: &[f64]) -> Result<(), FieldError> {
+        if xs.len() < 2 {
+            return Err(FieldError::new(
+                path,
+                "needs at least 2 breakpoints",
+                format!("{} values", xs.len()),
+            ));
+        }
+        for (i, x) in xs.iter().enumerate() {
+            finite(&format!("{path}[{i}]"), *x)?;
+            if i > 0 && *x <= xs[i - 1] {
+                return Err(FieldError::new(
+                    format!("{path}[{i}]"),
+                    format!(
+                        "breakpoints must be strictly increasing (previous is {})",
+                        xs[i - 1]
+                    ),
+                    x,
+                ));
+            }
+        }
+        Ok(())
+    }
+
+    /// A vector must have exactly `n` entries (one per breakpoint of `of`).
+    pub fn len(path: &str, got: usize, n: usize, of: &str) -> Result<(), FieldError> {
+        if got == n {
+            Ok(())
+        } else {
+            Err(FieldError::new(
+                path,
+                format!("needs one value per {of} ({n})"),
+                format!("{got} values"),
+            ))
+        }
+    }
+}

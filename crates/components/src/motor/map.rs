@@ -1,0 +1,265 @@
+//! The tabulated motor: loss power over speed × torque, torque and power limits, inversion.
+
+use crate::table::{Curve, Map2};
+
+/// Why a motor operating point cannot be run.
+#[derive(Debug, Clone, Copy, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum MotorLimit {
+    /// Speed above the map.
+    #[error("motor speed {speed_rad_s:.1} rad/s is above its {max_rad_s:.1} rad/s")]
+    SpeedAbove { speed_rad_s: f64, max_rad_s: f64 },
+    /// Motoring torque above the limit at this speed.
+    #[error(
+        "motor torque {torque_nm:.1} N·m at {speed_rad_s:.1} rad/s exceeds its {max_nm:.1} N·m"
+    )]
+    TorqueAbove {
+        torque_nm: f64,
+        max_nm: f64,
+        speed_rad_s: f64,
+    },
+    /// Generating torque beyond the limit at this speed.
+    #[error("motor torque {torque_nm:.1} N·m at {speed_rad_s:.1} rad/s is below its generating limit {min_nm:.1} N·m")]
+    TorqueBelow {
+        torque_nm: f64,
+        min_nm: f64,
+        speed_rad_s: f64,
+    },
+    /// No torque at this speed gives that electrical power.
+    #[error("motor cannot convert {electrical_w:.0} W at {speed_rad_s:.1} rad/s (range {min_w:.0} .. {max_w:.0} W)")]
+    ElectricalPower {
+        electrical_w: f64,
+        speed_rad_s: f64,
+        min_w: f64,
+        max_w: f64,
+    },
+}
+
+/// A motor as tables. Torque > 0 motors (drives the shaft), torque < 0 generates.
+#[derive(Debug, Clone, PartialEq)]
+pub struct MotorMap {
+    /// Loss power (>= 0) over (speed rad/s >= 0, torque N·m), incl. electronics.
+    pub loss_w: Map2,
+    /// Motoring torque limit over speed (>= 0).
+    pub max_torque_nm: Curve,
+    /// Generating torque limit over speed, as a positive magnitude.
+    pub max_generating_torque_nm: Curve,
+    /// Mechanical power limit, both directions.
+    pub max_power_w: f64,
+    /// Rotor inertia.
+    pub inertia_kg_m2: f64,
+}
+
+impl MotorMap {
+    /// Highest speed.
+    pub fn max_speed_rad_s(&self) -> f64 {
+        *self.loss_w.xs().last().unwrap_or(&0.0)
+    }
+
+    /// Allowed torque range `[min, max]` at a speed (torque curve and power limit).
+    pub fn torque_range_nm(&self, speed_rad_s: f64) -> Result<(f64, f64), MotorLimit> {
+        if speed_rad_s > self.max_speed_rad_s() || speed_rad_s.is_nan() {
+            return Err(MotorLimit::SpeedAbove {
+                speed_rad_s,
+                max_rad_s: self.max_speed_rad_s(),
+            });
+        }
+        let w = speed_rad_s.max(0.0);
+        let p_lim = if w > 0.0 {
+            self.max_power_w / w
+        } else {
+            f64::INFINITY
+        };
+        let ts = self.loss_w.ys();
+        let hi = self.max_torque_nm.eval(w).min(p_lim).min(ts[ts.len() - 1]);
+        let lo = -self.max_generating_torque_nm.eval(w).min(p_lim).min(-ts[0]);
+        Ok((lo, hi))
+    }
+
+    /// Electrical power drawn (> 0) or returned (< 0) at a torque; `losses = false` gives the
+    /// ideal machine (η = 1).
+    pub fn electrical_power_w(
+        &self,
+        speed_rad_s: f64,
+        torque_nm: f64,
+        losses: bool,
+    ) -> Result<f64, MotorLimit> {
+        let (lo, hi) = self.torque_range_nm(speed_rad_s)?;
+        let tol = 1e-9;
+        if torque_nm > hi + tol {
+            return Err(MotorLimit::TorqueAbove {
+                torque_nm,
+                max_nm: hi,
+                speed_rad_s,
+            });
+        }
+        if torque_nm < lo - tol {
+            return Err(MotorLimit::TorqueBelow {
+                torque_nm,
+                min_nm: lo,
+                speed_rad_s,
+            });
+        }
+        let mech = torque_nm * speed_rad_s;
+        if !losses {
+            return Ok(mech);
+        }
+        let t = torque_nm.clamp(lo, hi);
+        Ok(mech + self.loss_w.eval(speed_rad_s.max(0.0), t).unwrap_or(0.0))
+    }
+
+    /// Efficiency: mechanical / electrical when motoring, electrical / mechanical when
+    /// generating (in (0, 1]); 1 at zero torque.
+    pub fn efficiency(&self, speed_rad_s: f64, torque_nm: f64) -> Result<f64, MotorLimit> {
+        let pe = self.electrical_power_w(speed_rad_s, torque_nm, true)?;
+        let pm = speed_rad_s * torque_nm;
+        Ok(if pm == 0.0 {
+            1.0
+        } else if pm > 0.0 {
+            if pe > 0.0 {
+                pm / pe
+            } else {
+                1.0
+            }
+        } else if pe < 0.0 {
+            pe / pm
+        } else {
+            0.0
+        })
+    }
+
+    /// The machine at one speed, prepared to invert electrical power into torque quickly.
+    pub fn at_speed(&self, speed_rad_s: f64, losses: bool) -> Result<MotorAtSpeed, MotorLimit> {
+        let (lo, hi) = self.torque_range_nm(speed_rad_s)?;
+        let w = speed_rad_s.max(0.0);
+        let mut ts: Vec<f64> = vec![lo];
+        ts.extend(
+            self.loss_w
+                .ys()
+                .iter()
+                .copied()
+                .filter(|t| *t > lo && *t < hi),
+        );
+        if !ts.contains(&0.0) && lo < 0.0 && hi > 0.0 {
+            let pos = ts.partition_point(|t| *t < 0.0);
+            ts.insert(pos, 0.0);
+        }
+        ts.push(hi);
+        let ps: Vec<f64> = ts
+            .iter()
+            .map(|t| {
+                let loss = if losses {
+                    self.loss_w.eval(w, *t).unwrap_or(0.0)
+                } else {
+                    0.0
+                };
+                t * w + loss
+            })
+            .collect();
+        let zero = ts.partition_point(|t| *t < 0.0);
+        Ok(MotorAtSpeed {
+            speed_rad_s: w,
+            torques_nm: ts,
+            electrical_w: ps,
+            zero,
+        })
+    }
+}
+
+/// A motor at one speed: electrical power at the torque nodes, piecewise linear between them
+/// (exact for a bilinear loss map), so electrical power inverts to torque exactly.
+#[derive(Debug, Clone, PartialEq)]
+pub struct MotorAtSpeed {
+    /// The speed.
+    pub speed_rad_s: f64,
+    torques_nm: Vec<f64>,
+    electrical_w: Vec<f64>,
+    zero: usize,
+}
+
+impl MotorAtSpeed {
+    /// Lowest and highest electrical power reachable at this speed.
+    pub fn electrical_range_w(&self) -> (f64, f64) {
+        let lo = self
+            .electrical_w
+            .iter()
+            .copied()
+            .fold(f64::INFINITY, f64::min);
+        let hi = self
+            .electrical_w
+            .iter()
+            .copied()
+            .fold(f64::NEG_INFINITY, f64::max);
+        (lo, hi)
+    }
+
+    /// Torque range at this speed.
+    pub fn torque_range_nm(&self) -> (f64, f64) {
+        (
+            self.torques_nm[0],
+            self.torques_nm[self.torques_nm.len() - 1],
+        )
+    }
+
+    /// Electrical power at a torque inside the range (linear between nodes).
+    pub fn electrical_w(&self, torque_nm: f64) -> f64 {
+        let ts = &self.torques_nm;
+        let i = ts
+            .partition_point(|t| *t <= torque_nm)
+            .clamp(1, ts.len() - 1)
+            - 1;
+        let (t0, t1) = (ts[i], ts[i + 1]);
+        let f = if t1 > t0 {
+            (torque_nm - t0) / (t1 - t0)
+        } else {
+            0.0
+        };
+        self.electrical_w[i] + f * (self.electrical_w[i + 1] - self.electrical_w[i])
+    }
+
+    /// The torque that draws (> 0) or returns (< 0) `electrical_w`: searched from zero torque
+    /// outwards, motoring for power above the zero-torque draw, generating below it.
+    #[inline]
+    pub fn torque_for_electrical(&self, electrical_w: f64) -> Result<f64, MotorLimit> {
+        let ts = &self.torques_nm;
+        let ps = &self.electrical_w;
+        let z = self.zero.min(ts.len() - 1);
+        let solve = |i: usize| -> Option<f64> {
+            let (p0, p1) = (ps[i], ps[i + 1]);
+            let (lo, hi) = if p0 <= p1 { (p0, p1) } else { (p1, p0) };
+            if electrical_w >= lo && electrical_w <= hi {
+                let f = if p1 != p0 {
+                    (electrical_w - p0) / (p1 - p0)
+                } else {
+                    0.0
+                };
+                Some(ts[i] + f * (ts[i + 1] - ts[i]))
+            } else {
+                None
+            }
+        };
+        if electrical_w >= ps[z] {
+            for i in z..ts.len() - 1 {
+                if let Some(t) = solve(i) {
+                    return Ok(t);
+                }
+            }
+        } else {
+            for i in (0..z).rev() {
+                if let Some(t) = solve(i) {
+                    return Ok(t);
+                }
+            }
+        }
+        if electrical_w == ps[z] {
+            return Ok(ts[z]);
+        }
+        let (min_w, max_w) = self.electrical_range_w();
+        Err(MotorLimit::ElectricalPower {
+            electrical_w,
+            speed_rad_s: self.speed_rad_s,
+            min_w,
+            max_w,
+        })
+    }
+}

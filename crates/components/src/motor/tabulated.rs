@@ -1,0 +1,118 @@
+//! `tabulated_motor`: a machine given as a measured efficiency map (ADVISOR-style).
+
+use super::{Motor, MotorMap};
+use crate::error::{check, FieldError};
+use crate::registry::Kind;
+use crate::table::{Curve, Map2};
+use serde::{Deserialize, Serialize};
+
+/// A motor from an efficiency map over speed × torque (incl. power electronics).
+///
+/// Torque breakpoints may cover both signs; if they are all >= 0 the map is mirrored for
+/// generating. Efficiency converts to loss power: `T·ω·(1/η − 1)` motoring,
+/// `|T·ω|·(1 − η)` generating, and the loss map is interpolated bilinearly.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct TabulatedMotor {
+    /// Speed breakpoints, from 0, strictly increasing.
+    pub speed_breakpoints_rad_s: Vec<f64>,
+    /// Torque breakpoints, strictly increasing.
+    pub torque_breakpoints_nm: Vec<f64>,
+    /// `efficiency_map[i][j]` at speed `i`, torque `j`, each in (0, 1].
+    pub efficiency_map: Vec<Vec<f64>>,
+    /// Motoring torque limit at each speed breakpoint.
+    pub max_torque_nm: Vec<f64>,
+    /// Generating torque limit (positive) at each speed breakpoint; default: the motoring one.
+    #[serde(default)]
+    pub max_generating_torque_nm: Option<Vec<f64>>,
+    /// Mechanical power limit; default: none beyond the torque curve.
+    #[serde(default)]
+    pub max_power_w: Option<f64>,
+    /// Rotor inertia.
+    pub inertia_kg_m2: f64,
+    /// Rated DC voltage.
+    pub rated_voltage_v: f64,
+}
+
+#[typetag::serde(name = "tabulated_motor")]
+impl Motor for TabulatedMotor {
+    fn validate(&self) -> Result<(), FieldError> {
+        self.map().map(|_| ())
+    }
+
+    fn rated_voltage_v(&self) -> f64 {
+        self.rated_voltage_v
+    }
+
+    fn map(&self) -> Result<MotorMap, FieldError> {
+        let eff = Map2::new(
+            "efficiency_map",
+            "speed_breakpoints_rad_s",
+            self.speed_breakpoints_rad_s.clone(),
+            "torque_breakpoints_nm",
+            self.torque_breakpoints_nm.clone(),
+            &self.efficiency_map,
+            check::efficiency,
+        )?;
+        if self.speed_breakpoints_rad_s[0] != 0.0 {
+            return Err(FieldError::new(
+                "speed_breakpoints_rad_s[0]",
+                "must be 0 (the map has to cover standstill)",
+                self.speed_breakpoints_rad_s[0],
+            ));
+        }
+        let n = self.speed_breakpoints_rad_s.len();
+        check::len(
+            "max_torque_nm",
+            self.max_torque_nm.len(),
+            n,
+            "speed breakpoint",
+        )?;
+        for (i, t) in self.max_torque_nm.iter().enumerate() {
+            check::non_negative(&format!("max_torque_nm[{i}]"), *t)?;
+        }
+        let gen = self
+            .max_generating_torque_nm
+            .clone()
+            .unwrap_or_else(|| self.max_torque_nm.clone());
+        check::len("max_generating_torque_nm", gen.len(), n, "speed breakpoint")?;
+        for (i, t) in gen.iter().enumerate() {
+            check::non_negative(&format!("max_generating_torque_nm[{i}]"), *t)?;
+        }
+        if let Some(p) = self.max_power_w {
+            check::positive("max_power_w", p)?;
+        }
+        check::positive("inertia_kg_m2", self.inertia_kg_m2)?;
+        check::positive("rated_voltage_v", self.rated_voltage_v)?;
+
+        let ws = self.speed_breakpoints_rad_s.clone();
+        let mut ts = self.torque_breakpoints_nm.clone();
+        let mirrored = ts[0] >= 0.0;
+        if mirrored {
+            let neg: Vec<f64> = ts.iter().rev().filter(|t| **t > 0.0).map(|t| -t).collect();
+            ts = neg.into_iter().chain(ts).collect();
+        }
+        let loss = Map2::from_fn(ws.clone(), ts, |w, t| {
+            let e = eff
+                .eval(w, if mirrored { t.abs() } else { t })
+                .unwrap_or(1.0);
+            let pm = (t * w).abs();
+            if t > 0.0 {
+                pm * (1.0 / e - 1.0)
+            } else {
+                pm * (1.0 - e)
+            }
+        });
+        Ok(MotorMap {
+            loss_w: loss,
+            max_torque_nm: Curve::new("max_torque_nm", ws.clone(), self.max_torque_nm.clone())?,
+            max_generating_torque_nm: Curve::new("max_generating_torque_nm", ws, gen)?,
+            max_power_w: self.max_power_w.unwrap_or(f64::INFINITY),
+            inertia_kg_m2: self.inertia_kg_m2,
+        })
+    }
+}
+
+inventory::submit! {
+    Kind { tag: "tabulated_motor", role: "motor", summary: "motor from a measured efficiency map over speed x torque, with torque limits" }
+}

@@ -1,0 +1,45 @@
+//! The transmission role: gearbox plus final drive, losses in the direction of power flow.
+//!
+//! A new transmission is one new file here implementing [`Transmission`], with its
+//! `#[typetag::serde(name = "...")]` and an `inventory::submit!` of its [`Kind`](crate::Kind).
+
+mod cvt;
+mod manual;
+
+pub use cvt::Cvt;
+pub use manual::ManualTransmission;
+
+use crate::error::FieldError;
+
+/// The ratios a transmission offers (gearbox only; the final drive is separate).
+#[derive(Debug, Clone, PartialEq)]
+#[non_exhaustive]
+pub enum Ratios {
+    /// Fixed gears, `ratios[g-1]` for gear `g` (input speed / output speed).
+    Discrete(Vec<f64>),
+    /// Any ratio in `[min, max]`.
+    Continuous {
+        /// Overdrive end.
+        min: f64,
+        /// Underdrive end.
+        max: f64,
+    },
+}
+
+/// Gearbox + final drive between the shaft (engine and motor) and the wheels.
+#[typetag::serde(tag = "type")]
+pub trait Transmission: Send + Sync + std::fmt::Debug {
+    /// Checks the data; paths in the error are relative to the component.
+    fn validate(&self) -> Result<(), FieldError>;
+    /// The gearbox ratios.
+    fn ratios(&self) -> Ratios;
+    /// Final drive (and differential) ratio.
+    fn final_drive_ratio(&self) -> f64;
+    /// Power needed at the input shaft to put `wheel_w` on the wheels (negative: power that
+    /// arrives at the input while braking), at that input speed and gearbox ratio. Losses are
+    /// taken in the direction of the flow, so `|input| > |wheel|` driving and `<` braking.
+    /// With `losses = false` the transmission is ideal.
+    fn input_power_w(&self, wheel_w: f64, input_speed_rad_s: f64, ratio: f64, losses: bool) -> f64;
+    /// Inertia of the transmission's own rotating parts reflected to the input shaft.
+    fn input_inertia_kg_m2(&self, ratio: f64) -> f64;
+}

@@ -1,0 +1,150 @@
+//! Model toggles as data: which losses and modes the power flow includes (thesis models I–XI).
+
+use serde::{Deserialize, Serialize};
+
+/// What an unloaded, running engine burns (motor-only and braking modes with the engine on).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+#[non_exhaustive]
+pub enum UnloadedEngine {
+    /// The idle fuel rate, as the thesis assumes (§5.1, §6.3: 0.076 g/s).
+    IdleRate,
+    /// The map's fuel at zero brake torque at the shaft speed.
+    MapAtZeroTorque,
+}
+
+/// The switches of one model. Every thesis model I–XI is one value of this struct.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Toggles {
+    /// Battery losses (η_batt(P)); off: internal = terminal power.
+    pub battery_efficiency: bool,
+    /// Motor losses (η_em(T, ω)); off: electrical = mechanical power.
+    pub motor_efficiency: bool,
+    /// Model VI: a constant efficiency of battery and motor together, in [0, 1]; replaces both.
+    pub constant_eta_s: Option<f64>,
+    /// Engine drag torque absorbs braking power before the motor does.
+    pub engine_drag: bool,
+    /// Auxiliary load on.
+    pub auxiliaries: bool,
+    /// Engine off at standstill (IS).
+    pub idle_stop: bool,
+    /// Brake energy recovery (BER) through the motor.
+    pub ber: bool,
+    /// The engine may charge the battery through the motor (CH).
+    pub charging: bool,
+    /// Engine switched off, not idling, in motor-only and braking modes (thesis §6.3).
+    pub engine_off_unloaded: bool,
+    /// What an unloaded running engine burns.
+    pub unloaded_engine: UnloadedEngine,
+    /// Gearbox / CVT / final-drive losses.
+    pub transmission_losses: bool,
+    /// Clutch slip losses at launch.
+    pub clutch_slip: bool,
+}
+
+impl Default for Toggles {
+    /// Model V, the full IMA.
+    fn default() -> Self {
+        Self::model("V").unwrap_or(Self::FULL)
+    }
+}
+
+impl Toggles {
+    const FULL: Toggles = Toggles {
+        battery_efficiency: true,
+        motor_efficiency: true,
+        constant_eta_s: None,
+        engine_drag: true,
+        auxiliaries: true,
+        idle_stop: true,
+        ber: true,
+        charging: true,
+        engine_off_unloaded: false,
+        unloaded_engine: UnloadedEngine::IdleRate,
+        transmission_losses: true,
+        clutch_slip: true,
+    };
+
+    /// Names accepted by [`Toggles::model`].
+    pub const MODELS: [&'static str; 13] = [
+        "I",
+        "II",
+        "III",
+        "IV",
+        "IV+drag",
+        "IV+drag+aux",
+        "V",
+        "VI",
+        "VII",
+        "VIII",
+        "IX",
+        "X",
+        "XI",
+    ];
+
+    /// The thesis's models (tables 5.1–5.3). `VI` is model IV's setting with a constant
+    /// η_s (set `constant_eta_s` after); `XI` equals `V`.
+    pub fn model(name: &str) -> Option<Self> {
+        let f = Self::FULL;
+        // The thesis lists "IV + drag + auxiliaries" (4.45) apart from V (4.57) without saying
+        // what separates them; we read the gap as the clutch's launch losses, so models I to
+        // IV+drag+aux leave clutch slip out and V puts it in.
+        let basic = Toggles {
+            battery_efficiency: false,
+            motor_efficiency: false,
+            engine_drag: false,
+            auxiliaries: false,
+            clutch_slip: false,
+            ..f
+        };
+        Some(match name.trim().to_ascii_uppercase().as_str() {
+            "I" => basic,
+            "II" => Toggles {
+                battery_efficiency: true,
+                ..basic
+            },
+            "III" => Toggles {
+                motor_efficiency: true,
+                ..basic
+            },
+            "IV" => Toggles {
+                battery_efficiency: true,
+                motor_efficiency: true,
+                ..basic
+            },
+            "IV+DRAG" => Toggles {
+                battery_efficiency: true,
+                motor_efficiency: true,
+                engine_drag: true,
+                ..basic
+            },
+            "IV+DRAG+AUX" => Toggles {
+                clutch_slip: false,
+                ..f
+            },
+            "V" | "XI" => f,
+            "VI" => Toggles {
+                constant_eta_s: Some(1.0),
+                ..basic
+            },
+            "VII" => Toggles {
+                idle_stop: false,
+                ber: false,
+                charging: false,
+                ..f
+            },
+            "VIII" => Toggles {
+                ber: false,
+                charging: false,
+                ..f
+            },
+            "IX" => Toggles {
+                charging: false,
+                ..f
+            },
+            "X" => Toggles { ber: false, ..f },
+            _ => return None,
+        })
+    }
+}

@@ -1,0 +1,184 @@
+//! The vehicle file: body, layout and components by role; loading, presets and file errors.
+
+use crate::body::Body;
+use crate::Architecture;
+use components::{Battery, Clutch, Engine, FieldError, Motor, Transmission};
+use serde::{Deserialize, Serialize};
+use std::path::{Path, PathBuf};
+
+/// A vehicle as written in JSON (see `vehicles/*.json`).
+#[derive(Debug, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct VehicleFile {
+    /// Display name.
+    pub name: String,
+    /// Sources and assumptions, for the reader.
+    #[serde(default)]
+    pub notes: Vec<String>,
+    /// Road load and wheels.
+    pub body: Body,
+    /// Layout (`parallel`, `cvt`).
+    pub architecture: Box<dyn Architecture>,
+    /// Engine.
+    pub engine: Box<dyn Engine>,
+    /// Motor; none for a conventional car.
+    #[serde(default)]
+    pub motor: Option<Box<dyn Motor>>,
+    /// Battery; none for a conventional car.
+    #[serde(default)]
+    pub battery: Option<Box<dyn Battery>>,
+    /// Gearbox and final drive.
+    pub transmission: Box<dyn Transmission>,
+    /// Launch clutch.
+    #[serde(default)]
+    pub clutch: Option<Box<dyn Clutch>>,
+}
+
+/// Why a vehicle or component file could not be used.
+#[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
+pub enum LoadError {
+    /// The file could not be read.
+    #[error("{file}: cannot read: {source}")]
+    Io {
+        /// The file.
+        file: PathBuf,
+        /// The cause.
+        source: std::io::Error,
+    },
+    /// Not valid JSON for a vehicle: syntax, unknown kind, missing or extra field.
+    #[error("{file}: {path}: {message}")]
+    Json {
+        /// The file.
+        file: String,
+        /// JSON path where it went wrong.
+        path: String,
+        /// What serde said.
+        message: String,
+    },
+    /// Valid JSON, invalid data.
+    #[error("{file}: {source}")]
+    Invalid {
+        /// The file.
+        file: String,
+        /// The rule broken.
+        source: FieldError,
+    },
+    /// Neither a preset name nor an existing file.
+    #[error("no vehicle preset or file named `{name}` (presets: {presets})")]
+    NotFound {
+        /// What was asked for.
+        name: String,
+        /// Preset names.
+        presets: String,
+    },
+}
+
+/// The built-in vehicles, by name, as the JSON shipped in `vehicles/`.
+pub const PRESETS: [(&str, &str); 7] = [
+    (
+        "civic_ima_mt",
+        include_str!("../../../vehicles/civic_ima_mt.json"),
+    ),
+    (
+        "civic_ima_cvt",
+        include_str!("../../../vehicles/civic_ima_cvt.json"),
+    ),
+    (
+        "civic_1.3_conventional",
+        include_str!("../../../vehicles/civic_1.3_conventional.json"),
+    ),
+    (
+        "civic_1.6_conventional",
+        include_str!("../../../vehicles/civic_1.6_conventional.json"),
+    ),
+    (
+        "civic_cvt_conventional",
+        include_str!("../../../vehicles/civic_cvt_conventional.json"),
+    ),
+    (
+        "jazz_1.4_mt",
+        include_str!("../../../vehicles/jazz_1.4_mt.json"),
+    ),
+    (
+        "jazz_1.4_cvt",
+        include_str!("../../../vehicles/jazz_1.4_cvt.json"),
+    ),
+];
+
+/// Deserializes with the JSON path of the first error.
+pub fn parse_json<T: serde::de::DeserializeOwned>(file: &str, text: &str) -> Result<T, LoadError> {
+    let de = &mut serde_json::Deserializer::from_str(text);
+    serde_path_to_error::deserialize(de).map_err(|e| {
+        let path = e.path().to_string();
+        let inner = e.into_inner();
+        LoadError::Json {
+            file: file.to_string(),
+            path: if path.is_empty() || path == "." {
+                "(top level)".to_string()
+            } else {
+                path
+            },
+            message: inner.to_string(),
+        }
+    })
+}
+
+impl VehicleFile {
+    /// Parses and validates a vehicle from JSON text; `file` names it in errors.
+    pub fn from_json(file: &str, text: &str) -> Result<Self, LoadError> {
+        let v: VehicleFile = parse_json(file, text)?;
+        v.validate().map_err(|source| LoadError::Invalid {
+            file: file.to_string(),
+            source,
+        })?;
+        Ok(v)
+    }
+
+    /// A preset name (`civic_ima_mt`) or a path to a JSON file.
+    pub fn resolve(name_or_path: &str) -> Result<Self, LoadError> {
+        if let Some((name, text)) = PRESETS.iter().find(|(n, _)| *n == name_or_path) {
+            return Self::from_json(&format!("preset {name}"), text);
+        }
+        let path = Path::new(name_or_path);
+        if path.exists() {
+            return Self::load(path);
+        }
+        Err(LoadError::NotFound {
+            name: name_or_path.to_string(),
+            presets: PRESETS
+                .iter()
+                .map(|(n, _)| *n)
+                .collect::<Vec<_>>()
+                .join(", "),
+        })
+    }
+
+    /// Reads a vehicle file.
+    pub fn load(path: &Path) -> Result<Self, LoadError> {
+        let text = std::fs::read_to_string(path).map_err(|source| LoadError::Io {
+            file: path.to_path_buf(),
+            source,
+        })?;
+        Self::from_json(&path.display().to_string(), &text)
+    }
+
+    /// Checks every part's own data, each error prefixed with its slot.
+    pub fn validate(&self) -> Result<(), FieldError> {
+        self.body.validate().map_err(|e| e.within("body"))?;
+        self.engine.validate().map_err(|e| e.within("engine"))?;
+        if let Some(m) = &self.motor {
+            m.validate().map_err(|e| e.within("motor"))?;
+        }
+        if let Some(b) = &self.battery {
+            b.validate().map_err(|e| e.within("battery"))?;
+        }
+        self.transmission
+            .validate()
+            .map_err(|e| e.within("transmission"))?;
+        if let Some(c) = &self.clutch {
+            c.validate().map_err(|e| e.within("clutch"))?;
+        }
+        self.architecture.check(self.transmission.as_ref())
+    }
+}

@@ -1,0 +1,1 @@
+//! Shared helpers for the integration tests: where the repository and `../shared` live.

@@ -1,0 +1,142 @@
+//! The small subcommands: kinds, cycles, validate, simulate.
+
+use crate::output::{trajectory_csv, write_atomic};
+use drivetrain::{Powertrain, Toggles, VehicleFile};
+use std::path::Path;
+
+pub fn kinds(json: bool) -> Result<(), String> {
+    let kinds = components::kinds();
+    if json {
+        println!(
+            "{}",
+            serde_json::to_string_pretty(&kinds).map_err(|e| e.to_string())?
+        );
+    } else {
+        for k in kinds {
+            println!("{:<13} {:<28} {}", k.role, k.tag, k.summary);
+        }
+    }
+    Ok(())
+}
+
+pub fn cycles(json: bool) -> Result<(), String> {
+    let s = cycles::builtin_summaries().map_err(|e| e.to_string())?;
+    if json {
+        println!(
+            "{}",
+            serde_json::to_string_pretty(&s).map_err(|e| e.to_string())?
+        );
+    } else {
+        print!("{}", cycles::format_summaries(&s));
+    }
+    Ok(())
+}
+
+pub fn validate(file: &Path) -> Result<(), String> {
+    let text = std::fs::read_to_string(file)
+        .map_err(|e| format!("{}: cannot read: {e}", file.display()))?;
+    let what =
+        drivetrain::validate_json(&file.display().to_string(), &text).map_err(|e| e.to_string())?;
+    eprintln!("{what}");
+    println!("ok");
+    Ok(())
+}
+
+pub fn load(vehicle: &str) -> Result<Powertrain, String> {
+    let v = VehicleFile::resolve(vehicle).map_err(|e| e.to_string())?;
+    Powertrain::assemble(v).map_err(|e| format!("{vehicle}: {e}"))
+}
+
+pub fn simulate(
+    vehicle: &str,
+    cycle: &str,
+    json: bool,
+    trajectory: Option<&Path>,
+) -> Result<(), String> {
+    let car = load(vehicle)?;
+    let cyc = cycles::resolve(cycle).map_err(|e| e.to_string())?;
+    let t = Toggles {
+        idle_stop: false,
+        ..Toggles::model("VII").unwrap_or_default()
+    };
+    let (res, points) =
+        drivetrain::simulate_conventional(&car, &cyc, &t).map_err(|e| e.to_string())?;
+    if let Some(path) = trajectory {
+        let soc = vec![f64::NAN; points.len() + 1];
+        write_atomic(
+            path,
+            &trajectory_csv(
+                &car.prepare_cycle(&cyc).map_err(|e| e.to_string())?,
+                &points,
+                &soc,
+            ),
+        )?;
+    }
+    if json {
+        println!(
+            "{}",
+            serde_json::to_string_pretty(&res).map_err(|e| e.to_string())?
+        );
+    } else {
+        println!(
+            "{} on {}: {:.1} g, {:.2} l/100km over {:.3} km",
+            res.vehicle, res.cycle, res.fuel_g, res.fuel_l_per_100km, res.distance_km
+        );
+        for (name, p) in &res.phases {
+            println!(
+                "  {name:<22} {:8.1} g {:6.2} l/100km {:7.3} km",
+                p.fuel_g, p.fuel_l_per_100km, p.distance_km
+            );
+        }
+        println!(
+            "  traction energy +{:.0} / {:.0} kJ",
+            res.traction_energy_kj.positive, res.traction_energy_kj.negative
+        );
+    }
+    Ok(())
+}
+
+/// Facts of the engine map that SPEC §1 quotes: idle fuel, sweet spot, fuel on the OOL.
+pub fn engine(vehicle: &str, json: bool) -> Result<(), String> {
+    let car = load(vehicle)?;
+    let e = &car.engine;
+    let (lo, hi) = (e.min_speed_rad_s(), e.max_speed_rad_s());
+    let mut best = (0.0, 0.0, 0.0);
+    for i in 0..=300 {
+        let w = lo + (hi - lo) * f64::from(i) / 300.0;
+        let wot = e.max_torque_nm(w).unwrap_or(0.0);
+        for j in 1..=300 {
+            let t = wot * f64::from(j) / 300.0;
+            if let Ok(eta) = e.efficiency(w, t) {
+                if eta > best.0 {
+                    best = (eta, w, t);
+                }
+            }
+        }
+    }
+    let ool_at = |p: f64| {
+        let w = car.ool.speed_for_power(p);
+        (w, e.fuel_rate_g_s(w, p / w).unwrap_or(f64::NAN))
+    };
+    let (w10, f10) = ool_at(10_000.0);
+    let facts = serde_json::json!({
+        "idle_fuel_g_s": e.idle_fuel_g_s,
+        "idle_speed_rad_s": e.idle_speed_rad_s,
+        "max_efficiency": best.0,
+        "max_efficiency_speed_rad_s": best.1,
+        "max_efficiency_torque_nm": best.2,
+        "max_power_w": e.max_power_w(),
+        "ool_10kw_speed_rad_s": w10,
+        "ool_10kw_fuel_g_s": f10,
+    });
+    if json {
+        println!(
+            "{}",
+            serde_json::to_string_pretty(&facts).map_err(|x| x.to_string())?
+        );
+    } else {
+        println!("idle {:.4} g/s at {:.0} rpm; best efficiency {:.3} at {:.0} rpm, {:.1} N·m; max power {:.1} kW; OOL at 10 kW: {:.0} rpm, {:.3} g/s",
+            e.idle_fuel_g_s, e.idle_speed_rad_s * 30.0 / std::f64::consts::PI, best.0, best.1 * 30.0 / std::f64::consts::PI, best.2, e.max_power_w() / 1e3, w10 * 30.0 / std::f64::consts::PI, f10);
+    }
+    Ok(())
+}

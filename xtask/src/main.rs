@@ -1,0 +1,90 @@
+//! `cargo xtask`: the project's one runner — study, optimise, simulate, list and validate.
+
+mod cmd_basic;
+mod output;
+
+use clap::{Parser, Subcommand};
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+#[derive(Debug, Parser)]
+#[command(
+    name = "cargo xtask",
+    about = "Optimal energy management of hybrid drivetrains (Honda Civic IMA study)"
+)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Debug, Subcommand)]
+enum Command {
+    /// Run the whole thesis study and write the report.
+    Study,
+    /// List every registered component kind.
+    Kinds {
+        /// Print a JSON list of {tag, role, summary}.
+        #[arg(long)]
+        json: bool,
+    },
+    /// List the built-in drive cycles.
+    Cycles {
+        /// Print a JSON list.
+        #[arg(long)]
+        json: bool,
+    },
+    /// Check a vehicle or component JSON file.
+    Validate {
+        /// The file.
+        file: PathBuf,
+    },
+    /// Engine facts of a vehicle: idle fuel, best efficiency, the OOL.
+    Engine {
+        /// Preset name or vehicle JSON file.
+        #[arg(long)]
+        vehicle: String,
+        /// Print JSON.
+        #[arg(long)]
+        json: bool,
+    },
+    /// Drive a cycle forward (conventional cars; battery idle).
+    Simulate {
+        /// Preset name or vehicle JSON file.
+        #[arg(long)]
+        vehicle: String,
+        /// Built-in cycle name or trace file.
+        #[arg(long)]
+        cycle: String,
+        /// Print only the result, as JSON.
+        #[arg(long)]
+        json: bool,
+        /// Write the per-step trajectory as CSV.
+        #[arg(long)]
+        trajectory: Option<PathBuf>,
+    },
+}
+
+/// The workspace root (xtask lives one level below it).
+pub fn project_root() -> PathBuf {
+    let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR"));
+    dir.parent().map(PathBuf::from).unwrap_or(dir)
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    let result = match cli.command {
+        Command::Study => Err("`cargo xtask study` is not built yet: it will run every experiment of SPEC §4 (conventional tables 3.1/3.2/G.1, DP models I–XI, rule-based controllers, CVT hybrid, grid convergence) and write target/study/REPORT.md".to_string()),
+        Command::Kinds { json } => cmd_basic::kinds(json),
+        Command::Cycles { json } => cmd_basic::cycles(json),
+        Command::Validate { file } => cmd_basic::validate(&file),
+        Command::Engine { vehicle, json } => cmd_basic::engine(&vehicle, json),
+        Command::Simulate { vehicle, cycle, json, trajectory } => cmd_basic::simulate(&vehicle, &cycle, json, trajectory.as_deref()),
+    };
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("error: {e}");
+            ExitCode::FAILURE
+        }
+    }
+}

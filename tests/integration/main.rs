@@ -1,1 +1,4 @@
-//! Integration tests.
+//! Integration tests across crates: the DP optimum of the Civic IMA and its invariants.
+
+mod dp_problem;
+mod trends;

@@ -1,6 +1,7 @@
 //! `cargo xtask`: the project's one runner — study, optimise, simulate, list and validate.
 
 mod cmd_basic;
+mod cmd_optimize;
 mod output;
 
 use clap::{Parser, Subcommand};
@@ -47,6 +48,8 @@ enum Command {
         #[arg(long)]
         json: bool,
     },
+    /// The DP optimum of a hybrid on a cycle.
+    Optimize(cmd_optimize::OptimizeArgs),
     /// Drive a cycle forward (conventional cars; battery idle).
     Simulate {
         /// Preset name or vehicle JSON file.
@@ -77,6 +80,7 @@ fn main() -> ExitCode {
         Command::Kinds { json } => cmd_basic::kinds(json),
         Command::Cycles { json } => cmd_basic::cycles(json),
         Command::Validate { file } => cmd_basic::validate(&file),
+        Command::Optimize(a) => cmd_optimize::optimize(&a),
         Command::Engine { vehicle, json } => cmd_basic::engine(&vehicle, json),
         Command::Simulate { vehicle, cycle, json, trajectory } => cmd_basic::simulate(&vehicle, &cycle, json, trajectory.as_deref()),
     };

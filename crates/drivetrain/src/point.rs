@@ -137,6 +137,20 @@ impl Powertrain {
         engine_on: bool,
         t: &Toggles,
     ) -> Result<OperatingPoint, Infeasible> {
+        let soc = self.battery.as_ref().map_or(0.5, |b| b.soc_initial);
+        self.evaluate_at_soc(d, internal_w, engine_on, t, soc)
+    }
+
+    /// As [`Powertrain::evaluate`], with the battery at `soc` (the DP assumes the battery at its
+    /// initial SOC, thesis §2.4.3; forward simulations follow the real SOC).
+    pub fn evaluate_at_soc(
+        &self,
+        d: &Demand,
+        internal_w: f64,
+        engine_on: bool,
+        t: &Toggles,
+        soc: f64,
+    ) -> Result<OperatingPoint, Infeasible> {
         let k = d.k;
         if !engine_on {
             let allowed = if d.standstill {
@@ -156,7 +170,7 @@ impl Powertrain {
         let (terminal, el, mech, torque, eta_m, unused) = match (&self.motor, &self.battery) {
             (Some(motor), Some(batt)) => {
                 let terminal = if t.battery_efficiency && t.constant_eta_s.is_none() {
-                    batt.terminal_from_internal(internal_w, batt.soc_initial)
+                    batt.terminal_from_internal(internal_w, soc)
                         .map_err(|e| Infeasible::Battery { k, limit: e })?
                 } else {
                     internal_w
@@ -287,32 +301,92 @@ impl Powertrain {
     }
 }
 
+impl Powertrain {
+    /// The battery internal power that makes the motor put `motor_w` on the shaft at this
+    /// step (negative: generate), with the battery at `soc`: how a controller that decides
+    /// a motor power reaches [`Powertrain::evaluate_at_soc`].
+    pub fn internal_for_motor_power(
+        &self,
+        d: &Demand,
+        motor_w: f64,
+        engine_on: bool,
+        t: &Toggles,
+        soc: f64,
+    ) -> Result<f64, Infeasible> {
+        let k = d.k;
+        let (Some(motor), Some(batt)) = (&self.motor, &self.battery) else {
+            return if motor_w == 0.0 {
+                Ok(0.0)
+            } else {
+                Err(Infeasible::NoBattery {
+                    k,
+                    internal_w: motor_w,
+                })
+            };
+        };
+        let w = if engine_on || d.clutch != ClutchState::Open {
+            d.shaft_speed_rad_s
+        } else {
+            0.0
+        };
+        let el = if motor_w == 0.0 {
+            0.0
+        } else if w <= 0.0 {
+            return Err(Infeasible::MotorStopped {
+                k,
+                electrical_w: motor_w,
+            });
+        } else {
+            let torque = motor_w / w;
+            if let Some(eta) = t.constant_eta_s {
+                if motor_w >= 0.0 {
+                    if eta > 0.0 {
+                        motor_w / eta
+                    } else {
+                        f64::INFINITY
+                    }
+                } else {
+                    motor_w * eta
+                }
+            } else {
+                motor
+                    .electrical_power_w(w, torque, t.motor_efficiency)
+                    .map_err(|e| Infeasible::Motor { k, limit: e })?
+            }
+        };
+        let terminal = -el - d.aux_electric_w;
+        if t.battery_efficiency && t.constant_eta_s.is_none() {
+            batt.internal_from_terminal(terminal, soc)
+                .map_err(|e| Infeasible::Battery { k, limit: e })
+        } else {
+            Ok(terminal)
+        }
+    }
+}
+
 fn classify(p: &OperatingPoint, d: &Demand) -> Mode {
-    let motor = if p.motor_w > MODE_ZERO_W {
-        1
-    } else if p.motor_w < -MODE_ZERO_W {
-        -1
-    } else {
-        0
-    };
+    // Motoring is read off the motor, charging off the battery: a motor that only feeds the
+    // auxiliaries from the engine is an alternator, and that is engine-only driving.
+    let motoring = p.motor_w > MODE_ZERO_W;
+    let charging = p.battery_internal_w > MODE_ZERO_W || (p.battery_terminal_w > MODE_ZERO_W);
     let engine = p.engine_w > 0.0;
     if d.standstill {
         return if !p.engine_on {
             Mode::IS
-        } else if motor < 0 {
+        } else if charging {
             Mode::CH
         } else {
             Mode::Idle
         };
     }
-    match (engine, motor) {
-        (true, 1) => Mode::MA,
-        (true, -1) => Mode::CH,
-        (true, _) => Mode::E,
-        (false, 1) => Mode::M,
-        (false, -1) if d.braking => Mode::BER,
-        (false, _) if d.braking => Mode::Brake,
-        (false, _) => {
+    match (engine, motoring, charging) {
+        (true, true, _) => Mode::MA,
+        (true, false, true) => Mode::CH,
+        (true, false, false) => Mode::E,
+        (false, true, _) => Mode::M,
+        (false, false, true) if d.braking => Mode::BER,
+        (false, false, _) if d.braking => Mode::Brake,
+        (false, false, _) => {
             if p.engine_on {
                 Mode::Idle
             } else {

@@ -62,8 +62,11 @@ pub struct SimResult {
     pub fuel_density_kg_l: f64,
     /// Per phase of the cycle.
     pub phases: BTreeMap<String, PhaseResult>,
-    /// Wheel energy in kJ.
+    /// Wheel energy in kJ (incl. lumped rotating inertia).
     pub traction_energy_kj: TractionEnergy,
+    /// The thesis's "drive power" energy (§3.1, §5.6): positive = wheel energy plus the
+    /// auxiliaries over the whole cycle; negative = the BER share of the braking energy.
+    pub drive_energy_kj: TractionEnergy,
     /// Seconds per mode.
     pub mode_seconds: BTreeMap<String, usize>,
 }
@@ -112,6 +115,11 @@ pub fn summarize(car: &Powertrain, cycle: &Cycle, points: &[OperatingPoint]) -> 
         *modes.entry(p.mode.name().to_string()).or_insert(0) += 1;
     }
     let whole = PhaseResult::new(total_f, total_d, rho);
+    let b = &car.body;
+    let drive = TractionEnergy {
+        positive: (pos + b.aux_power_w * points.len() as f64) / 1e3,
+        negative: b.ber_fraction * neg / 1e3,
+    };
     SimResult {
         vehicle: car.name.clone(),
         cycle: cycle.name.clone(),
@@ -124,6 +132,7 @@ pub fn summarize(car: &Powertrain, cycle: &Cycle, points: &[OperatingPoint]) -> 
             positive: pos / 1e3,
             negative: neg / 1e3,
         },
+        drive_energy_kj: drive,
         mode_seconds: modes,
     }
 }

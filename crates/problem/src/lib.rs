@@ -1,1 +1,22 @@
-//! problem crate.
+//! The energy-management problem: the cost of every battery-power control at every step of a
+//! cycle, built from the drivetrain's operating-point query, for the generic DP solver.
+//!
+//! State: battery energy on a grid of `grid_j` joules between the SOC window's ends. Control:
+//! the battery's internal power `P_s` in steps of `grid_j / 1 s`, so each control moves the
+//! state by a whole number of cells (thesis §4.3, Appendix H). Cost: fuel in grams over the
+//! step; infeasible controls cost +∞.
+//!
+//! ```no_run
+//! use drivetrain::{Powertrain, Toggles, VehicleFile};
+//! let car = Powertrain::assemble(VehicleFile::resolve("civic_ima_mt").unwrap()).unwrap();
+//! let nedc = cycles::by_name("nedc").unwrap();
+//! let spec = problem::Spec { toggles: Toggles::model("V").unwrap(), ..problem::Spec::default() };
+//! let run = problem::optimize(&car, &nedc, &spec).unwrap();
+//! println!("{:.2} l/100 km", run.result.fuel_l_per_100km);
+//! ```
+
+mod build;
+mod optimize;
+
+pub use build::{build, Choice, EmsProblem, GearMode, ProblemError, Spec};
+pub use optimize::{optimize, optimize_named, reconstruct, DpResult, GridInfo, OptimizeError, Run};

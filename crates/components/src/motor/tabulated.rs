@@ -61,6 +61,15 @@ impl Motor for TabulatedMotor {
                 self.speed_breakpoints_rad_s[0],
             ));
         }
+        let t_last = self.torque_breakpoints_nm[self.torque_breakpoints_nm.len() - 1];
+        if t_last < 0.0 {
+            // All-generating maps leave zero torque outside the limits: the motor could never idle.
+            return Err(FieldError::new(
+                "torque_breakpoints_nm",
+                "must reach torque >= 0 (the map has to cover zero torque)",
+                format!("last breakpoint {t_last}"),
+            ));
+        }
         let n = self.speed_breakpoints_rad_s.len();
         check::len(
             "max_torque_nm",

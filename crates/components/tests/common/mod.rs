@@ -1,0 +1,61 @@
+//! Shared test fixtures: the shipped presets, small hand-written tables, ADVISOR adapters.
+#![allow(dead_code)]
+
+pub mod advisor;
+
+use serde_json::{json, Value};
+use std::path::PathBuf;
+
+/// The workspace root (two levels above this crate).
+pub fn root() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../..")
+}
+
+/// A preset vehicle from `vehicles/NAME.json`, as JSON.
+pub fn preset(name: &str) -> Value {
+    let path = root().join("vehicles").join(format!("{name}.json"));
+    let text = std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{path:?}: {e}"));
+    serde_json::from_str(&text).unwrap_or_else(|e| panic!("{path:?}: {e}"))
+}
+
+/// Names of every preset file in `vehicles/`.
+pub fn preset_names() -> Vec<String> {
+    let mut names: Vec<String> = std::fs::read_dir(root().join("vehicles"))
+        .expect("vehicles/ exists")
+        .filter_map(|e| {
+            let p = e.ok()?.path();
+            (p.extension()? == "json").then(|| p.file_stem()?.to_str().map(str::to_owned))?
+        })
+        .collect();
+    names.sort();
+    names
+}
+
+/// A 3 × 3 tabulated engine with a zero-torque column, small enough to check by hand.
+pub fn small_engine() -> Value {
+    json!({
+        "type": "tabulated_engine",
+        "speed_breakpoints_rad_s": [100.0, 200.0, 300.0],
+        "torque_breakpoints_nm": [0.0, 50.0, 100.0],
+        "fuel_map_g_s": [[0.10, 0.60, 1.20], [0.20, 1.10, 2.30], [0.35, 1.70, 3.50]],
+        "wot_torque_nm": [80.0, 100.0, 90.0],
+        "drag_torque_nm": [5.0, 8.0, 12.0],
+        "cylinder_idling_drag_factor": 0.6,
+        "inertia_kg_m2": 0.1,
+        "idle_speed_rad_s": 100.0
+    })
+}
+
+/// A 3 × 3 tabulated motor (torques >= 0, mirrored for generating).
+pub fn small_motor() -> Value {
+    json!({
+        "type": "tabulated_motor",
+        "speed_breakpoints_rad_s": [0.0, 200.0, 400.0],
+        "torque_breakpoints_nm": [0.0, 20.0, 40.0],
+        "efficiency_map": [[0.70, 0.75, 0.80], [0.80, 0.90, 0.88], [0.82, 0.92, 0.90]],
+        "max_torque_nm": [40.0, 40.0, 25.0],
+        "max_power_w": 10000.0,
+        "inertia_kg_m2": 0.01,
+        "rated_voltage_v": 144.0
+    })
+}

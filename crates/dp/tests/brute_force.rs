@@ -1,0 +1,145 @@
+//! The solver against exhaustive enumeration, plus handwritten cases with known answers.
+
+mod common;
+
+use common::{check_path, close, small_problem};
+use dp::{brute_force, solve, solve_with_progress, CostMatrix, DpError, End, Grid};
+use proptest::prelude::*;
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(2000))]
+
+    #[test]
+    fn matches_brute_force((grid, cost) in small_problem()) {
+        let dp = solve(&grid, &cost);
+        let bf = brute_force(&grid, &cost);
+        match (&dp, &bf) {
+            (Ok(d), Ok(b)) => {
+                prop_assert!(close(d.total_cost, b.total_cost), "{} vs {}", d.total_cost, b.total_cost);
+                let recomputed = check_path(&grid, &cost, d);
+                prop_assert_eq!(recomputed, d.total_cost);
+            }
+            (Err(e1), Err(e2)) => prop_assert_eq!(e1, e2),
+            _ => prop_assert!(false, "solver {:?} but brute force {:?}", dp, bf),
+        }
+    }
+}
+
+/// Enough of the random problems are feasible for the comparison above to bite.
+#[test]
+fn random_problems_are_often_feasible() {
+    use proptest::strategy::ValueTree;
+    let mut runner = proptest::test_runner::TestRunner::deterministic();
+    let feasible = (0..500)
+        .filter(|_| {
+            let (g, c) = small_problem().new_tree(&mut runner).unwrap().current();
+            brute_force(&g, &c).is_ok()
+        })
+        .count();
+    assert!(feasible > 100, "only {feasible} of 500 feasible");
+}
+
+#[test]
+fn charge_early_discharge_late() {
+    let grid = Grid::new(3, 1, End::Exact(1), vec![-1, 0, 1]);
+    #[rustfmt::skip]
+    let cost = CostMatrix::new(3, 3, vec![
+        5.0, 1.0, 0.5,
+        9.0, 1.0, f64::INFINITY,
+        0.0, 1.0, 9.0,
+    ]).unwrap();
+    let sol = solve(&grid, &cost).unwrap();
+    assert_eq!(sol.total_cost, 1.5);
+    assert_eq!(sol.states, vec![1, 2, 2, 1]);
+    assert_eq!(sol.controls, vec![2, 1, 0]);
+}
+
+/// Equal costs everywhere: the end state is fixed, and going back the smallest control
+/// index with an optimal predecessor wins at each step.
+#[test]
+fn ties_take_the_smallest_control_going_back() {
+    let grid = Grid::new(3, 1, End::Exact(1), vec![-1, 0, 1]);
+    let cost = CostMatrix::new(2, 3, vec![1.0; 6]).unwrap();
+    let sol = solve(&grid, &cost).unwrap();
+    assert_eq!(sol.total_cost, 2.0);
+    // last step: control 0 (−1) from state 2, which state 1 reached with control 2 (+1).
+    assert_eq!(sol.controls, vec![2, 0]);
+    assert_eq!(sol.states, vec![1, 2, 1]);
+}
+
+#[test]
+fn ties_among_end_states_take_the_lowest() {
+    let grid = Grid::new(5, 2, End::Window(1, 3), vec![-1, 0, 1]);
+    let cost = CostMatrix::new(1, 3, vec![1.0; 3]).unwrap();
+    let sol = solve(&grid, &cost).unwrap();
+    assert_eq!(sol.states, vec![2, 1]);
+}
+
+/// Bounds forbid the cheap route through the top state, forcing the dearer one.
+#[test]
+fn bounds_force_a_detour() {
+    let mut grid = Grid::new(4, 1, End::Exact(1), vec![-1, 0, 1]);
+    // going up then down is free, staying costs 1 per step, going down then up 3
+    let cost = CostMatrix::new(2, 3, vec![1.5, 1.0, 0.0, 0.0, 1.0, 1.5]).unwrap();
+    assert_eq!(solve(&grid, &cost).unwrap().total_cost, 0.0);
+    grid.bounds = Some(vec![(0, 3), (0, 1), (0, 3)]);
+    let sol = solve(&grid, &cost).unwrap();
+    assert_eq!(sol.total_cost, 2.0);
+    assert_eq!(sol.states, vec![1, 1, 1]);
+}
+
+#[test]
+fn zero_steps() {
+    let grid = Grid::new(4, 2, End::Window(1, 2), vec![0]);
+    let cost = CostMatrix::new(0, 1, vec![]).unwrap();
+    let sol = solve(&grid, &cost).unwrap();
+    assert_eq!(
+        (sol.total_cost, sol.states, sol.controls),
+        (0.0, vec![2], vec![])
+    );
+    let grid = Grid::new(4, 3, End::Window(1, 2), vec![0]);
+    assert_eq!(
+        solve(&grid, &cost),
+        Err(DpError::Infeasible {
+            from_step: 0,
+            n_steps: 0
+        })
+    );
+}
+
+#[test]
+fn progress_counts_every_step_in_order() {
+    let grid = Grid::new(10, 5, End::Exact(5), vec![-1, 0, 1]);
+    let cost = CostMatrix::new(7, 3, vec![1.0; 21]).unwrap();
+    let seen = std::sync::Mutex::new(Vec::new());
+    solve_with_progress(&grid, &cost, &|k| seen.lock().unwrap().push(k)).unwrap();
+    assert_eq!(seen.into_inner().unwrap(), (1..=7).collect::<Vec<_>>());
+}
+
+/// A medium-sized problem with standstill steps, through the vectorised and parallel
+/// paths, against a simple reference DP written here from the textbook recursion.
+#[test]
+fn synthetic_problem_matches_reference_dp() {
+    let (grid, cost) = dp::bench_support::synthetic_nedc_like(3001, 41, 60, 7);
+    let sol = solve(&grid, &cost).unwrap();
+    let n = grid.n_states;
+    let mut j = vec![f64::INFINITY; n];
+    j[grid.x0] = 0.0;
+    for k in 0..cost.n_steps() {
+        let mut next = vec![f64::INFINITY; n];
+        for x in 0..n {
+            for (c, &d) in grid.u_steps.iter().enumerate() {
+                let y = x as i64 + d;
+                if (0..n as i64).contains(&y) {
+                    let v = j[x] + cost.get(k, c);
+                    if v < next[y as usize] {
+                        next[y as usize] = v;
+                    }
+                }
+            }
+        }
+        j = next;
+    }
+    assert_eq!(sol.total_cost, j[grid.x0]);
+    assert_eq!(check_path(&grid, &cost, &sol), sol.total_cost);
+}

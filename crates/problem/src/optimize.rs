@@ -1,0 +1,225 @@
+//! Solving the problem and turning the optimal controls back into operating points.
+
+use crate::build::{best_point, build, step_demands, EmsProblem, ProblemError, Spec};
+use cycles::Cycle;
+use drivetrain::{summarize, OperatingPoint, Powertrain, SimResult};
+use serde::Serialize;
+use std::time::Instant;
+
+/// Grid sizes, as reported.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct GridInfo {
+    /// States.
+    pub n_x: usize,
+    /// Controls.
+    pub n_u: usize,
+    /// Steps.
+    pub n_t: usize,
+    /// Energy step in J.
+    pub step_j: f64,
+}
+
+/// What `cargo xtask optimize --json` prints.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct DpResult {
+    /// Vehicle.
+    pub vehicle: String,
+    /// Cycle.
+    pub cycle: String,
+    /// Model name, as given.
+    pub model: String,
+    /// Optimal fuel (the DP's total cost).
+    pub fuel_g: f64,
+    /// Per distance.
+    pub fuel_l_per_100km: f64,
+    /// Distance.
+    pub distance_km: f64,
+    /// SOC at the start.
+    pub soc_start: f64,
+    /// SOC at the end.
+    pub soc_end: f64,
+    /// Lowest SOC on the way.
+    pub soc_min_reached: f64,
+    /// Highest SOC on the way.
+    pub soc_max_reached: f64,
+    /// Seconds to build the cost matrix.
+    pub cost_seconds: f64,
+    /// Seconds to solve incl. backtracking.
+    pub solve_seconds: f64,
+    /// Grid.
+    pub grid: GridInfo,
+    /// Per phase, distances, traction energy and modes of the optimum.
+    pub detail: SimResult,
+    /// Mean battery efficiency over steps that use the battery (discharge as P_batt/P_s).
+    pub mean_battery_efficiency: f64,
+    /// Mean motor efficiency over steps where it works.
+    pub mean_motor_efficiency: f64,
+}
+
+/// A solved run: the problem, the solution and the optimal trajectory.
+#[derive(Debug, Clone)]
+pub struct Run {
+    /// The problem solved.
+    pub problem: EmsProblem,
+    /// The solver's answer.
+    pub solution: dp::Solution,
+    /// Operating point of every step on the optimum.
+    pub points: Vec<OperatingPoint>,
+    /// SOC at every sample (n_steps + 1).
+    pub soc: Vec<f64>,
+    /// The summary.
+    pub result: DpResult,
+}
+
+/// Why an optimisation failed.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum OptimizeError {
+    /// Building the problem failed.
+    #[error(transparent)]
+    Problem(#[from] ProblemError),
+    /// The solver found no path.
+    #[error("{cycle}: {source}")]
+    Solver {
+        /// Cycle.
+        cycle: String,
+        /// What the solver said.
+        source: dp::DpError,
+    },
+}
+
+/// The operating points along a solution (re-evaluated, so every field is filled).
+pub fn reconstruct(
+    car: &Powertrain,
+    problem: &EmsProblem,
+    sol: &dp::Solution,
+    spec: &Spec,
+) -> Vec<OperatingPoint> {
+    let cycle: &Cycle = &problem.cycle;
+    (0..cycle.n_steps())
+        .map(|k| {
+            let j = sol.controls[k];
+            let demands = step_demands(car, cycle, k, spec);
+            let p_s = problem.controls_w[j];
+            best_point(car, cycle, k, &demands, p_s, spec).unwrap_or_else(|_| {
+                // The cost was finite, so the same query cannot fail; keep a marker if it did.
+                drivetrain::OperatingPoint {
+                    fuel_g_s: f64::NAN,
+                    ..dummy(k)
+                }
+            })
+        })
+        .collect()
+}
+
+fn dummy(k: usize) -> OperatingPoint {
+    OperatingPoint {
+        k,
+        mode: drivetrain::Mode::Idle,
+        gear: 0,
+        ratio: 0.0,
+        clutch: drivetrain::ClutchState::Open,
+        engine_on: false,
+        engine_speed_rad_s: 0.0,
+        engine_torque_nm: 0.0,
+        engine_w: 0.0,
+        fuel_g_s: 0.0,
+        motor_speed_rad_s: 0.0,
+        motor_torque_nm: 0.0,
+        motor_w: 0.0,
+        motor_electrical_w: 0.0,
+        motor_efficiency: 1.0,
+        battery_terminal_w: 0.0,
+        battery_internal_w: 0.0,
+        aux_w: 0.0,
+        wheel_w: 0.0,
+        shaft_demand_w: 0.0,
+        friction_brake_w: 0.0,
+        transmission_loss_w: 0.0,
+        clutch_loss_w: 0.0,
+        drag_w: 0.0,
+        unused_electrical_w: 0.0,
+    }
+}
+
+/// Builds, solves and reconstructs. `model` only labels the result.
+pub fn optimize_named(
+    car: &Powertrain,
+    cycle: &Cycle,
+    spec: &Spec,
+    model: &str,
+) -> Result<Run, OptimizeError> {
+    let t0 = Instant::now();
+    let problem = build(car, cycle, spec)?;
+    let cost_seconds = t0.elapsed().as_secs_f64();
+    let t1 = Instant::now();
+    let solution =
+        dp::solve(&problem.grid, &problem.cost).map_err(|source| OptimizeError::Solver {
+            cycle: problem.cycle.name.clone(),
+            source,
+        })?;
+    let solve_seconds = t1.elapsed().as_secs_f64();
+    let points = reconstruct(car, &problem, &solution, spec);
+    let soc: Vec<f64> = solution
+        .states
+        .iter()
+        .map(|x| (problem.energy_min_j + *x as f64 * problem.grid_j) / problem.energy_capacity_j)
+        .collect();
+    let detail = summarize(car, &problem.cycle, &points);
+    let (mut eb, mut nb, mut em, mut nm) = (0.0, 0, 0.0, 0);
+    for p in &points {
+        if p.battery_internal_w.abs() > 1.0 {
+            let e = if p.battery_internal_w > 0.0 {
+                p.battery_internal_w / p.battery_terminal_w
+            } else {
+                p.battery_terminal_w / p.battery_internal_w
+            };
+            eb += e;
+            nb += 1;
+        }
+        if p.motor_w.abs() > drivetrain::MODE_ZERO_W {
+            em += p.motor_efficiency;
+            nm += 1;
+        }
+    }
+    let result = DpResult {
+        vehicle: car.name.clone(),
+        cycle: problem.cycle.name.clone(),
+        model: model.to_string(),
+        fuel_g: solution.total_cost,
+        fuel_l_per_100km: detail.fuel_l_per_100km
+            * if detail.fuel_g > 0.0 {
+                solution.total_cost / detail.fuel_g
+            } else {
+                1.0
+            },
+        distance_km: detail.distance_km,
+        soc_start: soc[0],
+        soc_end: soc[soc.len() - 1],
+        soc_min_reached: soc.iter().copied().fold(f64::INFINITY, f64::min),
+        soc_max_reached: soc.iter().copied().fold(f64::NEG_INFINITY, f64::max),
+        cost_seconds,
+        solve_seconds,
+        grid: GridInfo {
+            n_x: problem.grid.n_states,
+            n_u: problem.controls_w.len(),
+            n_t: problem.cycle.n_steps(),
+            step_j: problem.grid_j,
+        },
+        detail,
+        mean_battery_efficiency: if nb > 0 { eb / f64::from(nb) } else { 1.0 },
+        mean_motor_efficiency: if nm > 0 { em / f64::from(nm) } else { 1.0 },
+    };
+    Ok(Run {
+        problem,
+        solution,
+        points,
+        soc,
+        result,
+    })
+}
+
+/// [`optimize_named`] labelled "custom".
+pub fn optimize(car: &Powertrain, cycle: &Cycle, spec: &Spec) -> Result<Run, OptimizeError> {
+    optimize_named(car, cycle, spec, "custom")
+}

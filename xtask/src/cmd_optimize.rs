@@ -1,0 +1,182 @@
+//! `cargo xtask optimize`: the DP optimum of a hybrid on a cycle, for any model I–XI.
+
+use crate::cmd_basic::load;
+use crate::output::{trajectory_csv, write_atomic};
+use clap::Args;
+use drivetrain::Toggles;
+use problem::{GearMode, Spec};
+use std::path::PathBuf;
+
+/// Options shared by `optimize` (and the study's runs).
+#[derive(Debug, Args)]
+pub struct OptimizeArgs {
+    /// Preset name or vehicle JSON file.
+    #[arg(long, default_value = "civic_ima_mt")]
+    pub vehicle: String,
+    /// Built-in cycle name or trace file.
+    #[arg(long, default_value = "nedc")]
+    pub cycle: String,
+    /// Thesis model: I, II, III, IV, IV+drag, IV+drag+aux, V, VI, VII, VIII, IX, X, XI.
+    #[arg(long, default_value = "V")]
+    pub model: String,
+    /// Constant efficiency of battery + motor (model VI), in [0, 1].
+    #[arg(long)]
+    pub eta_s: Option<f64>,
+    /// Energy grid step in J (control step in W over 1 s).
+    #[arg(long, default_value_t = 100.0)]
+    pub grid_j: f64,
+    /// Gear choice: `cycle` (prescribed) or `optimal` (lowest fuel per step and control).
+    #[arg(long, default_value = "cycle")]
+    pub gear: String,
+    /// Switch the engine off (not idling) in motor-only and braking modes (thesis §6.3).
+    #[arg(long)]
+    pub engine_off: bool,
+    /// Override one toggle: NAME=on|off (battery_efficiency, motor_efficiency, engine_drag,
+    /// auxiliaries, idle_stop, ber, charging, engine_off_unloaded, transmission_losses, clutch_slip).
+    #[arg(long = "set", value_name = "NAME=on|off")]
+    pub set: Vec<String>,
+    /// Print only the result, as JSON.
+    #[arg(long)]
+    pub json: bool,
+    /// Write the per-step optimal trajectory as CSV.
+    #[arg(long)]
+    pub trajectory: Option<PathBuf>,
+    /// Write the cost matrix as JSON.
+    #[arg(long)]
+    pub export_cost_matrix: Option<PathBuf>,
+}
+
+/// The problem spec the arguments describe; every nonsensical value is an error.
+pub fn spec_from(a: &OptimizeArgs) -> Result<Spec, String> {
+    let mut t = Toggles::model(&a.model).ok_or_else(|| {
+        format!(
+            "--model: unknown model `{}` (known: {})",
+            a.model,
+            Toggles::MODELS.join(", ")
+        )
+    })?;
+    let is_vi = a.model.trim().eq_ignore_ascii_case("VI");
+    match (a.eta_s, is_vi) {
+        (Some(e), true) => {
+            if !(0.0..=1.0).contains(&e) {
+                return Err(format!("--eta-s: must be in [0, 1], got {e}"));
+            }
+            t.constant_eta_s = Some(e);
+        }
+        (Some(_), false) => return Err("--eta-s only applies to --model VI".to_string()),
+        (None, true) => {
+            return Err(
+                "--model VI needs --eta-s (a constant battery + motor efficiency in [0, 1])"
+                    .to_string(),
+            )
+        }
+        (None, false) => {}
+    }
+    if a.engine_off {
+        t.engine_off_unloaded = true;
+    }
+    for s in &a.set {
+        let (name, val) = s
+            .split_once('=')
+            .ok_or_else(|| format!("--set {s}: expected NAME=on|off"))?;
+        let on = match val {
+            "on" | "true" => true,
+            "off" | "false" => false,
+            _ => return Err(format!("--set {s}: value must be on or off")),
+        };
+        let field = match name {
+            "battery_efficiency" => &mut t.battery_efficiency,
+            "motor_efficiency" => &mut t.motor_efficiency,
+            "engine_drag" => &mut t.engine_drag,
+            "auxiliaries" => &mut t.auxiliaries,
+            "idle_stop" => &mut t.idle_stop,
+            "ber" => &mut t.ber,
+            "charging" => &mut t.charging,
+            "engine_off_unloaded" => &mut t.engine_off_unloaded,
+            "transmission_losses" => &mut t.transmission_losses,
+            "clutch_slip" => &mut t.clutch_slip,
+            _ => return Err(format!("--set {s}: unknown toggle `{name}`")),
+        };
+        *field = on;
+    }
+    if !(a.grid_j.is_finite() && a.grid_j >= 1.0) {
+        return Err(format!("--grid-j: must be a number >= 1, got {}", a.grid_j));
+    }
+    let gear = match a.gear.as_str() {
+        "cycle" => GearMode::Cycle,
+        "optimal" => GearMode::Optimal,
+        g => return Err(format!("--gear: must be `cycle` or `optimal`, got `{g}`")),
+    };
+    Ok(Spec {
+        toggles: t,
+        grid_j: a.grid_j,
+        gear,
+    })
+}
+
+pub fn optimize(a: &OptimizeArgs) -> Result<(), String> {
+    let spec = spec_from(a)?;
+    let car = load(&a.vehicle)?;
+    let cycle = cycles::resolve(&a.cycle).map_err(|e| e.to_string())?;
+    let label = match spec.toggles.constant_eta_s {
+        Some(e) => format!("VI (eta_s = {e})"),
+        None => a.model.clone(),
+    };
+    let run = problem::optimize_named(&car, &cycle, &spec, &label).map_err(|e| e.to_string())?;
+    if let Some(path) = &a.trajectory {
+        write_atomic(
+            path,
+            &trajectory_csv(&run.problem.cycle, &run.points, &run.soc),
+        )?;
+    }
+    if let Some(path) = &a.export_cost_matrix {
+        let p = &run.problem;
+        let rows: Vec<Vec<Option<f64>>> = (0..p.cost.n_steps())
+            .map(|k| {
+                p.cost
+                    .row(k)
+                    .iter()
+                    .map(|c| c.is_finite().then_some(*c))
+                    .collect()
+            })
+            .collect();
+        let (x_end, _) = p.grid.end.range();
+        let doc = serde_json::json!({
+            "n_x": p.grid.n_states,
+            "x0": p.grid.x0,
+            "x_end": x_end,
+            "u_steps": p.grid.u_steps,
+            "cost": rows,
+        });
+        write_atomic(
+            path,
+            serde_json::to_string(&doc)
+                .map_err(|e| e.to_string())?
+                .as_bytes(),
+        )?;
+    }
+    let r = &run.result;
+    if a.json {
+        println!(
+            "{}",
+            serde_json::to_string_pretty(r).map_err(|e| e.to_string())?
+        );
+    } else {
+        println!(
+            "{} on {}, model {}: {:.1} g, {:.3} l/100km over {:.3} km; SOC {:.3} -> {:.3} (min {:.3}, max {:.3})",
+            r.vehicle, r.cycle, r.model, r.fuel_g, r.fuel_l_per_100km, r.distance_km, r.soc_start, r.soc_end, r.soc_min_reached, r.soc_max_reached
+        );
+        println!(
+            "  grid {} states x {} controls x {} steps ({} J); cost matrix {:.3} s, solve {:.3} s; mean efficiency battery {:.3}, motor {:.3}",
+            r.grid.n_x, r.grid.n_u, r.grid.n_t, r.grid.step_j, r.cost_seconds, r.solve_seconds, r.mean_battery_efficiency, r.mean_motor_efficiency
+        );
+        let modes: Vec<String> = r
+            .detail
+            .mode_seconds
+            .iter()
+            .map(|(m, s)| format!("{m} {s} s"))
+            .collect();
+        println!("  modes: {}", modes.join(", "));
+    }
+    Ok(())
+}

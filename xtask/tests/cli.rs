@@ -1,0 +1,181 @@
+//! The command line as a user meets it: JSON schemas, the exported cost matrix, errors.
+
+use std::process::Command;
+
+fn xtask(args: &[&str]) -> (bool, String, String) {
+    let out = Command::new(env!("CARGO_BIN_EXE_xtask"))
+        .args(args)
+        .output()
+        .expect("xtask runs");
+    (
+        out.status.success(),
+        String::from_utf8_lossy(&out.stdout).into_owned(),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
+}
+
+fn tmp(name: &str) -> std::path::PathBuf {
+    let dir = std::env::temp_dir().join(format!("xtask-cli-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    dir.join(name)
+}
+
+#[test]
+fn optimize_json_has_the_documented_fields_and_the_cost_matrix_reproduces_it() {
+    let cost = tmp("cost.json");
+    let traj = tmp("traj.csv");
+    let (ok, out, err) = xtask(&[
+        "optimize",
+        "--vehicle",
+        "civic_ima_mt",
+        "--cycle",
+        "nedc",
+        "--model",
+        "V",
+        "--grid-j",
+        "1000",
+        "--json",
+        "--export-cost-matrix",
+        cost.to_str().unwrap(),
+        "--trajectory",
+        traj.to_str().unwrap(),
+    ]);
+    assert!(ok, "{err}");
+    let r: serde_json::Value = serde_json::from_str(&out).expect("stdout is only JSON");
+    for key in [
+        "fuel_g",
+        "fuel_l_per_100km",
+        "distance_km",
+        "soc_start",
+        "soc_end",
+        "solve_seconds",
+        "model",
+    ] {
+        assert!(r.get(key).is_some(), "missing {key}");
+    }
+    for key in ["n_x", "n_u", "n_t", "step_j"] {
+        assert!(r["grid"].get(key).is_some(), "missing grid.{key}");
+    }
+    // Re-solve the exported matrix with the generic solver.
+    let m: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&cost).unwrap()).unwrap();
+    let keys: Vec<&String> = m.as_object().unwrap().keys().collect();
+    assert_eq!(keys, ["cost", "n_x", "u_steps", "x0", "x_end"]);
+    let u: Vec<i64> = m["u_steps"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|v| v.as_i64().unwrap())
+        .collect();
+    let rows = m["cost"].as_array().unwrap();
+    let data: Vec<f64> = rows
+        .iter()
+        .flat_map(|r| {
+            r.as_array()
+                .unwrap()
+                .iter()
+                .map(|c| c.as_f64().unwrap_or(f64::INFINITY))
+        })
+        .collect();
+    let cm = dp::CostMatrix::new(rows.len(), u.len(), data).unwrap();
+    let x0 = m["x0"].as_u64().unwrap() as usize;
+    let x_end = m["x_end"].as_u64().unwrap() as usize;
+    let grid = dp::Grid::new(
+        m["n_x"].as_u64().unwrap() as usize,
+        x0,
+        dp::End::Exact(x_end),
+        u,
+    );
+    let sol = dp::solve(&grid, &cm).unwrap();
+    let fuel = r["fuel_g"].as_f64().unwrap();
+    assert!(
+        (sol.total_cost - fuel).abs() <= 1e-5 * fuel,
+        "{} vs {fuel}",
+        sol.total_cost
+    );
+    let csv = std::fs::read_to_string(&traj).unwrap();
+    assert_eq!(csv.lines().count(), 1181, "header + one row per step");
+    assert!(csv.lines().next().unwrap().contains("soc"));
+}
+
+#[test]
+fn simulate_json_has_phases_and_traction_energy() {
+    let (ok, out, err) = xtask(&[
+        "simulate",
+        "--vehicle",
+        "jazz_1.4_mt",
+        "--cycle",
+        "nedc",
+        "--json",
+    ]);
+    assert!(ok, "{err}");
+    let r: serde_json::Value = serde_json::from_str(&out).unwrap();
+    for key in ["fuel_g", "fuel_l_per_100km", "distance_km"] {
+        assert!(r[key].is_number(), "{key}");
+        assert!(
+            r["phases"]["ece"][key].is_number() && r["phases"]["eudc"][key].is_number(),
+            "phase {key}"
+        );
+    }
+    assert!(r["traction_energy_kj"]["positive"].as_f64().unwrap() > 0.0);
+    assert!(r["traction_energy_kj"]["negative"].as_f64().unwrap() < 0.0);
+}
+
+#[test]
+fn kinds_and_cycles_list_as_json() {
+    let (ok, out, _) = xtask(&["kinds", "--json"]);
+    assert!(ok);
+    let k: Vec<serde_json::Value> = serde_json::from_str(&out).unwrap();
+    assert!(k
+        .iter()
+        .all(|x| x["tag"].is_string() && x["role"].is_string() && x["summary"].is_string()));
+    let (ok, out, _) = xtask(&["cycles", "--json"]);
+    assert!(ok);
+    let c: Vec<serde_json::Value> = serde_json::from_str(&out).unwrap();
+    assert!(c
+        .iter()
+        .any(|x| x["name"] == "nedc" && x["duration_s"] == 1180.0));
+}
+
+#[test]
+fn validate_says_ok_or_names_the_problem() {
+    let good = tmp("good.json");
+    std::fs::write(&good, include_str!("../../vehicles/civic_ima_mt.json")).unwrap();
+    let (ok, out, _) = xtask(&["validate", good.to_str().unwrap()]);
+    assert!(ok && out.trim() == "ok", "{out}");
+    let bad = tmp("bad.json");
+    let text = include_str!("../../vehicles/civic_ima_mt.json").replace(
+        "\"gearbox_efficiency\": 0.95",
+        "\"gearbox_efficiency\": 1.2",
+    );
+    std::fs::write(&bad, text).unwrap();
+    let (ok, _, err) = xtask(&["validate", bad.to_str().unwrap()]);
+    assert!(!ok);
+    assert!(
+        err.contains("transmission.gearbox_efficiency") && err.contains("(0, 1]"),
+        "{err}"
+    );
+}
+
+#[test]
+fn nonsense_options_are_errors_not_defaults() {
+    for args in [
+        &["optimize", "--model", "XII"][..],
+        &["optimize", "--model", "VI"][..],
+        &["optimize", "--model", "V", "--eta-s", "0.5"][..],
+        &["optimize", "--model", "VI", "--eta-s", "1.5"][..],
+        &["optimize", "--grid-j", "-5"][..],
+        &["optimize", "--gear", "sixth"][..],
+        &["optimize", "--set", "warp_drive=on"][..],
+        &["optimize", "--vehicle", "civic_1.3_conventional"][..],
+        &["optimize", "--cycle", "no_such_cycle"][..],
+        &["study"][..],
+    ] {
+        let (ok, _, err) = xtask(args);
+        assert!(!ok, "{args:?} should fail");
+        assert!(
+            !err.is_empty() && !err.contains("panicked"),
+            "{args:?}: {err}"
+        );
+    }
+}

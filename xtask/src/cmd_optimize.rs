@@ -122,7 +122,23 @@ pub fn optimize(a: &OptimizeArgs) -> Result<(), String> {
         Some(e) => format!("VI (eta_s = {e})"),
         None => a.model.clone(),
     };
-    let run = problem::optimize_named(&car, &cycle, &spec, &label).map_err(|e| e.to_string())?;
+    // A bar for the big grids, where the solve takes seconds; only on a terminal.
+    let big = a.grid_j <= 20.0 && std::io::IsTerminal::is_terminal(&std::io::stderr());
+    let bar = indicatif::ProgressBar::new(cycle.n_steps() as u64);
+    if big {
+        bar.set_style(
+            indicatif::ProgressStyle::with_template(
+                "solving {bar:40} {pos}/{len} steps {elapsed}/{eta}",
+            )
+            .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
+        );
+    } else {
+        bar.set_draw_target(indicatif::ProgressDrawTarget::hidden());
+    }
+    let tick = |k: usize| bar.set_position(k as u64);
+    let run = problem::optimize_with_progress(&car, &cycle, &spec, &label, Some(&tick))
+        .map_err(|e| e.to_string())?;
+    bar.finish_and_clear();
     if let Some(path) = &a.trajectory {
         write_atomic(
             path,

@@ -1,8 +1,10 @@
 //! `cargo xtask`: the project's one runner — study, optimise, simulate, list and validate.
 
 mod cmd_basic;
+mod cmd_bench;
 mod cmd_optimize;
 mod output;
+mod study;
 
 use clap::{Parser, Subcommand};
 use std::path::PathBuf;
@@ -21,7 +23,16 @@ struct Cli {
 #[derive(Debug, Subcommand)]
 enum Command {
     /// Run the whole thesis study and write the report.
-    Study,
+    Study(study::StudyArgs),
+    /// Time the optimiser on the thesis's problem (NEDC, model V): cost matrix and solve.
+    Bench {
+        /// Also the 10 J grid (155 001 states x 2111 controls).
+        #[arg(long)]
+        fine: bool,
+        /// Runs to take the median of.
+        #[arg(long, default_value_t = 9)]
+        runs: usize,
+    },
     /// List every registered component kind.
     Kinds {
         /// Print a JSON list of {tag, role, summary}.
@@ -76,13 +87,19 @@ pub fn project_root() -> PathBuf {
 fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
-        Command::Study => Err("`cargo xtask study` is not built yet: it will run every experiment of SPEC §4 (conventional tables 3.1/3.2/G.1, DP models I–XI, rule-based controllers, CVT hybrid, grid convergence) and write target/study/REPORT.md".to_string()),
+        Command::Study(a) => study::study(&a),
+        Command::Bench { fine, runs } => cmd_bench::bench(fine, runs),
         Command::Kinds { json } => cmd_basic::kinds(json),
         Command::Cycles { json } => cmd_basic::cycles(json),
         Command::Validate { file } => cmd_basic::validate(&file),
         Command::Optimize(a) => cmd_optimize::optimize(&a),
         Command::Engine { vehicle, json } => cmd_basic::engine(&vehicle, json),
-        Command::Simulate { vehicle, cycle, json, trajectory } => cmd_basic::simulate(&vehicle, &cycle, json, trajectory.as_deref()),
+        Command::Simulate {
+            vehicle,
+            cycle,
+            json,
+            trajectory,
+        } => cmd_basic::simulate(&vehicle, &cycle, json, trajectory.as_deref()),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -223,6 +223,9 @@ pub(crate) fn best_point(
     best.ok_or(first_err.unwrap_or(Err(StepError::NoGear { k })))
 }
 
+/// One row of the cost matrix with its choices, or why the step cannot be driven.
+type RowResult = Result<(Vec<f64>, Vec<Choice>), StepError>;
+
 /// Builds grid and costs. Rows are computed in parallel; each depends only on its step, so
 /// the matrix is the same whatever the thread count.
 pub fn build(car: &Powertrain, cycle: &Cycle, spec: &Spec) -> Result<EmsProblem, ProblemError> {
@@ -274,7 +277,7 @@ pub fn build(car: &Powertrain, cycle: &Cycle, spec: &Spec) -> Result<EmsProblem,
     let controls_w: Vec<f64> = u_steps.iter().map(|u| *u as f64 * spec.grid_j).collect();
     let n_u = u_steps.len();
     let n_t = cycle.n_steps();
-    let rows: Vec<Result<(Vec<f64>, Vec<Choice>), StepError>> = (0..n_t)
+    let rows: Vec<RowResult> = (0..n_t)
         .into_par_iter()
         .map(|k| {
             let mut costs = vec![f64::INFINITY; n_u];

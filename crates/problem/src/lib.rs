@@ -19,4 +19,7 @@ mod build;
 mod optimize;
 
 pub use build::{build, Choice, EmsProblem, GearMode, ProblemError, Spec};
-pub use optimize::{optimize, optimize_named, reconstruct, DpResult, GridInfo, OptimizeError, Run};
+pub use optimize::{
+    optimize, optimize_named, optimize_with_progress, reconstruct, DpResult, GridInfo,
+    OptimizeError, Run,
+};

@@ -149,15 +149,29 @@ pub fn optimize_named(
     spec: &Spec,
     model: &str,
 ) -> Result<Run, OptimizeError> {
+    optimize_with_progress(car, cycle, spec, model, None)
+}
+
+/// As [`optimize_named`], reporting the solver's progress (steps done) to `progress`.
+pub fn optimize_with_progress(
+    car: &Powertrain,
+    cycle: &Cycle,
+    spec: &Spec,
+    model: &str,
+    progress: Option<&(dyn Fn(usize) + Sync)>,
+) -> Result<Run, OptimizeError> {
     let t0 = Instant::now();
     let problem = build(car, cycle, spec)?;
     let cost_seconds = t0.elapsed().as_secs_f64();
     let t1 = Instant::now();
-    let solution =
-        dp::solve(&problem.grid, &problem.cost).map_err(|source| OptimizeError::Solver {
-            cycle: problem.cycle.name.clone(),
-            source,
-        })?;
+    let solved = match progress {
+        Some(f) => dp::solve_with_progress(&problem.grid, &problem.cost, f),
+        None => dp::solve(&problem.grid, &problem.cost),
+    };
+    let solution = solved.map_err(|source| OptimizeError::Solver {
+        cycle: problem.cycle.name.clone(),
+        source,
+    })?;
     let solve_seconds = t1.elapsed().as_secs_f64();
     let points = reconstruct(car, &problem, &solution, spec);
     let soc: Vec<f64> = solution

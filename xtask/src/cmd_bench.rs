@@ -1,0 +1,79 @@
+//! `cargo xtask bench`: the optimiser's speed and memory on the thesis's problem.
+
+use crate::cmd_basic::load;
+use drivetrain::Toggles;
+use problem::{GearMode, Spec};
+use std::time::Instant;
+
+fn median(mut v: Vec<f64>) -> f64 {
+    v.sort_by(f64::total_cmp);
+    let n = v.len();
+    if n == 0 {
+        return f64::NAN;
+    }
+    if n % 2 == 1 {
+        v[n / 2]
+    } else {
+        0.5 * (v[n / 2 - 1] + v[n / 2])
+    }
+}
+
+/// Peak resident memory of this process so far (Linux), in MB.
+pub fn peak_rss_mb() -> Option<f64> {
+    let s = std::fs::read_to_string("/proc/self/status").ok()?;
+    let line = s.lines().find(|l| l.starts_with("VmHWM:"))?;
+    let kb: f64 = line.split_whitespace().nth(1)?.parse().ok()?;
+    Some(kb / 1024.0)
+}
+
+fn one(grid_j: f64, runs: usize) -> Result<(), String> {
+    let car = load("civic_ima_mt")?;
+    let nedc = cycles::by_name("nedc").map_err(|e| e.to_string())?;
+    let spec = Spec {
+        toggles: Toggles::model("V").unwrap_or_default(),
+        grid_j,
+        gear: GearMode::Cycle,
+    };
+    let mut build = Vec::new();
+    let mut solve = Vec::new();
+    let mut last = None;
+    for _ in 0..runs {
+        let t = Instant::now();
+        let p = problem::build(&car, &nedc, &spec).map_err(|e| e.to_string())?;
+        build.push(t.elapsed().as_secs_f64());
+        let t = Instant::now();
+        let sol = dp::solve(&p.grid, &p.cost).map_err(|e| e.to_string())?;
+        solve.push(t.elapsed().as_secs_f64());
+        last = Some((p, sol));
+    }
+    let Some((p, sol)) = last else {
+        return Err("no runs".into());
+    };
+    let (nx, nu, nt) = (p.grid.n_states, p.grid.u_steps.len(), p.cost.n_steps());
+    let ms = median(solve.clone());
+    let ops = nx as f64 * nu as f64 * nt as f64;
+    println!(
+        "NEDC model V, {grid_j} J: {nx} states x {nu} controls x {nt} steps; cost matrix median {:.4} s, solve (incl. backtracking) median {:.4} s, min {:.4} s over {runs} runs; {:.2e} state-control-steps/s; fuel {:.3} g",
+        median(build),
+        ms,
+        solve.iter().copied().fold(f64::INFINITY, f64::min),
+        ops / ms,
+        sol.total_cost
+    );
+    Ok(())
+}
+
+pub fn bench(fine: bool, runs: usize) -> Result<(), String> {
+    let runs = runs.max(1);
+    one(100.0, runs)?;
+    if let Some(mb) = peak_rss_mb() {
+        println!("peak resident memory after the 100 J runs: {mb:.0} MB");
+    }
+    if fine {
+        one(10.0, 1.max(runs / 5))?;
+        if let Some(mb) = peak_rss_mb() {
+            println!("peak resident memory after the 10 J runs: {mb:.0} MB");
+        }
+    }
+    Ok(())
+}

@@ -1,0 +1,300 @@
+//! `cargo xtask study`: every experiment of the thesis (SPEC §4), compared, with figures.
+
+mod experiments;
+mod figures;
+mod plots;
+mod report;
+
+use clap::Args;
+use indicatif::{MultiProgress, ProgressBar, ProgressDrawTarget, ProgressStyle};
+use rayon::prelude::*;
+use serde::Serialize;
+use std::io::IsTerminal;
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+/// Options of the study.
+#[derive(Debug, Args)]
+pub struct StudyArgs {
+    /// Output directory (replaced whole at the end of a run).
+    #[arg(long, default_value = "target/study")]
+    pub out: PathBuf,
+    /// Comma-separated experiment ids to run (e.g. `5.5,6.2`); default all.
+    #[arg(long)]
+    pub only: Option<String>,
+    /// A reduced study: coarse grid (1000 J), NEDC only.
+    #[arg(long)]
+    pub quick: bool,
+    /// Add the 10 J grid to the grid-convergence series (about a minute more).
+    #[arg(long)]
+    pub fine: bool,
+}
+
+/// One row of `summary.json`.
+#[derive(Debug, Clone, Serialize)]
+pub struct Row {
+    /// Stable id, e.g. `5.5/V`.
+    pub id: String,
+    /// What is measured.
+    pub quantity: String,
+    /// Unit of `ours` and `thesis`.
+    pub unit: String,
+    /// Our figure.
+    pub ours: f64,
+    /// The thesis's figure, where it gives one.
+    pub thesis: Option<f64>,
+}
+
+impl Row {
+    /// Fuel in l/100 km.
+    pub fn fuel(id: impl Into<String>, ours: f64, thesis: Option<f64>) -> Self {
+        Row {
+            id: id.into(),
+            quantity: "fuel".into(),
+            unit: "l/100km".into(),
+            ours,
+            thesis,
+        }
+    }
+    /// Fuel in grams.
+    pub fn grams(id: impl Into<String>, ours: f64, thesis: Option<f64>) -> Self {
+        Row {
+            id: id.into(),
+            quantity: "fuel".into(),
+            unit: "g".into(),
+            ours,
+            thesis,
+        }
+    }
+    /// Anything else.
+    pub fn other(
+        id: impl Into<String>,
+        quantity: &str,
+        unit: &str,
+        ours: f64,
+        thesis: Option<f64>,
+    ) -> Self {
+        Row {
+            id: id.into(),
+            quantity: quantity.into(),
+            unit: unit.into(),
+            ours,
+            thesis,
+        }
+    }
+}
+
+/// What one experiment produced.
+#[derive(Debug, Default)]
+pub struct Section {
+    /// Rows for the report table and summary.json.
+    pub rows: Vec<Row>,
+    /// What was run, for the report.
+    pub what: String,
+    /// Assumptions that explain gaps.
+    pub notes: Vec<String>,
+    /// Figures written: (file name under figures/, caption).
+    pub figures: Vec<(String, String)>,
+    /// CSV files: (file name under csv/, contents).
+    pub csv: Vec<(String, Vec<u8>)>,
+}
+
+/// Shared settings of a run.
+#[derive(Debug)]
+pub struct Ctx {
+    /// Reduced study.
+    pub quick: bool,
+    /// 10 J grid too.
+    pub fine: bool,
+    /// Grid for single runs.
+    pub grid_j: f64,
+    /// Where figures go (inside the temporary output directory).
+    pub figures_dir: PathBuf,
+}
+
+type Run = fn(&Ctx) -> Result<Section, String>;
+
+/// Every experiment: id, title, runner.
+pub const EXPERIMENTS: &[(&str, &str, Run)] = &[
+    (
+        "3.1",
+        "Conventional Jazz and Civic 1.3, manual (table 3.1)",
+        experiments::conventional_31,
+    ),
+    (
+        "3.2",
+        "Engine downsizing: Civic 1.6 (table 3.2)",
+        experiments::conventional_32,
+    ),
+    (
+        "G.1",
+        "Conventional cars with CVT (table G.1)",
+        experiments::conventional_g1,
+    ),
+    (
+        "traction",
+        "Traction energy of the Civic (§5.6)",
+        experiments::traction,
+    ),
+    (
+        "5.4",
+        "Grid step, model I (table 5.4)",
+        experiments::grid_54,
+    ),
+    (
+        "5.5",
+        "Influence of the components, models I–V (table 5.5)",
+        experiments::components_55,
+    ),
+    (
+        "5.7",
+        "Constant efficiency of battery + motor, model VI (figure 5.7)",
+        experiments::eta_s_57,
+    ),
+    (
+        "5.6",
+        "Hybrid modes, models VII–XI, and FTP-75 (tables 5.2, 5.6)",
+        experiments::modes_56,
+    ),
+    (
+        "6.3",
+        "Engine off in motor-only and braking modes (§6.3)",
+        experiments::engine_off_63,
+    ),
+    ("G.2", "CVT hybrid, DP (table G.2)", experiments::cvt_g2),
+    (
+        "G.3",
+        "CVT hybrid without BER (table G.3)",
+        experiments::cvt_g3,
+    ),
+    (
+        "grid",
+        "Grid convergence, model V",
+        experiments::grid_series,
+    ),
+    (
+        "beyond",
+        "Beyond the thesis: optimal gears",
+        experiments::beyond,
+    ),
+];
+
+/// Runs the study; returns the process's success.
+pub fn study(a: &StudyArgs) -> Result<(), String> {
+    let started = Instant::now();
+    let wanted: Option<Vec<String>> = a.only.as_ref().map(|s| {
+        s.split(',')
+            .map(|x| x.trim().to_string())
+            .filter(|x| !x.is_empty())
+            .collect()
+    });
+    if let Some(w) = &wanted {
+        for id in w {
+            if !EXPERIMENTS.iter().any(|(e, _, _)| e == id) {
+                let known: Vec<&str> = EXPERIMENTS.iter().map(|(e, _, _)| *e).collect();
+                return Err(format!(
+                    "--only: unknown experiment `{id}` (known: {})",
+                    known.join(", ")
+                ));
+            }
+        }
+    }
+    let chosen: Vec<&(&str, &str, Run)> = EXPERIMENTS
+        .iter()
+        .filter(|(id, _, _)| wanted.as_ref().is_none_or(|w| w.iter().any(|x| x == id)))
+        .collect();
+    let out = if a.out.is_absolute() {
+        a.out.clone()
+    } else {
+        crate::project_root().join(&a.out)
+    };
+    let parent = out.parent().unwrap_or(Path::new(".")).to_path_buf();
+    let name = out
+        .file_name()
+        .map(|n| n.to_string_lossy().to_string())
+        .unwrap_or_else(|| "study".into());
+    let tmp = parent.join(format!(".{name}.tmp{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&tmp);
+    std::fs::create_dir_all(tmp.join("figures")).map_err(|e| format!("{}: {e}", tmp.display()))?;
+    std::fs::create_dir_all(tmp.join("csv")).map_err(|e| format!("{}: {e}", tmp.display()))?;
+    let ctx = Ctx {
+        quick: a.quick,
+        fine: a.fine,
+        grid_j: if a.quick { 1000.0 } else { 100.0 },
+        figures_dir: tmp.join("figures"),
+    };
+
+    let terminal = std::io::stderr().is_terminal();
+    let multi = MultiProgress::with_draw_target(if terminal {
+        ProgressDrawTarget::stderr()
+    } else {
+        ProgressDrawTarget::hidden()
+    });
+    let style = ProgressStyle::with_template("{spinner} {prefix:>8} {wide_msg} {elapsed}")
+        .unwrap_or_else(|_| ProgressStyle::default_spinner());
+    let results: Vec<(String, String, Result<Section, String>, f64)> = chosen
+        .par_iter()
+        .map(|(id, title, run)| {
+            let bar = multi.add(ProgressBar::new_spinner());
+            bar.set_style(style.clone());
+            bar.set_prefix(id.to_string());
+            bar.set_message(title.to_string());
+            bar.enable_steady_tick(std::time::Duration::from_millis(200));
+            if !terminal {
+                eprintln!("study: {id} {title} ...");
+            }
+            let t = Instant::now();
+            let res = run(&ctx);
+            let secs = t.elapsed().as_secs_f64();
+            let verdict = if res.is_ok() { "done" } else { "FAILED" };
+            bar.finish_with_message(format!("{title}: {verdict}"));
+            if !terminal {
+                eprintln!("study: {id} {verdict} in {secs:.2} s");
+            }
+            (id.to_string(), title.to_string(), res, secs)
+        })
+        .collect();
+    let total = started.elapsed().as_secs_f64();
+    for (_, _, res, _) in &results {
+        if let Ok(sec) = res {
+            for (file, bytes) in &sec.csv {
+                std::fs::write(tmp.join("csv").join(file), bytes)
+                    .map_err(|e| format!("{file}: {e}"))?;
+            }
+        }
+    }
+    let rows: Vec<&Row> = results
+        .iter()
+        .filter_map(|(_, _, r, _)| r.as_ref().ok())
+        .flat_map(|s| s.rows.iter())
+        .collect();
+    let summary = serde_json::to_string_pretty(&rows).map_err(|e| e.to_string())?;
+    std::fs::write(tmp.join("summary.json"), summary).map_err(|e| e.to_string())?;
+    let md = report::markdown(&results, total, a);
+    std::fs::write(tmp.join("REPORT.md"), md).map_err(|e| e.to_string())?;
+    // Replace the old output only now, whole: an interrupted run leaves no half report.
+    if out.exists() {
+        std::fs::remove_dir_all(&out)
+            .map_err(|e| format!("{}: cannot replace: {e}", out.display()))?;
+    }
+    std::fs::rename(&tmp, &out).map_err(|e| format!("{}: {e}", out.display()))?;
+    println!("{}", report::summary_table(&rows));
+    let failed: Vec<String> = results
+        .iter()
+        .filter_map(|(id, _, r, _)| r.as_ref().err().map(|e| format!("{id}: {e}")))
+        .collect();
+    eprintln!(
+        "study: {} experiments in {total:.1} s; report at {}",
+        results.len(),
+        out.join("REPORT.md").display()
+    );
+    if failed.is_empty() {
+        Ok(())
+    } else {
+        Err(format!(
+            "{} experiment(s) failed (see the report):\n  {}",
+            failed.len(),
+            failed.join("\n  ")
+        ))
+    }
+}

@@ -1,0 +1,206 @@
+//! The report's figures built from runs: power and torque split, SOC, engine and motor maps.
+
+use super::figures::{chart, map, MapGrid, Series};
+use drivetrain::{OperatingPoint, Powertrain};
+use std::path::Path;
+
+/// P_ice and P_em against the drive power at the gearbox input (thesis appendix I).
+pub fn power_split(
+    dir: &Path,
+    file: &str,
+    title: &str,
+    points: &[OperatingPoint],
+) -> Result<(), String> {
+    let moving: Vec<&OperatingPoint> = points.iter().filter(|p| p.wheel_w != 0.0).collect();
+    let ice = moving
+        .iter()
+        .map(|p| (p.shaft_demand_w / 1e3, p.engine_w / 1e3))
+        .collect();
+    let em = moving
+        .iter()
+        .map(|p| (p.shaft_demand_w / 1e3, p.motor_w / 1e3))
+        .collect();
+    chart(
+        &dir.join(file),
+        title,
+        "drive power at the gearbox input [kW]",
+        "power [kW]",
+        &[
+            Series::dots("engine P_ice", ice),
+            Series::dots("motor P_em", em),
+        ],
+    )
+}
+
+/// Engine and motor torque against the drive torque at the gearbox input.
+pub fn torque_split(
+    dir: &Path,
+    file: &str,
+    title: &str,
+    points: &[OperatingPoint],
+) -> Result<(), String> {
+    let moving: Vec<&OperatingPoint> = points
+        .iter()
+        .filter(|p| p.wheel_w != 0.0 && p.motor_speed_rad_s > 0.0)
+        .collect();
+    let drive = |p: &OperatingPoint| p.shaft_demand_w / p.motor_speed_rad_s;
+    let ice = moving
+        .iter()
+        .map(|p| (drive(p), p.engine_torque_nm))
+        .collect();
+    let em = moving
+        .iter()
+        .map(|p| (drive(p), p.motor_torque_nm))
+        .collect();
+    chart(
+        &dir.join(file),
+        title,
+        "drive torque at the gearbox input [N·m]",
+        "torque [N·m]",
+        &[
+            Series::dots("engine T_ice", ice),
+            Series::dots("motor T_em", em),
+        ],
+    )
+}
+
+/// SOC over time, several traces.
+pub fn soc(dir: &Path, file: &str, title: &str, traces: &[(&str, &[f64])]) -> Result<(), String> {
+    let series: Vec<Series> = traces
+        .iter()
+        .map(|(n, s)| {
+            Series::line(
+                n,
+                s.iter().enumerate().map(|(k, v)| (k as f64, *v)).collect(),
+            )
+        })
+        .collect();
+    chart(&dir.join(file), title, "time [s]", "SOC [-]", &series)
+}
+
+/// Engine operating points over its BSFC map, with WOT and OOL.
+pub fn engine_map(
+    dir: &Path,
+    file: &str,
+    title: &str,
+    car: &Powertrain,
+    points: &[OperatingPoint],
+) -> Result<(), String> {
+    let e = &car.engine;
+    let (lo, hi) = (e.min_speed_rad_s(), e.max_speed_rad_s());
+    let t_top = (0..=100)
+        .map(|i| e.wot_nm.eval(lo + (hi - lo) * f64::from(i) / 100.0))
+        .fold(0.0, f64::max);
+    let n = 60;
+    let xs: Vec<f64> = (0..=n)
+        .map(|i| lo + (hi - lo) * f64::from(i) / f64::from(n))
+        .collect();
+    let ys: Vec<f64> = (0..=n)
+        .map(|j| t_top * f64::from(j) / f64::from(n))
+        .collect();
+    let z = (0..n as usize)
+        .map(|i| {
+            (0..n as usize)
+                .map(|j| {
+                    let (w, t) = ((xs[i] + xs[i + 1]) / 2.0, (ys[j] + ys[j + 1]) / 2.0);
+                    e.bsfc_g_kwh(w, t).ok().filter(|b| b.is_finite())
+                })
+                .collect()
+        })
+        .collect();
+    let grid = MapGrid {
+        xs,
+        ys,
+        z,
+        z_range: (230.0, 600.0),
+    };
+    let wot: Vec<(f64, f64)> = (0..=100)
+        .map(|i| lo + (hi - lo) * f64::from(i) / 100.0)
+        .map(|w| (w, e.wot_nm.eval(w)))
+        .collect();
+    let ool: Vec<(f64, f64)> = car
+        .ool
+        .points
+        .iter()
+        .filter(|p| p.power_w > 0.0)
+        .map(|p| (p.speed_rad_s, p.torque_nm))
+        .collect();
+    let ops: Vec<(f64, f64)> = points
+        .iter()
+        .filter(|p| p.engine_w > 0.0)
+        .map(|p| (p.engine_speed_rad_s, p.engine_torque_nm))
+        .collect();
+    map(
+        &dir.join(file),
+        title,
+        "engine speed [rad/s]",
+        "engine torque [N·m] (shade: BSFC 230 light .. 600 g/kWh dark)",
+        &grid,
+        &[
+            Series::line("WOT", wot),
+            Series::line("OOL", ool),
+            Series::dots("operating points", ops),
+        ],
+    )
+}
+
+/// Motor operating points over its efficiency map.
+pub fn motor_map(
+    dir: &Path,
+    file: &str,
+    title: &str,
+    car: &Powertrain,
+    points: &[OperatingPoint],
+) -> Result<(), String> {
+    let Some(m) = &car.motor else { return Ok(()) };
+    let w_max = 400.0_f64.min(m.max_speed_rad_s());
+    let t_max = m.max_torque_nm.eval(0.0);
+    let n = 50;
+    let xs: Vec<f64> = (0..=n)
+        .map(|i| w_max * f64::from(i) / f64::from(n))
+        .collect();
+    let ys: Vec<f64> = (0..=n)
+        .map(|j| -t_max + 2.0 * t_max * f64::from(j) / f64::from(n))
+        .collect();
+    let z = (0..n as usize)
+        .map(|i| {
+            (0..n as usize)
+                .map(|j| {
+                    let (w, t) = ((xs[i] + xs[i + 1]) / 2.0, (ys[j] + ys[j + 1]) / 2.0);
+                    m.efficiency(w, t).ok()
+                })
+                .collect()
+        })
+        .collect();
+    let grid = MapGrid {
+        xs,
+        ys,
+        z,
+        z_range: (0.95, 0.6),
+    };
+    let ops: Vec<(f64, f64)> = points
+        .iter()
+        .filter(|p| p.motor_w.abs() > drivetrain::MODE_ZERO_W)
+        .map(|p| (p.motor_speed_rad_s, p.motor_torque_nm))
+        .collect();
+    map(
+        &dir.join(file),
+        title,
+        "motor speed [rad/s]",
+        "motor torque [N·m] (shade: efficiency 0.95 light .. 0.6 dark)",
+        &grid,
+        &[Series::dots("operating points", ops)],
+    )
+}
+
+/// A curve of results, e.g. fuel against η_s or against the grid step.
+pub fn curve(
+    dir: &Path,
+    file: &str,
+    title: &str,
+    x: &str,
+    y: &str,
+    series: Vec<Series>,
+) -> Result<(), String> {
+    chart(&dir.join(file), title, x, y, &series)
+}

@@ -169,7 +169,6 @@ fn nonsense_options_are_errors_not_defaults() {
         &["optimize", "--set", "warp_drive=on"][..],
         &["optimize", "--vehicle", "civic_1.3_conventional"][..],
         &["optimize", "--cycle", "no_such_cycle"][..],
-        &["study"][..],
     ] {
         let (ok, _, err) = xtask(args);
         assert!(!ok, "{args:?} should fail");

@@ -7,13 +7,13 @@ use std::path::Path;
 pub fn kinds(json: bool) -> Result<(), String> {
     let kinds = components::kinds();
     if json {
-        println!(
+        say!(
             "{}",
             serde_json::to_string_pretty(&kinds).map_err(|e| e.to_string())?
         );
     } else {
         for k in kinds {
-            println!("{:<13} {:<28} {}", k.role, k.tag, k.summary);
+            say!("{:<13} {:<28} {}", k.role, k.tag, k.summary);
         }
     }
     Ok(())
@@ -22,7 +22,7 @@ pub fn kinds(json: bool) -> Result<(), String> {
 pub fn cycles(json: bool) -> Result<(), String> {
     let s = cycles::builtin_summaries().map_err(|e| e.to_string())?;
     if json {
-        println!(
+        say!(
             "{}",
             serde_json::to_string_pretty(&s).map_err(|e| e.to_string())?
         );
@@ -38,7 +38,7 @@ pub fn validate(file: &Path) -> Result<(), String> {
     let what =
         drivetrain::validate_json(&file.display().to_string(), &text).map_err(|e| e.to_string())?;
     eprintln!("{what}");
-    println!("ok");
+    say!("ok");
     Ok(())
 }
 
@@ -73,24 +73,31 @@ pub fn simulate(
         )?;
     }
     if json {
-        println!(
+        say!(
             "{}",
             serde_json::to_string_pretty(&res).map_err(|e| e.to_string())?
         );
     } else {
-        println!(
+        say!(
             "{} on {}: {:.1} g, {:.2} l/100km over {:.3} km",
-            res.vehicle, res.cycle, res.fuel_g, res.fuel_l_per_100km, res.distance_km
+            res.vehicle,
+            res.cycle,
+            res.fuel_g,
+            res.fuel_l_per_100km,
+            res.distance_km
         );
         for (name, p) in &res.phases {
-            println!(
+            say!(
                 "  {name:<22} {:8.1} g {:6.2} l/100km {:7.3} km",
-                p.fuel_g, p.fuel_l_per_100km, p.distance_km
+                p.fuel_g,
+                p.fuel_l_per_100km,
+                p.distance_km
             );
         }
-        println!(
+        say!(
             "  traction energy +{:.0} / {:.0} kJ",
-            res.traction_energy_kj.positive, res.traction_energy_kj.negative
+            res.traction_energy_kj.positive,
+            res.traction_energy_kj.negative
         );
     }
     Ok(())
@@ -130,12 +137,12 @@ pub fn engine(vehicle: &str, json: bool) -> Result<(), String> {
         "ool_10kw_fuel_g_s": f10,
     });
     if json {
-        println!(
+        say!(
             "{}",
             serde_json::to_string_pretty(&facts).map_err(|x| x.to_string())?
         );
     } else {
-        println!("idle {:.4} g/s at {:.0} rpm; best efficiency {:.3} at {:.0} rpm, {:.1} N·m; max power {:.1} kW; OOL at 10 kW: {:.0} rpm, {:.3} g/s",
+        say!("idle {:.4} g/s at {:.0} rpm; best efficiency {:.3} at {:.0} rpm, {:.1} N·m; max power {:.1} kW; OOL at 10 kW: {:.0} rpm, {:.3} g/s",
             e.idle_fuel_g_s, e.idle_speed_rad_s * 30.0 / std::f64::consts::PI, best.0, best.1 * 30.0 / std::f64::consts::PI, best.2, e.max_power_w() / 1e3, w10 * 30.0 / std::f64::consts::PI, f10);
     }
     Ok(())

@@ -52,7 +52,7 @@ fn one(grid_j: f64, runs: usize) -> Result<(), String> {
     let (nx, nu, nt) = (p.grid.n_states, p.grid.u_steps.len(), p.cost.n_steps());
     let ms = median(solve.clone());
     let ops = nx as f64 * nu as f64 * nt as f64;
-    println!(
+    say!(
         "NEDC model V, {grid_j} J: {nx} states x {nu} controls x {nt} steps; cost matrix median {:.4} s, solve (incl. backtracking) median {:.4} s, min {:.4} s over {runs} runs; {:.2e} state-control-steps/s; fuel {:.3} g",
         median(build),
         ms,
@@ -67,12 +67,12 @@ pub fn bench(fine: bool, runs: usize) -> Result<(), String> {
     let runs = runs.max(1);
     one(100.0, runs)?;
     if let Some(mb) = peak_rss_mb() {
-        println!("peak resident memory after the 100 J runs: {mb:.0} MB");
+        say!("peak resident memory after the 100 J runs: {mb:.0} MB");
     }
     if fine {
         one(10.0, 1.max(runs / 5))?;
         if let Some(mb) = peak_rss_mb() {
-            println!("peak resident memory after the 10 J runs: {mb:.0} MB");
+            say!("peak resident memory after the 10 J runs: {mb:.0} MB");
         }
     }
     Ok(())

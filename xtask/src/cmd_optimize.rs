@@ -173,16 +173,16 @@ pub fn optimize(a: &OptimizeArgs) -> Result<(), String> {
     }
     let r = &run.result;
     if a.json {
-        println!(
+        say!(
             "{}",
             serde_json::to_string_pretty(r).map_err(|e| e.to_string())?
         );
     } else {
-        println!(
+        say!(
             "{} on {}, model {}: {:.1} g, {:.3} l/100km over {:.3} km; SOC {:.3} -> {:.3} (min {:.3}, max {:.3})",
             r.vehicle, r.cycle, r.model, r.fuel_g, r.fuel_l_per_100km, r.distance_km, r.soc_start, r.soc_end, r.soc_min_reached, r.soc_max_reached
         );
-        println!(
+        say!(
             "  grid {} states x {} controls x {} steps ({} J); cost matrix {:.3} s, solve {:.3} s; mean efficiency battery {:.3}, motor {:.3}",
             r.grid.n_x, r.grid.n_u, r.grid.n_t, r.grid.step_j, r.cost_seconds, r.solve_seconds, r.mean_battery_efficiency, r.mean_motor_efficiency
         );
@@ -192,7 +192,7 @@ pub fn optimize(a: &OptimizeArgs) -> Result<(), String> {
             .iter()
             .map(|(m, s)| format!("{m} {s} s"))
             .collect();
-        println!("  modes: {}", modes.join(", "));
+        say!("  modes: {}", modes.join(", "));
     }
     Ok(())
 }

@@ -1,5 +1,12 @@
 //! `cargo xtask`: the project's one runner — study, optimise, simulate, list and validate.
 
+/// Prints a line on stdout; a closed pipe (`| head`) ends the output quietly, not in a panic.
+macro_rules! say {
+    ($($t:tt)*) => {
+        $crate::output::say(&format!($($t)*))
+    };
+}
+
 mod cmd_basic;
 mod cmd_bench;
 mod cmd_optimize;

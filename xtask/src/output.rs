@@ -63,3 +63,12 @@ pub fn trajectory_csv(
     }
     out.into_bytes()
 }
+
+/// Writes one line to stdout. If stdout is closed (a pipe into `head`), the process exits
+/// quietly with success, as command-line tools do.
+pub fn say(line: &str) {
+    let mut out = std::io::stdout().lock();
+    if writeln!(out, "{line}").and_then(|()| out.flush()).is_err() {
+        std::process::exit(0);
+    }
+}

@@ -5,18 +5,31 @@ use std::process::Command;
 #[test]
 fn quick_study_writes_a_complete_report() {
     let out = std::env::temp_dir().join(format!("study-quick-{}", std::process::id()));
-    let res = Command::new(env!("CARGO_BIN_EXE_xtask")).args(["study", "--quick", "--out", out.to_str().unwrap()]).output().unwrap();
+    let res = Command::new(env!("CARGO_BIN_EXE_xtask"))
+        .args(["study", "--quick", "--out", out.to_str().unwrap()])
+        .output()
+        .unwrap();
     let stderr = String::from_utf8_lossy(&res.stderr);
     assert!(res.status.success(), "{stderr}");
     let report = std::fs::read_to_string(out.join("REPORT.md")).unwrap();
     for heading in ["## 3.1", "## 5.5", "## 5.6", "## G.2", "## grid"] {
         assert!(report.contains(heading), "report lacks {heading}");
     }
-    assert!(!report.contains("**Failed:**"), "an experiment failed:\n{report}");
-    let summary: Vec<serde_json::Value> = serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    assert!(
+        !report.contains("**Failed:**"),
+        "an experiment failed:\n{report}"
+    );
+    let summary: Vec<serde_json::Value> =
+        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
     let ids: Vec<&str> = summary.iter().map(|r| r["id"].as_str().unwrap()).collect();
     let mut expected: Vec<String> = Vec::new();
-    for car in ["3.1/jazz_mt", "3.1/civic_1.3", "3.2/civic_1.6", "G.1/jazz_cvt", "G.1/ima_cvt"] {
+    for car in [
+        "3.1/jazz_mt",
+        "3.1/civic_1.3",
+        "3.2/civic_1.6",
+        "G.1/jazz_cvt",
+        "G.1/ima_cvt",
+    ] {
         for part in ["city", "highway", "combined"] {
             expected.push(format!("{car}/{part}"));
         }
@@ -31,8 +44,21 @@ fn quick_study_writes_a_complete_report() {
         expected.push(format!("5.6/{m}"));
     }
     for id in [
-        "5.2/VII", "5.4/I/1000J", "5.4/I/500J", "5.4/I/100J", "6.3/engine_off/nedc", "G.2/basic", "G.2/battery", "G.2/em",
-        "G.2/battery_em", "G.3/basic/ber0", "G.3/basic/ber60", "G.3/battery_em/ber0", "G.3/battery_em/ber60", "grid/1000J", "grid/500J",
+        "5.2/VII",
+        "5.4/I/1000J",
+        "5.4/I/500J",
+        "5.4/I/100J",
+        "6.3/engine_off/nedc",
+        "G.2/basic",
+        "G.2/battery",
+        "G.2/em",
+        "G.2/battery_em",
+        "G.3/basic/ber0",
+        "G.3/basic/ber60",
+        "G.3/battery_em/ber0",
+        "G.3/battery_em/ber60",
+        "grid/1000J",
+        "grid/500J",
     ] {
         expected.push(id.to_string());
     }
@@ -44,21 +70,42 @@ fn quick_study_writes_a_complete_report() {
         assert!(row["quantity"].is_string() && row["unit"].is_string());
         assert!(row["thesis"].is_null() || row["thesis"].is_number());
     }
-    let figures: Vec<_> = std::fs::read_dir(out.join("figures")).unwrap().map(|e| e.unwrap().path()).collect();
+    let figures: Vec<_> = std::fs::read_dir(out.join("figures"))
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .collect();
     assert!(figures.len() >= 8, "{figures:?}");
     for f in figures {
         let svg = std::fs::read_to_string(&f).unwrap();
-        assert!(svg.starts_with("<svg") && svg.trim_end().ends_with("</svg>"), "{}", f.display());
+        assert!(
+            svg.starts_with("<svg") && svg.trim_end().ends_with("</svg>"),
+            "{}",
+            f.display()
+        );
         assert_eq!(svg.matches("<svg").count(), svg.matches("</svg>").count());
-        assert!(svg.contains("<circle") || svg.contains("<polyline") || svg.contains("<path"), "{} draws nothing", f.display());
+        assert!(
+            svg.contains("<circle") || svg.contains("<polyline") || svg.contains("<path"),
+            "{} draws nothing",
+            f.display()
+        );
     }
-    assert!(!std::fs::read_dir(out.parent().unwrap()).unwrap().any(|e| e.unwrap().file_name().to_string_lossy().contains(".tmp")), "temporary directory left behind");
+    assert!(
+        !std::fs::read_dir(out.parent().unwrap()).unwrap().any(|e| e
+            .unwrap()
+            .file_name()
+            .to_string_lossy()
+            .contains(".tmp")),
+        "temporary directory left behind"
+    );
     let _ = std::fs::remove_dir_all(&out);
 }
 
 #[test]
 fn unknown_experiment_is_an_error() {
-    let res = Command::new(env!("CARGO_BIN_EXE_xtask")).args(["study", "--only", "9.9"]).output().unwrap();
+    let res = Command::new(env!("CARGO_BIN_EXE_xtask"))
+        .args(["study", "--only", "9.9"])
+        .output()
+        .unwrap();
     assert!(!res.status.success());
     assert!(String::from_utf8_lossy(&res.stderr).contains("unknown experiment"));
 }

@@ -76,10 +76,12 @@ pub struct SimResult {
 #[non_exhaustive]
 pub enum SimError {
     /// A step the car cannot drive.
-    #[error("{cycle}: {source}")]
+    #[error("{cycle}: {}{source}", if matches!(source, PointError::Point(_)) { format!("t = {k} s: ") } else { String::new() })]
     Infeasible {
         /// Cycle name.
         cycle: String,
+        /// The step.
+        k: usize,
         /// Why.
         source: PointError,
     },
@@ -151,6 +153,7 @@ pub fn simulate_conventional(
             .point_with_downshift(&cycle, k, 0.0, true, t)
             .map_err(|source| SimError::Infeasible {
                 cycle: cycle.name.clone(),
+                k,
                 source,
             })?;
         points.push(p);

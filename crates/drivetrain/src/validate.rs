@@ -24,40 +24,47 @@ pub fn validate_json(file: &str, text: &str) -> Result<String, LoadError> {
             path: "(top level)".to_string(),
             message: "neither a vehicle (no `body`) nor a component (no `type`)".to_string(),
         })?;
-    let role = components::kinds()
+    // A tag may name kinds of two roles (`cvt` is a layout and a transmission): components
+    // are tried first, the field-less layout last, and the first role that parses decides.
+    let mut roles: Vec<&str> = components::kinds()
         .into_iter()
-        .find(|k| k.tag == tag)
-        .map(|k| k.role);
-    match role {
-        Some("engine") => parse_json::<Box<dyn Engine>>(file, text)?
-            .validate()
-            .map_err(invalid)?,
-        Some("motor") => parse_json::<Box<dyn Motor>>(file, text)?
-            .validate()
-            .map_err(invalid)?,
-        Some("battery") => parse_json::<Box<dyn Battery>>(file, text)?
-            .validate()
-            .map_err(invalid)?,
-        Some("transmission") => parse_json::<Box<dyn Transmission>>(file, text)?
-            .validate()
-            .map_err(invalid)?,
-        Some("clutch") => parse_json::<Box<dyn Clutch>>(file, text)?
-            .validate()
-            .map_err(invalid)?,
-        Some("architecture") => {
-            parse_json::<Box<dyn Architecture>>(file, text)?;
-        }
-        _ => {
-            let known: Vec<&str> = components::kinds().iter().map(|k| k.tag).collect();
-            return Err(LoadError::Json {
-                file: file.to_string(),
-                path: "type".to_string(),
-                message: format!(
-                    "unknown component type `{tag}`, expected one of {}",
-                    known.join(", ")
-                ),
-            });
+        .filter(|k| k.tag == tag)
+        .map(|k| k.role)
+        .collect();
+    roles.sort_by_key(|r| *r == "architecture");
+    let mut first_error = None;
+    for role in roles {
+        let parsed = match role {
+            "engine" => parse_json::<Box<dyn Engine>>(file, text).map(|c| c.validate()),
+            "motor" => parse_json::<Box<dyn Motor>>(file, text).map(|c| c.validate()),
+            "battery" => parse_json::<Box<dyn Battery>>(file, text).map(|c| c.validate()),
+            "transmission" => parse_json::<Box<dyn Transmission>>(file, text).map(|c| c.validate()),
+            "clutch" => parse_json::<Box<dyn Clutch>>(file, text).map(|c| c.validate()),
+            "architecture" => parse_json::<Box<dyn Architecture>>(file, text).map(|_| Ok(())),
+            _ => continue,
+        };
+        match parsed {
+            Ok(checked) => {
+                checked.map_err(invalid)?;
+                return Ok(format!("{role} {tag}"));
+            }
+            Err(e) => {
+                first_error.get_or_insert(e);
+            }
         }
     }
-    Ok(format!("{} {tag}", role.unwrap_or("component")))
+    if let Some(e) = first_error {
+        return Err(e);
+    }
+    let mut known: Vec<&str> = components::kinds().iter().map(|k| k.tag).collect();
+    known.sort_unstable();
+    known.dedup();
+    Err(LoadError::Json {
+        file: file.to_string(),
+        path: "type".to_string(),
+        message: format!(
+            "unknown component type `{tag}`, expected one of {}",
+            known.join(", ")
+        ),
+    })
 }

@@ -528,3 +528,50 @@ pub fn beyond(ctx: &Ctx) -> Result<Section, String> {
     ));
     Ok(s)
 }
+
+/// The cycles of the robustness table: built-ins, then those read from `../shared/cycles/`.
+pub fn robustness_cycles(quick: bool) -> Vec<(String, Result<cycles::Cycle, String>)> {
+    let mut out: Vec<(String, Result<cycles::Cycle, String>)> = Vec::new();
+    if quick {
+        out.push(("nedc".into(), cycle("nedc")));
+        return out;
+    }
+    for name in ["ftp75", "udds", "hwfet"] {
+        out.push((name.into(), cycle(name)));
+    }
+    let shared = crate::project_root()
+        .join("..")
+        .join("shared")
+        .join("cycles");
+    for (name, file) in [("us06", "us06.csv"), ("wltc_3b", "wltc_3b.csv")] {
+        let path = shared.join(file);
+        if path.exists() {
+            out.push((
+                name.into(),
+                cycles::load(&path, &cycles::LoadOptions::default()).map_err(|e| e.to_string()),
+            ));
+        }
+    }
+    out
+}
+
+pub fn robustness_dp(ctx: &Ctx) -> Result<Section, String> {
+    let mut s = Section { what: format!("The DP optimum of model V on each cycle ({} J grid), the reference for the rule-based controllers derived on NEDC. UDDS, HWFET and the cycles read from `../shared/cycles/` run on the default gear schedule.", ctx.grid_j), ..Section::default() };
+    let car = car("civic_ima_mt")?;
+    let mut failures = Vec::new();
+    for (name, cyc) in robustness_cycles(ctx.quick) {
+        match cyc.and_then(|c| dp(&car, &c, toggles("V").unwrap_or_default(), ctx.grid_j, "V")) {
+            Ok(r) => s.rows.push(Row::fuel(
+                format!("robustness/{name}/dp"),
+                r.result.fuel_l_per_100km,
+                None,
+            )),
+            Err(e) => failures.push(format!("{name}: {e}")),
+        }
+    }
+    // A cycle the car cannot follow is a finding, not a failure of the study.
+    for f in failures {
+        s.notes.push(format!("Not drivable, so no optimum: {f}."));
+    }
+    Ok(s)
+}

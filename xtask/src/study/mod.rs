@@ -177,6 +177,11 @@ pub const EXPERIMENTS: &[(&str, &str, Run)] = &[
         "Beyond the thesis: optimal gears",
         experiments::beyond,
     ),
+    (
+        "robustness",
+        "DP optimum on other cycles",
+        experiments::robustness_dp,
+    ),
 ];
 
 /// Runs the study; returns the process's success.
@@ -278,7 +283,7 @@ pub fn study(a: &StudyArgs) -> Result<(), String> {
             .map_err(|e| format!("{}: cannot replace: {e}", out.display()))?;
     }
     std::fs::rename(&tmp, &out).map_err(|e| format!("{}: {e}", out.display()))?;
-    println!("{}", report::summary_table(&rows));
+    say!("{}", report::summary_table(&rows));
     let failed: Vec<String> = results
         .iter()
         .filter_map(|(id, _, r, _)| r.as_ref().err().map(|e| format!("{id}: {e}")))

@@ -1,0 +1,48 @@
+//! Shared drivetrain fixtures: presets as cars or JSON, the prepared NEDC, ADVISOR adapters.
+#![allow(dead_code)]
+
+#[path = "../../../components/tests/common/advisor.rs"]
+pub mod advisor;
+
+use cycles::Cycle;
+use drivetrain::{Powertrain, VehicleFile, PRESETS};
+use serde_json::Value;
+
+/// A preset assembled.
+pub fn car(name: &str) -> Powertrain {
+    Powertrain::assemble(VehicleFile::resolve(name).expect("preset loads")).expect("assembles")
+}
+
+/// A preset's JSON, to edit.
+pub fn json(name: &str) -> Value {
+    let (_, text) = PRESETS
+        .iter()
+        .find(|(n, _)| *n == name)
+        .unwrap_or_else(|| panic!("no preset {name}"));
+    serde_json::from_str(text).expect("preset is JSON")
+}
+
+/// Parses edited JSON without validation (so assembly's own checks can be reached).
+pub fn parse(v: &Value) -> VehicleFile {
+    drivetrain::parse_json("test.json", &v.to_string()).expect("parses")
+}
+
+/// NEDC with the car's gears.
+pub fn nedc(car: &Powertrain) -> Cycle {
+    car.prepare_cycle(&cycles::by_name("nedc").expect("NEDC is built in"))
+        .expect("gears fit")
+}
+
+/// The conventional presets and the hybrids.
+pub const CONVENTIONAL: [&str; 5] = [
+    "civic_1.3_conventional",
+    "civic_1.6_conventional",
+    "civic_cvt_conventional",
+    "jazz_1.4_mt",
+    "jazz_1.4_cvt",
+];
+/// Hybrid presets.
+pub const HYBRID: [&str; 2] = ["civic_ima_mt", "civic_ima_cvt"];
+
+/// Demand runs under toggles.
+pub mod toggled;

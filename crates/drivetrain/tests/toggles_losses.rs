@@ -1,0 +1,166 @@
+//! Loss toggles of models I–VI: each changes its own term of the power flow and nothing else.
+
+mod common;
+
+use approx::assert_relative_eq;
+use common::toggled::{points, run, same_demands, v};
+use drivetrain::Toggles;
+
+#[test]
+fn battery_efficiency() {
+    let car = common::car("civic_ima_mt");
+    let off = Toggles {
+        battery_efficiency: false,
+        ..v()
+    };
+    for ps in [-3000.0, 2000.0] {
+        let (a, b) = (run(&car, &v(), ps), run(&car, &off, ps));
+        same_demands(&a, &b, &[]);
+        let on = points(&a);
+        assert!(on
+            .iter()
+            .all(|p| p.battery_terminal_w != p.battery_internal_w));
+        // Charging, less is stored than arrives; discharging, more is drawn than leaves.
+        assert!(on
+            .iter()
+            .all(|p| p.battery_terminal_w > p.battery_internal_w));
+        let off_pts = points(&b);
+        assert!(off_pts.len() > 1000);
+        assert!(off_pts
+            .iter()
+            .all(|p| p.battery_terminal_w == p.battery_internal_w));
+    }
+}
+
+#[test]
+fn motor_efficiency() {
+    let car = common::car("civic_ima_mt");
+    let off = Toggles {
+        motor_efficiency: false,
+        ..v()
+    };
+    let (a, b) = (run(&car, &v(), -3000.0), run(&car, &off, -3000.0));
+    same_demands(&a, &b, &[]);
+    let off_pts = points(&b);
+    assert!(off_pts.len() > 1000);
+    for p in off_pts.iter().filter(|p| p.motor_speed_rad_s > 0.0) {
+        assert_relative_eq!(
+            p.motor_electrical_w,
+            p.motor_w,
+            max_relative = 1e-12,
+            epsilon = 1e-9
+        );
+    }
+    for p in points(&a).iter().filter(|p| p.motor_torque_nm != 0.0) {
+        assert!(p.motor_electrical_w > p.motor_w, "step {}: losses", p.k);
+    }
+}
+
+#[test]
+fn engine_drag() {
+    let car = common::car("civic_ima_mt");
+    let off = Toggles {
+        engine_drag: false,
+        ..v()
+    };
+    let (a, b) = (run(&car, &v(), 0.0), run(&car, &off, 0.0));
+    // Drag changes the drag and what is left for the shaft, nothing else.
+    same_demands(&a, &b, &[2, 5]);
+    let mut braking_with_drag = 0;
+    for ((don, _), (doff, _)) in a.iter().zip(&b) {
+        assert_eq!(doff.drag_w, 0.0, "step {}", doff.k);
+        assert_relative_eq!(
+            don.shaft_demand_w,
+            doff.shaft_demand_w + don.drag_w,
+            max_relative = 1e-12
+        );
+        if don.braking && don.drag_w > 0.0 {
+            braking_with_drag += 1;
+        }
+    }
+    assert!(braking_with_drag > 50, "{braking_with_drag}");
+    assert!(points(&b).iter().all(|p| p.drag_w == 0.0));
+}
+
+#[test]
+fn auxiliaries() {
+    for name in ["civic_ima_mt", "jazz_1.4_mt"] {
+        let car = common::car(name);
+        let off = Toggles {
+            auxiliaries: false,
+            ..v()
+        };
+        let (a, b) = (run(&car, &v(), 0.0), run(&car, &off, 0.0));
+        let aux = car.body.aux_power_w;
+        assert!(aux > 0.0);
+        for ((don, pon), (doff, poff)) in a.iter().zip(&b) {
+            assert_eq!((doff.aux_electric_w, doff.aux_shaft_w), (0.0, 0.0));
+            if let Ok(p) = poff {
+                assert_eq!(p.aux_w, 0.0);
+            }
+            if car.is_hybrid() {
+                assert_eq!((don.aux_electric_w, don.aux_shaft_w), (aux, 0.0));
+            } else {
+                assert_eq!((don.aux_electric_w, don.aux_shaft_w), (0.0, aux));
+            }
+            if let Ok(p) = pon {
+                assert_eq!(p.aux_w, aux);
+            }
+        }
+        if car.is_hybrid() {
+            same_demands(&a, &b, &[7]);
+        } else {
+            // On the crank the load shifts the shaft demand, and braking, what may pass
+            // through the gearbox to drag and load (so its loss) and what the brakes take.
+            same_demands(&a, &b, &[2, 3, 5, 6, 8]);
+        }
+    }
+}
+
+#[test]
+fn constant_eta_s() {
+    let car = common::car("civic_ima_mt");
+    let eta = 0.8;
+    let t = Toggles {
+        constant_eta_s: Some(eta),
+        ..Toggles::model("VI").unwrap()
+    };
+    for ps in [-3000.0, 2000.0] {
+        let pts = points(&run(&car, &t, ps));
+        assert!(pts.len() > 1000);
+        for p in pts.iter().filter(|p| p.motor_speed_rad_s > 0.0) {
+            assert_eq!(p.battery_terminal_w, p.battery_internal_w);
+            if p.motor_electrical_w > 0.0 {
+                assert_relative_eq!(p.motor_w, eta * p.motor_electrical_w, max_relative = 1e-12);
+            } else {
+                assert_relative_eq!(p.motor_electrical_w, eta * p.motor_w, max_relative = 1e-12);
+            }
+        }
+    }
+}
+
+#[test]
+fn transmission_losses_and_clutch_slip() {
+    let car = common::car("civic_ima_mt");
+    let no_trans = Toggles {
+        transmission_losses: false,
+        ..v()
+    };
+    let no_slip = Toggles {
+        clutch_slip: false,
+        ..v()
+    };
+    let (a, b, c) = (
+        run(&car, &v(), 0.0),
+        run(&car, &no_trans, 0.0),
+        run(&car, &no_slip, 0.0),
+    );
+    assert!(a.iter().any(|(d, _)| d.transmission_loss_w > 100.0));
+    assert!(b.iter().all(|(d, _)| d.transmission_loss_w == 0.0));
+    assert!(a.iter().any(|(d, _)| d.clutch_loss_w > 100.0));
+    assert!(c.iter().all(|(d, _)| d.clutch_loss_w == 0.0));
+    same_demands(&a, &c, &[2, 4]);
+    for ((da, _), (db, _)) in a.iter().zip(&b) {
+        assert_eq!(da.wheel_w, db.wheel_w);
+    }
+}

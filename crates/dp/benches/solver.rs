@@ -2,7 +2,8 @@
 //!
 //! `cargo bench -p dp` runs the 100 J grid (15 500 states × 213 controls × 1180 steps, the
 //! issue's ≤ 0.25 s target), the dense worst case of the same size, and the 1000 J and
-//! 500 J grids. The 10 J grid (about 20 s a solve) is in `examples/solve_synthetic.rs`.
+//! 500 J grids, and a state-dependent solve. The 10 J grid (a few seconds a solve) is timed
+//! by `examples/solve_synthetic.rs`.
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use dp::bench_support::{nedc_like_for_grid_step, synthetic_dense};

@@ -67,8 +67,14 @@ pub fn synthetic_nedc_like(
             let row = &mut data[k * m..(k + 1) * m];
             if standstill {
                 let w = (m / 100).max(1);
-                for j in center.saturating_sub(w)..=(center + w).min(m - 1) {
-                    row[j] = if j == center {
+                let band = center.saturating_sub(w)..=(center + w).min(m - 1);
+                for (j, c) in row
+                    .iter_mut()
+                    .enumerate()
+                    .take(*band.end() + 1)
+                    .skip(*band.start())
+                {
+                    *c = if j == center {
                         0.0
                     } else {
                         0.08 + 0.5 * (j as f64 - center as f64).abs() / m as f64
@@ -110,6 +116,34 @@ pub fn synthetic_dense(
     let cost = CostMatrix::from_fn(n_steps, m, |_, j| {
         let z = (j as f64 - (m / 2) as f64) / m as f64;
         0.3 + 4.0 * z * z + 0.02 * rng.next_f64()
+    })
+    .expect("synthetic costs are valid");
+    (grid, cost)
+}
+
+/// Like [`synthetic_nedc_like`] but with every control feasible and costs independent
+/// and uniform in 0–2 g: no structure for the solver to exploit.
+pub fn synthetic_unstructured(
+    n_states: usize,
+    n_controls: usize,
+    n_steps: usize,
+    seed: u64,
+) -> (Grid, CostMatrix) {
+    let (grid, _) = synthetic_nedc_like(n_states, n_controls, n_steps, seed);
+    let mut rng = SplitMix64::new(seed ^ 0x0BAD);
+    let cost = CostMatrix::from_fn(n_steps, n_controls, |_, _| 2.0 * rng.next_f64())
+        .expect("synthetic costs are valid");
+    (grid, cost)
+}
+
+/// Every control feasible, cost linear in the shift (`1.2 + 0.001 · shift`): the
+/// cost-to-come becomes linear in the state and all controls tie, so that nothing can be
+/// pruned. The worst case of the solver's pruning (about 10 % slower than no pruning).
+pub fn synthetic_linear(n_states: usize, n_controls: usize, n_steps: usize) -> (Grid, CostMatrix) {
+    let (grid, _) = synthetic_nedc_like(n_states, n_controls, n_steps, 0);
+    let center = (n_controls / 2) as f64;
+    let cost = CostMatrix::from_fn(n_steps, n_controls, |_, j| {
+        1.2 + 0.001 * (j as f64 - center)
     })
     .expect("synthetic costs are valid");
     (grid, cost)

@@ -94,7 +94,7 @@ impl<C: StateCost> Oracle<'_, C> {
             return Ok(None);
         }
         let c = self.cost.cost(k, x, j);
-        if !(c >= 0.0) {
+        if c.is_nan() || c < 0.0 {
             return Err(invalid(format!(
                 "cost({k}, {x}, {j}) = {c} is NaN or negative"
             )));
@@ -112,7 +112,10 @@ impl<C: StateCost> Oracle<'_, C> {
         let k = path.len();
         if k == self.n_steps {
             let (lo, hi) = self.grid.end.range();
-            let better = best.as_ref().map_or(true, |(b, _)| acc < *b);
+            let better = match best {
+                Some((b, _)) => acc < *b,
+                None => true,
+            };
             if lo <= x && x <= hi && acc < f64::INFINITY && better {
                 *best = Some((acc, path.clone()));
             }

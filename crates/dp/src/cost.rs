@@ -24,7 +24,7 @@ impl CostMatrix {
                 data.len()
             )));
         }
-        if let Some(i) = data.iter().position(|c| !(*c >= 0.0)) {
+        if let Some(i) = data.iter().position(|c| c.is_nan() || *c < 0.0) {
             return Err(invalid(format!(
                 "cost({}, {}) = {} is NaN or negative",
                 i / n_controls,

@@ -24,8 +24,10 @@ pub(crate) trait Stepper: Sync {
     /// The controls that may have finite cost at step `k`, ascending.
     fn controls(&self, k: usize, out: &mut Vec<usize>);
     /// `J_{k+1}` on `dst` into `out` from `J_k` = `src`, using the controls `ctl`
-    /// (non-empty, ascending, from `controls`). `dst` must lie within `src`'s span
-    /// widened by the shifts of `ctl`, and `src`'s margin cover those shifts' range.
+    /// (non-empty, ascending, from `controls`). `src` must hold every finite source of
+    /// `dst`, and its margins must reach every source cell of `dst`: true in the forward
+    /// pass (`dst` within `src`'s span widened by the shifts) and for the backtracking
+    /// cones (whose clipped ends lie within the forward window's).
     fn relax(
         &self,
         k: usize,
@@ -42,7 +44,7 @@ pub(crate) trait Stepper: Sync {
 /// the size only, never on the thread count, so that even the choice among several
 /// invalid costs to report is the same on any pool.
 fn chunk_len(n: usize) -> usize {
-    (n.div_ceil(16)).div_ceil(BLOCK).max(2048 / BLOCK) * BLOCK
+    (n.div_ceil(16)).div_ceil(BLOCK).max(1024 / BLOCK) * BLOCK
 }
 
 #[derive(Debug)]
@@ -138,7 +140,7 @@ impl<C: StateCost> Stepper for StateStepper<'_, C> {
                         continue;
                     }
                     let c = self.cost.cost(k, x as usize, j);
-                    if !(c >= 0.0) {
+                    if c.is_nan() || c < 0.0 {
                         return Err(invalid(format!(
                             "state cost({k}, {x}, {j}) = {c} is NaN or negative"
                         )));

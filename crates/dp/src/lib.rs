@@ -9,12 +9,21 @@
 //! infeasible move.
 //!
 //! The solver runs forward on the cost-to-come `J_{k+1}[x + u_j] = min_j (J_k[x] + c(k, j))`
-//! like the thesis's routine, but loops controls outside and destination states inside so
-//! that each step is a branch-free shifted add-and-min that vectorises with plain SSE2,
-//! split across threads in chunks; it skips infeasible controls and restricts every step to
-//! the states that are reachable and can still reach the end. Instead of the thesis's node
-//! matrix it keeps checkpoints of the cost-to-come and recomputes narrow cones of it to
-//! backtrack, which saves memory and time (see the `solver` module notes).
+//! like the thesis's routine, restricted at every step to the states that are reachable
+//! at finite cost and can still reach the end. For the matrix form, blocks of 16
+//! destination states stay in registers while the step's feasible controls stream past
+//! (a branch-free shifted add-and-min that vectorises with plain SSE2), the destination
+//! range is split into chunks across threads, and (block, control) pairs that provably
+//! cannot improve the block are skipped (exactly: see the `block` module notes).
+//! Instead of the thesis's node matrix it keeps checkpoints of the cost-to-come and
+//! recomputes narrow cones of it to backtrack (see the `solver` module notes). Only
+//! minima are computed, and minima of floats do not depend on evaluation order, so
+//! results are bit-identical whatever the number of threads.
+//!
+//! Throughput on the 2-core development machine (default target, no `target-cpu`), synthetic
+//! NEDC-shaped costs (`bench_support`): the 100 J grid (15 500 states × 213 controls × 1180
+//! steps) in about 0.15 s and 70 MB, the 10 J grid (155 000 × 2130 × 1180) in about 3 s
+//! and 145 MB. `examples/solve_synthetic.rs` and `benches/solver.rs` measure it.
 //!
 //! Knows nothing of cars: the Civic IMA problem builds the grid and the costs elsewhere.
 //!
@@ -38,7 +47,7 @@
 //! # Ok::<(), dp::DpError>(())
 //! ```
 
-pub mod block;
+mod block;
 mod brute;
 mod cost;
 mod error;

@@ -8,7 +8,9 @@
 //! segment's end, and picks, going back, the predecessor whose cost-to-come plus move
 //! cost equals the node's value exactly (the values are recomputed by the same float
 //! operations, so equality is exact). The cones are narrow, so the recomputation adds
-//! only a few per cent to the forward work.
+//! only a few per cent to the forward work. `stride` is the smallest interval that keeps
+//! the checkpoints within [`CHECKPOINT_BUDGET`] on the full grid width: 2 on the 100 J
+//! NEDC grid, 11 on the 10 J one.
 
 use crate::cost::{CostMatrix, StateCost};
 use crate::error::{invalid, DpError};
@@ -189,11 +191,12 @@ fn run_in_pool<S: Stepper>(
         let mut cones = vec![Span::new(states[e], states[e]); e - s0 + 1];
         for i in (s0..e).rev() {
             st.controls(i, &mut ctl);
-            let (a, b) = shifts(u, &ctl).expect("forward pass had controls here");
-            cones[i - s0] = cones[i + 1 - s0]
-                .widen(-b, -a, n)
+            // Never empty: the forward pass found a predecessor for every state of
+            // spans[i + 1] within these shifts.
+            cones[i - s0] = shifts(u, &ctl)
+                .and_then(|(a, b)| cones[i + 1 - s0].widen(-b, -a, n))
                 .and_then(|c| c.intersect(spans[i]))
-                .expect("the optimal path passes through the cone");
+                .ok_or(DpError::InconsistentCost { step: i })?;
         }
         checkpoints.truncate(seg + 1);
         let mut layers = Vec::with_capacity(e - s0 + 1);

@@ -122,16 +122,32 @@ fn progress_counts_every_step_in_order() {
 fn synthetic_problem_matches_reference_dp() {
     let (grid, cost) = dp::bench_support::synthetic_nedc_like(3001, 41, 60, 7);
     let sol = solve(&grid, &cost).unwrap();
+    assert_eq!(Some(sol.total_cost), reference_dp(&grid, &cost));
+    assert_eq!(check_path(&grid, &cost, &sol), sol.total_cost);
+}
+
+/// The textbook recursion over every state and control, with bounds and end window:
+/// the optimal total, or `None` when no finite path exists.
+fn reference_dp(grid: &Grid, cost: &CostMatrix) -> Option<f64> {
     let n = grid.n_states;
+    let allowed = |k: usize, y: i64| {
+        (0..n as i64).contains(&y)
+            && match &grid.bounds {
+                Some(b) => (b[k].0 as i64..=b[k].1 as i64).contains(&y),
+                None => true,
+            }
+    };
     let mut j = vec![f64::INFINITY; n];
-    j[grid.x0] = 0.0;
+    if allowed(0, grid.x0 as i64) {
+        j[grid.x0] = 0.0;
+    }
     for k in 0..cost.n_steps() {
         let mut next = vec![f64::INFINITY; n];
-        for x in 0..n {
+        for (x, &jx) in j.iter().enumerate() {
             for (c, &d) in grid.u_steps.iter().enumerate() {
                 let y = x as i64 + d;
-                if (0..n as i64).contains(&y) {
-                    let v = j[x] + cost.get(k, c);
+                if allowed(k + 1, y) {
+                    let v = jx + cost.get(k, c);
                     if v < next[y as usize] {
                         next[y as usize] = v;
                     }
@@ -140,6 +156,67 @@ fn synthetic_problem_matches_reference_dp() {
         }
         j = next;
     }
-    assert_eq!(sol.total_cost, j[grid.x0]);
-    assert_eq!(check_path(&grid, &cost, &sol), sol.total_cost);
+    let (lo, hi) = grid.end.range();
+    let best = j[lo..=hi].iter().copied().fold(f64::INFINITY, f64::min);
+    (best < f64::INFINITY).then_some(best)
+}
+
+/// Problems with many controls (where the solver prunes) and costs that are random,
+/// tied, linear in the shift (pruning fails) or convex, with infeasible bands.
+fn many_controls() -> impl Strategy<Value = (Grid, CostMatrix)> {
+    (
+        40usize..300,
+        16usize..45,
+        1usize..25,
+        0u8..4,
+        any::<u64>(),
+        any::<bool>(),
+    )
+        .prop_map(|(n, half, n_steps, kind, seed, bounded)| {
+            let mut r = dp::bench_support::SplitMix64::new(seed);
+            let half = half.min(n / 2 - 1) as i64;
+            let u: Vec<i64> = (-half..=half).collect();
+            let m = u.len();
+            let x0 = r.range(0, n - 1);
+            let lo = r.range(0, n - 1);
+            let end = End::Window(lo, r.range(lo, (lo + 20).min(n - 1)));
+            let cost = CostMatrix::from_fn(n_steps, m, |_, j| {
+                let z = j as f64 - half as f64;
+                if r.next_f64() < 0.1 {
+                    return f64::INFINITY;
+                }
+                match kind {
+                    0 => r.next_f64(),
+                    1 => 0.25,
+                    2 => 1.0 + 0.01 * z,
+                    _ => 0.3 + 1e-3 * z * z + 1e-3 * r.next_f64(),
+                }
+            })
+            .unwrap();
+            let mut grid = Grid::new(n, x0, end, u);
+            if bounded {
+                grid.bounds = Some(
+                    (0..=n_steps)
+                        .map(|_| (r.range(0, n / 4), r.range(3 * n / 4, n - 1)))
+                        .collect(),
+                );
+            }
+            (grid, cost)
+        })
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(64))]
+
+    #[test]
+    fn many_controls_match_reference_dp((grid, cost) in many_controls()) {
+        match (solve(&grid, &cost), reference_dp(&grid, &cost)) {
+            (Ok(sol), Some(best)) => {
+                prop_assert_eq!(sol.total_cost.to_bits(), best.to_bits());
+                prop_assert_eq!(check_path(&grid, &cost, &sol), best);
+            }
+            (Err(DpError::Infeasible { .. }), None) => {}
+            (got, want) => prop_assert!(false, "solver {:?}, reference {:?}", got, want),
+        }
+    }
 }

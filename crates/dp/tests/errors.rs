@@ -248,3 +248,19 @@ proptest! {
         }
     }
 }
+
+/// A cost that changes between calls breaks the contract; the solver must still return
+/// rather than panic, with `InconsistentCost` when it notices.
+#[test]
+fn nondeterministic_state_cost_does_not_panic() {
+    use std::sync::atomic::{AtomicUsize, Ordering};
+    let calls = AtomicUsize::new(0);
+    let grid = Grid::new(50, 25, End::Exact(25), vec![-2, -1, 0, 1, 2]);
+    let cost = StateCostFn::new(20, |_, _, _| {
+        (calls.fetch_add(1, Ordering::Relaxed) % 5) as f64
+    });
+    match solve_state_dependent(&grid, &cost) {
+        Ok(_) | Err(DpError::InconsistentCost { .. }) => {}
+        Err(e) => panic!("unexpected {e:?}"),
+    }
+}

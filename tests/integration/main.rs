@@ -1,4 +1,5 @@
 //! Integration tests across crates: the DP optimum of the Civic IMA and its invariants.
 
 mod dp_problem;
+mod kinds;
 mod trends;

@@ -10,6 +10,7 @@ macro_rules! say {
 mod cmd_basic;
 mod cmd_bench;
 mod cmd_optimize;
+mod cmd_rules;
 mod output;
 mod study;
 
@@ -69,20 +70,10 @@ enum Command {
     /// The DP optimum of a hybrid on a cycle.
     Optimize(cmd_optimize::OptimizeArgs),
     /// Drive a cycle forward (conventional cars; battery idle).
-    Simulate {
-        /// Preset name or vehicle JSON file.
-        #[arg(long)]
-        vehicle: String,
-        /// Built-in cycle name or trace file.
-        #[arg(long)]
-        cycle: String,
-        /// Print only the result, as JSON.
-        #[arg(long)]
-        json: bool,
-        /// Write the per-step trajectory as CSV.
-        #[arg(long)]
-        trajectory: Option<PathBuf>,
-    },
+    /// Drive a cycle forward: a conventional car, or a hybrid under a rule-based controller.
+    Simulate(cmd_rules::SimulateArgs),
+    /// Derive a rule-based controller from the DP optimum of a cycle.
+    Derive(cmd_rules::DeriveArgs),
 }
 
 /// The workspace root (xtask lives one level below it).
@@ -101,12 +92,8 @@ fn main() -> ExitCode {
         Command::Validate { file } => cmd_basic::validate(&file),
         Command::Optimize(a) => cmd_optimize::optimize(&a),
         Command::Engine { vehicle, json } => cmd_basic::engine(&vehicle, json),
-        Command::Simulate {
-            vehicle,
-            cycle,
-            json,
-            trajectory,
-        } => cmd_basic::simulate(&vehicle, &cycle, json, trajectory.as_deref()),
+        Command::Simulate(a) => cmd_rules::simulate(&a),
+        Command::Derive(a) => cmd_rules::derive(&a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

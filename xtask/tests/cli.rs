@@ -178,3 +178,96 @@ fn nonsense_options_are_errors_not_defaults() {
         );
     }
 }
+
+#[test]
+fn rules_simulate_and_derive_round_trip_through_a_file() {
+    let rules_file = tmp("rules.json");
+    let (ok, out, err) = xtask(&[
+        "derive",
+        "--vehicle",
+        "civic_ima_mt",
+        "--cycle",
+        "nedc",
+        "--kind",
+        "torque-split",
+        "--grid-j",
+        "1000",
+        "--out",
+        rules_file.to_str().unwrap(),
+    ]);
+    assert!(ok, "{err}");
+    assert!(out.contains("torque split"), "{out}");
+    let json: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&rules_file).unwrap()).unwrap();
+    assert_eq!(json["type"], "torque_split");
+    let traj = tmp("rules.csv");
+    let (ok, out, err) = xtask(&[
+        "simulate",
+        "--vehicle",
+        "civic_ima_mt",
+        "--cycle",
+        "nedc",
+        "--controller",
+        rules_file.to_str().unwrap(),
+        "--json",
+        "--trajectory",
+        traj.to_str().unwrap(),
+    ]);
+    assert!(ok, "{err}");
+    let r: serde_json::Value = serde_json::from_str(&out).unwrap();
+    for key in [
+        "fuel_g",
+        "fuel_corrected_g",
+        "fuel_l_per_100km",
+        "fuel_corrected_l_per_100km",
+        "soc_start",
+        "soc_end",
+        "mode_seconds",
+        "soc",
+    ] {
+        assert!(r.get(key).is_some(), "missing {key}");
+    }
+    assert_eq!(
+        std::fs::read_to_string(&traj).unwrap().lines().count(),
+        1181
+    );
+    let (ok, out, err) = xtask(&[
+        "simulate",
+        "--vehicle",
+        "civic_ima_mt",
+        "--cycle",
+        "nedc",
+        "--controller",
+        "power-split-cs",
+        "--repeat",
+        "3",
+        "--json",
+    ]);
+    assert!(ok, "{err}");
+    let r: serde_json::Value = serde_json::from_str(&out).unwrap();
+    assert!(r["soc_min_reached"].as_f64().unwrap() >= 0.3 - 1e-9);
+    for bad in [
+        &[
+            "simulate",
+            "--vehicle",
+            "civic_ima_mt",
+            "--cycle",
+            "nedc",
+            "--controller",
+            "no_such_rules",
+        ][..],
+        &["derive", "--kind", "fuzzy"][..],
+        &[
+            "simulate",
+            "--vehicle",
+            "jazz_1.4_mt",
+            "--cycle",
+            "nedc",
+            "--repeat",
+            "2",
+        ][..],
+    ] {
+        let (ok, _, err) = xtask(bad);
+        assert!(!ok && !err.contains("panicked"), "{bad:?}: {err}");
+    }
+}

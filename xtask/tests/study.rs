@@ -12,7 +12,9 @@ fn quick_study_writes_a_complete_report() {
     let stderr = String::from_utf8_lossy(&res.stderr);
     assert!(res.status.success(), "{stderr}");
     let report = std::fs::read_to_string(out.join("REPORT.md")).unwrap();
-    for heading in ["## 3.1", "## 5.5", "## 5.6", "## G.2", "## grid"] {
+    for heading in [
+        "## 3.1", "## 5.5", "## 5.6", "## G.2", "## grid", "## 6.1", "## 6.2",
+    ] {
         assert!(report.contains(heading), "report lacks {heading}");
     }
     assert!(

@@ -182,6 +182,16 @@ pub const EXPERIMENTS: &[(&str, &str, Run)] = &[
         "DP optimum on other cycles",
         experiments::robustness_dp,
     ),
+    (
+        "6.1",
+        "Power-split rule-based controller (§6.1)",
+        experiments::power_split_61,
+    ),
+    (
+        "6.2",
+        "Torque-split rules derived from DP (§6.2) and their robustness",
+        experiments::torque_split_62,
+    ),
 ];
 
 /// Runs the study; returns the process's success.

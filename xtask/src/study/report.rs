@@ -14,6 +14,8 @@ fn fmt(x: f64) -> String {
 
 fn diff(r: &Row) -> String {
     match r.thesis {
+        // Shares in percent compare in percentage points, not relative to each other.
+        Some(t) if r.unit == "%" => format!("{:+.1} pt", r.ours - t),
         Some(t) if t != 0.0 => format!("{:+.1} %", (r.ours - t) / t * 100.0),
         _ => "".into(),
     }

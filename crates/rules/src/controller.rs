@@ -1,0 +1,41 @@
+//! The controller role: a registered, serializable kind that turns a [`Context`] into a
+//! [`Decision`] each step.
+
+use crate::context::{Context, Decision};
+use crate::error::RulesError;
+
+/// A rule-based energy-management controller.
+///
+/// Each kind is registered with [`typetag`] under a snake_case tag and with
+/// [`components::Kind`] (role `"controller"`), so a user writes one in JSON:
+///
+/// ```
+/// let c: Box<dyn rules::Controller> = serde_json::from_str(r#"{"type": "power_split"}"#).unwrap();
+/// assert_eq!(c.tag(), "power_split");
+/// ```
+///
+/// `decide` takes `&mut self` so a controller may keep state from step to step (the
+/// charge-sustaining hysteresis, thesis §6.1.2); `reset` clears it before a run.
+#[typetag::serde(tag = "type")]
+pub trait Controller: Send + Sync + std::fmt::Debug {
+    /// The decision for one step.
+    fn decide(&mut self, ctx: &Context) -> Decision;
+    /// Forgets any state; called before every run.
+    fn reset(&mut self) {}
+    /// Checks the parameters; the simulator refuses a controller that fails.
+    fn validate(&self) -> Result<(), RulesError> {
+        Ok(())
+    }
+    /// A copy behind a new box.
+    fn clone_box(&self) -> Box<dyn Controller>;
+    /// The kind's JSON tag.
+    fn tag(&self) -> &'static str;
+    /// A human-readable listing of the rules.
+    fn describe(&self) -> String;
+}
+
+impl Clone for Box<dyn Controller> {
+    fn clone(&self) -> Self {
+        self.clone_box()
+    }
+}

@@ -1,0 +1,116 @@
+//! The SOC correction of fuel (thesis §6.1.1, fig. 6.4): a run that ends with less (more)
+//! battery energy than it started with is charged (credited) the fuel that would store the
+//! difference at the most efficient charging power.
+
+use crate::error::RulesError;
+use drivetrain::{Powertrain, Toggles};
+use serde::Serialize;
+
+/// Charging power step of the search (W).
+const POWER_STEP_W: f64 = 100.0;
+/// Speeds tried per charging power.
+const N_SPEEDS: usize = 40;
+
+/// One charging operating point: the engine drives the motor as a generator with the clutch
+/// open (nothing else on the shaft), the battery stores what reaches it.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct ChargePoint {
+    /// Engine power P_charge = P_ice (W), all of it into the motor.
+    pub engine_w: f64,
+    /// Engine and motor speed (rad/s).
+    pub speed_rad_s: f64,
+    /// Fuel flow (g/s).
+    pub fuel_g_s: f64,
+    /// Power stored in the battery, internal P_s (W).
+    pub stored_w: f64,
+    /// η_charge = η_ICE · η_EM · η_batt = stored / (fuel · LHV).
+    pub efficiency: f64,
+    /// Fuel per joule stored (g/J): the price of battery energy in the SOC correction.
+    pub fuel_g_per_j: f64,
+}
+
+/// η_charge over charging power, thesis fig. 6.4: for each engine power from 100 W to what
+/// the motor can take, the best common speed of engine and motor (the engine's map range
+/// within the motor's), the battery at its initial SOC, auxiliaries left out (they load the
+/// battery whatever the charging). Errors only for a car without motor and battery.
+pub fn charging_curve(car: &Powertrain, t: &Toggles) -> Result<Vec<ChargePoint>, RulesError> {
+    let (Some(motor), Some(batt)) = (&car.motor, &car.battery) else {
+        return Err(RulesError::NotHybrid(car.name.clone()));
+    };
+    let e = &car.engine;
+    let w_lo = e.min_speed_rad_s().max(e.idle_speed_rad_s);
+    let w_hi = e.max_speed_rad_s().min(motor.max_speed_rad_s());
+    let p_max = motor.max_power_w.min(e.max_power_w());
+    let mut curve = Vec::new();
+    let n_p = (p_max / POWER_STEP_W).floor().clamp(0.0, 1e5) as usize;
+    for ip in 1..=n_p {
+        let p = ip as f64 * POWER_STEP_W;
+        let mut best: Option<ChargePoint> = None;
+        for is in 0..N_SPEEDS {
+            let w = w_lo + (w_hi - w_lo) * is as f64 / (N_SPEEDS - 1) as f64;
+            let Ok(fuel) = e.fuel_rate_g_s(w, p / w) else {
+                continue;
+            };
+            let el = if let Some(eta) = t.constant_eta_s {
+                -p * eta
+            } else {
+                match motor.electrical_power_w(w, -p / w, t.motor_efficiency) {
+                    Ok(el) => el,
+                    Err(_) => continue,
+                }
+            };
+            let terminal = -el;
+            if terminal <= 0.0 || terminal > batt.max_charge_power_w {
+                continue;
+            }
+            let stored = if t.battery_efficiency && t.constant_eta_s.is_none() {
+                match batt.internal_from_terminal(terminal, batt.soc_initial) {
+                    Ok(s) => s,
+                    Err(_) => continue,
+                }
+            } else {
+                terminal
+            };
+            if fuel <= 0.0 || stored <= 0.0 {
+                continue;
+            }
+            let eta = stored / (fuel * e.lhv_j_g);
+            if best.is_none_or(|b| eta > b.efficiency) {
+                best = Some(ChargePoint {
+                    engine_w: p,
+                    speed_rad_s: w,
+                    fuel_g_s: fuel,
+                    stored_w: stored,
+                    efficiency: eta,
+                    fuel_g_per_j: fuel / stored,
+                });
+            }
+        }
+        curve.extend(best);
+    }
+    Ok(curve)
+}
+
+/// The most efficient charging point of [`charging_curve`] (the thesis finds 10 kW at
+/// 0.737 g/s).
+///
+/// ```no_run
+/// use drivetrain::{Powertrain, Toggles, VehicleFile};
+/// let car = Powertrain::assemble(VehicleFile::resolve("civic_ima_mt").unwrap()).unwrap();
+/// let cp = rules::charging_optimum(&car, &Toggles::model("V").unwrap()).unwrap();
+/// println!("charge at {:.1} kW: {:.3} g/s, eta {:.3}", cp.engine_w / 1e3, cp.fuel_g_s, cp.efficiency);
+/// ```
+pub fn charging_optimum(car: &Powertrain, t: &Toggles) -> Result<ChargePoint, RulesError> {
+    charging_curve(car, t)?
+        .into_iter()
+        .reduce(|a, b| if b.efficiency > a.efficiency { b } else { a })
+        .ok_or_else(|| RulesError::Derive(format!("{}: no feasible charging point", car.name)))
+}
+
+/// Fuel (g) to add for a change `delta_energy_j` of stored battery energy over a run:
+/// a deficit (ΔE < 0) costs `−ΔE · fuel_g_per_j`; a surplus is credited at the same price
+/// (as the thesis does for its torque split, 4.62 → 4.61 l/100 km), so the correction is zero
+/// at ΔE = 0, odd in ΔE and grows linearly with |ΔE|.
+pub fn soc_correction_g(delta_energy_j: f64, charge: &ChargePoint) -> f64 {
+    -delta_energy_j * charge.fuel_g_per_j
+}

@@ -1,0 +1,200 @@
+//! Turning a controller's decision into a feasible operating point: the decision as asked,
+//! else the nearest thing the car can do, and a note saying which fallback was taken.
+
+use crate::context::{motor_range_w, Context, Decision};
+use components::EngineLimit;
+use cycles::Step;
+use drivetrain::{Demand, Infeasible, OperatingPoint, Powertrain, Toggles};
+use serde::Serialize;
+
+/// Which fallback produced a step's operating point (none: the decision as asked).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize)]
+#[serde(rename_all = "snake_case")]
+#[non_exhaustive]
+pub enum Fallback {
+    /// The motor power was clipped to the motor's or battery's range at this speed.
+    MotorLimit,
+    /// The battery power was cut back so the SOC stays inside its window.
+    SocWindow,
+    /// The engine had to run (engine off could not cover the demand or is not allowed).
+    EngineOn,
+    /// The engine could not deliver in the prescribed gear: a lower gear, same motor power.
+    Downshift,
+    /// The engine could not deliver: the motor assists as much as it can.
+    MaxAssist,
+    /// The decision broke a motor or battery limit: engine only.
+    EngineOnly,
+    /// Nothing near the decision worked: the battery power nearest to it that is feasible.
+    Search,
+    /// The car cannot follow the trace here (engine at full load plus the motor fall short):
+    /// the shaft gets what they can give, the rest of the demand is unmet (best-effort runs
+    /// only).
+    Unmet,
+}
+
+impl Fallback {
+    /// Short name for the per-step mode column.
+    pub fn name(self) -> &'static str {
+        match self {
+            Fallback::MotorLimit => "motor_limit",
+            Fallback::SocWindow => "soc_window",
+            Fallback::EngineOn => "engine_on",
+            Fallback::Downshift => "downshift",
+            Fallback::MaxAssist => "max_assist",
+            Fallback::EngineOnly => "engine_only",
+            Fallback::Search => "search",
+            Fallback::Unmet => "unmet",
+        }
+    }
+}
+
+/// Below this (W) a clipped motor power counts as the decision itself.
+const CLIP_TOL_W: f64 = 1.0;
+/// Battery power step of the last-resort search (W).
+const SEARCH_STEP_W: f64 = 100.0;
+
+/// What the resolver needs about the step and the battery.
+pub(crate) struct Resolver<'a> {
+    pub car: &'a Powertrain,
+    pub t: &'a Toggles,
+    pub soc: f64,
+    /// Internal battery power range that keeps the SOC in its window over this step.
+    pub window_w: (f64, f64),
+    /// Whether a step the car cannot follow gets what engine and motor can give.
+    pub best_effort: bool,
+}
+
+type Attempt = Result<(OperatingPoint, Option<Fallback>), Infeasible>;
+
+impl Resolver<'_> {
+    fn attempt(&self, d: &Demand, range: (f64, f64), motor_w: f64, engine_on: bool) -> Attempt {
+        let m = motor_w.clamp(range.0, range.1);
+        let clipped = (m - motor_w).abs() > CLIP_TOL_W;
+        let internal = self
+            .car
+            .internal_for_motor_power(d, m, engine_on, self.t, self.soc)?;
+        let cut = internal.clamp(self.window_w.0, self.window_w.1);
+        let p = self
+            .car
+            .evaluate_at_soc(d, cut, engine_on, self.t, self.soc)?;
+        let note = if cut != internal {
+            Some(Fallback::SocWindow)
+        } else if clipped {
+            Some(Fallback::MotorLimit)
+        } else {
+            None
+        };
+        Ok((p, note))
+    }
+
+    /// The demands of the gears below the prescribed one, highest first.
+    fn lower_gears(&self, step: &Step, d: &Demand) -> Vec<Demand> {
+        (1..d.gear)
+            .rev()
+            .filter_map(|g| {
+                let r = self.car.gear_ratio(g)?;
+                self.car.demand(step, Some((g, r)), self.t).ok()
+            })
+            .collect()
+    }
+
+    /// The operating point for `dec`, or the first fallback that is feasible; the error is
+    /// the limit the decision itself broke.
+    pub fn resolve(&self, step: &Step, d: &Demand, ctx: &Context, dec: &Decision) -> Attempt {
+        let range = (ctx.motor_min_w, ctx.motor_max_w);
+        let reason = match self.attempt(d, range, dec.motor_w, dec.engine_on) {
+            Ok(ok) => return Ok(ok),
+            Err(e) => e,
+        };
+        let mut wot = is_wot(&reason);
+        if !dec.engine_on {
+            match self.attempt(d, range, dec.motor_w, true) {
+                Ok((p, _)) => return Ok((p, Some(Fallback::EngineOn))),
+                Err(e) => wot |= is_wot(&e),
+            }
+        }
+        if wot {
+            // As a driver would: a lower gear first, then all the motor can give.
+            let lower = self.lower_gears(step, d);
+            for dl in &lower {
+                let rl = motor_range_w(self.car, dl, self.t);
+                if let Ok((p, _)) = self.attempt(dl, rl, dec.motor_w, true) {
+                    return Ok((p, Some(Fallback::Downshift)));
+                }
+            }
+            for (dl, rl) in std::iter::once((d, range)).chain(
+                lower
+                    .iter()
+                    .map(|dl| (dl, motor_range_w(self.car, dl, self.t))),
+            ) {
+                if let Ok((p, _)) = self.attempt(dl, rl, rl.1, true) {
+                    return Ok((p, Some(Fallback::MaxAssist)));
+                }
+            }
+        }
+        if let Ok((p, _)) = self.attempt(d, range, 0.0, true) {
+            return Ok((p, Some(Fallback::EngineOnly)));
+        }
+        if let Some(found) = self.search(step, d) {
+            return Ok(found);
+        }
+        if self.best_effort && wot {
+            if let Some(found) = self.unmet(d, range) {
+                return Ok(found);
+            }
+        }
+        Err(reason)
+    }
+
+    /// The demand cut to what the engine at full load and the motor at its most can put on
+    /// the shaft (less where the SOC window holds the motor back); the point's
+    /// `shaft_demand_w` then says what was delivered.
+    fn unmet(&self, d: &Demand, range: (f64, f64)) -> Option<(OperatingPoint, Option<Fallback>)> {
+        let w = d.shaft_speed_rad_s;
+        let engine_w = self.car.engine.max_torque_nm(w).ok()? * w;
+        for motor_w in [range.1, 0.0] {
+            for frac in [1.0 - 1e-6, 0.99, 0.97, 0.95, 0.9, 0.8, 0.6, 0.4, 0.2, 0.0] {
+                let mut capped = d.clone();
+                capped.shaft_demand_w = frac * engine_w + motor_w;
+                if let Ok((p, _)) = self.attempt(&capped, range, motor_w, true) {
+                    return Some((p, Some(Fallback::Unmet)));
+                }
+            }
+        }
+        None
+    }
+
+    /// Last resort: battery powers from zero outwards inside the window and the battery's
+    /// range, engine on, the prescribed gear then lower ones.
+    fn search(&self, step: &Step, d: &Demand) -> Option<(OperatingPoint, Option<Fallback>)> {
+        let batt = self.car.battery.as_ref()?;
+        let (b_lo, b_hi) = batt.internal_range_w(self.soc).ok()?;
+        let lo = b_lo.max(self.window_w.0);
+        let hi = b_hi.min(self.window_w.1);
+        let n = ((hi - lo).max(0.0) / SEARCH_STEP_W).ceil().min(1e5) as usize;
+        let mut powers: Vec<f64> = (0..=n)
+            .map(|i| (lo + i as f64 * SEARCH_STEP_W).min(hi))
+            .collect();
+        powers.sort_by(|a, b| a.abs().total_cmp(&b.abs()));
+        let mut demands = vec![d.clone()];
+        demands.extend(self.lower_gears(step, d));
+        for dl in &demands {
+            for p_s in &powers {
+                if let Ok(p) = self.car.evaluate_at_soc(dl, *p_s, true, self.t, self.soc) {
+                    return Some((p, Some(Fallback::Search)));
+                }
+            }
+        }
+        None
+    }
+}
+
+fn is_wot(e: &Infeasible) -> bool {
+    matches!(
+        e,
+        Infeasible::Engine {
+            limit: EngineLimit::AboveWot { .. },
+            ..
+        }
+    )
+}

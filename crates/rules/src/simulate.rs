@@ -1,0 +1,381 @@
+//! Forward simulation of a controller over a cycle: the battery SOC stepped with the
+//! battery model, every decision made feasible, fuel raw and SOC-corrected.
+
+use crate::context::{motor_range_w, Context};
+use crate::controller::Controller;
+use crate::correction::{charging_optimum, soc_correction_g, ChargePoint};
+use crate::error::RulesError;
+use crate::fallback::{Fallback, Resolver};
+use components::Ratios;
+use cycles::Cycle;
+use drivetrain::{
+    summarize, Demand, Mode, OperatingPoint, Powertrain, SimResult, SpeedPolicy, StepError, Toggles,
+};
+use serde::Serialize;
+use std::collections::BTreeMap;
+
+/// How to run.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct SimOptions {
+    /// Copies of the cycle driven back to back (1: once), the SOC carried over.
+    pub repeat: usize,
+    /// SOC at the start; `None`: the battery's initial SOC.
+    pub soc0: Option<f64>,
+    /// At a step the car cannot follow (engine at full load plus the motor short of the
+    /// demand), deliver what they can and go on ([`Fallback::Unmet`]) instead of failing.
+    pub best_effort: bool,
+}
+
+impl Default for SimOptions {
+    fn default() -> Self {
+        Self {
+            repeat: 1,
+            soc0: None,
+            best_effort: false,
+        }
+    }
+}
+
+/// What happened at one step besides the operating point.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct StepNote {
+    /// The mode the controller meant.
+    pub intended: Mode,
+    /// The motor power it asked for (W).
+    pub asked_motor_w: f64,
+    /// The fallback that made the step feasible, if one was needed.
+    pub fallback: Option<Fallback>,
+    /// Shaft demand left unmet (W, best-effort runs only).
+    pub unmet_w: f64,
+}
+
+/// A forward run: totals (serialized) and per-step traces (`points`, `notes` are not
+/// serialized; write them with [`trajectory_csv`](crate::trajectory_csv)).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct RuleRun {
+    /// Vehicle.
+    pub vehicle: String,
+    /// Cycle (with `_xN` for repeats).
+    pub cycle: String,
+    /// The controller's kind tag.
+    pub controller: String,
+    /// Fuel burnt (g).
+    pub fuel_g: f64,
+    /// Fuel per distance.
+    pub fuel_l_per_100km: f64,
+    /// Distance (km).
+    pub distance_km: f64,
+    /// SOC at the start.
+    pub soc_start: f64,
+    /// SOC at the end.
+    pub soc_end: f64,
+    /// `soc_end − soc_start`.
+    pub delta_soc: f64,
+    /// Change of stored battery energy (J).
+    pub delta_energy_j: f64,
+    /// Lowest SOC on the way.
+    pub soc_min_reached: f64,
+    /// Highest SOC on the way.
+    pub soc_max_reached: f64,
+    /// The charging point that prices the SOC correction.
+    pub charge_point: ChargePoint,
+    /// Fuel added (> 0, deficit) or credited (< 0, surplus) for ΔE (g).
+    pub correction_g: f64,
+    /// `fuel_g + correction_g`.
+    pub fuel_corrected_g: f64,
+    /// SOC-corrected fuel per distance.
+    pub fuel_corrected_l_per_100km: f64,
+    /// Steps that needed a fallback.
+    pub fallback_steps: usize,
+    /// Fallback steps by kind.
+    pub fallbacks: BTreeMap<String, usize>,
+    /// Shaft energy demanded but not delivered (J; best-effort runs that could not follow).
+    pub unmet_energy_j: f64,
+    /// Seconds per simulated mode.
+    pub mode_seconds: BTreeMap<String, usize>,
+    /// Seconds per mode the controller meant.
+    pub intended_mode_seconds: BTreeMap<String, usize>,
+    /// Per phase, traction energy (as the optimiser reports).
+    pub detail: SimResult,
+    /// SOC at every sample (n_steps + 1).
+    pub soc: Vec<f64>,
+    /// Operating point of every step.
+    #[serde(skip)]
+    pub points: Vec<OperatingPoint>,
+    /// Decision and fallback of every step.
+    #[serde(skip)]
+    pub notes: Vec<StepNote>,
+    /// Mean speed of every step (m/s), for the per-step CSV.
+    #[serde(skip)]
+    pub speed_m_s: Vec<f64>,
+}
+
+impl RuleRun {
+    /// The per-step mode column: the simulated mode, with `!fallback` appended where the
+    /// decision had to be changed (e.g. `E!soc_window`).
+    pub fn mode_labels(&self) -> Vec<String> {
+        self.points
+            .iter()
+            .zip(&self.notes)
+            .map(|(p, n)| match n.fallback {
+                Some(f) => format!("{}!{}", p.mode.name(), f.name()),
+                None => p.mode.name().to_string(),
+            })
+            .collect()
+    }
+}
+
+/// A cycle made ready for repeated forward runs: gears filled, repeats laid out, every
+/// step's demand and motor range and the charging price computed once. Derivation runs
+/// thousands of simulations on one of these.
+#[derive(Debug)]
+pub struct Prepared<'a> {
+    car: &'a Powertrain,
+    t: Toggles,
+    cycle: Cycle,
+    demands: Vec<(Demand, (f64, f64))>,
+    charge: ChargePoint,
+    soc0: f64,
+    best_effort: bool,
+}
+
+impl<'a> Prepared<'a> {
+    /// Prepares `cycle` for `car` under model `t`.
+    pub fn new(
+        car: &'a Powertrain,
+        cycle: &Cycle,
+        t: &Toggles,
+        opts: &SimOptions,
+    ) -> Result<Self, RulesError> {
+        let Some(batt) = car.battery.as_ref().filter(|_| car.is_hybrid()) else {
+            return Err(RulesError::NotHybrid(car.name.clone()));
+        };
+        if opts.repeat == 0 || opts.repeat > 1000 {
+            return Err(RulesError::Setting {
+                field: "repeat",
+                rule: "must be in 1..=1000",
+                value: opts.repeat as f64,
+            });
+        }
+        let soc0 = opts.soc0.unwrap_or(batt.soc_initial);
+        if !(soc0 >= batt.soc_min && soc0 <= batt.soc_max) {
+            return Err(RulesError::Setting {
+                field: "soc0",
+                rule: "must lie in the battery's SOC window",
+                value: soc0,
+            });
+        }
+        let one = car
+            .prepare_cycle(cycle)
+            .map_err(|e| RulesError::Cycle(e.to_string()))?;
+        let cycle = one.repeat(opts.repeat);
+        let demands = (0..cycle.n_steps())
+            .map(|k| {
+                let d = step_demand(car, &cycle, k, t).map_err(|source| RulesError::Step {
+                    cycle: cycle.name.clone(),
+                    source,
+                })?;
+                let r = motor_range_w(car, &d, t);
+                Ok((d, r))
+            })
+            .collect::<Result<Vec<_>, RulesError>>()?;
+        Ok(Self {
+            car,
+            t: *t,
+            charge: charging_optimum(car, t)?,
+            cycle,
+            demands,
+            soc0,
+            best_effort: opts.best_effort,
+        })
+    }
+
+    /// The vehicle.
+    pub fn car(&self) -> &'a Powertrain {
+        self.car
+    }
+
+    /// The prepared (gears filled, repeated) cycle.
+    pub fn cycle(&self) -> &Cycle {
+        &self.cycle
+    }
+
+    /// The charging point that prices the SOC correction.
+    pub fn charge_point(&self) -> &ChargePoint {
+        &self.charge
+    }
+
+    /// The contexts of the steps at a given SOC trace (`soc[k]` at the start of step `k`).
+    pub fn contexts(&self, soc: &[f64]) -> Vec<Context> {
+        self.demands
+            .iter()
+            .enumerate()
+            .map(|(k, (d, r))| {
+                let s = soc.get(k).copied().unwrap_or(self.soc0);
+                Context::with_range(self.car, d, &self.t, s, *r)
+            })
+            .collect()
+    }
+
+    /// One forward run of `controller` (reset first).
+    pub fn run(&self, controller: &mut dyn Controller) -> Result<RuleRun, RulesError> {
+        controller.validate()?;
+        controller.reset();
+        let car = self.car;
+        let batt = car
+            .battery
+            .as_ref()
+            .ok_or_else(|| RulesError::NotHybrid(car.name.clone()))?;
+        let e_cap = batt.energy_capacity_j;
+        let n = self.demands.len();
+        let mut soc = self.soc0;
+        let mut socs = Vec::with_capacity(n + 1);
+        socs.push(soc);
+        let mut points = Vec::with_capacity(n);
+        let mut notes = Vec::with_capacity(n);
+        for (k, (d, range)) in self.demands.iter().enumerate() {
+            let ctx = Context::with_range(car, d, &self.t, soc, *range);
+            let dec = controller.decide(&ctx);
+            let resolver = Resolver {
+                car,
+                t: &self.t,
+                soc,
+                window_w: ((batt.soc_min - soc) * e_cap, (batt.soc_max - soc) * e_cap),
+                best_effort: self.best_effort,
+            };
+            let (p, fallback) = resolver
+                .resolve(&self.cycle.step(k), d, &ctx, &dec)
+                .map_err(|reason| RulesError::NoFeasiblePoint {
+                    cycle: self.cycle.name.clone(),
+                    k,
+                    reason,
+                })?;
+            // Energy-based SOC, as the DP: ΔSOC = P_s · 1 s / E_cap; the window was enforced
+            // on P_s, the clamp only removes rounding.
+            soc = (soc + p.battery_internal_w / e_cap).clamp(batt.soc_min, batt.soc_max);
+            socs.push(soc);
+            points.push(p);
+            notes.push(StepNote {
+                intended: dec.mode,
+                asked_motor_w: dec.motor_w,
+                fallback,
+                unmet_w: (d.shaft_demand_w - p.shaft_demand_w).max(0.0),
+            });
+        }
+        Ok(self.summarize(controller.tag(), points, notes, socs))
+    }
+
+    fn summarize(
+        &self,
+        tag: &str,
+        points: Vec<OperatingPoint>,
+        notes: Vec<StepNote>,
+        soc: Vec<f64>,
+    ) -> RuleRun {
+        let car = self.car;
+        let e_cap = car.battery.as_ref().map_or(1.0, |b| b.energy_capacity_j);
+        let detail = summarize(car, &self.cycle, &points);
+        let soc_start = soc[0];
+        let soc_end = soc[soc.len() - 1];
+        let delta_energy_j = (soc_end - soc_start) * e_cap;
+        let correction_g = soc_correction_g(delta_energy_j, &self.charge);
+        let fuel_corrected_g = detail.fuel_g + correction_g;
+        let per_g = if detail.fuel_g > 0.0 {
+            detail.fuel_l_per_100km / detail.fuel_g
+        } else {
+            let litres_per_g = 1.0 / (1000.0 * car.engine.fuel_density_kg_l);
+            litres_per_g / (detail.distance_km / 100.0).max(1e-12)
+        };
+        let mut fallbacks = BTreeMap::new();
+        let mut intended = BTreeMap::new();
+        for n in &notes {
+            if let Some(f) = n.fallback {
+                *fallbacks.entry(f.name().to_string()).or_insert(0) += 1;
+            }
+            *intended.entry(n.intended.name().to_string()).or_insert(0) += 1;
+        }
+        RuleRun {
+            vehicle: car.name.clone(),
+            cycle: self.cycle.name.clone(),
+            controller: tag.to_string(),
+            fuel_g: detail.fuel_g,
+            fuel_l_per_100km: detail.fuel_l_per_100km,
+            distance_km: detail.distance_km,
+            soc_start,
+            soc_end,
+            delta_soc: soc_end - soc_start,
+            delta_energy_j,
+            soc_min_reached: soc.iter().copied().fold(f64::INFINITY, f64::min),
+            soc_max_reached: soc.iter().copied().fold(f64::NEG_INFINITY, f64::max),
+            charge_point: self.charge,
+            correction_g,
+            fuel_corrected_g,
+            fuel_corrected_l_per_100km: fuel_corrected_g * per_g,
+            fallback_steps: notes.iter().filter(|n| n.fallback.is_some()).count(),
+            fallbacks,
+            unmet_energy_j: notes.iter().map(|n| n.unmet_w).sum(),
+            mode_seconds: detail.mode_seconds.clone(),
+            intended_mode_seconds: intended,
+            detail,
+            soc,
+            points,
+            notes,
+            speed_m_s: self.demands.iter().map(|(d, _)| d.speed_m_s).collect(),
+        }
+    }
+}
+
+/// The demand a controller decides on: the prescribed gear of a stepped gearbox; for a CVT
+/// the ratio that puts the engine on its optimal operating line for the drive power (the
+/// drivetrain's fixed point, run with the engine covering the demand alone: the ratio is
+/// chosen before the split, so the controller's own motor power does not move it).
+fn step_demand(
+    car: &Powertrain,
+    cycle: &Cycle,
+    k: usize,
+    t: &Toggles,
+) -> Result<Demand, StepError> {
+    let step = cycle.step(k);
+    let (SpeedPolicy::EngineOol, Ratios::Continuous { min, max }) = (car.policy, &car.ratios)
+    else {
+        return car.demand(&step, car.engaged(cycle, k), t);
+    };
+    if step.is_standstill() {
+        return car.demand(&step, None, t);
+    }
+    let w_out =
+        (step.speed_m_s / car.body.wheel_radius_m * car.transmission.final_drive_ratio()).max(1e-9);
+    let hi = max.min(car.engine.max_speed_rad_s() / w_out).max(*min);
+    let lo = min.max(car.engine.min_speed_rad_s() / w_out).min(hi);
+    let mut ratio = (car.ool.speed_for_power(0.0) / w_out).clamp(lo, hi);
+    let mut d = car.demand(&step, Some((0, ratio)), t)?;
+    for _ in 0..CVT_ITERATIONS {
+        ratio = (car.ool.speed_for_power(d.shaft_demand_w.max(0.0)) / w_out).clamp(lo, hi);
+        d = car.demand(&step, Some((0, ratio)), t)?;
+    }
+    Ok(d)
+}
+
+/// Iterations of the CVT ratio fixed point (as the drivetrain's).
+const CVT_ITERATIONS: usize = 6;
+
+/// Runs `controller` forward over `cycle` (see [`Prepared`] to run many controllers on one
+/// cycle).
+///
+/// ```no_run
+/// use drivetrain::{Powertrain, Toggles, VehicleFile};
+/// let car = Powertrain::assemble(VehicleFile::resolve("civic_ima_mt").unwrap()).unwrap();
+/// let nedc = cycles::by_name("nedc").unwrap();
+/// let mut ps = rules::PowerSplit::default();
+/// let run = rules::simulate(&car, &nedc, &mut ps, &Toggles::model("V").unwrap(), &Default::default()).unwrap();
+/// println!("{:.2} l/100 km raw, {:.2} corrected", run.fuel_l_per_100km, run.fuel_corrected_l_per_100km);
+/// ```
+pub fn simulate(
+    car: &Powertrain,
+    cycle: &Cycle,
+    controller: &mut dyn Controller,
+    t: &Toggles,
+    opts: &SimOptions,
+) -> Result<RuleRun, RulesError> {
+    Prepared::new(car, cycle, t, opts)?.run(controller)
+}

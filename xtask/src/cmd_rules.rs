@@ -1,0 +1,179 @@
+//! `simulate` (conventional or rule-based) and `derive` (rules from the DP optimum).
+
+use crate::cmd_basic::load;
+use crate::output::write_atomic;
+use clap::Args;
+use drivetrain::Toggles;
+use std::path::PathBuf;
+
+/// Options of `simulate`.
+#[derive(Debug, Args)]
+pub struct SimulateArgs {
+    /// Preset name or vehicle JSON file.
+    #[arg(long)]
+    pub vehicle: String,
+    /// Built-in cycle name or trace file.
+    #[arg(long)]
+    pub cycle: String,
+    /// Rule-based controller for a hybrid: power-split, torque-split, power-split-cs,
+    /// torque-split-cs, or a controller JSON file (e.g. from `derive`).
+    #[arg(long)]
+    pub controller: Option<String>,
+    /// Drive the cycle this many times back to back, the SOC carried over.
+    #[arg(long, default_value_t = 1)]
+    pub repeat: usize,
+    /// Thesis model for the hybrid's losses and modes (I, ..., V, VII, ..., XI).
+    #[arg(long, default_value = "V")]
+    pub model: String,
+    /// Switch the engine off in motor-only and braking modes (thesis §6.3).
+    #[arg(long)]
+    pub engine_off: bool,
+    /// Where the car cannot follow the trace, deliver what it can and report the shortfall.
+    #[arg(long)]
+    pub best_effort: bool,
+    /// Print only the result, as JSON.
+    #[arg(long)]
+    pub json: bool,
+    /// Write the per-step trajectory as CSV.
+    #[arg(long)]
+    pub trajectory: Option<PathBuf>,
+}
+
+fn toggles(model: &str, engine_off: bool) -> Result<Toggles, String> {
+    let mut t = Toggles::model(model).ok_or_else(|| {
+        format!(
+            "--model: unknown model `{model}` (known: {})",
+            Toggles::MODELS.join(", ")
+        )
+    })?;
+    if t.constant_eta_s.is_some() {
+        return Err("--model VI is for the optimiser (`optimize --model VI --eta-s X`)".into());
+    }
+    t.engine_off_unloaded |= engine_off;
+    Ok(t)
+}
+
+pub fn simulate(a: &SimulateArgs) -> Result<(), String> {
+    let Some(name) = &a.controller else {
+        if a.repeat != 1 || a.engine_off || a.best_effort {
+            return Err(
+                "--repeat, --engine-off and --best-effort need --controller (a hybrid under rules)"
+                    .into(),
+            );
+        }
+        return crate::cmd_basic::simulate(&a.vehicle, &a.cycle, a.json, a.trajectory.as_deref());
+    };
+    if a.repeat == 0 || a.repeat > 1000 {
+        return Err(format!("--repeat: must be in 1..=1000, got {}", a.repeat));
+    }
+    let car = load(&a.vehicle)?;
+    let cycle = cycles::resolve(&a.cycle).map_err(|e| e.to_string())?;
+    let t = toggles(&a.model, a.engine_off)?;
+    let mut controller = rules::controller_by_name_or_path(name).map_err(|e| e.to_string())?;
+    let opts = rules::SimOptions {
+        repeat: a.repeat,
+        soc0: None,
+        best_effort: a.best_effort,
+    };
+    let run =
+        rules::simulate(&car, &cycle, controller.as_mut(), &t, &opts).map_err(|e| e.to_string())?;
+    if let Some(path) = &a.trajectory {
+        write_atomic(path, rules::trajectory_csv(&run).as_bytes())?;
+    }
+    if a.json {
+        say!(
+            "{}",
+            serde_json::to_string_pretty(&run).map_err(|e| e.to_string())?
+        );
+    } else {
+        say!(
+            "{} on {} with {}: {:.1} g, {:.3} l/100km raw; SOC {:.3} -> {:.3} (min {:.3}, max {:.3}); SOC-corrected {:.1} g, {:.3} l/100km",
+            run.vehicle, run.cycle, run.controller, run.fuel_g, run.fuel_l_per_100km, run.soc_start, run.soc_end, run.soc_min_reached, run.soc_max_reached, run.fuel_corrected_g, run.fuel_corrected_l_per_100km
+        );
+        let modes: Vec<String> = run
+            .mode_seconds
+            .iter()
+            .map(|(m, s)| format!("{m} {s} s"))
+            .collect();
+        say!("  modes: {}", modes.join(", "));
+        say!(
+            "  fallbacks: {} steps {:?}; correction priced at {:.3e} g/J",
+            run.fallback_steps,
+            run.fallbacks,
+            run.charge_point_price()
+        );
+    }
+    Ok(())
+}
+
+trait Price {
+    fn charge_point_price(&self) -> f64;
+}
+
+impl Price for rules::RuleRun {
+    fn charge_point_price(&self) -> f64 {
+        if self.delta_energy_j != 0.0 {
+            self.correction_g / -self.delta_energy_j
+        } else {
+            f64::NAN
+        }
+    }
+}
+
+/// Options of `derive`.
+#[derive(Debug, Args)]
+pub struct DeriveArgs {
+    /// Preset name or vehicle JSON file.
+    #[arg(long, default_value = "civic_ima_mt")]
+    pub vehicle: String,
+    /// Training cycle.
+    #[arg(long, default_value = "nedc")]
+    pub cycle: String,
+    /// `torque-split` or `power-split`.
+    #[arg(long, default_value = "torque-split")]
+    pub kind: String,
+    /// Thesis model the DP optimum and the rules use.
+    #[arg(long, default_value = "V")]
+    pub model: String,
+    /// Switch the engine off in motor-only and braking modes (thesis §6.3).
+    #[arg(long)]
+    pub engine_off: bool,
+    /// DP grid step in J.
+    #[arg(long, default_value_t = 100.0)]
+    pub grid_j: f64,
+    /// Where to write the controller JSON.
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+}
+
+pub fn derive(a: &DeriveArgs) -> Result<(), String> {
+    let kind: rules::RuleKind = a.kind.parse().map_err(|e: String| format!("--kind: {e}"))?;
+    let car = load(&a.vehicle)?;
+    let cycle = cycles::resolve(&a.cycle).map_err(|e| e.to_string())?;
+    let t = toggles(&a.model, a.engine_off)?;
+    if !(a.grid_j.is_finite() && a.grid_j >= 1.0) {
+        return Err(format!("--grid-j: must be a number >= 1, got {}", a.grid_j));
+    }
+    let spec = problem::Spec {
+        toggles: t,
+        grid_j: a.grid_j,
+        gear: problem::GearMode::Cycle,
+    };
+    let dp = problem::optimize_named(&car, &cycle, &spec, &a.model).map_err(|e| e.to_string())?;
+    let d = rules::derive(
+        &car,
+        &cycle,
+        &dp,
+        kind,
+        &t,
+        &rules::DeriveOptions::default(),
+    )
+    .map_err(|e| e.to_string())?;
+    say!("{}", d.report);
+    if let Some(out) = &a.out {
+        let json = serde_json::to_string_pretty(&d.controller).map_err(|e| e.to_string())?;
+        write_atomic(out, json.as_bytes())?;
+        eprintln!("wrote {}", out.display());
+    }
+    Ok(())
+}

@@ -145,13 +145,19 @@ impl MotorMap {
             ts.insert(pos, 0.0);
         }
         ts.push(hi);
+        // The loss profile at this speed is linear in speed between two map rows: find the
+        // row pair once, then each torque node costs a lookup, not a 2-D search.
+        let row = if losses { self.loss_w.row_at(w) } else { None };
+        let ys = self.loss_w.ys();
         let ps: Vec<f64> = ts
             .iter()
             .map(|t| {
-                let loss = if losses {
-                    self.loss_w.eval(w, *t).unwrap_or(0.0)
-                } else {
-                    0.0
+                let loss = match &row {
+                    None => 0.0,
+                    Some(r) => match ys.binary_search_by(|y| y.total_cmp(t)) {
+                        Ok(j) => r[j],
+                        Err(_) => self.loss_w.eval(w, *t).unwrap_or(0.0),
+                    },
                 };
                 t * w + loss
             })

@@ -63,6 +63,36 @@ fn one(grid_j: f64, runs: usize) -> Result<(), String> {
     Ok(())
 }
 
+/// The forward simulation of NEDC under the thesis's power split: on a prepared cycle (step
+/// demands computed once, as the derivation reuses them) and one-shot (all included).
+fn forward(runs: usize) -> Result<(), String> {
+    let car = load("civic_ima_mt")?;
+    let nedc = cycles::by_name("nedc").map_err(|e| e.to_string())?;
+    let t = Toggles::model("V").unwrap_or_default();
+    let opts = rules::SimOptions::default();
+    let prepared = rules::Prepared::new(&car, &nedc, &t, &opts).map_err(|e| e.to_string())?;
+    let n = runs * 50;
+    let mut loop_s = Vec::with_capacity(n);
+    let mut once_s = Vec::with_capacity(n);
+    for _ in 0..n {
+        let mut c = rules::controller_by_name_or_path("power-split").map_err(|e| e.to_string())?;
+        let t0 = Instant::now();
+        prepared.run(c.as_mut()).map_err(|e| e.to_string())?;
+        loop_s.push(t0.elapsed().as_secs_f64());
+        let mut c = rules::controller_by_name_or_path("power-split").map_err(|e| e.to_string())?;
+        let t0 = Instant::now();
+        rules::simulate(&car, &nedc, c.as_mut(), &t, &opts).map_err(|e| e.to_string())?;
+        once_s.push(t0.elapsed().as_secs_f64());
+    }
+    say!(
+        "forward simulation of NEDC (power split): {:.3} ms median on a prepared cycle ({:.0} ns/step), {:.3} ms one-shot incl. step demands and charging optimum ({n} runs)",
+        median(loop_s.clone()) * 1e3,
+        median(loop_s) * 1e9 / nedc.n_steps() as f64,
+        median(once_s) * 1e3
+    );
+    Ok(())
+}
+
 pub fn bench(fine: bool, runs: usize) -> Result<(), String> {
     let runs = runs.max(1);
     one(100.0, runs)?;
@@ -75,5 +105,5 @@ pub fn bench(fine: bool, runs: usize) -> Result<(), String> {
             say!("peak resident memory after the 10 J runs: {mb:.0} MB");
         }
     }
-    Ok(())
+    forward(runs)
 }

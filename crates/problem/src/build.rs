@@ -131,7 +131,10 @@ pub(crate) fn step_demands(car: &Powertrain, cycle: &Cycle, k: usize, spec: &Spe
 }
 
 /// The cheapest feasible point for one step and control over engine states and gears, or the
-/// reason the most natural one (prescribed gear, engine on) fails.
+/// reason the most natural one (prescribed gear, engine on) fails. With prescribed gears a
+/// lower gear is tried where the engine is past full load, or, with `downshift_any`, where the
+/// prescribed gear cannot take this control at all (used only for steps that no control can
+/// drive in the prescribed gear, as a driver shifts down when the car cannot follow).
 pub(crate) fn best_point(
     car: &Powertrain,
     cycle: &Cycle,
@@ -139,6 +142,7 @@ pub(crate) fn best_point(
     demands: &StepDemands,
     p_s: f64,
     spec: &Spec,
+    downshift_any: bool,
 ) -> Result<OperatingPoint, Result<Infeasible, StepError>> {
     let t = &spec.toggles;
     let waste_max = spec.grid_j * (1.0 + 1e-9);
@@ -216,7 +220,7 @@ pub(crate) fn best_point(
         }
         // With the prescribed gear, lower gears are only a fallback when the engine cannot
         // deliver in it; with optimal gears every gear competes.
-        if spec.gear == GearMode::Cycle && (gear_ok || !wot) && gi + 1 < n {
+        if spec.gear == GearMode::Cycle && (gear_ok || !(wot || downshift_any)) && gi + 1 < n {
             break;
         }
     }
@@ -291,20 +295,25 @@ pub fn build(car: &Powertrain, cycle: &Cycle, spec: &Spec) -> Result<EmsProblem,
             let mut reason: Option<Result<Infeasible, StepError>> = None;
             let zero = u_steps.iter().position(|u| *u == 0).unwrap_or(0);
             let demands = step_demands(car, &cycle, k, spec);
-            for j in 0..n_u {
-                match best_point(car, &cycle, k, &demands, controls_w[j], spec) {
-                    Ok(p) => {
-                        costs[j] = p.fuel_g_s;
-                        choice[j] = Choice {
-                            engine_on: p.engine_on,
-                            gear: p.gear,
-                        };
-                    }
-                    Err(e) => {
-                        if j == zero || reason.is_none() {
-                            reason = Some(e);
+            for downshift_any in [false, true] {
+                for j in 0..n_u {
+                    match best_point(car, &cycle, k, &demands, controls_w[j], spec, downshift_any) {
+                        Ok(p) => {
+                            costs[j] = p.fuel_g_s;
+                            choice[j] = Choice {
+                                engine_on: p.engine_on,
+                                gear: p.gear,
+                            };
+                        }
+                        Err(e) => {
+                            if !downshift_any && (j == zero || reason.is_none()) {
+                                reason = Some(e);
+                            }
                         }
                     }
+                }
+                if costs.iter().any(|c| c.is_finite()) || spec.gear != GearMode::Cycle {
+                    break;
                 }
             }
             if costs.iter().all(|c| c.is_infinite()) {

@@ -101,13 +101,17 @@ pub fn reconstruct(
             let j = sol.controls[k];
             let demands = step_demands(car, cycle, k, spec);
             let p_s = problem.controls_w[j];
-            best_point(car, cycle, k, &demands, p_s, spec).unwrap_or_else(|_| {
-                // The cost was finite, so the same query cannot fail; keep a marker if it did.
-                drivetrain::OperatingPoint {
-                    fuel_g_s: f64::NAN,
-                    ..dummy(k)
-                }
-            })
+            // The same pass that gave the cost: prescribed gear first, any downshift if the
+            // step needed it.
+            best_point(car, cycle, k, &demands, p_s, spec, false)
+                .or_else(|_| best_point(car, cycle, k, &demands, p_s, spec, true))
+                .unwrap_or_else(|_| {
+                    // The cost was finite, so the same query cannot fail; keep a marker if it did.
+                    drivetrain::OperatingPoint {
+                        fuel_g_s: f64::NAN,
+                        ..dummy(k)
+                    }
+                })
         })
         .collect()
 }

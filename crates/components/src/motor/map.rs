@@ -132,36 +132,44 @@ impl MotorMap {
     pub fn at_speed(&self, speed_rad_s: f64, losses: bool) -> Result<MotorAtSpeed, MotorLimit> {
         let (lo, hi) = self.torque_range_nm(speed_rad_s)?;
         let w = speed_rad_s.max(0.0);
-        let mut ts: Vec<f64> = vec![lo];
-        ts.extend(
-            self.loss_w
-                .ys()
-                .iter()
-                .copied()
-                .filter(|t| *t > lo && *t < hi),
-        );
-        if !ts.contains(&0.0) && lo < 0.0 && hi > 0.0 {
-            let pos = ts.partition_point(|t| *t < 0.0);
-            ts.insert(pos, 0.0);
+        let ys = self.loss_w.ys();
+        // The loss profile at this speed is linear in speed between two map rows: find the
+        // row pair once, then each torque breakpoint costs one blend, not a 2-D search.
+        let z = self.loss_w.values();
+        let xs = self.loss_w.xs();
+        let blend = crate::table::cell(xs, w).map(|i| (i, (w - xs[i]) / (xs[i + 1] - xs[i])));
+        let loss_at = |j: usize, t: f64| -> f64 {
+            if !losses {
+                return 0.0;
+            }
+            match blend {
+                Some((i, f)) => (1.0 - f) * z[(i, j)] + f * z[(i + 1, j)],
+                None => self.loss_w.eval(w, t).unwrap_or(0.0),
+            }
+        };
+        let end_loss = |t: f64| if losses { self.loss_w.eval(w, t).unwrap_or(0.0) } else { 0.0 };
+        let n = ys.len() + 3;
+        let mut ts = Vec::with_capacity(n);
+        let mut ps = Vec::with_capacity(n);
+        ts.push(lo);
+        ps.push(lo * w + end_loss(lo));
+        let needs_zero = lo < 0.0 && hi > 0.0 && !ys.contains(&0.0);
+        for (j, t) in ys.iter().copied().enumerate() {
+            if needs_zero && t > 0.0 && ts.last().is_some_and(|last| *last < 0.0) {
+                ts.push(0.0);
+                ps.push(end_loss(0.0));
+            }
+            if t > lo && t < hi {
+                ts.push(t);
+                ps.push(t * w + loss_at(j, t));
+            }
+        }
+        if needs_zero && ts.last().is_some_and(|last| *last < 0.0) {
+            ts.push(0.0);
+            ps.push(end_loss(0.0));
         }
         ts.push(hi);
-        // The loss profile at this speed is linear in speed between two map rows: find the
-        // row pair once, then each torque node costs a lookup, not a 2-D search.
-        let row = if losses { self.loss_w.row_at(w) } else { None };
-        let ys = self.loss_w.ys();
-        let ps: Vec<f64> = ts
-            .iter()
-            .map(|t| {
-                let loss = match &row {
-                    None => 0.0,
-                    Some(r) => match ys.binary_search_by(|y| y.total_cmp(t)) {
-                        Ok(j) => r[j],
-                        Err(_) => self.loss_w.eval(w, *t).unwrap_or(0.0),
-                    },
-                };
-                t * w + loss
-            })
-            .collect();
+        ps.push(hi * w + end_loss(hi));
         let zero = ts.partition_point(|t| *t < 0.0);
         Ok(MotorAtSpeed {
             speed_rad_s: w,

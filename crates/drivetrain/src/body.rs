@@ -63,12 +63,13 @@ impl Body {
             * self.drag_coefficient
             * speed_m_s
             * speed_m_s;
-        let angle = grade.atan();
+        // cos and sin of the road angle, without trigonometry: 1/√(1+g²) and g/√(1+g²).
+        let k = 1.0 / (1.0 + grade * grade).sqrt();
         let roll = if speed_m_s > 0.0 {
-            self.mass_kg * self.gravity_m_s2 * self.rolling_resistance * angle.cos()
+            self.mass_kg * self.gravity_m_s2 * self.rolling_resistance * k
         } else {
             0.0
         };
-        aero + roll + self.mass_kg * self.gravity_m_s2 * angle.sin()
+        aero + roll + self.mass_kg * self.gravity_m_s2 * grade * k
     }
 }

@@ -34,61 +34,71 @@ pub struct ChargePoint {
 /// within the motor's), the battery at its initial SOC, auxiliaries left out (they load the
 /// battery whatever the charging). Errors only for a car without motor and battery.
 pub fn charging_curve(car: &Powertrain, t: &Toggles) -> Result<Vec<ChargePoint>, RulesError> {
-    let (Some(motor), Some(batt)) = (&car.motor, &car.battery) else {
+    if !car.is_hybrid() {
         return Err(RulesError::NotHybrid(car.name.clone()));
-    };
+    }
+    let n_p = (charge_power_max(car) / POWER_STEP_W)
+        .floor()
+        .clamp(0.0, 1e5) as usize;
+    Ok((1..=n_p)
+        .filter_map(|ip| charge_point_at(car, t, ip as f64 * POWER_STEP_W))
+        .collect())
+}
+
+fn charge_power_max(car: &Powertrain) -> f64 {
+    car.motor
+        .as_ref()
+        .map_or(0.0, |m| m.max_power_w.min(car.engine.max_power_w()))
+}
+
+/// The best speed for charging with engine power `p`, or `None` if no speed can.
+fn charge_point_at(car: &Powertrain, t: &Toggles, p: f64) -> Option<ChargePoint> {
+    let (motor, batt) = (car.motor.as_ref()?, car.battery.as_ref()?);
     let e = &car.engine;
     let w_lo = e.min_speed_rad_s().max(e.idle_speed_rad_s);
     let w_hi = e.max_speed_rad_s().min(motor.max_speed_rad_s());
-    let p_max = motor.max_power_w.min(e.max_power_w());
-    let mut curve = Vec::new();
-    let n_p = (p_max / POWER_STEP_W).floor().clamp(0.0, 1e5) as usize;
-    for ip in 1..=n_p {
-        let p = ip as f64 * POWER_STEP_W;
-        let mut best: Option<ChargePoint> = None;
-        for is in 0..N_SPEEDS {
-            let w = w_lo + (w_hi - w_lo) * is as f64 / (N_SPEEDS - 1) as f64;
-            let Ok(fuel) = e.fuel_rate_g_s(w, p / w) else {
-                continue;
-            };
-            let el = if let Some(eta) = t.constant_eta_s {
-                -p * eta
-            } else {
-                match motor.electrical_power_w(w, -p / w, t.motor_efficiency) {
-                    Ok(el) => el,
-                    Err(_) => continue,
-                }
-            };
-            let terminal = -el;
-            if terminal <= 0.0 || terminal > batt.max_charge_power_w {
-                continue;
+    let mut best: Option<ChargePoint> = None;
+    for is in 0..N_SPEEDS {
+        let w = w_lo + (w_hi - w_lo) * is as f64 / (N_SPEEDS - 1) as f64;
+        let Ok(fuel) = e.fuel_rate_g_s(w, p / w) else {
+            continue;
+        };
+        let el = if let Some(eta) = t.constant_eta_s {
+            -p * eta
+        } else {
+            match motor.electrical_power_w(w, -p / w, t.motor_efficiency) {
+                Ok(el) => el,
+                Err(_) => continue,
             }
-            let stored = if t.battery_efficiency && t.constant_eta_s.is_none() {
-                match batt.internal_from_terminal(terminal, batt.soc_initial) {
-                    Ok(s) => s,
-                    Err(_) => continue,
-                }
-            } else {
-                terminal
-            };
-            if fuel <= 0.0 || stored <= 0.0 {
-                continue;
-            }
-            let eta = stored / (fuel * e.lhv_j_g);
-            if best.is_none_or(|b| eta > b.efficiency) {
-                best = Some(ChargePoint {
-                    engine_w: p,
-                    speed_rad_s: w,
-                    fuel_g_s: fuel,
-                    stored_w: stored,
-                    efficiency: eta,
-                    fuel_g_per_j: fuel / stored,
-                });
-            }
+        };
+        let terminal = -el;
+        if terminal <= 0.0 || terminal > batt.max_charge_power_w {
+            continue;
         }
-        curve.extend(best);
+        let stored = if t.battery_efficiency && t.constant_eta_s.is_none() {
+            match batt.internal_from_terminal(terminal, batt.soc_initial) {
+                Ok(s) => s,
+                Err(_) => continue,
+            }
+        } else {
+            terminal
+        };
+        if fuel <= 0.0 || stored <= 0.0 {
+            continue;
+        }
+        let eta = stored / (fuel * e.lhv_j_g);
+        if best.is_none_or(|b| eta > b.efficiency) {
+            best = Some(ChargePoint {
+                engine_w: p,
+                speed_rad_s: w,
+                fuel_g_s: fuel,
+                stored_w: stored,
+                efficiency: eta,
+                fuel_g_per_j: fuel / stored,
+            });
+        }
     }
-    Ok(curve)
+    best
 }
 
 /// The most efficient charging point of [`charging_curve`] (the thesis finds 10 kW at
@@ -101,6 +111,38 @@ pub fn charging_curve(car: &Powertrain, t: &Toggles) -> Result<Vec<ChargePoint>,
 /// println!("charge at {:.1} kW: {:.3} g/s, eta {:.3}", cp.engine_w / 1e3, cp.fuel_g_s, cp.efficiency);
 /// ```
 pub fn charging_optimum(car: &Powertrain, t: &Toggles) -> Result<ChargePoint, RulesError> {
+    // Coarse powers first, then every power step around the best coarse one: the same
+    // optimum as the whole curve where η_charge has one peak (tested), at a third of the cost.
+    let coarse = 5.0 * POWER_STEP_W;
+    let best_of = |powers: &mut dyn Iterator<Item = f64>| -> Option<ChargePoint> {
+        powers
+            .filter_map(|p| charge_point_at(car, t, p))
+            .reduce(|a, b| if b.efficiency > a.efficiency { b } else { a })
+    };
+    let p_max = charge_power_max(car);
+    let n = (p_max / coarse).floor().clamp(0.0, 1e5) as usize;
+    let first = best_of(&mut (1..=n).map(|i| i as f64 * coarse));
+    let around = first.map(|b| b.engine_w);
+    let fine = around.and_then(|c| {
+        let lo = ((c - coarse) / POWER_STEP_W).round().max(1.0) as usize;
+        let hi = ((c + coarse) / POWER_STEP_W)
+            .round()
+            .min((p_max / POWER_STEP_W).floor()) as usize;
+        best_of(&mut (lo..=hi).map(|i| i as f64 * POWER_STEP_W))
+    });
+    match (car.motor.as_ref(), car.battery.as_ref()) {
+        (Some(_), Some(_)) => fine
+            .or(first)
+            .ok_or_else(|| RulesError::Derive(format!("{}: no feasible charging point", car.name))),
+        _ => Err(RulesError::NotHybrid(car.name.clone())),
+    }
+}
+
+/// The charging optimum from the whole curve (the reference [`charging_optimum`] must match).
+pub fn charging_optimum_exhaustive(
+    car: &Powertrain,
+    t: &Toggles,
+) -> Result<ChargePoint, RulesError> {
     charging_curve(car, t)?
         .into_iter()
         .reduce(|a, b| if b.efficiency > a.efficiency { b } else { a })

@@ -50,7 +50,9 @@ mod torque_split;
 pub use compare::{dp_energy_price, dp_fuel_at_end_soc};
 pub use context::{Context, Decision};
 pub use controller::Controller;
-pub use correction::{charging_curve, charging_optimum, soc_correction_g, ChargePoint};
+pub use correction::{
+    charging_curve, charging_optimum, charging_optimum_exhaustive, soc_correction_g, ChargePoint,
+};
 pub use csv::trajectory_csv;
 pub use derive::{derive, DeriveOptions, Derived, Fit, Price, RuleKind};
 pub use error::RulesError;

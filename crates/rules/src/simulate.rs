@@ -11,6 +11,7 @@ use cycles::Cycle;
 use drivetrain::{
     summarize, Demand, Mode, OperatingPoint, Powertrain, SimResult, SpeedPolicy, StepError, Toggles,
 };
+use rayon::prelude::*;
 use serde::Serialize;
 use std::collections::BTreeMap;
 
@@ -169,7 +170,9 @@ impl<'a> Prepared<'a> {
             .prepare_cycle(cycle)
             .map_err(|e| RulesError::Cycle(e.to_string()))?;
         let cycle = one.repeat(opts.repeat);
+        // Steps are independent here: both cores share them, and the order is kept.
         let demands = (0..cycle.n_steps())
+            .into_par_iter()
             .map(|k| {
                 let d = step_demand(car, &cycle, k, t).map_err(|source| RulesError::Step {
                     cycle: cycle.name.clone(),

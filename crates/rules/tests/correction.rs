@@ -45,3 +45,18 @@ fn correction_is_zero_at_zero_and_grows_with_the_difference() {
     let g = soc_correction_g(-216e3, &cp);
     assert!(g > 10.0 && g < 40.0, "{g}");
 }
+
+#[test]
+fn coarse_to_fine_charging_optimum_is_the_exhaustive_one() {
+    for vehicle in ["civic_ima_mt", "civic_ima_cvt"] {
+        let car =
+            drivetrain::Powertrain::assemble(drivetrain::VehicleFile::resolve(vehicle).unwrap())
+                .unwrap();
+        for model in ["I", "II", "III", "IV", "V"] {
+            let t = drivetrain::Toggles::model(model).unwrap();
+            let fast = rules::charging_optimum(&car, &t).unwrap();
+            let full = rules::charging_optimum_exhaustive(&car, &t).unwrap();
+            assert_eq!(fast, full, "{vehicle} model {model}");
+        }
+    }
+}

@@ -147,7 +147,13 @@ impl MotorMap {
                 None => self.loss_w.eval(w, t).unwrap_or(0.0),
             }
         };
-        let end_loss = |t: f64| if losses { self.loss_w.eval(w, t).unwrap_or(0.0) } else { 0.0 };
+        let end_loss = |t: f64| {
+            if losses {
+                self.loss_w.eval(w, t).unwrap_or(0.0)
+            } else {
+                0.0
+            }
+        };
         let n = ys.len() + 3;
         let mut ts = Vec::with_capacity(n);
         let mut ps = Vec::with_capacity(n);

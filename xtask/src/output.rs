@@ -33,33 +33,17 @@ pub fn trajectory_csv(
     points: &[drivetrain::OperatingPoint],
     soc: &[f64],
 ) -> Vec<u8> {
-    let mut out = String::from("time_s,speed_m_s,wheel_w,gear,clutch,mode,engine_speed_rad_s,engine_torque_nm,engine_w,fuel_g_s,motor_speed_rad_s,motor_torque_nm,motor_w,motor_efficiency,battery_terminal_w,battery_internal_w,soc,friction_brake_w\n");
+    let mut out = format!("{}\n", drivetrain::TRAJECTORY_HEADER);
     for (k, p) in points.iter().enumerate() {
-        let s = cycle.step(k);
-        let clutch = match p.clutch {
-            drivetrain::ClutchState::Open => "open",
-            drivetrain::ClutchState::Slipping => "slipping",
-            _ => "closed",
-        };
-        out.push_str(&format!(
-            "{k},{},{},{},{clutch},{},{},{},{},{},{},{},{},{},{},{},{},{}\n",
-            s.speed_m_s,
-            p.wheel_w,
-            p.gear,
+        let soc_end = soc.get(k + 1).copied().unwrap_or(f64::NAN);
+        out.push_str(&drivetrain::trajectory_row(
+            k,
+            cycle.step(k).speed_m_s,
+            p,
             p.mode.name(),
-            p.engine_speed_rad_s,
-            p.engine_torque_nm,
-            p.engine_w,
-            p.fuel_g_s,
-            p.motor_speed_rad_s,
-            p.motor_torque_nm,
-            p.motor_w,
-            p.motor_efficiency,
-            p.battery_terminal_w,
-            p.battery_internal_w,
-            soc.get(k + 1).copied().unwrap_or(f64::NAN),
-            p.friction_brake_w
+            soc_end,
         ));
+        out.push('\n');
     }
     out.into_bytes()
 }

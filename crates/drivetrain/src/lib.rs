@@ -22,6 +22,7 @@
 
 mod architecture;
 mod body;
+mod csv;
 mod demand;
 mod error;
 mod gears;
@@ -34,6 +35,7 @@ mod vehicle;
 
 pub use architecture::{Architecture, CvtOol, Parallel, SpeedPolicy};
 pub use body::Body;
+pub use csv::{trajectory_row, TRAJECTORY_HEADER};
 pub use demand::{ClutchState, Demand};
 pub use error::{Infeasible, StepError};
 pub use gears::PointError;

@@ -1,5 +1,6 @@
 //! SVG figures for the report (plotters' SVG backend: no system libraries, no fonts to load).
 
+use plotters::coord::types::RangedCoordf64;
 use plotters::prelude::*;
 use std::path::Path;
 
@@ -30,6 +31,48 @@ impl Series {
             line: true,
         }
     }
+}
+
+type Chart<'a, 'b> = ChartContext<'a, SVGBackend<'b>, Cartesian2d<RangedCoordf64, RangedCoordf64>>;
+
+/// Draws each series (a line or markers, colours from `first_colour` on) and the legend.
+fn draw_series<'a>(
+    chart: &mut Chart<'a, 'a>,
+    series: &[Series],
+    first_colour: usize,
+    err: &dyn Fn(&dyn std::fmt::Display) -> String,
+) -> Result<(), String> {
+    for (i, s) in series.iter().enumerate() {
+        let c = COLORS[(i + first_colour) % COLORS.len()];
+        let pts: Vec<(f64, f64)> = s
+            .points
+            .iter()
+            .copied()
+            .filter(|(x, y)| x.is_finite() && y.is_finite())
+            .collect();
+        if s.line {
+            chart
+                .draw_series(LineSeries::new(pts, c.stroke_width(2)))
+                .map_err(|e| err(&e))?
+                .label(s.name.clone())
+                .legend(move |(x, y)| {
+                    PathElement::new(vec![(x, y), (x + 16, y)], c.stroke_width(2))
+                });
+        } else {
+            chart
+                .draw_series(pts.into_iter().map(|p| Circle::new(p, 2, c.filled())))
+                .map_err(|e| err(&e))?
+                .label(s.name.clone())
+                .legend(move |(x, y)| Circle::new((x + 8, y), 3, c.filled()));
+        }
+    }
+    chart
+        .configure_series_labels()
+        .background_style(WHITE.mix(0.8))
+        .border_style(BLACK)
+        .draw()
+        .map_err(|e| err(&e))?;
+    Ok(())
 }
 
 const COLORS: [RGBColor; 6] = [
@@ -91,36 +134,7 @@ pub fn chart(
         .y_desc(y_label)
         .draw()
         .map_err(|e| err(&e))?;
-    for (i, s) in series.iter().enumerate() {
-        let c = COLORS[i % COLORS.len()];
-        let pts: Vec<(f64, f64)> = s
-            .points
-            .iter()
-            .copied()
-            .filter(|(x, y)| x.is_finite() && y.is_finite())
-            .collect();
-        if s.line {
-            chart
-                .draw_series(LineSeries::new(pts, c.stroke_width(2)))
-                .map_err(|e| err(&e))?
-                .label(s.name.clone())
-                .legend(move |(x, y)| {
-                    PathElement::new(vec![(x, y), (x + 16, y)], c.stroke_width(2))
-                });
-        } else {
-            chart
-                .draw_series(pts.into_iter().map(|p| Circle::new(p, 2, c.filled())))
-                .map_err(|e| err(&e))?
-                .label(s.name.clone())
-                .legend(move |(x, y)| Circle::new((x + 8, y), 3, c.filled()));
-        }
-    }
-    chart
-        .configure_series_labels()
-        .background_style(WHITE.mix(0.8))
-        .border_style(BLACK)
-        .draw()
-        .map_err(|e| err(&e))?;
+    draw_series(&mut chart, series, 0, &err)?;
     root.present().map_err(|e| err(&e))
 }
 
@@ -167,36 +181,7 @@ pub fn map(
         }
     }
     chart.draw_series(cells).map_err(|e| err(&e))?;
-    for (i, s) in over.iter().enumerate() {
-        let c = COLORS[(i + 1) % COLORS.len()];
-        let pts: Vec<(f64, f64)> = s
-            .points
-            .iter()
-            .copied()
-            .filter(|(x, y)| x.is_finite() && y.is_finite())
-            .collect();
-        if s.line {
-            chart
-                .draw_series(LineSeries::new(pts, c.stroke_width(2)))
-                .map_err(|e| err(&e))?
-                .label(s.name.clone())
-                .legend(move |(x, y)| {
-                    PathElement::new(vec![(x, y), (x + 16, y)], c.stroke_width(2))
-                });
-        } else {
-            chart
-                .draw_series(pts.into_iter().map(|p| Circle::new(p, 2, c.filled())))
-                .map_err(|e| err(&e))?
-                .label(s.name.clone())
-                .legend(move |(x, y)| Circle::new((x + 8, y), 3, c.filled()));
-        }
-    }
-    chart
-        .configure_series_labels()
-        .background_style(WHITE.mix(0.8))
-        .border_style(BLACK)
-        .draw()
-        .map_err(|e| err(&e))?;
+    draw_series(&mut chart, over, 1, &err)?;
     root.present().map_err(|e| err(&e))
 }
 

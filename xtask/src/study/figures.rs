@@ -36,8 +36,8 @@ impl Series {
 type Chart<'a, 'b> = ChartContext<'a, SVGBackend<'b>, Cartesian2d<RangedCoordf64, RangedCoordf64>>;
 
 /// Draws each series (a line or markers, colours from `first_colour` on) and the legend.
-fn draw_series<'a>(
-    chart: &mut Chart<'a, 'a>,
+fn draw_series<'a, 'b: 'a>(
+    chart: &mut Chart<'a, 'b>,
     series: &[Series],
     first_colour: usize,
     err: &dyn Fn(&dyn std::fmt::Display) -> String,
@@ -109,19 +109,15 @@ fn bounds(series: &[Series]) -> (f64, f64, f64, f64) {
     (x0 - px, x1 + px, y0 - py, y1 + py)
 }
 
-/// A scatter/line chart of several series.
-pub fn chart(
-    path: &Path,
+/// Caption, axes with labels and mesh over the given ranges.
+fn axes<'a, 'b: 'a>(
+    root: &'a DrawingArea<SVGBackend<'b>, plotters::coord::Shift>,
     title: &str,
-    x_label: &str,
-    y_label: &str,
-    series: &[Series],
-) -> Result<(), String> {
-    let root = SVGBackend::new(path, (800, 520)).into_drawing_area();
-    let err = |e: &dyn std::fmt::Display| format!("{}: {e}", path.display());
-    root.fill(&WHITE).map_err(|e| err(&e))?;
-    let (x0, x1, y0, y1) = bounds(series);
-    let mut chart = ChartBuilder::on(&root)
+    (x_label, y_label): (&str, &str),
+    (x0, x1, y0, y1): (f64, f64, f64, f64),
+    err: &dyn Fn(&dyn std::fmt::Display) -> String,
+) -> Result<Chart<'a, 'b>, String> {
+    let mut chart = ChartBuilder::on(root)
         .caption(title, ("sans-serif", 20))
         .margin(12)
         .x_label_area_size(40)
@@ -134,6 +130,22 @@ pub fn chart(
         .y_desc(y_label)
         .draw()
         .map_err(|e| err(&e))?;
+    Ok(chart)
+}
+
+/// A scatter/line chart of several series.
+pub fn chart(
+    path: &Path,
+    title: &str,
+    x_label: &str,
+    y_label: &str,
+    series: &[Series],
+) -> Result<(), String> {
+    let root = SVGBackend::new(path, (800, 520)).into_drawing_area();
+    let err = |e: &dyn std::fmt::Display| format!("{}: {e}", path.display());
+    root.fill(&WHITE).map_err(|e| err(&e))?;
+    let (x0, x1, y0, y1) = bounds(series);
+    let mut chart = axes(&root, title, (x_label, y_label), (x0, x1, y0, y1), &err)?;
     draw_series(&mut chart, series, 0, &err)?;
     root.present().map_err(|e| err(&e))
 }
@@ -152,19 +164,7 @@ pub fn map(
     root.fill(&WHITE).map_err(|e| err(&e))?;
     let (x0, x1) = (grid.xs[0], grid.xs[grid.xs.len() - 1]);
     let (y0, y1) = (grid.ys[0], grid.ys[grid.ys.len() - 1]);
-    let mut chart = ChartBuilder::on(&root)
-        .caption(title, ("sans-serif", 20))
-        .margin(12)
-        .x_label_area_size(40)
-        .y_label_area_size(60)
-        .build_cartesian_2d(x0..x1, y0..y1)
-        .map_err(|e| err(&e))?;
-    chart
-        .configure_mesh()
-        .x_desc(x_label)
-        .y_desc(y_label)
-        .draw()
-        .map_err(|e| err(&e))?;
+    let mut chart = axes(&root, title, (x_label, y_label), (x0, x1, y0, y1), &err)?;
     let (zlo, zhi) = (grid.z_range.0, grid.z_range.1);
     let mut cells = Vec::new();
     for i in 0..grid.xs.len() - 1 {
@@ -196,4 +196,30 @@ pub struct MapGrid {
     pub z: Vec<Vec<Option<f64>>>,
     /// Light..dark.
     pub z_range: (f64, f64),
+}
+
+impl MapGrid {
+    /// `n × n` cells over the ranges, each valued at its centre by `f` (`None`: infeasible).
+    pub fn sample(
+        (x0, x1): (f64, f64),
+        (y0, y1): (f64, f64),
+        n: u32,
+        z_range: (f64, f64),
+        f: impl Fn(f64, f64) -> Option<f64>,
+    ) -> Self {
+        let edges = |a: f64, b: f64| -> Vec<f64> {
+            (0..=n)
+                .map(|i| a + (b - a) * f64::from(i) / f64::from(n))
+                .collect()
+        };
+        let (xs, ys) = (edges(x0, x1), edges(y0, y1));
+        let z = (0..xs.len() - 1)
+            .map(|i| {
+                (0..ys.len() - 1)
+                    .map(|j| f((xs[i] + xs[i + 1]) / 2.0, (ys[j] + ys[j + 1]) / 2.0))
+                    .collect()
+            })
+            .collect();
+        Self { xs, ys, z, z_range }
+    }
 }

@@ -91,29 +91,9 @@ pub fn engine_map(
     let t_top = (0..=100)
         .map(|i| e.wot_nm.eval(lo + (hi - lo) * f64::from(i) / 100.0))
         .fold(0.0, f64::max);
-    let n = 60;
-    let xs: Vec<f64> = (0..=n)
-        .map(|i| lo + (hi - lo) * f64::from(i) / f64::from(n))
-        .collect();
-    let ys: Vec<f64> = (0..=n)
-        .map(|j| t_top * f64::from(j) / f64::from(n))
-        .collect();
-    let z = (0..n as usize)
-        .map(|i| {
-            (0..n as usize)
-                .map(|j| {
-                    let (w, t) = ((xs[i] + xs[i + 1]) / 2.0, (ys[j] + ys[j + 1]) / 2.0);
-                    e.bsfc_g_kwh(w, t).ok().filter(|b| b.is_finite())
-                })
-                .collect()
-        })
-        .collect();
-    let grid = MapGrid {
-        xs,
-        ys,
-        z,
-        z_range: (230.0, 600.0),
-    };
+    let grid = MapGrid::sample((lo, hi), (0.0, t_top), 60, (230.0, 600.0), |w, t| {
+        e.bsfc_g_kwh(w, t).ok().filter(|b| b.is_finite())
+    });
     let wot: Vec<(f64, f64)> = (0..=100)
         .map(|i| lo + (hi - lo) * f64::from(i) / 100.0)
         .map(|w| (w, e.wot_nm.eval(w)))
@@ -155,29 +135,9 @@ pub fn motor_map(
     let Some(m) = &car.motor else { return Ok(()) };
     let w_max = 400.0_f64.min(m.max_speed_rad_s());
     let t_max = m.max_torque_nm.eval(0.0);
-    let n = 50;
-    let xs: Vec<f64> = (0..=n)
-        .map(|i| w_max * f64::from(i) / f64::from(n))
-        .collect();
-    let ys: Vec<f64> = (0..=n)
-        .map(|j| -t_max + 2.0 * t_max * f64::from(j) / f64::from(n))
-        .collect();
-    let z = (0..n as usize)
-        .map(|i| {
-            (0..n as usize)
-                .map(|j| {
-                    let (w, t) = ((xs[i] + xs[i + 1]) / 2.0, (ys[j] + ys[j + 1]) / 2.0);
-                    m.efficiency(w, t).ok()
-                })
-                .collect()
-        })
-        .collect();
-    let grid = MapGrid {
-        xs,
-        ys,
-        z,
-        z_range: (0.95, 0.6),
-    };
+    let grid = MapGrid::sample((0.0, w_max), (-t_max, t_max), 50, (0.95, 0.6), |w, t| {
+        m.efficiency(w, t).ok()
+    });
     let ops: Vec<(f64, f64)> = points
         .iter()
         .filter(|p| p.motor_w.abs() > drivetrain::MODE_ZERO_W)

@@ -104,3 +104,59 @@ fn nonsense_settings_are_errors() {
     let err = problem::build(&car, &cycle("nedc"), &s).unwrap_err();
     assert!(err.to_string().contains("eta_s"), "{err}");
 }
+
+#[test]
+fn soc_dependent_dp_equals_the_plain_one_when_the_battery_does_not_depend_on_soc() {
+    // The Civic with its battery tables flattened to their SOC-0.5 values.
+    let mut v: serde_json::Value = serde_json::from_str(
+        drivetrain::PRESETS
+            .iter()
+            .find(|(n, _)| *n == "civic_ima_mt")
+            .unwrap()
+            .1,
+    )
+    .unwrap();
+    let b = &mut v["battery"];
+    let soc: Vec<f64> = b["soc_breakpoints"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|x| x.as_f64().unwrap())
+        .collect();
+    let mid = soc.iter().position(|s| (*s - 0.5).abs() < 1e-12).unwrap();
+    for key in [
+        "open_circuit_voltage_v",
+        "discharge_resistance_ohm",
+        "charge_resistance_ohm",
+    ] {
+        let at = b[key][mid].as_f64().unwrap();
+        b[key] = serde_json::json!(vec![at; soc.len()]);
+    }
+    let car = drivetrain::Powertrain::assemble(
+        drivetrain::VehicleFile::from_json("flat", &v.to_string()).unwrap(),
+    )
+    .unwrap();
+    let s = spec("V", 1000.0);
+    let plain = problem::optimize(&car, &cycle("nedc"), &s).unwrap();
+    let dependent = problem::optimize_soc_dependent(&car, &cycle("nedc"), &s, 4, "V").unwrap();
+    assert_relative_eq!(
+        plain.result.fuel_g,
+        dependent.result.fuel_g,
+        max_relative = 1e-9
+    );
+    // With the real tables the result moves, and stays a valid path in the window.
+    let real = integration::car("civic_ima_mt");
+    let r = problem::optimize_soc_dependent(&real, &cycle("nedc"), &s, 6, "V").unwrap();
+    assert!(r
+        .soc
+        .iter()
+        .all(|x| (0.3 - 1e-12..=0.8 + 1e-12).contains(x)));
+    assert_relative_eq!(r.result.soc_start, r.result.soc_end, epsilon = 1e-12);
+    assert!(r.points.iter().all(|p| p.fuel_g_s.is_finite()));
+    let at_half = problem::optimize(&real, &cycle("nedc"), &s).unwrap();
+    assert_ne!(
+        r.result.fuel_g.to_bits(),
+        at_half.result.fuel_g.to_bits(),
+        "the SOC must reach the battery model"
+    );
+}

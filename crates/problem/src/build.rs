@@ -130,6 +130,16 @@ pub(crate) fn step_demands(car: &Powertrain, cycle: &Cycle, k: usize, spec: &Spe
         .collect()
 }
 
+/// How one control is evaluated: whether any downshift is allowed and the battery's SOC
+/// (`None`: its initial SOC, as the thesis's DP).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct Pass {
+    /// Lower gears for any infeasibility, not only past full load.
+    pub downshift_any: bool,
+    /// Battery SOC.
+    pub soc: Option<f64>,
+}
+
 /// The cheapest feasible point for one step and control over engine states and gears, or the
 /// reason the most natural one (prescribed gear, engine on) fails. With prescribed gears a
 /// lower gear is tried where the engine is past full load, or, with `downshift_any`, where the
@@ -142,8 +152,9 @@ pub(crate) fn best_point(
     demands: &StepDemands,
     p_s: f64,
     spec: &Spec,
-    downshift_any: bool,
+    pass: Pass,
 ) -> Result<OperatingPoint, Result<Infeasible, StepError>> {
+    let Pass { downshift_any, soc } = pass;
     let t = &spec.toggles;
     let waste_max = spec.grid_j * (1.0 + 1e-9);
     let standstill = cycle.step(k).is_standstill();
@@ -206,7 +217,10 @@ pub(crate) fn best_point(
                 continue;
             }
             let res = match d {
-                Ok(d) => car.evaluate(d, p_s, engine_on, t).map_err(Ok),
+                Ok(d) => match soc {
+                    Some(soc) => car.evaluate_at_soc(d, p_s, engine_on, t, soc).map_err(Ok),
+                    None => car.evaluate(d, p_s, engine_on, t).map_err(Ok),
+                },
                 Err(e) => Err(Err(e.clone())),
             };
             wot |= matches!(
@@ -229,6 +243,75 @@ pub(crate) fn best_point(
 
 /// One row of the cost matrix with its choices, or why the step cannot be driven.
 type RowResult = Result<(Vec<f64>, Vec<Choice>), StepError>;
+
+/// The costs of every control at step `k` (the battery at `soc`, or at its initial SOC): the
+/// prescribed gear first, lower gears for every control if none can drive the step in it.
+pub(crate) fn cost_row(
+    car: &Powertrain,
+    cycle: &Cycle,
+    k: usize,
+    u_steps: &[i64],
+    controls_w: &[f64],
+    spec: &Spec,
+    soc: Option<f64>,
+) -> RowResult {
+    let n_u = controls_w.len();
+    let mut costs = vec![f64::INFINITY; n_u];
+    let mut choice = vec![
+        Choice {
+            engine_on: true,
+            gear: 0
+        };
+        n_u
+    ];
+    let mut reason: Option<Result<Infeasible, StepError>> = None;
+    let zero = u_steps.iter().position(|u| *u == 0).unwrap_or(0);
+    let demands = step_demands(car, cycle, k, spec);
+    for downshift_any in [false, true] {
+        for j in 0..n_u {
+            match best_point(
+                car,
+                cycle,
+                k,
+                &demands,
+                controls_w[j],
+                spec,
+                Pass { downshift_any, soc },
+            ) {
+                Ok(p) => {
+                    costs[j] = p.fuel_g_s;
+                    choice[j] = Choice {
+                        engine_on: p.engine_on,
+                        gear: p.gear,
+                    };
+                }
+                Err(e) => {
+                    if !downshift_any && (j == zero || reason.is_none()) {
+                        reason = Some(e);
+                    }
+                }
+            }
+        }
+        if costs.iter().any(|c| c.is_finite()) || spec.gear != GearMode::Cycle {
+            break;
+        }
+    }
+    if costs.iter().all(|c| c.is_infinite()) {
+        let step = cycle.step(k);
+        let d = car.demand(&step, car.engaged(cycle, k), &spec.toggles);
+        return Err(match reason {
+            Some(Err(s)) => s,
+            Some(Ok(reason)) => StepError::NoFeasibleControl {
+                k,
+                demand_w: d.as_ref().map_or(0.0, |d| d.shaft_demand_w),
+                speed_rad_s: d.as_ref().map_or(0.0, |d| d.shaft_speed_rad_s),
+                reason,
+            },
+            None => StepError::NoGear { k },
+        });
+    }
+    Ok((costs, choice))
+}
 
 /// Builds grid and costs. Rows are computed in parallel; each depends only on its step, so
 /// the matrix is the same whatever the thread count.
@@ -283,55 +366,7 @@ pub fn build(car: &Powertrain, cycle: &Cycle, spec: &Spec) -> Result<EmsProblem,
     let n_t = cycle.n_steps();
     let rows: Vec<RowResult> = (0..n_t)
         .into_par_iter()
-        .map(|k| {
-            let mut costs = vec![f64::INFINITY; n_u];
-            let mut choice = vec![
-                Choice {
-                    engine_on: true,
-                    gear: 0
-                };
-                n_u
-            ];
-            let mut reason: Option<Result<Infeasible, StepError>> = None;
-            let zero = u_steps.iter().position(|u| *u == 0).unwrap_or(0);
-            let demands = step_demands(car, &cycle, k, spec);
-            for downshift_any in [false, true] {
-                for j in 0..n_u {
-                    match best_point(car, &cycle, k, &demands, controls_w[j], spec, downshift_any) {
-                        Ok(p) => {
-                            costs[j] = p.fuel_g_s;
-                            choice[j] = Choice {
-                                engine_on: p.engine_on,
-                                gear: p.gear,
-                            };
-                        }
-                        Err(e) => {
-                            if !downshift_any && (j == zero || reason.is_none()) {
-                                reason = Some(e);
-                            }
-                        }
-                    }
-                }
-                if costs.iter().any(|c| c.is_finite()) || spec.gear != GearMode::Cycle {
-                    break;
-                }
-            }
-            if costs.iter().all(|c| c.is_infinite()) {
-                let step = cycle.step(k);
-                let d = car.demand(&step, car.engaged(&cycle, k), t);
-                return Err(match reason {
-                    Some(Err(s)) => s,
-                    Some(Ok(reason)) => StepError::NoFeasibleControl {
-                        k,
-                        demand_w: d.as_ref().map_or(0.0, |d| d.shaft_demand_w),
-                        speed_rad_s: d.as_ref().map_or(0.0, |d| d.shaft_speed_rad_s),
-                        reason,
-                    },
-                    None => StepError::NoGear { k },
-                });
-            }
-            Ok((costs, choice))
-        })
+        .map(|k| cost_row(car, &cycle, k, &u_steps, &controls_w, spec, None))
         .collect();
     let mut data = Vec::with_capacity(n_t * n_u);
     let mut choices = Vec::with_capacity(n_t * n_u);

@@ -17,9 +17,11 @@
 
 mod build;
 mod optimize;
+mod soc;
 
 pub use build::{build, Choice, EmsProblem, GearMode, ProblemError, Spec};
 pub use optimize::{
     optimize, optimize_named, optimize_with_progress, reconstruct, DpResult, GridInfo,
     OptimizeError, Run,
 };
+pub use soc::{optimize_soc_dependent, SocDependentCost};

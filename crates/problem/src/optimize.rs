@@ -1,6 +1,6 @@
 //! Solving the problem and turning the optimal controls back into operating points.
 
-use crate::build::{best_point, build, step_demands, EmsProblem, ProblemError, Spec};
+use crate::build::{best_point, build, step_demands, EmsProblem, Pass, ProblemError, Spec};
 use cycles::Cycle;
 use drivetrain::{summarize, OperatingPoint, Powertrain, SimResult};
 use serde::Serialize;
@@ -103,15 +103,39 @@ pub fn reconstruct(
             let p_s = problem.controls_w[j];
             // The same pass that gave the cost: prescribed gear first, any downshift if the
             // step needed it.
-            best_point(car, cycle, k, &demands, p_s, spec, false)
-                .or_else(|_| best_point(car, cycle, k, &demands, p_s, spec, true))
-                .unwrap_or_else(|_| {
-                    // The cost was finite, so the same query cannot fail; keep a marker if it did.
-                    drivetrain::OperatingPoint {
-                        fuel_g_s: f64::NAN,
-                        ..dummy(k)
-                    }
-                })
+            best_point(
+                car,
+                cycle,
+                k,
+                &demands,
+                p_s,
+                spec,
+                Pass {
+                    downshift_any: false,
+                    soc: None,
+                },
+            )
+            .or_else(|_| {
+                best_point(
+                    car,
+                    cycle,
+                    k,
+                    &demands,
+                    p_s,
+                    spec,
+                    Pass {
+                        downshift_any: true,
+                        soc: None,
+                    },
+                )
+            })
+            .unwrap_or_else(|_| {
+                // The cost was finite, so the same query cannot fail; keep a marker if it did.
+                drivetrain::OperatingPoint {
+                    fuel_g_s: f64::NAN,
+                    ..dummy(k)
+                }
+            })
         })
         .collect()
 }
@@ -178,6 +202,25 @@ pub fn optimize_with_progress(
     })?;
     let solve_seconds = t1.elapsed().as_secs_f64();
     let points = reconstruct(car, &problem, &solution, spec);
+    Ok(finish(
+        car,
+        problem,
+        solution,
+        points,
+        model,
+        (cost_seconds, solve_seconds),
+    ))
+}
+
+/// The summary of a solved problem and its reconstructed points.
+pub(crate) fn finish(
+    car: &Powertrain,
+    problem: EmsProblem,
+    solution: dp::Solution,
+    points: Vec<OperatingPoint>,
+    model: &str,
+    (cost_seconds, solve_seconds): (f64, f64),
+) -> Run {
     let soc: Vec<f64> = solution
         .states
         .iter()
@@ -228,13 +271,13 @@ pub fn optimize_with_progress(
         mean_battery_efficiency: if nb > 0 { eb / f64::from(nb) } else { 1.0 },
         mean_motor_efficiency: if nm > 0 { em / f64::from(nm) } else { 1.0 },
     };
-    Ok(Run {
+    Run {
         problem,
         solution,
         points,
         soc,
         result,
-    })
+    }
 }
 
 /// [`optimize_named`] labelled "custom".

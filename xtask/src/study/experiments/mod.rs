@@ -1,0 +1,41 @@
+//! The experiments of the study, one function each, returning rows, figures and CSVs.
+
+mod beyond;
+mod conventional;
+mod dp_models;
+mod rules_based;
+
+pub use beyond::{beyond, grid_series};
+pub use conventional::{conventional_31, conventional_32, conventional_g1, traction};
+pub use dp_models::{components_55, cvt_g2, cvt_g3, engine_off_63, eta_s_57, grid_54, modes_56};
+pub use rules_based::{power_split_61, robustness_dp, torque_split_62};
+
+use drivetrain::{Powertrain, Toggles};
+use problem::{GearMode, Spec};
+
+pub(super) fn car(name: &str) -> Result<Powertrain, String> {
+    crate::cmd_basic::load(name)
+}
+
+pub(super) fn cycle(name: &str) -> Result<cycles::Cycle, String> {
+    cycles::resolve(name).map_err(|e| e.to_string())
+}
+
+pub(super) fn toggles(model: &str) -> Result<Toggles, String> {
+    Toggles::model(model).ok_or_else(|| format!("unknown model {model}"))
+}
+
+pub(super) fn dp(
+    car: &Powertrain,
+    cyc: &cycles::Cycle,
+    t: Toggles,
+    grid_j: f64,
+    label: &str,
+) -> Result<problem::Run, String> {
+    let spec = Spec {
+        toggles: t,
+        grid_j,
+        gear: GearMode::Cycle,
+    };
+    problem::optimize_named(car, cyc, &spec, label).map_err(|e| format!("model {label}: {e}"))
+}

@@ -74,11 +74,17 @@ fn quick_study_writes_a_complete_report() {
     }
     for link in report.split("](figures/").skip(1) {
         let file = link.split(')').next().unwrap();
-        assert!(out.join("figures").join(file).exists(), "REPORT.md links a missing figure {file}");
+        assert!(
+            out.join("figures").join(file).exists(),
+            "REPORT.md links a missing figure {file}"
+        );
     }
     for csv in report.split("`csv/").skip(1) {
         let file = csv.split('`').next().unwrap();
-        assert!(out.join("csv").join(file).exists(), "REPORT.md names a missing file csv/{file}");
+        assert!(
+            out.join("csv").join(file).exists(),
+            "REPORT.md names a missing file csv/{file}"
+        );
     }
     let figures: Vec<_> = std::fs::read_dir(out.join("figures"))
         .unwrap()

@@ -133,20 +133,6 @@ impl MotorMap {
         let (lo, hi) = self.torque_range_nm(speed_rad_s)?;
         let w = speed_rad_s.max(0.0);
         let ys = self.loss_w.ys();
-        // The loss profile at this speed is linear in speed between two map rows: find the
-        // row pair once, then each torque breakpoint costs one blend, not a 2-D search.
-        let z = self.loss_w.values();
-        let xs = self.loss_w.xs();
-        let blend = crate::table::cell(xs, w).map(|i| (i, (w - xs[i]) / (xs[i + 1] - xs[i])));
-        let loss_at = |j: usize, t: f64| -> f64 {
-            if !losses {
-                return 0.0;
-            }
-            match blend {
-                Some((i, f)) => (1.0 - f) * z[(i, j)] + f * z[(i + 1, j)],
-                None => self.loss_w.eval(w, t).unwrap_or(0.0),
-            }
-        };
         let end_loss = |t: f64| {
             if losses {
                 self.loss_w.eval(w, t).unwrap_or(0.0)
@@ -154,26 +140,42 @@ impl MotorMap {
                 0.0
             }
         };
-        let n = ys.len() + 3;
-        let mut ts = Vec::with_capacity(n);
-        let mut ps = Vec::with_capacity(n);
+        // The breakpoints strictly inside (lo, hi), and where zero torque falls among them.
+        let a = ys.partition_point(|t| *t <= lo);
+        let b = ys.partition_point(|t| *t < hi).max(a);
+        let z0 = ys.partition_point(|t| *t < 0.0).clamp(a, b);
+        let needs_zero = lo < 0.0 && hi > 0.0 && ys.get(z0).is_none_or(|t| *t != 0.0);
+        let mut ts = Vec::with_capacity(b - a + 3);
+        let mut ps = Vec::with_capacity(b - a + 3);
         ts.push(lo);
         ps.push(lo * w + end_loss(lo));
-        let needs_zero = lo < 0.0 && hi > 0.0 && !ys.contains(&0.0);
-        for (j, t) in ys.iter().copied().enumerate() {
-            if needs_zero && t > 0.0 && ts.last().is_some_and(|last| *last < 0.0) {
-                ts.push(0.0);
-                ps.push(end_loss(0.0));
+        // The loss profile at this speed is linear in speed between two map rows: find the
+        // row pair once, then each breakpoint is one blend of two stored values.
+        let xs = self.loss_w.xs();
+        let blend = if losses {
+            crate::table::cell(xs, w).map(|i| (i, (w - xs[i]) / (xs[i + 1] - xs[i])))
+        } else {
+            None
+        };
+        let z = self.loss_w.values();
+        let (nr, zs) = (z.nrows(), z.as_slice());
+        let push_range = |from: usize, to: usize, ts: &mut Vec<f64>, ps: &mut Vec<f64>| {
+            ts.extend_from_slice(&ys[from..to]);
+            match blend {
+                Some((i, f)) => ps
+                    .extend((from..to).map(|j| {
+                        ys[j] * w + ((1.0 - f) * zs[i + j * nr] + f * zs[i + 1 + j * nr])
+                    })),
+                None if losses => ps.extend(ys[from..to].iter().map(|t| t * w + end_loss(*t))),
+                None => ps.extend(ys[from..to].iter().map(|t| t * w)),
             }
-            if t > lo && t < hi {
-                ts.push(t);
-                ps.push(t * w + loss_at(j, t));
-            }
-        }
-        if needs_zero && ts.last().is_some_and(|last| *last < 0.0) {
+        };
+        push_range(a, z0, &mut ts, &mut ps);
+        if needs_zero {
             ts.push(0.0);
             ps.push(end_loss(0.0));
         }
+        push_range(z0, b, &mut ts, &mut ps);
         ts.push(hi);
         ps.push(hi * w + end_loss(hi));
         let zero = ts.partition_point(|t| *t < 0.0);

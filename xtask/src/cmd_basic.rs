@@ -55,10 +55,7 @@ pub fn simulate(
 ) -> Result<(), String> {
     let car = load(vehicle)?;
     let cyc = cycles::resolve(cycle).map_err(|e| e.to_string())?;
-    let t = Toggles {
-        idle_stop: false,
-        ..Toggles::model("VII").unwrap_or_default()
-    };
+    let t = Toggles::CONVENTIONAL;
     let (res, points) =
         drivetrain::simulate_conventional(&car, &cyc, &t).map_err(|e| e.to_string())?;
     if let Some(path) = trajectory {

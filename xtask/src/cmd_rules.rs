@@ -100,24 +100,10 @@ pub fn simulate(a: &SimulateArgs) -> Result<(), String> {
             "  fallbacks: {} steps {:?}; correction priced at {:.3e} g/J",
             run.fallback_steps,
             run.fallbacks,
-            run.charge_point_price()
+            run.charge_point.fuel_g_per_j
         );
     }
     Ok(())
-}
-
-trait Price {
-    fn charge_point_price(&self) -> f64;
-}
-
-impl Price for rules::RuleRun {
-    fn charge_point_price(&self) -> f64 {
-        if self.delta_energy_j != 0.0 {
-            self.correction_g / -self.delta_energy_j
-        } else {
-            f64::NAN
-        }
-    }
 }
 
 /// Options of `derive`.

@@ -6,10 +6,10 @@ use crate::point::OperatingPoint;
 use crate::powertrain::Powertrain;
 use crate::{Infeasible, StepError};
 use components::{EngineLimit, Ratios};
-use cycles::{Cycle, GearSchedule};
+use cycles::{Cycle, GearSchedule, Step};
 
 /// Iterations of the CVT's ratio ↔ engine-power fixed point; the ratio moves little after 3.
-const CVT_ITERATIONS: usize = 6;
+pub const CVT_ITERATIONS: usize = 6;
 
 /// An operating point or why the step or point is infeasible.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -51,6 +51,24 @@ impl Powertrain {
         Some((g, self.gear_ratio(g)?))
     }
 
+    /// For a CVT at a moving step, the ratio that runs the engine on its OOL for `engine_w`,
+    /// within the CVT's range and, where that range allows, the engine's speed range;
+    /// `None` for a stepped gearbox or at standstill.
+    pub fn ool_ratio(&self, step: &Step, engine_w: f64) -> Option<f64> {
+        let Ratios::Continuous { min, max } = self.ratios else {
+            return None;
+        };
+        if self.policy != SpeedPolicy::EngineOol || step.is_standstill() {
+            return None;
+        }
+        let w_out = (step.speed_m_s / self.body.wheel_radius_m
+            * self.transmission.final_drive_ratio())
+        .max(1e-9);
+        let hi = max.min(self.engine.max_speed_rad_s() / w_out).max(min);
+        let lo = min.max(self.engine.min_speed_rad_s() / w_out).min(hi);
+        Some((self.ool.speed_for_power(engine_w.max(0.0)) / w_out).clamp(lo, hi))
+    }
+
     /// The operating point at step `k` for a battery internal power, whatever the layout:
     /// the prescribed gear, or for a CVT the ratio that puts the engine on its OOL.
     pub fn point(
@@ -63,14 +81,9 @@ impl Powertrain {
     ) -> Result<OperatingPoint, PointError> {
         let step = cycle.step(k);
         match (self.policy, &self.ratios) {
-            (SpeedPolicy::EngineOol, Ratios::Continuous { min, max }) if !step.is_standstill() => {
-                let w_out = (step.speed_m_s / self.body.wheel_radius_m
-                    * self.transmission.final_drive_ratio())
-                .max(1e-9);
-                // Ratios that keep the engine inside its speed range where the CVT allows it.
-                let hi = max.min(self.engine.max_speed_rad_s() / w_out).max(*min);
-                let lo = min.max(self.engine.min_speed_rad_s() / w_out).min(hi);
-                let mut ratio = (self.ool.speed_for_power(0.0) / w_out).clamp(lo, hi);
+            (SpeedPolicy::EngineOol, Ratios::Continuous { .. }) if !step.is_standstill() => {
+                let ool = |engine_w: f64| self.ool_ratio(&step, engine_w).unwrap_or(1.0);
+                let mut ratio = ool(0.0);
                 let mut last = None;
                 for _ in 0..CVT_ITERATIONS {
                     let d = self.demand(&step, Some((0, ratio)), t)?;
@@ -80,8 +93,7 @@ impl Powertrain {
                         Err(_) => d.shaft_demand_w.max(0.0),
                     };
                     last = Some(p);
-                    let w_target = self.ool.speed_for_power(engine_w);
-                    ratio = (w_target / w_out).clamp(lo, hi);
+                    ratio = ool(engine_w);
                 }
                 match last {
                     Some(p) => Ok(p?),

@@ -38,7 +38,7 @@ pub use body::Body;
 pub use csv::{trajectory_row, TRAJECTORY_HEADER};
 pub use demand::{ClutchState, Demand};
 pub use error::{Infeasible, StepError};
-pub use gears::PointError;
+pub use gears::{PointError, CVT_ITERATIONS};
 pub use model::{Toggles, UnloadedEngine};
 pub use point::{Mode, OperatingPoint, MODE_ZERO_W};
 pub use powertrain::Powertrain;

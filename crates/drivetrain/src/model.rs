@@ -46,11 +46,20 @@ pub struct Toggles {
 impl Default for Toggles {
     /// Model V, the full IMA.
     fn default() -> Self {
-        Self::model("V").unwrap_or(Self::FULL)
+        Self::FULL
     }
 }
 
 impl Toggles {
+    /// Model VII: the hybrid's losses with idle stop, BER and charging off — how a
+    /// conventional car is driven (the conventional benchmark of tables 3.1, 3.2, G.1).
+    pub const CONVENTIONAL: Toggles = Toggles {
+        idle_stop: false,
+        ber: false,
+        charging: false,
+        ..Self::FULL
+    };
+
     const FULL: Toggles = Toggles {
         battery_efficiency: true,
         motor_efficiency: true,
@@ -128,12 +137,7 @@ impl Toggles {
                 constant_eta_s: Some(1.0),
                 ..basic
             },
-            "VII" => Toggles {
-                idle_stop: false,
-                ber: false,
-                charging: false,
-                ..f
-            },
+            "VII" => Self::CONVENTIONAL,
             "VIII" => Toggles {
                 ber: false,
                 charging: false,

@@ -210,17 +210,15 @@ impl Powertrain {
                                 electrical_w: el,
                             });
                         }
-                        mech / w
+                        within_limits(motor, w, mech / w, k)?
                     } else if let Some(at) = &d.motor_at {
+                        // The table's nodes span exactly the torque limits at this speed, so an
+                        // inverted torque is inside them: no second check on the hot path.
                         at.torque_for_electrical(el)
                             .map_err(|e| Infeasible::Motor { k, limit: e })?
                     } else {
-                        el / w
+                        within_limits(motor, w, el / w, k)?
                     };
-                    // Torque limits hold whatever the efficiency model.
-                    motor
-                        .electrical_power_w(w, torque, false)
-                        .map_err(|e| Infeasible::Motor { k, limit: e })?;
                     let mech = torque * w;
                     let eta = if mech > 0.0 {
                         mech / el
@@ -299,6 +297,19 @@ impl Powertrain {
         point.mode = classify(&point, d);
         Ok(point)
     }
+}
+
+/// `torque` if the motor's torque and power limits at `w` allow it.
+fn within_limits(
+    motor: &components::MotorMap,
+    w: f64,
+    torque: f64,
+    k: usize,
+) -> Result<f64, Infeasible> {
+    motor
+        .electrical_power_w(w, torque, false)
+        .map(|_| torque)
+        .map_err(|e| Infeasible::Motor { k, limit: e })
 }
 
 impl Powertrain {

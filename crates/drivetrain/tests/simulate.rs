@@ -8,10 +8,7 @@ use drivetrain::{simulate_conventional, SimResult, Toggles};
 fn conventional(name: &str) -> SimResult {
     let car = common::car(name);
     let nedc = cycles::by_name("nedc").unwrap();
-    let t = Toggles {
-        idle_stop: false,
-        ..Toggles::model("VII").unwrap()
-    };
+    let t = Toggles::CONVENTIONAL;
     let (r, points) = simulate_conventional(&car, &nedc, &t).unwrap_or_else(|e| panic!("{e}"));
     assert_eq!(points.len(), nedc.n_steps());
     assert!(points

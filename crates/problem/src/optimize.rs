@@ -78,6 +78,15 @@ pub enum OptimizeError {
     /// Building the problem failed.
     #[error(transparent)]
     Problem(#[from] ProblemError),
+    /// A step of the optimal path could not be evaluated again (a finite cost guarantees it
+    /// can; this reports a broken invariant instead of panicking).
+    #[error("{cycle}: t = {k} s: the optimal control cannot be evaluated again")]
+    Reconstruct {
+        /// Cycle.
+        cycle: String,
+        /// Step.
+        k: usize,
+    },
     /// The solver found no path.
     #[error("{cycle}: {source}")]
     Solver {
@@ -88,86 +97,56 @@ pub enum OptimizeError {
     },
 }
 
+/// The operating point behind control power `p_s` at step `k`, found the way the cost row
+/// was: the prescribed gear first, any downshift if the step needed it; the battery at `soc`
+/// (`None`: its initial SOC).
+pub(crate) fn point_on_path(
+    car: &Powertrain,
+    cycle: &Cycle,
+    k: usize,
+    p_s: f64,
+    spec: &Spec,
+    soc: Option<f64>,
+) -> Result<OperatingPoint, OptimizeError> {
+    let demands = step_demands(car, cycle, k, spec);
+    let at = |downshift_any| {
+        best_point(
+            car,
+            cycle,
+            k,
+            &demands,
+            p_s,
+            spec,
+            Pass { downshift_any, soc },
+        )
+    };
+    at(false)
+        .or_else(|_| at(true))
+        .map_err(|_| OptimizeError::Reconstruct {
+            cycle: cycle.name.clone(),
+            k,
+        })
+}
+
 /// The operating points along a solution (re-evaluated, so every field is filled).
 pub fn reconstruct(
     car: &Powertrain,
     problem: &EmsProblem,
     sol: &dp::Solution,
     spec: &Spec,
-) -> Vec<OperatingPoint> {
-    let cycle: &Cycle = &problem.cycle;
-    (0..cycle.n_steps())
+) -> Result<Vec<OperatingPoint>, OptimizeError> {
+    (0..problem.cycle.n_steps())
         .map(|k| {
-            let j = sol.controls[k];
-            let demands = step_demands(car, cycle, k, spec);
-            let p_s = problem.controls_w[j];
-            // The same pass that gave the cost: prescribed gear first, any downshift if the
-            // step needed it.
-            best_point(
+            point_on_path(
                 car,
-                cycle,
+                &problem.cycle,
                 k,
-                &demands,
-                p_s,
+                problem.controls_w[sol.controls[k]],
                 spec,
-                Pass {
-                    downshift_any: false,
-                    soc: None,
-                },
+                None,
             )
-            .or_else(|_| {
-                best_point(
-                    car,
-                    cycle,
-                    k,
-                    &demands,
-                    p_s,
-                    spec,
-                    Pass {
-                        downshift_any: true,
-                        soc: None,
-                    },
-                )
-            })
-            .unwrap_or_else(|_| {
-                // The cost was finite, so the same query cannot fail; keep a marker if it did.
-                drivetrain::OperatingPoint {
-                    fuel_g_s: f64::NAN,
-                    ..dummy(k)
-                }
-            })
         })
         .collect()
-}
-
-fn dummy(k: usize) -> OperatingPoint {
-    OperatingPoint {
-        k,
-        mode: drivetrain::Mode::Idle,
-        gear: 0,
-        ratio: 0.0,
-        clutch: drivetrain::ClutchState::Open,
-        engine_on: false,
-        engine_speed_rad_s: 0.0,
-        engine_torque_nm: 0.0,
-        engine_w: 0.0,
-        fuel_g_s: 0.0,
-        motor_speed_rad_s: 0.0,
-        motor_torque_nm: 0.0,
-        motor_w: 0.0,
-        motor_electrical_w: 0.0,
-        motor_efficiency: 1.0,
-        battery_terminal_w: 0.0,
-        battery_internal_w: 0.0,
-        aux_w: 0.0,
-        wheel_w: 0.0,
-        shaft_demand_w: 0.0,
-        friction_brake_w: 0.0,
-        transmission_loss_w: 0.0,
-        clutch_loss_w: 0.0,
-        drag_w: 0.0,
-        unused_electrical_w: 0.0,
-    }
 }
 
 /// Builds, solves and reconstructs. `model` only labels the result.
@@ -201,7 +180,7 @@ pub fn optimize_with_progress(
         source,
     })?;
     let solve_seconds = t1.elapsed().as_secs_f64();
-    let points = reconstruct(car, &problem, &solution, spec);
+    let points = reconstruct(car, &problem, &solution, spec)?;
     Ok(finish(
         car,
         problem,

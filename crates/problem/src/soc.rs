@@ -2,10 +2,8 @@
 //! SOC 0.5 throughout, §2.4.3). Costs are computed at a few SOC nodes and interpolated
 //! linearly per state, and the generic solver's state-dependent path solves it.
 
-use crate::build::{
-    best_point, build, cost_row, step_demands, EmsProblem, Pass, ProblemError, Spec,
-};
-use crate::optimize::{finish, OptimizeError, Run};
+use crate::build::{build, cost_row, EmsProblem, ProblemError, Spec};
+use crate::optimize::{finish, point_on_path, OptimizeError, Run};
 use cycles::Cycle;
 use drivetrain::{Powertrain, SpeedPolicy};
 use rayon::prelude::*;
@@ -127,41 +125,8 @@ pub fn optimize_soc_dependent(
     let points: Vec<_> = (0..n_t)
         .map(|k| {
             let soc = cost.soc(solution.states[k]);
-            let demands = step_demands(car, &problem.cycle, k, spec);
             let p_s = problem.controls_w[solution.controls[k]];
-            best_point(
-                car,
-                &problem.cycle,
-                k,
-                &demands,
-                p_s,
-                spec,
-                Pass {
-                    downshift_any: false,
-                    soc: Some(soc),
-                },
-            )
-            .or_else(|_| {
-                best_point(
-                    car,
-                    &problem.cycle,
-                    k,
-                    &demands,
-                    p_s,
-                    spec,
-                    Pass {
-                        downshift_any: true,
-                        soc: Some(soc),
-                    },
-                )
-            })
-            .map_err(|_| OptimizeError::Solver {
-                cycle: problem.cycle.name.clone(),
-                source: dp::DpError::Infeasible {
-                    from_step: k,
-                    n_steps: n_t,
-                },
-            })
+            point_on_path(car, &problem.cycle, k, p_s, spec, Some(soc))
         })
         .collect::<Result<_, _>>()?;
     // Report the path's fuel at its exact SOCs rather than the interpolated total.

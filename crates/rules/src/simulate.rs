@@ -6,10 +6,9 @@ use crate::controller::Controller;
 use crate::correction::{charging_optimum, soc_correction_g, ChargePoint};
 use crate::error::RulesError;
 use crate::fallback::{Fallback, Resolver};
-use components::Ratios;
 use cycles::Cycle;
 use drivetrain::{
-    summarize, Demand, Mode, OperatingPoint, Powertrain, SimResult, SpeedPolicy, StepError, Toggles,
+    summarize, Demand, Mode, OperatingPoint, Powertrain, SimResult, StepError, Toggles,
 };
 use rayon::prelude::*;
 use serde::Serialize;
@@ -339,28 +338,18 @@ fn step_demand(
     t: &Toggles,
 ) -> Result<Demand, StepError> {
     let step = cycle.step(k);
-    let (SpeedPolicy::EngineOol, Ratios::Continuous { min, max }) = (car.policy, &car.ratios)
-    else {
+    // A CVT's ratio follows the engine's OOL for the shaft demand (the split comes later);
+    // a stepped gearbox, or standstill, takes the prescribed gear or none.
+    let Some(mut ratio) = car.ool_ratio(&step, 0.0) else {
         return car.demand(&step, car.engaged(cycle, k), t);
     };
-    if step.is_standstill() {
-        return car.demand(&step, None, t);
-    }
-    let w_out =
-        (step.speed_m_s / car.body.wheel_radius_m * car.transmission.final_drive_ratio()).max(1e-9);
-    let hi = max.min(car.engine.max_speed_rad_s() / w_out).max(*min);
-    let lo = min.max(car.engine.min_speed_rad_s() / w_out).min(hi);
-    let mut ratio = (car.ool.speed_for_power(0.0) / w_out).clamp(lo, hi);
     let mut d = car.demand(&step, Some((0, ratio)), t)?;
-    for _ in 0..CVT_ITERATIONS {
-        ratio = (car.ool.speed_for_power(d.shaft_demand_w.max(0.0)) / w_out).clamp(lo, hi);
+    for _ in 0..drivetrain::CVT_ITERATIONS {
+        ratio = car.ool_ratio(&step, d.shaft_demand_w).unwrap_or(ratio);
         d = car.demand(&step, Some((0, ratio)), t)?;
     }
     Ok(d)
 }
-
-/// Iterations of the CVT ratio fixed point (as the drivetrain's).
-const CVT_ITERATIONS: usize = 6;
 
 /// Runs `controller` forward over `cycle` (see [`Prepared`] to run many controllers on one
 /// cycle).

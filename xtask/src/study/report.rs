@@ -1,6 +1,6 @@
 //! REPORT.md and the summary table printed at the end of the study.
 
-use super::{Row, Section, StudyArgs, EXPERIMENTS};
+use super::{Row, Section, StudyArgs};
 
 fn fmt(x: f64) -> String {
     if x.abs() >= 100.0 {
@@ -100,6 +100,5 @@ pub fn markdown(
             }
         }
     }
-    let _ = EXPERIMENTS;
     md
 }

@@ -1,7 +1,7 @@
 //! Conventional cars (tables 3.1, 3.2, G.1) and the traction energy.
 
 use super::super::{Ctx, Row, Section};
-use super::{car, cycle, toggles};
+use super::{car, cycle};
 use crate::output::trajectory_csv;
 use drivetrain::Toggles;
 
@@ -13,10 +13,7 @@ fn conventional(
 ) -> Result<(), String> {
     let car = car(vehicle)?;
     let nedc = cycle("nedc")?;
-    let t = Toggles {
-        idle_stop: false,
-        ..toggles("VII")?
-    };
+    let t = Toggles::CONVENTIONAL;
     let (r, points) =
         drivetrain::simulate_conventional(&car, &nedc, &t).map_err(|e| e.to_string())?;
     let city = r.phases.get("ece").map_or(f64::NAN, |p| p.fuel_l_per_100km);
@@ -87,10 +84,7 @@ pub fn conventional_g1(_: &Ctx) -> Result<Section, String> {
 pub fn traction(ctx: &Ctx) -> Result<Section, String> {
     let mut s = Section { what: "Energy at the wheels of the Civic (with lumped rotating inertia), and the thesis's drive-power convention: positive = wheel energy + 300 W auxiliaries over the cycle, negative = the 60 % BER share of the braking energy.".into(), ..Section::default() };
     let car = car("civic_1.3_conventional")?;
-    let t = Toggles {
-        idle_stop: false,
-        ..toggles("VII")?
-    };
+    let t = Toggles::CONVENTIONAL;
     let mut cycles_run = vec![("nedc", 3990.0, -720.0)];
     if !ctx.quick {
         cycles_run.push(("ftp75", 6750.0, -990.0));

@@ -152,7 +152,7 @@ pub fn eta_s_57(ctx: &Ctx) -> Result<Section, String> {
         pts.push((eta, r.result.fuel_l_per_100km));
     }
     let mut means = Vec::new();
-    for (m, th) in [("II", 4.06), ("III", 4.12), ("IV", 4.23)] {
+    for m in ["II", "III", "IV"] {
         let r = dp(&car, &nedc, toggles(m)?, ctx.grid_j, m)?;
         let eta = r.result.mean_battery_efficiency * r.result.mean_motor_efficiency;
         s.rows.push(Row::other(
@@ -167,7 +167,6 @@ pub fn eta_s_57(ctx: &Ctx) -> Result<Section, String> {
             }),
         ));
         means.push((eta, r.result.fuel_l_per_100km));
-        let _ = th;
     }
     plots::curve(
         &ctx.figures_dir,

@@ -52,10 +52,11 @@ pub fn robustness_dp(ctx: &Ctx) -> Result<Section, String> {
     Ok(s)
 }
 
+/// A forward run of a fresh copy of `controller` (its state starts anew each run).
 fn rule_run(
     car: &Powertrain,
     cyc: &cycles::Cycle,
-    controller: &mut dyn rules::Controller,
+    controller: &dyn rules::Controller,
     t: &Toggles,
     repeat: usize,
 ) -> Result<rules::RuleRun, String> {
@@ -64,7 +65,13 @@ fn rule_run(
         soc0: None,
         best_effort: false,
     };
-    rules::simulate(car, cyc, controller, t, &opts).map_err(|e| e.to_string())
+    let mut c = controller.clone_box();
+    rules::simulate(car, cyc, c.as_mut(), t, &opts).map_err(|e| e.to_string())
+}
+
+/// A built-in controller by name.
+fn named(name: &str) -> Result<Box<dyn rules::Controller>, String> {
+    rules::controller_by_name_or_path(name).map_err(|e| e.to_string())
 }
 
 pub fn power_split_61(ctx: &Ctx) -> Result<Section, String> {
@@ -72,8 +79,9 @@ pub fn power_split_61(ctx: &Ctx) -> Result<Section, String> {
     let car = car("civic_ima_mt")?;
     let nedc = cycle("nedc")?;
     let t = toggles("V")?;
-    let mut ps = rules::controller_by_name_or_path("power-split").map_err(|e| e.to_string())?;
-    let raw = rule_run(&car, &nedc, ps.as_mut(), &t, 1)?;
+    let ps = named("power-split")?;
+    let cs = named("power-split-cs")?;
+    let raw = rule_run(&car, &nedc, ps.as_ref(), &t, 1)?;
     s.rows.push(Row::fuel(
         "6.1/power_split/nedc_raw",
         raw.fuel_l_per_100km,
@@ -91,8 +99,7 @@ pub fn power_split_61(ctx: &Ctx) -> Result<Section, String> {
         raw.delta_soc,
         None,
     ));
-    let mut cs = rules::controller_by_name_or_path("power-split-cs").map_err(|e| e.to_string())?;
-    let with_cs = rule_run(&car, &nedc, cs.as_mut(), &t, 1)?;
+    let with_cs = rule_run(&car, &nedc, cs.as_ref(), &t, 1)?;
     s.rows.push(Row::fuel(
         "6.1/power_split/nedc_cs",
         with_cs.fuel_corrected_l_per_100km,
@@ -100,9 +107,7 @@ pub fn power_split_61(ctx: &Ctx) -> Result<Section, String> {
     ));
     let mut traces: Vec<(String, Vec<f64>)> = vec![("power split, NEDC".into(), raw.soc.clone())];
     for n in [3usize, 5] {
-        let mut cs =
-            rules::controller_by_name_or_path("power-split-cs").map_err(|e| e.to_string())?;
-        let r = rule_run(&car, &nedc, cs.as_mut(), &t, n)?;
+        let r = rule_run(&car, &nedc, cs.as_ref(), &t, n)?;
         s.rows.push(Row::other(
             format!("6.1/power_split_cs/{n}x_nedc/soc_min"),
             "lowest SOC",
@@ -123,8 +128,7 @@ pub fn power_split_61(ctx: &Ctx) -> Result<Section, String> {
         }
     }
     if !ctx.quick {
-        let mut ps = rules::controller_by_name_or_path("power-split").map_err(|e| e.to_string())?;
-        let ftp = rule_run(&car, &cycle("ftp75")?, ps.as_mut(), &t, 1)?;
+        let ftp = rule_run(&car, &cycle("ftp75")?, ps.as_ref(), &t, 1)?;
         s.rows.push(Row::fuel(
             "6.1/power_split/ftp",
             ftp.fuel_corrected_l_per_100km,
@@ -181,8 +185,8 @@ pub fn torque_split_62(ctx: &Ctx) -> Result<Section, String> {
         &rules::DeriveOptions::default(),
     )
     .map_err(|e| e.to_string())?;
-    let mut c = derived.controller.clone_box();
-    let r = rule_run(&car, &nedc, c.as_mut(), &t, 1)?;
+    let rules_c = derived.controller.as_ref();
+    let r = rule_run(&car, &nedc, rules_c, &t, 1)?;
     s.rows.push(Row::fuel(
         "6.2/torque_split/nedc",
         r.fuel_l_per_100km,
@@ -205,8 +209,7 @@ pub fn torque_split_62(ctx: &Ctx) -> Result<Section, String> {
         (r.fuel_corrected_g / dp_run.result.fuel_g - 1.0) * 100.0,
         Some((4.61 / 4.57 - 1.0) * 100.0),
     ));
-    let mut c5 = derived.controller.clone_box();
-    let r5 = rule_run(&car, &nedc, c5.as_mut(), &t, 5)?;
+    let r5 = rule_run(&car, &nedc, rules_c, &t, 5)?;
     s.rows.push(Row::other(
         "6.2/torque_split/5x_nedc/soc_min",
         "lowest SOC",
@@ -224,8 +227,7 @@ pub fn torque_split_62(ctx: &Ctx) -> Result<Section, String> {
     if !ctx.quick {
         let ftp = cycle("ftp75")?;
         let dp_ftp = dp(&car, &ftp, t, ctx.grid_j, "V")?;
-        let mut c = derived.controller.clone_box();
-        let rf = rule_run(&car, &ftp, c.as_mut(), &t, 1)?;
+        let rf = rule_run(&car, &ftp, rules_c, &t, 1)?;
         s.rows.push(Row::fuel(
             "6.2/torque_split/ftp",
             rf.fuel_corrected_l_per_100km,
@@ -293,8 +295,7 @@ pub fn torque_split_62(ctx: &Ctx) -> Result<Section, String> {
         for (name, cyc) in robustness_cycles(false) {
             let Ok(cyc) = cyc else { continue };
             let dpr = dp(&car, &cyc, t, ctx.grid_j, "V");
-            let mut c = derived.controller.clone_box();
-            match rule_run(&car, &cyc, c.as_mut(), &t, 1) {
+            match rule_run(&car, &cyc, rules_c, &t, 1) {
                 Ok(rr) => {
                     s.rows.push(Row::fuel(
                         format!("robustness/{name}/torque_split"),
@@ -318,11 +319,10 @@ pub fn torque_split_62(ctx: &Ctx) -> Result<Section, String> {
             s.notes.push(format!("Rules not drivable on {f}."));
         }
     } else {
-        let mut c = derived.controller.clone_box();
-        let rr = rule_run(&car, &nedc, c.as_mut(), &t, 1)?;
+        // Quick mode: the robustness row of NEDC is the training run itself.
         s.rows.push(Row::fuel(
             "robustness/nedc/torque_split",
-            rr.fuel_corrected_l_per_100km,
+            r.fuel_corrected_l_per_100km,
             None,
         ));
     }

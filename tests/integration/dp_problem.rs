@@ -20,7 +20,7 @@ fn optimum_matches_its_reconstructed_path_and_holds_the_soc() {
         .sum();
     assert_relative_eq!(along, run.result.fuel_g, max_relative = 1e-12);
     assert_relative_eq!(run.result.soc_start, run.result.soc_end, epsilon = 1e-12);
-    let b = car.battery.as_ref().unwrap();
+    let b = car.battery().unwrap();
     assert!(run
         .soc
         .iter()

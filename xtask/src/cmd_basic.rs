@@ -103,7 +103,7 @@ pub fn simulate(
 /// Facts of the engine map that SPEC §1 quotes: idle fuel, sweet spot, fuel on the OOL.
 pub fn engine(vehicle: &str, json: bool) -> Result<(), String> {
     let car = load(vehicle)?;
-    let e = &car.engine;
+    let e = car.engine();
     let (lo, hi) = (e.min_speed_rad_s(), e.max_speed_rad_s());
     let mut best = (0.0, 0.0, 0.0);
     for i in 0..=300 {
@@ -119,7 +119,7 @@ pub fn engine(vehicle: &str, json: bool) -> Result<(), String> {
         }
     }
     let ool_at = |p: f64| {
-        let w = car.ool.speed_for_power(p);
+        let w = car.ool().speed_for_power(p);
         (w, e.fuel_rate_g_s(w, p / w).unwrap_or(f64::NAN))
     };
     let (w10, f10) = ool_at(10_000.0);

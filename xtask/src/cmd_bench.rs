@@ -70,7 +70,9 @@ fn forward(runs: usize) -> Result<(), String> {
     let nedc = cycles::by_name("nedc").map_err(|e| e.to_string())?;
     let t = Toggles::model("V").unwrap_or_default();
     let opts = rules::SimOptions::default();
-    let prepared = rules::Prepared::new(&car, &nedc, &t, &opts).map_err(|e| e.to_string())?;
+    let layout = car.layout(&t, drivetrain::GearMode::Cycle);
+    let prepared =
+        rules::Prepared::new(&car, layout.as_ref(), &nedc, &opts).map_err(|e| e.to_string())?;
     let n = runs * 50;
     let mut loop_s = Vec::with_capacity(n);
     let mut once_s = Vec::with_capacity(n);

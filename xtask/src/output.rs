@@ -33,7 +33,11 @@ pub fn trajectory_csv(
     points: &[drivetrain::OperatingPoint],
     soc: &[f64],
 ) -> Vec<u8> {
-    let mut out = format!("{}\n", drivetrain::TRAJECTORY_HEADER);
+    let slots: Vec<&str> = points
+        .first()
+        .map(|p| p.machines.as_slice().iter().map(|m| m.slot).collect())
+        .unwrap_or_default();
+    let mut out = format!("{}\n", drivetrain::trajectory_header(&slots));
     for (k, p) in points.iter().enumerate() {
         let soc_end = soc.get(k + 1).copied().unwrap_or(f64::NAN);
         out.push_str(&drivetrain::trajectory_row(
@@ -42,6 +46,7 @@ pub fn trajectory_csv(
             p,
             p.mode.name(),
             soc_end,
+            &slots,
         ));
         out.push('\n');
     }

@@ -13,7 +13,6 @@ use serde::{Deserialize, Serialize};
 
 /// Why a battery power cannot be delivered.
 #[derive(Debug, Clone, Copy, PartialEq, thiserror::Error)]
-#[non_exhaustive]
 pub enum BatteryLimit {
     /// More discharge than the cell can give: the discriminant of eq. 2.18 is negative.
     #[error("battery cannot deliver {requested_w:.0} W at SOC {soc:.3}: at most {max_w:.0} W (V_oc²/4R)")]

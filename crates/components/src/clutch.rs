@@ -15,6 +15,46 @@ pub trait Clutch: Send + Sync + std::fmt::Debug {
     fn slip_loss_w(&self, input_speed_rad_s: f64, output_speed_rad_s: f64, torque_nm: f64) -> f64 {
         ((input_speed_rad_s - output_speed_rad_s) * torque_nm).max(0.0)
     }
+    /// The speed the input (engine) side is held at while slipping with `torque_nm` through
+    /// the clutch and its output at `output_speed_rad_s`: idle speed (or the output's, if
+    /// faster) where `capacity_nm` — the most torque the input side gives at a speed —
+    /// covers the torque there; else, as a driver raises the revs for a hard launch, the
+    /// lowest speed up to `max_speed_rad_s` where it covers the torque with a 1 % reserve
+    /// (so that a controller's discrete battery powers can reach it). Where no speed does,
+    /// idle speed, and the step is infeasible as it stands.
+    fn slip_speed_rad_s(
+        &self,
+        output_speed_rad_s: f64,
+        idle_speed_rad_s: f64,
+        torque_nm: f64,
+        max_speed_rad_s: f64,
+        capacity_nm: &dyn Fn(f64) -> f64,
+    ) -> f64 {
+        let base = output_speed_rad_s.max(idle_speed_rad_s);
+        if capacity_nm(base) >= torque_nm || max_speed_rad_s <= base {
+            return base;
+        }
+        let need = 1.01 * torque_nm;
+        let n = 64;
+        let mut lo = base;
+        for i in 1..=n {
+            let hi = base + (max_speed_rad_s - base) * f64::from(i) / f64::from(n);
+            if capacity_nm(hi) >= need {
+                let (mut a, mut b) = (lo, hi);
+                for _ in 0..40 {
+                    let m = 0.5 * (a + b);
+                    if capacity_nm(m) >= need {
+                        b = m;
+                    } else {
+                        a = m;
+                    }
+                }
+                return b;
+            }
+            lo = hi;
+        }
+        base
+    }
 }
 
 /// A dry friction clutch: open at standstill, slipping below its engagement speed.

@@ -41,9 +41,9 @@ fn tabulated_motor_efficiency_is_in_zero_one_everywhere() {
         for (w, t) in grid(&m) {
             let eta = m.efficiency(w, t).unwrap();
             assert!(eta > 0.0 && eta <= 1.0, "{eta} at {w} rad/s, {t} N·m");
-            let pe = m.electrical_power_w(w, t, true).unwrap();
+            let pe = m.electrical_power_w(w, t).unwrap();
             assert!(pe > w * t, "losses are positive at {w}, {t}");
-            assert_eq!(m.electrical_power_w(w, t, false).unwrap(), w * t);
+            assert_eq!(m.check_torque(w, t).unwrap(), t);
         }
         assert_eq!(m.efficiency(100.0, 0.0).unwrap(), 1.0);
     }
@@ -55,7 +55,7 @@ fn loss_model_motor_efficiency_bounds() {
     let mut generating_positive = 0;
     for (w, t) in grid(&m) {
         let eta = m.efficiency(w, t).unwrap();
-        let pe = m.electrical_power_w(w, t, true).unwrap();
+        let pe = m.electrical_power_w(w, t).unwrap();
         assert!(pe > w * t, "losses are positive at {w}, {t}");
         if t > 0.0 {
             assert!(eta > 0.0 && eta < 1.0, "motoring {eta} at {w}, {t}");
@@ -79,11 +79,11 @@ fn limits_are_errors() {
     assert_relative_eq!(hi, (10_000.0 / w).min(m.max_torque_nm.eval(w)));
     assert_relative_eq!(lo, -hi);
     assert!(matches!(
-        m.electrical_power_w(w, hi + 1.0, true),
+        m.electrical_power_w(w, hi + 1.0),
         Err(MotorLimit::TorqueAbove { .. })
     ));
     assert!(matches!(
-        m.electrical_power_w(w, lo - 1.0, true),
+        m.electrical_power_w(w, lo - 1.0),
         Err(MotorLimit::TorqueBelow { .. })
     ));
     assert!(matches!(
@@ -100,7 +100,7 @@ fn torque_for_electrical_inverts_electrical_w() {
     for m in [civic(), advisor_motor()] {
         for i in 1..=12 {
             let w = m.max_speed_rad_s() * f64::from(i) / 13.0;
-            let at = m.at_speed(w, true).unwrap();
+            let at = m.at_speed(w).unwrap();
             let (lo, hi) = at.torque_range_nm();
             let p0 = at.electrical_w(0.0);
             assert_eq!(at.torque_for_electrical(p0).unwrap(), 0.0);
@@ -110,7 +110,7 @@ fn torque_for_electrical_inverts_electrical_w() {
                 // The map's own electrical power at that torque (bilinear loss).
                 assert_relative_eq!(
                     p,
-                    m.electrical_power_w(w, t, true).unwrap(),
+                    m.electrical_power_w(w, t).unwrap(),
                     max_relative = 1e-9,
                     epsilon = 1e-6
                 );
@@ -134,19 +134,6 @@ fn torque_for_electrical_inverts_electrical_w() {
             ));
             assert!(at.torque_for_electrical(pmin - 1.0).is_err());
         }
-    }
-}
-
-#[test]
-fn ideal_machine_converts_one_to_one() {
-    let m = civic();
-    let at = m.at_speed(300.0, false).unwrap();
-    for p in [-5000.0, -100.0, 0.0, 100.0, 5000.0] {
-        assert_relative_eq!(
-            at.torque_for_electrical(p).unwrap() * 300.0,
-            p,
-            epsilon = 1e-9
-        );
     }
 }
 
@@ -182,7 +169,7 @@ fn advisor_motor_map_is_exact_on_breakpoints_and_linear_between() {
             // Loss power is linear between torque breakpoints.
             if j + 1 < ts.len() && ts[j + 1] <= hi && ts[j] * ts[j + 1] >= 0.0 {
                 let tm = 0.5 * (ts[j] + ts[j + 1]);
-                let got = m.electrical_power_w(ws[i], tm, true).unwrap() - ws[i] * tm;
+                let got = m.electrical_power_w(ws[i], tm).unwrap() - ws[i] * tm;
                 assert_relative_eq!(
                     got,
                     0.5 * (loss(i, j) + loss(i, j + 1)),

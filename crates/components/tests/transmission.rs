@@ -15,18 +15,16 @@ fn trans(preset: &str) -> Box<dyn Transmission> {
 fn check_losses(t: &dyn Transmission, ratio: f64) {
     for w_in in [50.0, 150.0, 300.0, 600.0] {
         for p in [200.0, 2_000.0, 20_000.0] {
-            let drive = t.input_power_w(p, w_in, ratio, true);
+            let drive = t.input_power_w(p, w_in, ratio);
             assert!(drive > p, "driving {p} W at {w_in} rad/s: input {drive}");
-            let brake = t.input_power_w(-p, w_in, ratio, true);
+            let brake = t.input_power_w(-p, w_in, ratio);
             assert!(
                 brake > -p,
                 "braking {p} W: loss must be positive, input {brake}"
             );
-            assert_eq!(t.input_power_w(p, w_in, ratio, false), p);
-            assert_eq!(t.input_power_w(-p, w_in, ratio, false), -p);
         }
         // Hard braking: less arrives at the input than left the wheels.
-        let brake = t.input_power_w(-20_000.0, w_in, ratio, true);
+        let brake = t.input_power_w(-20_000.0, w_in, ratio);
         assert!(brake < 0.0 && brake.abs() < 20_000.0, "{brake}");
     }
 }
@@ -42,11 +40,8 @@ fn manual_losses_are_the_constant_efficiencies_in_the_flow_direction() {
         check_losses(t.as_ref(), *g);
     }
     let eta = 0.95 * 0.98;
-    assert_relative_eq!(t.input_power_w(1000.0, 100.0, gears[0], true), 1000.0 / eta);
-    assert_relative_eq!(
-        t.input_power_w(-1000.0, 100.0, gears[0], true),
-        -1000.0 * eta
-    );
+    assert_relative_eq!(t.input_power_w(1000.0, 100.0, gears[0]), 1000.0 / eta);
+    assert_relative_eq!(t.input_power_w(-1000.0, 100.0, gears[0]), -1000.0 * eta);
     assert_eq!(t.input_inertia_kg_m2(gears[0]), 0.0);
 }
 
@@ -61,11 +56,11 @@ fn cvt_losses_are_positive_and_grow_with_speed() {
         check_losses(t.as_ref(), r);
     }
     // The pump costs power whatever the load, more at higher speed.
-    let idle = t.input_power_w(0.0, 100.0, 1.0, true);
+    let idle = t.input_power_w(0.0, 100.0, 1.0);
     assert!(idle > 0.0);
-    assert!(t.input_power_w(0.0, 300.0, 1.0, true) > idle);
+    assert!(t.input_power_w(0.0, 300.0, 1.0) > idle);
     // Poor efficiency at low torque, better at high.
-    let eff = |p: f64| p / t.input_power_w(p, 200.0, 1.0, true);
+    let eff = |p: f64| p / t.input_power_w(p, 200.0, 1.0);
     assert!(eff(500.0) < eff(20_000.0));
     // Secondary pulley inertia reflects through the ratio (G.13).
     assert!(t.input_inertia_kg_m2(min) > t.input_inertia_kg_m2(max));

@@ -7,7 +7,6 @@ use serde::{Deserialize, Serialize};
 
 /// The unit a trace's speeds are written in.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
-#[non_exhaustive]
 pub enum SpeedUnit {
     /// m/s.
     #[serde(rename = "m_s")]

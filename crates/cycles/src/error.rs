@@ -5,7 +5,6 @@ use std::fmt;
 
 /// Where in its source a problem sits.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
-#[non_exhaustive]
 pub enum Location {
     /// A line of a text file, counting from 1 (the header is line 1 of a plain CSV file).
     Line(usize),
@@ -55,7 +54,6 @@ impl fmt::Display for Place {
 
 /// Everything that can go wrong when building, loading or checking a cycle.
 #[derive(Debug, thiserror::Error)]
-#[non_exhaustive]
 pub enum CycleError {
     /// The file could not be read.
     #[error("{origin}: cannot read the file ({source})")]

@@ -1,7 +1,6 @@
 //! The one error type of the solver: an ill-posed problem, or a well-posed one with no solution.
 
 /// Why [`solve`](crate::solve) and friends returned no [`Solution`](crate::Solution).
-#[non_exhaustive]
 #[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
 pub enum DpError {
     /// The problem is well formed but no finite-cost path joins the start to the end.

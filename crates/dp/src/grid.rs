@@ -3,7 +3,6 @@
 use crate::error::{invalid, DpError};
 
 /// The end condition on the state after the last step.
-#[non_exhaustive]
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum End {
     /// The final state must be exactly this one.

@@ -3,11 +3,49 @@
 use components::{BatteryLimit, EngineLimit, MotorLimit};
 
 /// A step that no control can drive (the car cannot follow the trace).
-#[derive(Debug, Clone, PartialEq, thiserror::Error)]
-#[non_exhaustive]
+#[derive(Debug, Clone, Copy, PartialEq, thiserror::Error)]
 pub enum StepError {
+    /// The step itself cannot be driven, whatever the control (no gear, overspeed, traction
+    /// in neutral).
+    #[error("t = {k} s: {reason}", k = .0.k(), reason = .0)]
+    Cannot(Infeasible),
+    /// Every control breaks a limit; the reason given is the one at the least battery use.
+    #[error("t = {k} s: needs {:.1} kW at {:.0} rpm: {reason}", demand_w / 1e3, speed_rad_s * 30.0 / std::f64::consts::PI)]
+    NoFeasibleControl {
+        /// Step.
+        k: usize,
+        /// Power asked of the power sources.
+        demand_w: f64,
+        /// Speed of the engine-side shaft.
+        speed_rad_s: f64,
+        /// The limit.
+        reason: Infeasible,
+    },
+}
+
+impl StepError {
+    /// The step.
+    pub fn k(&self) -> usize {
+        match self {
+            StepError::Cannot(r) => r.k(),
+            StepError::NoFeasibleControl { k, .. } => *k,
+        }
+    }
+
+    /// The limit behind the error.
+    pub fn reason(&self) -> Infeasible {
+        match self {
+            StepError::Cannot(r) | StepError::NoFeasibleControl { reason: r, .. } => *r,
+        }
+    }
+}
+
+/// Why one operating point (step, control) is infeasible. The first three concern the step
+/// whatever the control; the rest one control.
+#[derive(Debug, Clone, Copy, PartialEq, thiserror::Error)]
+pub enum Infeasible {
     /// The trace asks for traction with no gear engaged.
-    #[error("t = {k} s: needs {:.1} kW at the wheels with no gear engaged", wheel_w / 1e3)]
+    #[error("needs {:.1} kW at the wheels with no gear engaged", wheel_w / 1e3)]
     Neutral {
         /// Step.
         k: usize,
@@ -15,7 +53,7 @@ pub enum StepError {
         wheel_w: f64,
     },
     /// The gear would spin the engine past its maximum speed.
-    #[error("t = {k} s: gear {gear} needs {:.0} rpm, above the engine's {:.0} rpm", speed_rad_s * 30.0 / std::f64::consts::PI, max_rad_s * 30.0 / std::f64::consts::PI)]
+    #[error("gear {gear} needs {:.0} rpm, above the engine's {:.0} rpm", speed_rad_s * 30.0 / std::f64::consts::PI, max_rad_s * 30.0 / std::f64::consts::PI)]
     Overspeed {
         /// Step.
         k: usize,
@@ -27,29 +65,11 @@ pub enum StepError {
         max_rad_s: f64,
     },
     /// The cycle has no gear for a moving step and none could be scheduled.
-    #[error("t = {k} s: no gear for a moving step (give the cycle a gear column or use a gear schedule)")]
+    #[error("no gear for a moving step (give the cycle a gear column or use a gear schedule)")]
     NoGear {
         /// Step.
         k: usize,
     },
-    /// Every control breaks a limit; the reason given is the one at the least battery use.
-    #[error("t = {k} s: needs {:.1} kW at {:.0} rpm: {reason}", demand_w / 1e3, speed_rad_s * 30.0 / std::f64::consts::PI)]
-    NoFeasibleControl {
-        /// Step.
-        k: usize,
-        /// Shaft demand.
-        demand_w: f64,
-        /// Shaft speed.
-        speed_rad_s: f64,
-        /// The limit.
-        reason: Infeasible,
-    },
-}
-
-/// Why one operating point (step, control) is infeasible.
-#[derive(Debug, Clone, Copy, PartialEq, thiserror::Error)]
-#[non_exhaustive]
-pub enum Infeasible {
     /// Engine limit (speed range, WOT, map).
     #[error("{limit}")]
     Engine {
@@ -58,11 +78,14 @@ pub enum Infeasible {
         /// Limit.
         limit: EngineLimit,
     },
-    /// Motor limit.
+    /// Electric machine limit (the message names the machine by its limit's own words; the
+    /// slot tells which machine when a layout has several).
     #[error("{limit}")]
     Motor {
         /// Step.
         k: usize,
+        /// The machine's slot in the vehicle file (`motor`, `generator`).
+        slot: &'static str,
         /// Limit.
         limit: MotorLimit,
     },
@@ -86,7 +109,7 @@ pub enum Infeasible {
         /// Charge limit.
         max_charge_w: f64,
     },
-    /// The motor stands still and cannot take electrical power back.
+    /// The machine stands still and cannot take electrical power back.
     #[error("motor at standstill cannot return {:.0} W", -electrical_w)]
     MotorStopped {
         /// Step.
@@ -124,4 +147,53 @@ pub enum Infeasible {
         /// Missing power.
         short_w: f64,
     },
+}
+
+impl Infeasible {
+    /// The step.
+    pub fn k(&self) -> usize {
+        match self {
+            Infeasible::Neutral { k, .. }
+            | Infeasible::Overspeed { k, .. }
+            | Infeasible::NoGear { k }
+            | Infeasible::Engine { k, .. }
+            | Infeasible::Motor { k, .. }
+            | Infeasible::Battery { k, .. }
+            | Infeasible::BatteryPower { k, .. }
+            | Infeasible::MotorStopped { k, .. }
+            | Infeasible::NoBattery { k, .. }
+            | Infeasible::ChargingDisabled { k, .. }
+            | Infeasible::EngineOffNotAllowed { k }
+            | Infeasible::EngineOffShort { k, .. } => *k,
+        }
+    }
+
+    /// Whether the reason concerns the step whatever the control.
+    pub fn is_step_level(&self) -> bool {
+        match self {
+            Infeasible::Neutral { .. }
+            | Infeasible::Overspeed { .. }
+            | Infeasible::NoGear { .. } => true,
+            Infeasible::Engine { .. }
+            | Infeasible::Motor { .. }
+            | Infeasible::Battery { .. }
+            | Infeasible::BatteryPower { .. }
+            | Infeasible::MotorStopped { .. }
+            | Infeasible::NoBattery { .. }
+            | Infeasible::ChargingDisabled { .. }
+            | Infeasible::EngineOffNotAllowed { .. }
+            | Infeasible::EngineOffShort { .. } => false,
+        }
+    }
+
+    /// Whether the engine is asked for more than its full-load torque.
+    pub fn is_above_wot(&self) -> bool {
+        matches!(
+            self,
+            Infeasible::Engine {
+                limit: EngineLimit::AboveWot { .. },
+                ..
+            }
+        )
+    }
 }

@@ -1,47 +1,50 @@
 //! The drivetrain: a vehicle assembled from its JSON description, and the backward,
 //! quasi-static power flow from a drive cycle to the operating point of every component.
 //!
-//! The one query that the optimiser and the rule-based controllers share is
-//! [`Powertrain::evaluate`]: a step's [`Demand`] and a battery internal power in, the whole
-//! [`OperatingPoint`] (or the [`Infeasible`] limit) out. Which losses and modes count is data
-//! ([`Toggles`]), so each of the thesis's models I–XI is one value.
+//! Each layout (`architecture` in the vehicle file: [`Parallel`], [`CvtOol`]) owns its power
+//! flow. [`Powertrain::layout`] assembles the vehicle under one model ([`Toggles`], the
+//! thesis's models I–XI as data) into a [`Layout`], and every optimiser and controller
+//! evaluates a step through its [`StepModel`]: a battery internal power in, the whole
+//! [`OperatingPoint`] (or the [`Infeasible`] limit) out.
 //!
 //! ```
-//! use drivetrain::{Powertrain, Toggles, VehicleFile};
+//! use drivetrain::{GearMode, Powertrain, Query, Toggles, VehicleFile};
 //! let car = Powertrain::assemble(VehicleFile::resolve("civic_ima_mt").unwrap()).unwrap();
-//! let nedc = cycles::by_name("nedc").unwrap();
-//! let t = Toggles::model("V").unwrap();
-//! let step = nedc.step(30); // steady 15 km/h in first gear
-//! let d = car.demand(&step, car.engaged(&nedc, 30), &t).unwrap();
-//! let p = car.evaluate(&d, 0.0, true, &t).unwrap();
-//! assert!(p.fuel_g_s > 0.0);
+//! let layout = car.layout(&Toggles::model("V").unwrap(), GearMode::Cycle);
+//! let nedc = layout.prepare_cycle(&cycles::by_name("nedc").unwrap()).unwrap();
+//! let step = layout.step(&nedc, 30); // steady 15 km/h
+//! let p = step.best(0.0, &Query::at_soc(0.5)).unwrap();
+//! assert!(p.fuel_g_s > 0.0 && p.engine_on);
+//! assert!(p.motor().electrical_w < 0.0); // battery idle: the motor generates the auxiliaries
 //! ```
 //!
 //! Reference: L. Guzzella, A. Sciarretta, *Vehicle Propulsion Systems*, ch. 2–4 (backward
 //! quasi-static simulation); the thesis, chapters 2–3 and Appendix G.
 
-mod architecture;
 mod body;
 mod csv;
-mod demand;
+mod electric;
 mod error;
-mod gears;
+mod layout;
 mod model;
 mod point;
 mod powertrain;
+mod shaft;
 mod simulate;
 mod validate;
 mod vehicle;
 
-pub use architecture::{Architecture, CvtOol, Parallel, SpeedPolicy};
 pub use body::Body;
-pub use csv::{trajectory_row, TRAJECTORY_HEADER};
-pub use demand::{ClutchState, Demand};
+pub use csv::{trajectory_header, trajectory_row};
 pub use error::{Infeasible, StepError};
-pub use gears::{PointError, CVT_ITERATIONS};
-pub use model::{Toggles, UnloadedEngine};
-pub use point::{Mode, OperatingPoint, MODE_ZERO_W};
-pub use powertrain::Powertrain;
+pub use layout::{
+    no_control, Architecture, ChargeRange, CvtOol, Layout, Parallel, Query, StepModel, StepView,
+};
+pub use model::{GearMode, Toggles, UnloadedEngine};
+pub use point::{
+    ClutchState, MachinePoint, Machines, Mode, OperatingPoint, MAX_MACHINES, MODE_ZERO_W,
+};
+pub use powertrain::{Parts, Powertrain};
 pub use simulate::{
     simulate_conventional, summarize, PhaseResult, SimError, SimResult, TractionEnergy,
 };

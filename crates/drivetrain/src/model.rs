@@ -5,12 +5,22 @@ use serde::{Deserialize, Serialize};
 /// What an unloaded, running engine burns (motor-only and braking modes with the engine on).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
-#[non_exhaustive]
 pub enum UnloadedEngine {
     /// The idle fuel rate, as the thesis assumes (§5.1, §6.3: 0.076 g/s).
     IdleRate,
     /// The map's fuel at zero brake torque at the shaft speed.
     MapAtZeroTorque,
+}
+
+/// How the gear is chosen at each step (stepped gearboxes; gearless layouts ignore it).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum GearMode {
+    /// The cycle's prescribed gear (or the default schedule), one lower where the engine
+    /// cannot deliver in it (the thesis's setting).
+    Cycle,
+    /// For each step and control, the lowest-fuel feasible gear (no shift cost).
+    Optimal,
 }
 
 /// The switches of one model. Every thesis model I–XI is one value of this struct.

@@ -1,36 +1,69 @@
-//! The assembled drivetrain: validated parts in their concrete, fast forms.
+//! The assembled vehicle: validated parts in their concrete, fast forms, and the layout that
+//! puts them together under a model.
 
-use crate::architecture::SpeedPolicy;
 use crate::body::Body;
+use crate::layout::{Architecture, Layout};
+use crate::model::{GearMode, Toggles};
 use crate::vehicle::VehicleFile;
-use components::{BatteryModel, EngineMap, FieldError, MotorMap, Ool, Ratios, Transmission};
+use components::{BatteryModel, Clutch, EngineMap, FieldError, MotorMap, Ool, Transmission};
 
-/// A vehicle ready for power-flow queries. Built once from a [`VehicleFile`]; the hot loops
-/// use the concrete maps held here, not the trait objects.
+/// A vehicle's parts, validated, as the layouts use them.
 #[derive(Debug)]
-pub struct Powertrain {
-    /// Display name.
-    pub name: String,
+pub struct Parts {
     /// Road load and wheels.
     pub body: Body,
-    /// How shaft speed is chosen.
-    pub policy: SpeedPolicy,
     /// Engine tables.
     pub engine: EngineMap,
     /// Engine optimal operating line (for CVT control and the SOC correction).
     pub ool: Ool,
-    /// Motor, if hybrid.
+    /// The machine in the `motor` slot, if any.
     pub motor: Option<MotorMap>,
-    /// Battery, if hybrid.
+    /// Battery, if any.
     pub battery: Option<BatteryModel>,
     /// Gearbox and final drive.
     pub transmission: Box<dyn Transmission>,
-    /// The gearbox ratios.
-    pub ratios: Ratios,
-    /// Wheel speed from which the clutch closes (0 without a clutch).
-    pub engage_wheel_speed_rad_s: f64,
-    /// Whether the car has a launch clutch.
-    pub has_clutch: bool,
+    /// Launch clutch, if any.
+    pub clutch: Option<Box<dyn Clutch>>,
+}
+
+impl Parts {
+    /// Road speed in km/h with the engine at `w` in a gearbox ratio.
+    pub fn road_speed_kmh(&self, w: f64, ratio: f64) -> f64 {
+        w / (ratio * self.transmission.final_drive_ratio()) * self.body.wheel_radius_m * 3.6
+    }
+
+    /// A single-machine layout's check: the battery can feed the whole machine.
+    pub fn check_single_machine(&self) -> Result<(), FieldError> {
+        let (Some(mm), Some(b)) = (&self.motor, &self.battery) else {
+            return Ok(());
+        };
+        let p_motor = mm.max_power_w;
+        let v_lo = b.voc_v.eval(b.soc_min);
+        let r_lo = b.r_discharge_ohm.eval(b.soc_min);
+        let p_batt = b.max_discharge_power_w.min(v_lo * v_lo / (4.0 * r_lo));
+        if p_motor.is_finite() && p_batt < p_motor * (1.0 - 1e-9) {
+            return Err(FieldError::new(
+                "drivetrain.motor",
+                format!(
+                    "battery cannot deliver the motor's {:.1} kW: max {:.1} kW at SOC {}",
+                    p_motor / 1e3,
+                    p_batt / 1e3,
+                    b.soc_min
+                ),
+                p_motor,
+            ));
+        }
+        Ok(())
+    }
+}
+
+/// A vehicle ready for power-flow queries. Built once from a [`VehicleFile`]; a model's
+/// [`Layout`] ([`Powertrain::layout`]) answers the per-step queries.
+#[derive(Debug)]
+pub struct Powertrain {
+    name: String,
+    parts: Parts,
+    architecture: Box<dyn Architecture>,
 }
 
 impl Powertrain {
@@ -65,7 +98,7 @@ impl Powertrain {
             }
             _ => {}
         }
-        if let (Some(m), Some(mm), Some(b)) = (&v.motor, &motor, &battery) {
+        if let (Some(m), Some(b)) = (&v.motor, &battery) {
             let (vm, vb) = (m.rated_voltage_v(), b.nominal_voltage_v);
             if (vm - vb).abs() > 0.2 * vb {
                 return Err(FieldError::new(
@@ -74,109 +107,83 @@ impl Powertrain {
                     vm,
                 ));
             }
-            let p_motor = mm.max_power_w;
-            let v_lo = b.voc_v.eval(b.soc_min);
-            let r_lo = b.r_discharge_ohm.eval(b.soc_min);
-            let p_batt = b.max_discharge_power_w.min(v_lo * v_lo / (4.0 * r_lo));
-            if p_motor.is_finite() && p_batt < p_motor * (1.0 - 1e-9) {
-                return Err(FieldError::new(
-                    "drivetrain.motor",
-                    format!(
-                        "battery cannot deliver the motor's {:.1} kW: max {:.1} kW at SOC {}",
-                        p_motor / 1e3,
-                        p_batt / 1e3,
-                        b.soc_min
-                    ),
-                    p_motor,
-                ));
-            }
-        }
-        let ratios = v.transmission.ratios();
-        let r = v.body.wheel_radius_m;
-        let fd = v.transmission.final_drive_ratio();
-        let kmh = |w: f64, i: f64| w / (i * fd) * r * 3.6;
-        match &ratios {
-            Ratios::Discrete(g) => {
-                if v.clutch.is_none() {
-                    return Err(FieldError::new(
-                        "drivetrain.clutch",
-                        "a stepped gearbox needs a launch clutch",
-                        "none",
-                    ));
-                }
-                let first = g[0];
-                let top = g[g.len() - 1];
-                let launch = kmh(engine.min_speed_rad_s(), first);
-                if launch > 25.0 {
-                    return Err(FieldError::new("drivetrain.transmission.gear_ratios[0]", format!("first gear holds the engine's minimum speed only above {launch:.1} km/h (must be <= 25)"), first));
-                }
-                let vmax = kmh(engine.max_speed_rad_s(), top);
-                if vmax < 50.0 {
-                    return Err(FieldError::new(
-                        format!("drivetrain.transmission.gear_ratios[{}]", g.len() - 1),
-                        format!(
-                            "top gear reaches only {vmax:.1} km/h at the engine's maximum speed"
-                        ),
-                        top,
-                    ));
-                }
-            }
-            Ratios::Continuous { max, .. } => {
-                let launch = kmh(engine.min_speed_rad_s(), *max);
-                if launch > 25.0 {
-                    return Err(FieldError::new(
-                        "drivetrain.transmission.ratio_max",
-                        format!("holds the engine's minimum speed only above {launch:.1} km/h"),
-                        max,
-                    ));
-                }
-            }
-            _ => {}
         }
         let ool = engine.ool(400, 300);
-        Ok(Self {
-            name: v.name,
-            policy: v.architecture.speed_policy(),
+        let parts = Parts {
             body: v.body,
             engine,
             ool,
             motor,
             battery,
-            ratios,
-            engage_wheel_speed_rad_s: v
-                .clutch
-                .as_ref()
-                .map_or(0.0, |c| c.engage_wheel_speed_rad_s()),
-            has_clutch: v.clutch.is_some(),
             transmission: v.transmission,
+            clutch: v.clutch,
+        };
+        v.architecture.check(&parts)?;
+        Ok(Self {
+            name: v.name,
+            parts,
+            architecture: v.architecture,
         })
     }
 
-    /// Whether this is a hybrid (motor and battery).
+    /// The vehicle under model `t` with gear choice `gear`: the object every per-step query
+    /// goes through.
+    pub fn layout(&self, t: &Toggles, gear: GearMode) -> Box<dyn Layout + '_> {
+        self.architecture.assemble(&self.parts, t, gear)
+    }
+
+    /// The cycle as this vehicle drives it (gears filled in for a stepped gearbox); the
+    /// same under every model.
+    pub fn prepare_cycle(
+        &self,
+        cycle: &cycles::Cycle,
+    ) -> Result<cycles::Cycle, cycles::CycleError> {
+        self.layout(&Toggles::default(), GearMode::Cycle)
+            .prepare_cycle(cycle)
+    }
+
+    /// Display name.
+    pub fn name(&self) -> &str {
+        &self.name
+    }
+
+    /// The parts.
+    pub fn parts(&self) -> &Parts {
+        &self.parts
+    }
+
+    /// Road load and wheels.
+    pub fn body(&self) -> &Body {
+        &self.parts.body
+    }
+
+    /// Engine tables.
+    pub fn engine(&self) -> &EngineMap {
+        &self.parts.engine
+    }
+
+    /// The engine's optimal operating line.
+    pub fn ool(&self) -> &Ool {
+        &self.parts.ool
+    }
+
+    /// The machine in the `motor` slot.
+    pub fn motor(&self) -> Option<&MotorMap> {
+        self.parts.motor.as_ref()
+    }
+
+    /// The battery.
+    pub fn battery(&self) -> Option<&BatteryModel> {
+        self.parts.battery.as_ref()
+    }
+
+    /// Gearbox and final drive.
+    pub fn transmission(&self) -> &dyn Transmission {
+        self.parts.transmission.as_ref()
+    }
+
+    /// Whether this is a hybrid (a battery and a machine to use it).
     pub fn is_hybrid(&self) -> bool {
-        self.motor.is_some() && self.battery.is_some()
-    }
-
-    /// Number of gears of a stepped gearbox (0 for a CVT).
-    pub fn n_gears(&self) -> u8 {
-        match &self.ratios {
-            Ratios::Discrete(g) => u8::try_from(g.len()).unwrap_or(u8::MAX),
-            _ => 0,
-        }
-    }
-
-    /// Gearbox ratio of gear `g` (1-based).
-    pub fn gear_ratio(&self, g: u8) -> Option<f64> {
-        match &self.ratios {
-            Ratios::Discrete(r) if g >= 1 => r.get(usize::from(g) - 1).copied(),
-            _ => None,
-        }
-    }
-
-    /// Inertia on the engine side of the clutch (engine, motor, transmission input parts).
-    pub fn shaft_inertia_kg_m2(&self, ratio: f64) -> f64 {
-        self.engine.inertia_kg_m2
-            + self.motor.as_ref().map_or(0.0, |m| m.inertia_kg_m2)
-            + self.transmission.input_inertia_kg_m2(ratio)
+        self.parts.motor.is_some() && self.parts.battery.is_some()
     }
 }

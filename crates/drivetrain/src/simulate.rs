@@ -1,8 +1,8 @@
 //! Forward run of a cycle with no battery use (conventional cars): fuel per phase, distance,
 //! traction energy — tables 3.1, 3.2 and G.1.
 
-use crate::gears::PointError;
-use crate::model::Toggles;
+use crate::layout::{no_control, Query, StepModel};
+use crate::model::{GearMode, Toggles};
 use crate::point::OperatingPoint;
 use crate::powertrain::Powertrain;
 use cycles::Cycle;
@@ -73,17 +73,14 @@ pub struct SimResult {
 
 /// A cycle that could not be simulated.
 #[derive(Debug, thiserror::Error)]
-#[non_exhaustive]
 pub enum SimError {
     /// A step the car cannot drive.
-    #[error("{cycle}: {}{source}", if matches!(source, PointError::Point(_)) { format!("t = {k} s: ") } else { String::new() })]
+    #[error("{cycle}: {source}")]
     Infeasible {
         /// Cycle name.
         cycle: String,
-        /// The step.
-        k: usize,
-        /// Why.
-        source: PointError,
+        /// The step and why.
+        source: crate::StepError,
     },
     /// The cycle does not fit the vehicle (gears).
     #[error(transparent)]
@@ -92,7 +89,7 @@ pub enum SimError {
 
 /// Sums per-step points into the result (fuel, phases, traction energy, modes).
 pub fn summarize(car: &Powertrain, cycle: &Cycle, points: &[OperatingPoint]) -> SimResult {
-    let rho = car.engine.fuel_density_kg_l;
+    let rho = car.engine().fuel_density_kg_l;
     let fuel: Vec<f64> = points.iter().map(|p| p.fuel_g_s).collect();
     let dist: Vec<f64> = (0..cycle.n_steps())
         .map(|k| cycle.step(k).distance_m)
@@ -117,13 +114,13 @@ pub fn summarize(car: &Powertrain, cycle: &Cycle, points: &[OperatingPoint]) -> 
         *modes.entry(p.mode.name().to_string()).or_insert(0) += 1;
     }
     let whole = PhaseResult::new(total_f, total_d, rho);
-    let b = &car.body;
+    let b = car.body();
     let drive = TractionEnergy {
         positive: (pos + b.aux_power_w * points.len() as f64) / 1e3,
         negative: b.ber_fraction * neg / 1e3,
     };
     SimResult {
-        vehicle: car.name.clone(),
+        vehicle: car.name().to_string(),
         cycle: cycle.name.clone(),
         fuel_g: total_f,
         fuel_l_per_100km: whole.fuel_l_per_100km,
@@ -139,24 +136,40 @@ pub fn summarize(car: &Powertrain, cycle: &Cycle, points: &[OperatingPoint]) -> 
     }
 }
 
-/// Drives the cycle with the battery idle (internal power 0; the motor, if any, only covers
-/// the auxiliaries): the conventional benchmark. Returns the summary and the per-step points.
+/// Drives the cycle with the battery idle (internal power 0; the machine, if any, only
+/// covers the auxiliaries) and the engine running: the conventional benchmark. Where the
+/// engine cannot deliver in the prescribed gear a lower one is tried, as a driver would.
+/// Returns the summary and the per-step points.
 pub fn simulate_conventional(
     car: &Powertrain,
     cycle: &Cycle,
     t: &Toggles,
 ) -> Result<(SimResult, Vec<OperatingPoint>), SimError> {
-    let cycle = car.prepare_cycle(cycle)?;
+    let layout = car.layout(t, GearMode::Cycle);
+    let cycle = layout.prepare_cycle(cycle)?;
+    let soc = car.battery().map_or(0.5, |b| b.soc_initial);
+    let query = Query {
+        engine_on: Some(true),
+        ..Query::at_soc(soc)
+    };
     let mut points = Vec::with_capacity(cycle.n_steps());
     for k in 0..cycle.n_steps() {
-        let p = car
-            .point_with_downshift(&cycle, k, 0.0, true, t)
-            .map_err(|source| SimError::Infeasible {
+        let step = layout.step(&cycle, k);
+        let p = step
+            .best(0.0, &query)
+            .map_err(|reason| SimError::Infeasible {
                 cycle: cycle.name.clone(),
-                k,
-                source,
+                source: no_reason(step.as_ref(), reason),
             })?;
         points.push(p);
     }
     Ok((summarize(car, &cycle, &points), points))
+}
+
+/// The step error for a conventional run: the limit as it is, named with its step.
+fn no_reason(step: &dyn StepModel, reason: crate::Infeasible) -> crate::StepError {
+    match no_control(step, reason) {
+        crate::StepError::NoFeasibleControl { reason, .. } => crate::StepError::Cannot(reason),
+        e @ crate::StepError::Cannot(_) => e,
+    }
 }

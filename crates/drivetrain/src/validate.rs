@@ -1,7 +1,7 @@
 //! `cargo xtask validate FILE`: a vehicle or a single component file, checked as a user wrote it.
 
+use crate::layout::Architecture;
 use crate::vehicle::{parse_json, LoadError, VehicleFile};
-use crate::Architecture;
 use components::{Battery, Clutch, Engine, Motor, Transmission};
 
 /// Validates JSON text: a vehicle (has `body`), or one component (has a `type` tag, whose

@@ -1,7 +1,7 @@
 //! The vehicle file: body, layout and components by role; loading, presets and file errors.
 
 use crate::body::Body;
-use crate::Architecture;
+use crate::layout::Architecture;
 use components::{Battery, Clutch, Engine, FieldError, Motor, Transmission};
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
@@ -36,7 +36,6 @@ pub struct VehicleFile {
 
 /// Why a vehicle or component file could not be used.
 #[derive(Debug, thiserror::Error)]
-#[non_exhaustive]
 pub enum LoadError {
     /// The file could not be read.
     #[error("{file}: cannot read: {source}")]
@@ -179,6 +178,7 @@ impl VehicleFile {
         if let Some(c) = &self.clutch {
             c.validate().map_err(|e| e.within("clutch"))?;
         }
-        self.architecture.check(self.transmission.as_ref())
+        // Whether the parts suit the layout is the layout's check, at assembly.
+        Ok(())
     }
 }

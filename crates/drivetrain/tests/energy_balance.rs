@@ -3,14 +3,14 @@
 mod common;
 
 use approx::assert_relative_eq;
-use drivetrain::{ClutchState, OperatingPoint, Powertrain, Toggles};
+use drivetrain::{ClutchState, GearMode, OperatingPoint, Powertrain, Query, Toggles};
 
 /// Checks one point's balances; returns nothing, panics with the step on a violation.
 fn check_point(car: &Powertrain, p: &OperatingPoint) {
     let k = p.k;
     let aux_shaft = if car.is_hybrid() { 0.0 } else { p.aux_w };
     let aux_electric = if car.is_hybrid() { p.aux_w } else { 0.0 };
-    let supply = p.engine_w + p.motor_w;
+    let supply = p.engine_w + p.machines_mech_w();
     let uses = p.wheel_w
         + p.transmission_loss_w
         + p.clutch_loss_w
@@ -19,7 +19,7 @@ fn check_point(car: &Powertrain, p: &OperatingPoint) {
         + aux_shaft;
     let scale = [
         p.engine_w,
-        p.motor_w,
+        p.motor().mech_w,
         p.wheel_w,
         p.transmission_loss_w,
         p.clutch_loss_w,
@@ -34,8 +34,8 @@ fn check_point(car: &Powertrain, p: &OperatingPoint) {
         "step {k}: shaft supply {supply} != use {uses} ({p:?})"
     );
     // Electrical bus: what leaves the store feeds the motor, the auxiliaries and the I²R loss.
-    let bus = p.motor_electrical_w + aux_electric + p.battery_loss_w();
-    let escale = [p.battery_internal_w, p.motor_electrical_w, p.aux_w]
+    let bus = p.machines_electrical_w() + aux_electric + p.battery_loss_w();
+    let escale = [p.battery_internal_w, p.motor().electrical_w, p.aux_w]
         .iter()
         .fold(1.0_f64, |m, x| m.max(x.abs()));
     assert!(
@@ -46,7 +46,7 @@ fn check_point(car: &Powertrain, p: &OperatingPoint) {
     // Every loss is a loss.
     for (what, x) in [
         ("battery", p.battery_loss_w()),
-        ("motor", p.motor_loss_w()),
+        ("motor", p.machine_loss_w()),
         ("transmission", p.transmission_loss_w),
         ("clutch", p.clutch_loss_w),
         ("drag", p.drag_w),
@@ -58,12 +58,12 @@ fn check_point(car: &Powertrain, p: &OperatingPoint) {
     if p.engine_w > 0.0 {
         // Fuel power times brake efficiency is the brake power (eq. 2.1–2.4).
         let eta = car
-            .engine
+            .engine()
             .efficiency(p.engine_speed_rad_s, p.engine_torque_nm)
             .unwrap();
         assert!(eta > 0.0 && eta < 0.45, "step {k}: η {eta}");
         assert_relative_eq!(
-            p.fuel_g_s * car.engine.lhv_j_g * eta,
+            p.fuel_g_s * car.engine().lhv_j_g * eta,
             p.engine_w,
             max_relative = 1e-9
         );
@@ -75,7 +75,8 @@ fn check_point(car: &Powertrain, p: &OperatingPoint) {
     }
     if p.engine_on && p.engine_w == 0.0 {
         assert_eq!(
-            p.fuel_g_s, car.engine.idle_fuel_g_s,
+            p.fuel_g_s,
+            car.engine().idle_fuel_g_s,
             "step {k}: unloaded engine idles"
         );
     }
@@ -85,13 +86,17 @@ fn check_point(car: &Powertrain, p: &OperatingPoint) {
 fn run(name: &str, internal: &[f64]) -> Vec<f64> {
     let car = common::car(name);
     let nedc = common::nedc(&car);
-    let t = Toggles::model("V").unwrap();
+    let layout = car.layout(&Toggles::model("V").unwrap(), GearMode::Cycle);
+    let q = Query {
+        engine_on: Some(true),
+        ..Query::at_soc(car.battery().map_or(0.5, |b| b.soc_initial))
+    };
     internal
         .iter()
         .map(|&ps| {
             let mut ok = 0;
             for k in 0..nedc.n_steps() {
-                if let Ok(p) = car.point(&nedc, k, ps, true, &t) {
+                if let Ok(p) = layout.step(&nedc, k).best(ps, &q) {
                     assert_eq!(p.battery_internal_w, ps);
                     check_point(&car, &p);
                     ok += 1;
@@ -126,20 +131,20 @@ fn wheel_power_follows_the_lumped_inertia_equation() {
     // F = (m + J_tot / r²)·a + ½ρ c_d A v² + m g c_r, J_tot = J_w + J_shaft (i i_fd)² (eq. 2.20–2.33).
     let car = common::car("civic_ima_mt");
     let nedc = common::nedc(&car);
-    let t = Toggles::model("V").unwrap();
-    let b = &car.body;
-    let fd = car.transmission.final_drive_ratio();
+    let layout = car.layout(&Toggles::model("V").unwrap(), GearMode::Cycle);
+    let b = car.body();
+    let fd = car.transmission().final_drive_ratio();
     let mut closed = 0;
     for k in 0..nedc.n_steps() {
         let step = nedc.step(k);
-        let Ok(d) = car.demand(&step, car.engaged(&nedc, k), &t) else {
+        let Ok(d) = layout.step(&nedc, k).view() else {
             continue;
         };
         if d.clutch != ClutchState::Closed {
             continue;
         }
         let i = d.ratio * fd;
-        let j_shaft = car.engine.inertia_kg_m2 + car.motor.as_ref().unwrap().inertia_kg_m2;
+        let j_shaft = car.engine().inertia_kg_m2 + car.motor().unwrap().inertia_kg_m2;
         let m = b.mass_kg + (b.wheel_inertia_kg_m2 + j_shaft * i * i) / b.wheel_radius_m.powi(2);
         let v = step.speed_m_s;
         let f = m * step.accel_m_s2
@@ -161,22 +166,29 @@ fn clutch_is_open_at_standstill_and_slips_at_launch() {
     for name in ["civic_ima_mt", "jazz_1.4_mt"] {
         let car = common::car(name);
         let nedc = common::nedc(&car);
-        let t = Toggles::model("V").unwrap();
+        let layout = car.layout(&Toggles::model("V").unwrap(), GearMode::Cycle);
+        let engage = car
+            .parts()
+            .clutch
+            .as_ref()
+            .unwrap()
+            .engage_wheel_speed_rad_s();
         let (mut slipping, mut launches) = (0, 0);
         for k in 0..nedc.n_steps() {
             let step = nedc.step(k);
-            let d = car.demand(&step, car.engaged(&nedc, k), &t).unwrap();
+            let d = layout.step(&nedc, k).view().unwrap();
             if step.is_standstill() {
                 assert_eq!(d.clutch, ClutchState::Open, "{name} step {k}");
                 assert_eq!(d.wheel_w, 0.0);
-                assert_eq!(d.shaft_speed_rad_s, car.engine.idle_speed_rad_s);
+                assert_eq!(d.shaft_speed_rad_s, car.engine().idle_speed_rad_s);
             }
             if d.clutch == ClutchState::Slipping {
+                let wheel_speed = d.speed_m_s / car.body().wheel_radius_m;
                 assert!(d.clutch_loss_w > 0.0, "{name} step {k}: slip costs");
                 assert!(
-                    d.wheel_speed_rad_s < car.engage_wheel_speed_rad_s
-                        || d.wheel_speed_rad_s * d.ratio * car.transmission.final_drive_ratio()
-                            < car.engine.idle_speed_rad_s
+                    wheel_speed < engage
+                        || wheel_speed * d.ratio * car.transmission().final_drive_ratio()
+                            < car.engine().idle_speed_rad_s
                 );
                 slipping += 1;
             }

@@ -179,10 +179,9 @@ fn assembly_cross_checks_name_the_slot() {
     let mut v = common::json("civic_ima_cvt");
     v["architecture"] = json!({"type": "parallel"});
     assert_eq!(assembly_error(&v).path, "transmission.type");
-    assert_eq!(invalid(&v).path, "transmission.type");
     let mut v = common::json("civic_ima_mt");
     v["architecture"] = json!({"type": "cvt"});
-    assert_eq!(invalid(&v).path, "transmission.type");
+    assert_eq!(assembly_error(&v).path, "transmission.type");
 
     let mut v = common::json("civic_ima_mt");
     v.as_object_mut().unwrap().remove("clutch");
@@ -204,13 +203,16 @@ fn advisor_insight_engine_swaps_into_the_civic() {
     let ws = advisor::values(&fc, "speed_breakpoints");
     let ts = advisor::values(&fc, "torque_breakpoints");
     let fuel = advisor::rows(&fc, "fuel_map");
-    assert_eq!(car.engine.min_speed_rad_s(), ws[0]);
-    assert_eq!(car.engine.fuel_rate_g_s(ws[4], ts[5]).unwrap(), fuel[4][5]);
+    assert_eq!(car.engine().min_speed_rad_s(), ws[0]);
+    assert_eq!(
+        car.engine().fuel_rate_g_s(ws[4], ts[5]).unwrap(),
+        fuel[4][5]
+    );
     // A steady step in a gear whose shaft speed is a map breakpoint: fuel is the map's.
     let t = Toggles::model("V").unwrap();
-    let r = car.gear_ratio(3).unwrap();
-    let fd = car.transmission.final_drive_ratio();
-    let v = ws[4] / (r * fd) * car.body.wheel_radius_m;
+    let r = common::gear_ratio(&car, 3);
+    let fd = car.transmission().final_drive_ratio();
+    let v = ws[4] / (r * fd) * car.body().wheel_radius_m;
     let step = cycles::Step {
         k: 0,
         speed_m_s: v,
@@ -221,10 +223,13 @@ fn advisor_insight_engine_swaps_into_the_civic() {
         gear: Some(3),
         distance_m: v,
     };
-    let d = car.demand(&step, Some((3, r)), &t).unwrap();
-    let p = car.evaluate(&d, 0.0, true, &t).unwrap();
+    let layout = car.layout(&t, drivetrain::GearMode::Cycle);
+    let p = layout.step_of(step, Some(3)).at(0.0, true, 0.5).unwrap();
     approx::assert_relative_eq!(p.engine_speed_rad_s, ws[4], max_relative = 1e-12);
-    let expect = car.engine.fuel_rate_g_s(ws[4], p.engine_torque_nm).unwrap();
+    let expect = car
+        .engine()
+        .fuel_rate_g_s(ws[4], p.engine_torque_nm)
+        .unwrap();
     assert_eq!(p.fuel_g_s, expect);
     assert!(p.engine_torque_nm > ts[0] && p.fuel_g_s > fuel[4][0]);
 }
@@ -234,6 +239,6 @@ fn advisor_insight_motor_swaps_into_the_civic() {
     let mut v = common::json("civic_ima_mt");
     v["motor"] = advisor::motor(&advisor::load("MC_INSIGHT_draft"), 144.0);
     let car = Powertrain::assemble(common::parse(&v)).unwrap_or_else(|e| panic!("{e}"));
-    let m = car.motor.as_ref().unwrap();
+    let m = car.motor().unwrap();
     assert!(m.efficiency(300.0, 20.0).unwrap() > 0.8);
 }

@@ -42,13 +42,17 @@ fn exercise(text: &str) -> &'static str {
         return "refused";
     };
     let cycle = cycles::by_name("ece").unwrap();
-    let Ok(cycle) = car.prepare_cycle(&cycle) else {
+    let layout = car.layout(&Toggles::model("V").unwrap(), drivetrain::GearMode::Cycle);
+    let Ok(cycle) = layout.prepare_cycle(&cycle) else {
         return "cycle";
     };
-    let t = Toggles::model("V").unwrap();
+    let q = drivetrain::Query::at_soc(0.5);
     for k in [0, 15, 20, 30, 60, 100, 117] {
+        let step = layout.step(&cycle, k);
+        let _ = step.view();
         for p in [-3000.0, 0.0, 2000.0] {
-            let _ = car.point(&cycle, k, p, true, &t);
+            let _ = step.best(p, &q);
+            let _ = step.at(p, true, 0.5);
         }
     }
     "assembled"

@@ -89,7 +89,7 @@ fn civic_ima_traction_energy_matches_the_thesis() {
     assert!(r.traction_energy_kj.positive < r.drive_energy_kj.positive);
     assert_relative_eq!(
         r.drive_energy_kj.negative,
-        car.body.ber_fraction * r.traction_energy_kj.negative,
+        car.body().ber_fraction * r.traction_energy_kj.negative,
         max_relative = 1e-12
     );
 }

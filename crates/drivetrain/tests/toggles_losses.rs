@@ -43,16 +43,20 @@ fn motor_efficiency() {
     same_demands(&a, &b, &[]);
     let off_pts = points(&b);
     assert!(off_pts.len() > 1000);
-    for p in off_pts.iter().filter(|p| p.motor_speed_rad_s > 0.0) {
+    for p in off_pts.iter().filter(|p| p.motor().speed_rad_s > 0.0) {
         assert_relative_eq!(
-            p.motor_electrical_w,
-            p.motor_w,
+            p.motor().electrical_w,
+            p.motor().mech_w,
             max_relative = 1e-12,
             epsilon = 1e-9
         );
     }
-    for p in points(&a).iter().filter(|p| p.motor_torque_nm != 0.0) {
-        assert!(p.motor_electrical_w > p.motor_w, "step {}: losses", p.k);
+    for p in points(&a).iter().filter(|p| p.motor().torque_nm != 0.0) {
+        assert!(
+            p.motor().electrical_w > p.motor().mech_w,
+            "step {}: losses",
+            p.k
+        );
     }
 }
 
@@ -69,11 +73,7 @@ fn engine_drag() {
     let mut braking_with_drag = 0;
     for ((don, _), (doff, _)) in a.iter().zip(&b) {
         assert_eq!(doff.drag_w, 0.0, "step {}", doff.k);
-        assert_relative_eq!(
-            don.shaft_demand_w,
-            doff.shaft_demand_w + don.drag_w,
-            max_relative = 1e-12
-        );
+        assert_relative_eq!(don.drive_w, doff.drive_w + don.drag_w, max_relative = 1e-12);
         if don.braking && don.drag_w > 0.0 {
             braking_with_drag += 1;
         }
@@ -91,7 +91,7 @@ fn auxiliaries() {
             ..v()
         };
         let (a, b) = (run(&car, &v(), 0.0), run(&car, &off, 0.0));
-        let aux = car.body.aux_power_w;
+        let aux = car.body().aux_power_w;
         assert!(aux > 0.0);
         for ((don, pon), (doff, poff)) in a.iter().zip(&b) {
             assert_eq!((doff.aux_electric_w, doff.aux_shaft_w), (0.0, 0.0));
@@ -128,12 +128,20 @@ fn constant_eta_s() {
     for ps in [-3000.0, 2000.0] {
         let pts = points(&run(&car, &t, ps));
         assert!(pts.len() > 1000);
-        for p in pts.iter().filter(|p| p.motor_speed_rad_s > 0.0) {
+        for p in pts.iter().filter(|p| p.motor().speed_rad_s > 0.0) {
             assert_eq!(p.battery_terminal_w, p.battery_internal_w);
-            if p.motor_electrical_w > 0.0 {
-                assert_relative_eq!(p.motor_w, eta * p.motor_electrical_w, max_relative = 1e-12);
+            if p.motor().electrical_w > 0.0 {
+                assert_relative_eq!(
+                    p.motor().mech_w,
+                    eta * p.motor().electrical_w,
+                    max_relative = 1e-12
+                );
             } else {
-                assert_relative_eq!(p.motor_electrical_w, eta * p.motor_w, max_relative = 1e-12);
+                assert_relative_eq!(
+                    p.motor().electrical_w,
+                    eta * p.motor().mech_w,
+                    max_relative = 1e-12
+                );
             }
         }
     }

@@ -4,7 +4,7 @@ mod common;
 
 use approx::assert_relative_eq;
 use common::toggled::{points, run, same_demands, v};
-use drivetrain::{Infeasible, Mode, Toggles, UnloadedEngine};
+use drivetrain::{GearMode, Infeasible, Mode, Toggles, UnloadedEngine};
 use std::collections::BTreeSet;
 
 /// Field names in which two toggle sets differ.
@@ -69,8 +69,8 @@ fn ber() {
     let car = common::car("civic_ima_mt");
     let off = Toggles { ber: false, ..v() };
     let (a, b) = (run(&car, &v(), 0.0), run(&car, &off, 0.0));
-    assert!(b.iter().all(|(d, _)| d.shaft_demand_w >= 0.0));
-    assert!(a.iter().any(|(d, _)| d.shaft_demand_w < -1000.0));
+    assert!(b.iter().all(|(d, _)| d.drive_w >= 0.0));
+    assert!(a.iter().any(|(d, _)| d.drive_w < -1000.0));
     // Without BER the whole braking power goes to the friction brakes.
     for ((don, _), (doff, _)) in a.iter().zip(&b) {
         assert_eq!(don.wheel_w, doff.wheel_w);
@@ -78,7 +78,7 @@ fn ber() {
             assert_relative_eq!(doff.wheel_brake_w, -doff.wheel_w, max_relative = 1e-12);
             assert_relative_eq!(
                 don.wheel_brake_w,
-                -don.wheel_w * (1.0 - car.body.ber_fraction),
+                -don.wheel_w * (1.0 - car.body().ber_fraction),
                 max_relative = 1e-9
             );
         }
@@ -128,7 +128,7 @@ fn charging() {
 #[test]
 fn idle_stop() {
     let car = common::car("civic_ima_mt");
-    let batt = car.battery.as_ref().unwrap();
+    let batt = car.battery().unwrap();
     let nedc = common::nedc(&car);
     let off = Toggles {
         idle_stop: false,
@@ -136,21 +136,23 @@ fn idle_stop() {
     };
     // With the engine off the battery alone feeds the auxiliaries.
     let ps = batt
-        .internal_from_terminal(-car.body.aux_power_w, batt.soc_initial)
+        .internal_from_terminal(-car.body().aux_power_w, batt.soc_initial)
         .unwrap();
+    let (lv, loff) = (
+        car.layout(&v(), GearMode::Cycle),
+        car.layout(&off, GearMode::Cycle),
+    );
+    let soc = batt.soc_initial;
     let mut stops = 0;
     for k in (0..nedc.n_steps()).filter(|k| nedc.step(*k).is_standstill()) {
-        let d = car
-            .demand(&nedc.step(k), car.engaged(&nedc, k), &v())
-            .unwrap();
         assert!(matches!(
-            car.evaluate(&d, ps, false, &off),
+            loff.step(&nedc, k).at(ps, false, soc),
             Err(Infeasible::EngineOffNotAllowed { .. })
         ));
-        let p = car.evaluate(&d, ps, false, &v()).unwrap();
+        let p = lv.step(&nedc, k).at(ps, false, soc).unwrap();
         assert_eq!((p.mode, p.fuel_g_s, p.engine_on), (Mode::IS, 0.0, false));
         assert!(
-            car.evaluate(&d, 0.0, false, &v()).is_err(),
+            lv.step(&nedc, k).at(0.0, false, soc).is_err(),
             "aux needs the battery"
         );
         stops += 1;
@@ -170,32 +172,39 @@ fn engine_off_unloaded_and_unloaded_engine_fuel() {
         unloaded_engine: UnloadedEngine::MapAtZeroTorque,
         ..v()
     };
+    let soc = car.battery().unwrap().soc_initial;
+    let (lv, lon, lmap) = (
+        car.layout(&v(), GearMode::Cycle),
+        car.layout(&on, GearMode::Cycle),
+        car.layout(&map_fuel, GearMode::Cycle),
+    );
     let (mut off_ok, mut idling) = (0, 0);
     for k in 0..nedc.n_steps() {
         let step = nedc.step(k);
         if step.is_standstill() {
             continue;
         }
-        let d = car.demand(&step, car.engaged(&nedc, k), &v()).unwrap();
+        let sv = lv.step(&nedc, k);
+        let d = sv.view().unwrap();
         assert!(matches!(
-            car.evaluate(&d, 0.0, false, &v()),
+            sv.at(0.0, false, soc),
             Err(Infeasible::EngineOffNotAllowed { .. })
         ));
         if d.braking {
-            if let Ok(p) = car.evaluate(&d, 0.0, false, &on) {
+            if let Ok(p) = lon.step(&nedc, k).at(0.0, false, soc) {
                 assert_eq!(p.fuel_g_s, 0.0);
                 off_ok += 1;
             }
         }
         if let (Ok(p), Ok(q)) = (
-            car.evaluate(&d, 0.0, true, &v()),
-            car.evaluate(&d, 0.0, true, &map_fuel),
+            sv.at(0.0, true, soc),
+            lmap.step(&nedc, k).at(0.0, true, soc),
         ) {
             if p.engine_w == 0.0 {
-                assert_eq!(p.fuel_g_s, car.engine.idle_fuel_g_s);
+                assert_eq!(p.fuel_g_s, car.engine().idle_fuel_g_s);
                 let w = d.shaft_speed_rad_s;
-                assert_eq!(q.fuel_g_s, car.engine.fuel_rate_g_s(w, 0.0).unwrap());
-                if w > 1.5 * car.engine.idle_speed_rad_s {
+                assert_eq!(q.fuel_g_s, car.engine().fuel_rate_g_s(w, 0.0).unwrap());
+                if w > 1.5 * car.engine().idle_speed_rad_s {
                     assert!(q.fuel_g_s > p.fuel_g_s, "step {k}: more fuel at speed");
                 }
                 idling += 1;

@@ -1,20 +1,10 @@
 //! Building the cost matrix C(k, j) and the DP grid from a vehicle, a cycle and a model.
 
-use components::{EngineLimit, Ratios};
 use cycles::Cycle;
-use drivetrain::{Infeasible, OperatingPoint, Powertrain, SpeedPolicy, StepError, Toggles};
+use drivetrain::{no_control, Layout, Powertrain, Query, StepError, StepModel, Toggles};
 use rayon::prelude::*;
 
-/// How the gear is chosen at each step.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-#[non_exhaustive]
-pub enum GearMode {
-    /// The cycle's prescribed gear (or the default schedule), one lower where the engine
-    /// cannot deliver in it (the thesis's setting).
-    Cycle,
-    /// For each step and control, the lowest-fuel feasible gear (no shift cost).
-    Optimal,
-}
+pub use drivetrain::GearMode;
 
 /// What to build.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -39,7 +29,6 @@ impl Default for Spec {
 
 /// Why a problem cannot be built.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
-#[non_exhaustive]
 pub enum ProblemError {
     /// The vehicle has no battery to optimise.
     #[error("{0} has no motor and battery: there is nothing to optimise (use `simulate`)")]
@@ -97,163 +86,27 @@ pub struct EmsProblem {
     pub cycle: Cycle,
 }
 
-fn candidates(car: &Powertrain, cycle: &Cycle, k: usize, mode: GearMode) -> Vec<Option<(u8, f64)>> {
-    if car.policy != SpeedPolicy::Gear {
-        return vec![None];
+/// The query for one cost: the battery at `soc`, at most one grid step thrown away.
+pub(crate) fn query(spec: &Spec, soc: f64, relaxed: bool) -> Query {
+    Query {
+        relaxed,
+        max_waste_w: spec.grid_j * (1.0 + 1e-9),
+        ..Query::at_soc(soc)
     }
-    let step = cycle.step(k);
-    let prescribed = car.engaged(cycle, k);
-    match (mode, &car.ratios, prescribed) {
-        (GearMode::Optimal, Ratios::Discrete(r), Some(_)) if !step.is_standstill() => (1..=r.len())
-            .filter_map(|g| u8::try_from(g).ok())
-            .map(|g| car.gear_ratio(g).map(|x| (g, x)))
-            .collect(),
-        (_, _, Some((g, _))) => (1..=g)
-            .rev()
-            .map(|h| car.gear_ratio(h).map(|x| (h, x)))
-            .collect(),
-        _ => vec![prescribed],
-    }
-}
-
-/// The demands of one step, one per candidate gear, computed once for all controls.
-pub(crate) type StepDemands = Vec<Result<drivetrain::Demand, StepError>>;
-
-pub(crate) fn step_demands(car: &Powertrain, cycle: &Cycle, k: usize, spec: &Spec) -> StepDemands {
-    if car.policy != SpeedPolicy::Gear {
-        return Vec::new();
-    }
-    let step = cycle.step(k);
-    candidates(car, cycle, k, spec.gear)
-        .into_iter()
-        .map(|e| car.demand(&step, e, &spec.toggles))
-        .collect()
-}
-
-/// How one control is evaluated: whether any downshift is allowed and the battery's SOC
-/// (`None`: its initial SOC, as the thesis's DP).
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub(crate) struct Pass {
-    /// Lower gears for any infeasibility, not only past full load.
-    pub downshift_any: bool,
-    /// Battery SOC.
-    pub soc: Option<f64>,
-}
-
-/// The cheapest feasible point for one step and control over engine states and gears, or the
-/// reason the most natural one (prescribed gear, engine on) fails. With prescribed gears a
-/// lower gear is tried where the engine is past full load, or, with `downshift_any`, where the
-/// prescribed gear cannot take this control at all (used only for steps that no control can
-/// drive in the prescribed gear, as a driver shifts down when the car cannot follow).
-pub(crate) fn best_point(
-    car: &Powertrain,
-    cycle: &Cycle,
-    k: usize,
-    demands: &StepDemands,
-    p_s: f64,
-    spec: &Spec,
-    pass: Pass,
-) -> Result<OperatingPoint, Result<Infeasible, StepError>> {
-    let Pass { downshift_any, soc } = pass;
-    let t = &spec.toggles;
-    let waste_max = spec.grid_j * (1.0 + 1e-9);
-    let standstill = cycle.step(k).is_standstill();
-    let off_allowed = if standstill {
-        t.idle_stop
-    } else {
-        t.engine_off_unloaded
-    };
-    let mut best: Option<OperatingPoint> = None;
-    let mut first_err: Option<Result<Infeasible, StepError>> = None;
-    let mut consider = |res: Result<OperatingPoint, Result<Infeasible, StepError>>,
-                        best: &mut Option<OperatingPoint>|
-     -> bool {
-        match res {
-            Ok(p) => {
-                // Rounding to the grid may leave a surplus while driving or standing: at
-                // most one grid step may be thrown away, never more.
-                let waste = p.unused_electrical_w
-                    + if p.wheel_w >= 0.0 {
-                        p.friction_brake_w
-                    } else {
-                        0.0
-                    };
-                if waste > waste_max {
-                    return false;
-                }
-                if best.is_none_or(|b| p.fuel_g_s < b.fuel_g_s) {
-                    *best = Some(p);
-                }
-                true
-            }
-            Err(e) => {
-                if first_err.is_none() {
-                    first_err = Some(e);
-                }
-                false
-            }
-        }
-    };
-    if car.policy != SpeedPolicy::Gear {
-        for engine_on in [true, false] {
-            if !engine_on && !off_allowed {
-                continue;
-            }
-            let res = car.point(cycle, k, p_s, engine_on, t).map_err(|e| match e {
-                drivetrain::PointError::Step(s) => Err(s),
-                drivetrain::PointError::Point(p) => Ok(p),
-                _ => Err(StepError::NoGear { k }),
-            });
-            consider(res, &mut best);
-        }
-        return best.ok_or(first_err.unwrap_or(Err(StepError::NoGear { k })));
-    }
-    let n = demands.len();
-    for (gi, d) in demands.iter().enumerate() {
-        let mut gear_ok = false;
-        let mut wot = false;
-        for engine_on in [true, false] {
-            if !engine_on && !off_allowed {
-                continue;
-            }
-            let res = match d {
-                Ok(d) => match soc {
-                    Some(soc) => car.evaluate_at_soc(d, p_s, engine_on, t, soc).map_err(Ok),
-                    None => car.evaluate(d, p_s, engine_on, t).map_err(Ok),
-                },
-                Err(e) => Err(Err(e.clone())),
-            };
-            wot |= matches!(
-                res,
-                Err(Ok(Infeasible::Engine {
-                    limit: EngineLimit::AboveWot { .. },
-                    ..
-                }))
-            );
-            gear_ok |= consider(res, &mut best);
-        }
-        // With the prescribed gear, lower gears are only a fallback when the engine cannot
-        // deliver in it; with optimal gears every gear competes.
-        if spec.gear == GearMode::Cycle && (gear_ok || !(wot || downshift_any)) && gi + 1 < n {
-            break;
-        }
-    }
-    best.ok_or(first_err.unwrap_or(Err(StepError::NoGear { k })))
 }
 
 /// One row of the cost matrix with its choices, or why the step cannot be driven.
 type RowResult = Result<(Vec<f64>, Vec<Choice>), StepError>;
 
-/// The costs of every control at step `k` (the battery at `soc`, or at its initial SOC): the
-/// prescribed gear first, lower gears for every control if none can drive the step in it.
+/// The costs of every control at one step (the battery at `soc`): as the model chooses
+/// first; where that leaves every control infeasible, with the alternatives a driver takes
+/// when the car cannot follow otherwise (lower gears for any limit).
 pub(crate) fn cost_row(
-    car: &Powertrain,
-    cycle: &Cycle,
-    k: usize,
-    u_steps: &[i64],
+    step: &dyn StepModel,
     controls_w: &[f64],
+    u_steps: &[i64],
     spec: &Spec,
-    soc: Option<f64>,
+    soc: f64,
 ) -> RowResult {
     let n_u = controls_w.len();
     let mut costs = vec![f64::INFINITY; n_u];
@@ -264,20 +117,12 @@ pub(crate) fn cost_row(
         };
         n_u
     ];
-    let mut reason: Option<Result<Infeasible, StepError>> = None;
+    let mut reason = None;
     let zero = u_steps.iter().position(|u| *u == 0).unwrap_or(0);
-    let demands = step_demands(car, cycle, k, spec);
-    for downshift_any in [false, true] {
+    for relaxed in [false, true] {
+        let q = query(spec, soc, relaxed);
         for j in 0..n_u {
-            match best_point(
-                car,
-                cycle,
-                k,
-                &demands,
-                controls_w[j],
-                spec,
-                Pass { downshift_any, soc },
-            ) {
+            match step.best(controls_w[j], &q) {
                 Ok(p) => {
                     costs[j] = p.fuel_g_s;
                     choice[j] = Choice {
@@ -286,7 +131,7 @@ pub(crate) fn cost_row(
                     };
                 }
                 Err(e) => {
-                    if !downshift_any && (j == zero || reason.is_none()) {
+                    if !relaxed && (j == zero || reason.is_none()) {
                         reason = Some(e);
                     }
                 }
@@ -297,27 +142,41 @@ pub(crate) fn cost_row(
         }
     }
     if costs.iter().all(|c| c.is_infinite()) {
-        let step = cycle.step(k);
-        let d = car.demand(&step, car.engaged(cycle, k), &spec.toggles);
-        return Err(match reason {
-            Some(Err(s)) => s,
-            Some(Ok(reason)) => StepError::NoFeasibleControl {
-                k,
-                demand_w: d.as_ref().map_or(0.0, |d| d.shaft_demand_w),
-                speed_rad_s: d.as_ref().map_or(0.0, |d| d.shaft_speed_rad_s),
-                reason,
-            },
-            None => StepError::NoGear { k },
-        });
+        let reason = reason.unwrap_or(drivetrain::Infeasible::NoGear { k: step.k() });
+        return Err(no_control(step, reason));
     }
     Ok((costs, choice))
+}
+
+/// The cost rows of every step of a prepared cycle, the battery at `soc`, in parallel; each
+/// depends only on its step, so the matrix is the same whatever the thread count.
+pub(crate) fn cost_rows(
+    layout: &dyn Layout,
+    cycle: &Cycle,
+    controls_w: &[f64],
+    u_steps: &[i64],
+    spec: &Spec,
+    soc: f64,
+) -> Vec<RowResult> {
+    (0..cycle.n_steps())
+        .into_par_iter()
+        .map(|k| {
+            cost_row(
+                layout.step(cycle, k).as_ref(),
+                controls_w,
+                u_steps,
+                spec,
+                soc,
+            )
+        })
+        .collect()
 }
 
 /// Builds grid and costs. Rows are computed in parallel; each depends only on its step, so
 /// the matrix is the same whatever the thread count.
 pub fn build(car: &Powertrain, cycle: &Cycle, spec: &Spec) -> Result<EmsProblem, ProblemError> {
-    let Some(batt) = car.battery.as_ref().filter(|_| car.is_hybrid()) else {
-        return Err(ProblemError::NotHybrid(car.name.clone()));
+    let Some(batt) = car.battery().filter(|_| car.is_hybrid()) else {
+        return Err(ProblemError::NotHybrid(car.name().to_string()));
     };
     let t = &spec.toggles;
     if !(spec.grid_j.is_finite() && spec.grid_j >= 1.0 && spec.grid_j <= 100_000.0) {
@@ -336,7 +195,8 @@ pub fn build(car: &Powertrain, cycle: &Cycle, spec: &Spec) -> Result<EmsProblem,
             });
         }
     }
-    let cycle = car
+    let layout = car.layout(t, spec.gear);
+    let cycle = layout
         .prepare_cycle(cycle)
         .map_err(|e| ProblemError::Cycle(e.to_string()))?;
     let e_cap = batt.energy_capacity_j;
@@ -352,22 +212,23 @@ pub fn build(car: &Powertrain, cycle: &Cycle, spec: &Spec) -> Result<EmsProblem,
     let n_states = n_cells as usize + 1;
     let x0 = ((batt.soc_initial - batt.soc_min) * e_cap / spec.grid_j).round() as usize;
     // Control range from the battery's terminal limits (thesis Appendix H.1).
-    let (p_lo, p_hi) = if t.battery_efficiency && t.constant_eta_s.is_none() {
-        batt.internal_range_w(batt.soc_initial)
-            .map_err(|e| ProblemError::Cycle(e.to_string()))?
-    } else {
-        (-batt.max_discharge_power_w, batt.max_charge_power_w)
-    };
+    let (p_lo, p_hi) = layout
+        .internal_range_w(batt.soc_initial)
+        .map_err(|e| ProblemError::Cycle(e.to_string()))?;
     let u_lo = (p_lo / spec.grid_j).floor() as i64;
     let u_hi = (p_hi / spec.grid_j).ceil() as i64;
     let u_steps: Vec<i64> = (u_lo..=u_hi).collect();
     let controls_w: Vec<f64> = u_steps.iter().map(|u| *u as f64 * spec.grid_j).collect();
     let n_u = u_steps.len();
     let n_t = cycle.n_steps();
-    let rows: Vec<RowResult> = (0..n_t)
-        .into_par_iter()
-        .map(|k| cost_row(car, &cycle, k, &u_steps, &controls_w, spec, None))
-        .collect();
+    let rows = cost_rows(
+        layout.as_ref(),
+        &cycle,
+        &controls_w,
+        &u_steps,
+        spec,
+        batt.soc_initial,
+    );
     let mut data = Vec::with_capacity(n_t * n_u);
     let mut choices = Vec::with_capacity(n_t * n_u);
     for row in rows {

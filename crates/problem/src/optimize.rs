@@ -1,8 +1,8 @@
 //! Solving the problem and turning the optimal controls back into operating points.
 
-use crate::build::{best_point, build, step_demands, EmsProblem, Pass, ProblemError, Spec};
+use crate::build::{build, query, EmsProblem, ProblemError, Spec};
 use cycles::Cycle;
-use drivetrain::{summarize, OperatingPoint, Powertrain, SimResult};
+use drivetrain::{summarize, Layout, OperatingPoint, Powertrain, SimResult};
 use serde::Serialize;
 use std::time::Instant;
 
@@ -73,7 +73,6 @@ pub struct Run {
 
 /// Why an optimisation failed.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
-#[non_exhaustive]
 pub enum OptimizeError {
     /// Building the problem failed.
     #[error(transparent)]
@@ -98,30 +97,18 @@ pub enum OptimizeError {
 }
 
 /// The operating point behind control power `p_s` at step `k`, found the way the cost row
-/// was: the prescribed gear first, any downshift if the step needed it; the battery at `soc`
-/// (`None`: its initial SOC).
+/// was: as the model chooses, relaxed if the step needed it; the battery at `soc`.
 pub(crate) fn point_on_path(
-    car: &Powertrain,
+    layout: &dyn Layout,
     cycle: &Cycle,
     k: usize,
     p_s: f64,
     spec: &Spec,
-    soc: Option<f64>,
+    soc: f64,
 ) -> Result<OperatingPoint, OptimizeError> {
-    let demands = step_demands(car, cycle, k, spec);
-    let at = |downshift_any| {
-        best_point(
-            car,
-            cycle,
-            k,
-            &demands,
-            p_s,
-            spec,
-            Pass { downshift_any, soc },
-        )
-    };
-    at(false)
-        .or_else(|_| at(true))
+    let step = layout.step(cycle, k);
+    step.best(p_s, &query(spec, soc, false))
+        .or_else(|_| step.best(p_s, &query(spec, soc, true)))
         .map_err(|_| OptimizeError::Reconstruct {
             cycle: cycle.name.clone(),
             k,
@@ -135,15 +122,17 @@ pub fn reconstruct(
     sol: &dp::Solution,
     spec: &Spec,
 ) -> Result<Vec<OperatingPoint>, OptimizeError> {
+    let layout = car.layout(&spec.toggles, spec.gear);
+    let soc = car.battery().map_or(0.5, |b| b.soc_initial);
     (0..problem.cycle.n_steps())
         .map(|k| {
             point_on_path(
-                car,
+                layout.as_ref(),
                 &problem.cycle,
                 k,
                 problem.controls_w[sol.controls[k]],
                 spec,
-                None,
+                soc,
             )
         })
         .collect()
@@ -217,13 +206,15 @@ pub(crate) fn finish(
             eb += e;
             nb += 1;
         }
-        if p.motor_w.abs() > drivetrain::MODE_ZERO_W {
-            em += p.motor_efficiency;
-            nm += 1;
+        for m in p.machines.as_slice() {
+            if m.mech_w.abs() > drivetrain::MODE_ZERO_W {
+                em += m.efficiency;
+                nm += 1;
+            }
         }
     }
     let result = DpResult {
-        vehicle: car.name.clone(),
+        vehicle: car.name().to_string(),
         cycle: problem.cycle.name.clone(),
         model: model.to_string(),
         fuel_g: solution.total_cost,

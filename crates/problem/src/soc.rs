@@ -2,11 +2,10 @@
 //! SOC 0.5 throughout, §2.4.3). Costs are computed at a few SOC nodes and interpolated
 //! linearly per state, and the generic solver's state-dependent path solves it.
 
-use crate::build::{build, cost_row, EmsProblem, ProblemError, Spec};
+use crate::build::{build, cost_rows, EmsProblem, ProblemError, Spec};
 use crate::optimize::{finish, point_on_path, OptimizeError, Run};
 use cycles::Cycle;
-use drivetrain::{Powertrain, SpeedPolicy};
-use rayon::prelude::*;
+use drivetrain::Powertrain;
 use std::time::Instant;
 
 /// Costs at SOC nodes, interpolated linearly in SOC for each state; +∞ where either
@@ -49,8 +48,8 @@ impl dp::StateCost for SocDependentCost {
 }
 
 /// The DP optimum with the battery's V_oc(SOC) and R(SOC) at the state's own SOC, costs
-/// tabulated at `n_nodes` SOCs across the window. Stepped gearboxes only. The reported fuel
-/// is that of the reconstructed path evaluated at each step's exact SOC.
+/// tabulated at `n_nodes` SOCs across the window. The reported fuel is that of the
+/// reconstructed path evaluated at each step's exact SOC.
 pub fn optimize_soc_dependent(
     car: &Powertrain,
     cycle: &Cycle,
@@ -58,14 +57,6 @@ pub fn optimize_soc_dependent(
     n_nodes: usize,
     model: &str,
 ) -> Result<Run, OptimizeError> {
-    if car.policy != SpeedPolicy::Gear {
-        return Err(ProblemError::Setting {
-            field: "soc_dependent",
-            rule: "is implemented for the parallel layout only",
-            value: 0.0,
-        }
-        .into());
-    }
     if !(2..=50).contains(&n_nodes) {
         return Err(ProblemError::Setting {
             field: "n_nodes",
@@ -77,9 +68,9 @@ pub fn optimize_soc_dependent(
     let t0 = Instant::now();
     let problem: EmsProblem = build(car, cycle, spec)?;
     let batt = car
-        .battery
-        .as_ref()
-        .ok_or_else(|| ProblemError::NotHybrid(car.name.clone()))?;
+        .battery()
+        .ok_or_else(|| ProblemError::NotHybrid(car.name().to_string()))?;
+    let layout = car.layout(&spec.toggles, spec.gear);
     let nodes_soc: Vec<f64> = (0..n_nodes)
         .map(|i| batt.soc_min + (batt.soc_max - batt.soc_min) * i as f64 / (n_nodes - 1) as f64)
         .collect();
@@ -87,20 +78,17 @@ pub fn optimize_soc_dependent(
     let n_u = problem.controls_w.len();
     let mut tables = Vec::with_capacity(n_nodes);
     for soc in &nodes_soc {
-        let rows: Vec<Vec<f64>> = (0..n_t)
-            .into_par_iter()
-            .map(|k| {
-                cost_row(
-                    car,
-                    &problem.cycle,
-                    k,
-                    &problem.grid.u_steps,
-                    &problem.controls_w,
-                    spec,
-                    Some(*soc),
-                )
-                .map_or_else(|_| vec![f64::INFINITY; n_u], |(c, _)| c)
-            })
+        let rows = cost_rows(
+            layout.as_ref(),
+            &problem.cycle,
+            &problem.controls_w,
+            &problem.grid.u_steps,
+            spec,
+            *soc,
+        );
+        let rows: Vec<Vec<f64>> = rows
+            .into_iter()
+            .map(|r| r.map_or_else(|_| vec![f64::INFINITY; n_u], |(c, _)| c))
             .collect();
         tables.push(rows.concat());
     }
@@ -126,7 +114,7 @@ pub fn optimize_soc_dependent(
         .map(|k| {
             let soc = cost.soc(solution.states[k]);
             let p_s = problem.controls_w[solution.controls[k]];
-            point_on_path(car, &problem.cycle, k, p_s, spec, Some(soc))
+            point_on_path(layout.as_ref(), &problem.cycle, k, p_s, spec, soc)
         })
         .collect::<Result<_, _>>()?;
     // Report the path's fuel at its exact SOCs rather than the interpolated total.

@@ -4,7 +4,7 @@
 //! and the parts of the preparation: the drivetrain's per-step demands and the charging
 //! optimum.
 
-use drivetrain::{Powertrain, Toggles, VehicleFile};
+use drivetrain::{GearMode, Powertrain, Toggles, VehicleFile};
 use std::time::Instant;
 
 fn median(mut v: Vec<f64>) -> f64 {
@@ -17,7 +17,8 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let nedc = cycles::by_name("nedc")?;
     let t = Toggles::model("V").ok_or("model V")?;
     let opts = rules::SimOptions::default();
-    let prep = rules::Prepared::new(&car, &nedc, &t, &opts)?;
+    let layout = car.layout(&t, GearMode::Cycle);
+    let prep = rules::Prepared::new(&car, layout.as_ref(), &nedc, &opts)?;
     let mut ps = rules::PowerSplit::default();
     let mut times = Vec::with_capacity(1000);
     let mut fuel = 0.0;
@@ -48,10 +49,13 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let t0 = Instant::now();
     for _ in 0..100 {
         for k in 0..c.n_steps() {
-            std::hint::black_box(car.demand(&c.step(k), car.engaged(&c, k), &t)?);
+            std::hint::black_box(layout.step(&c, k).view()?);
         }
     }
-    println!("demands: {:.3} ms", t0.elapsed().as_secs_f64() * 10.0);
+    println!(
+        "step models and views: {:.3} ms",
+        t0.elapsed().as_secs_f64() * 10.0
+    );
     let t0 = Instant::now();
     for _ in 0..100 {
         std::hint::black_box(car.prepare_cycle(&nedc)?);

@@ -1,6 +1,6 @@
 //! What a controller sees at a step ([`Context`]) and what it answers ([`Decision`]).
 
-use drivetrain::{ClutchState, Demand, Mode, Powertrain, Toggles};
+use drivetrain::{ClutchState, Mode, StepView};
 use serde::Serialize;
 
 /// One step as a controller sees it: the demand of the prescribed gear, the battery's state
@@ -127,98 +127,33 @@ impl Decision {
 }
 
 impl Context {
-    /// The context of a step: `d` is the prescribed gear's demand, `soc` the battery now.
-    pub fn new(car: &Powertrain, d: &Demand, t: &Toggles, soc: f64) -> Self {
-        Self::with_range(car, d, t, soc, motor_range_w(car, d, t))
-    }
-
-    /// As [`Context::new`] with the motor range already known (it does not depend on SOC).
-    pub(crate) fn with_range(
-        car: &Powertrain,
-        d: &Demand,
-        t: &Toggles,
-        soc: f64,
-        (motor_min_w, motor_max_w): (f64, f64),
-    ) -> Self {
-        let (soc_min, soc_max) = car
-            .battery
-            .as_ref()
-            .map_or((0.0, 1.0), |b| (b.soc_min, b.soc_max));
-        let w = d.shaft_speed_rad_s;
-        let torque_nm = if d.clutch != ClutchState::Open && w > 0.0 {
-            d.shaft_demand_w / w
+    /// The context of a step from what its layout shows a controller, the battery at `soc`
+    /// in its window `(soc_min, soc_max)`.
+    pub fn new(view: &StepView, soc: f64, (soc_min, soc_max): (f64, f64)) -> Self {
+        let w = view.shaft_speed_rad_s;
+        let torque_nm = if view.clutch != ClutchState::Open && w > 0.0 {
+            view.drive_w / w
         } else {
             0.0
         };
         Self {
-            k: d.k,
-            drive_w: d.shaft_demand_w,
-            wheel_w: d.wheel_w,
+            k: view.k,
+            drive_w: view.drive_w,
+            wheel_w: view.wheel_w,
             torque_nm,
-            speed_m_s: d.speed_m_s,
+            speed_m_s: view.speed_m_s,
             shaft_speed_rad_s: w,
-            gear: d.gear,
-            clutch: d.clutch,
-            standstill: d.standstill,
-            braking: d.braking,
+            gear: view.gear,
+            clutch: view.clutch,
+            standstill: view.standstill,
+            braking: view.braking,
             soc,
             soc_min,
             soc_max,
-            motor_min_w,
-            motor_max_w,
-            drag_w: d.drag_w,
-            engine_off_allowed: if d.standstill {
-                t.idle_stop
-            } else {
-                t.engine_off_unloaded
-            },
+            motor_min_w: view.machine_min_w,
+            motor_max_w: view.machine_max_w,
+            drag_w: view.drag_w,
+            engine_off_allowed: view.engine_off_allowed,
         }
     }
-}
-
-/// The motor's mechanical power range at the step's shaft speed (engine running), within
-/// the torque and power curves and the battery's terminal limits (auxiliaries included).
-pub(crate) fn motor_range_w(car: &Powertrain, d: &Demand, t: &Toggles) -> (f64, f64) {
-    let (Some(motor), Some(batt)) = (&car.motor, &car.battery) else {
-        return (0.0, 0.0);
-    };
-    let w = d.shaft_speed_rad_s;
-    let Ok((t_lo, t_hi)) = motor.torque_range_nm(w) else {
-        return (0.0, 0.0);
-    };
-    if w <= 0.0 {
-        return (0.0, 0.0);
-    }
-    // Electrical power the battery terminals allow the motor: terminal = −el − aux.
-    let el_max = batt.max_discharge_power_w - d.aux_electric_w;
-    let el_min = -batt.max_charge_power_w - d.aux_electric_w;
-    let (mut lo, mut hi) = (t_lo, t_hi);
-    if let Some(eta) = t.constant_eta_s {
-        // el = mech / η motoring, mech · η generating.
-        if eta > 0.0 {
-            hi = hi.min(el_max.max(0.0) * eta / w);
-            lo = lo.max(el_min.min(0.0) / eta / w);
-        } else {
-            return (0.0, 0.0);
-        }
-    } else if let Some(at) = &d.motor_at {
-        if at.electrical_w(hi) > el_max {
-            hi = at
-                .torque_for_electrical(el_max)
-                .unwrap_or(0.0)
-                .clamp(0.0, hi);
-        }
-        if at.electrical_w(lo) < el_min {
-            lo = at
-                .torque_for_electrical(el_min)
-                .unwrap_or(0.0)
-                .clamp(lo, 0.0);
-        }
-    } else {
-        hi = hi.min(el_max.max(0.0) / w);
-        lo = lo.max(el_min.min(0.0) / w);
-    }
-    // A hair inside the limits, so the clamped decision never trips a tolerance.
-    let shrink = 1.0 - 1e-9;
-    (lo.min(0.0) * w * shrink, hi.max(0.0) * w * shrink)
 }

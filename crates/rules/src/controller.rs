@@ -3,6 +3,7 @@
 
 use crate::context::{Context, Decision};
 use crate::error::RulesError;
+use drivetrain::StepModel;
 
 /// A rule-based energy-management controller.
 ///
@@ -15,11 +16,14 @@ use crate::error::RulesError;
 /// ```
 ///
 /// `decide` takes `&mut self` so a controller may keep state from step to step (the
-/// charge-sustaining hysteresis, thesis §6.1.2); `reset` clears it before a run.
+/// charge-sustaining hysteresis, thesis §6.1.2); `reset` clears it before a run. Besides the
+/// [`Context`] it gets the step itself, through which it may evaluate candidate controls
+/// ([`StepModel::at`], [`StepModel::internal_for_machine`]) as an equivalent-consumption
+/// controller does.
 #[typetag::serde(tag = "type")]
 pub trait Controller: Send + Sync + std::fmt::Debug {
     /// The decision for one step.
-    fn decide(&mut self, ctx: &Context) -> Decision;
+    fn decide(&mut self, ctx: &Context, step: &dyn StepModel) -> Decision;
     /// Forgets any state; called before every run.
     fn reset(&mut self) {}
     /// Checks the parameters; the simulator refuses a controller that fails.

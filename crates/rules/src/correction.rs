@@ -3,7 +3,7 @@
 //! difference at the most efficient charging power.
 
 use crate::error::RulesError;
-use drivetrain::{Powertrain, Toggles};
+use drivetrain::{GearMode, Layout, Powertrain, Toggles};
 use serde::Serialize;
 
 /// Charging power step of the search (W).
@@ -30,63 +30,38 @@ pub struct ChargePoint {
 }
 
 /// η_charge over charging power, thesis fig. 6.4: for each engine power from 100 W to what
-/// the motor can take, the best common speed of engine and motor (the engine's map range
-/// within the motor's), the battery at its initial SOC, auxiliaries left out (they load the
-/// battery whatever the charging). Errors only for a car without motor and battery.
+/// the generating path can take, the best speed (within the layout's charging range), the
+/// battery at its initial SOC, auxiliaries left out (they load the battery whatever the
+/// charging). Errors only for a car without motor and battery.
 pub fn charging_curve(car: &Powertrain, t: &Toggles) -> Result<Vec<ChargePoint>, RulesError> {
     if !car.is_hybrid() {
-        return Err(RulesError::NotHybrid(car.name.clone()));
+        return Err(RulesError::NotHybrid(car.name().to_string()));
     }
-    let n_p = (charge_power_max(car) / POWER_STEP_W)
+    let layout = car.layout(t, GearMode::Cycle);
+    let n_p = (layout.charge_range().power_max_w / POWER_STEP_W)
         .floor()
         .clamp(0.0, 1e5) as usize;
     Ok((1..=n_p)
-        .filter_map(|ip| charge_point_at(car, t, ip as f64 * POWER_STEP_W))
+        .filter_map(|ip| charge_point_at(car, layout.as_ref(), ip as f64 * POWER_STEP_W))
         .collect())
 }
 
-fn charge_power_max(car: &Powertrain) -> f64 {
-    car.motor
-        .as_ref()
-        .map_or(0.0, |m| m.max_power_w.min(car.engine.max_power_w()))
-}
-
 /// The best speed for charging with engine power `p`, or `None` if no speed can.
-fn charge_point_at(car: &Powertrain, t: &Toggles, p: f64) -> Option<ChargePoint> {
-    let (motor, batt) = (car.motor.as_ref()?, car.battery.as_ref()?);
-    let e = &car.engine;
-    let w_lo = e.min_speed_rad_s().max(e.idle_speed_rad_s);
-    let w_hi = e.max_speed_rad_s().min(motor.max_speed_rad_s());
+fn charge_point_at(car: &Powertrain, layout: &dyn Layout, p: f64) -> Option<ChargePoint> {
+    let soc = car.battery()?.soc_initial;
+    let range = layout.charge_range();
+    let (w_lo, w_hi) = (range.speed_min_rad_s, range.speed_max_rad_s);
+    let lhv = car.engine().lhv_j_g;
     let mut best: Option<ChargePoint> = None;
     for is in 0..N_SPEEDS {
         let w = w_lo + (w_hi - w_lo) * is as f64 / (N_SPEEDS - 1) as f64;
-        let Ok(fuel) = e.fuel_rate_g_s(w, p / w) else {
+        let Some((fuel, stored)) = layout.standstill_charge(p, w, soc) else {
             continue;
-        };
-        let el = if let Some(eta) = t.constant_eta_s {
-            -p * eta
-        } else {
-            match motor.electrical_power_w(w, -p / w, t.motor_efficiency) {
-                Ok(el) => el,
-                Err(_) => continue,
-            }
-        };
-        let terminal = -el;
-        if terminal <= 0.0 || terminal > batt.max_charge_power_w {
-            continue;
-        }
-        let stored = if t.battery_efficiency && t.constant_eta_s.is_none() {
-            match batt.internal_from_terminal(terminal, batt.soc_initial) {
-                Ok(s) => s,
-                Err(_) => continue,
-            }
-        } else {
-            terminal
         };
         if fuel <= 0.0 || stored <= 0.0 {
             continue;
         }
-        let eta = stored / (fuel * e.lhv_j_g);
+        let eta = stored / (fuel * lhv);
         if best.is_none_or(|b| eta > b.efficiency) {
             best = Some(ChargePoint {
                 engine_w: p,
@@ -111,15 +86,26 @@ fn charge_point_at(car: &Powertrain, t: &Toggles, p: f64) -> Option<ChargePoint>
 /// println!("charge at {:.1} kW: {:.3} g/s, eta {:.3}", cp.engine_w / 1e3, cp.fuel_g_s, cp.efficiency);
 /// ```
 pub fn charging_optimum(car: &Powertrain, t: &Toggles) -> Result<ChargePoint, RulesError> {
+    charging_optimum_of(car, car.layout(t, GearMode::Cycle).as_ref())
+}
+
+/// [`charging_optimum`] for the car under an assembled layout.
+pub(crate) fn charging_optimum_of(
+    car: &Powertrain,
+    layout: &dyn Layout,
+) -> Result<ChargePoint, RulesError> {
+    if !car.is_hybrid() {
+        return Err(RulesError::NotHybrid(car.name().to_string()));
+    }
     // Coarse powers first, then every power step around the best coarse one: the same
     // optimum as the whole curve where η_charge has one peak (tested), at a third of the cost.
     let coarse = 5.0 * POWER_STEP_W;
     let best_of = |powers: &mut dyn Iterator<Item = f64>| -> Option<ChargePoint> {
         powers
-            .filter_map(|p| charge_point_at(car, t, p))
+            .filter_map(|p| charge_point_at(car, layout, p))
             .reduce(|a, b| if b.efficiency > a.efficiency { b } else { a })
     };
-    let p_max = charge_power_max(car);
+    let p_max = layout.charge_range().power_max_w;
     let n = (p_max / coarse).floor().clamp(0.0, 1e5) as usize;
     let first = best_of(&mut (1..=n).map(|i| i as f64 * coarse));
     let around = first.map(|b| b.engine_w);
@@ -130,12 +116,8 @@ pub fn charging_optimum(car: &Powertrain, t: &Toggles) -> Result<ChargePoint, Ru
             .min((p_max / POWER_STEP_W).floor()) as usize;
         best_of(&mut (lo..=hi).map(|i| i as f64 * POWER_STEP_W))
     });
-    match (car.motor.as_ref(), car.battery.as_ref()) {
-        (Some(_), Some(_)) => fine
-            .or(first)
-            .ok_or_else(|| RulesError::Derive(format!("{}: no feasible charging point", car.name))),
-        _ => Err(RulesError::NotHybrid(car.name.clone())),
-    }
+    fine.or(first)
+        .ok_or_else(|| RulesError::Derive(format!("{}: no feasible charging point", car.name())))
 }
 
 /// The charging optimum from the whole curve (the reference [`charging_optimum`] must match).
@@ -146,7 +128,7 @@ pub fn charging_optimum_exhaustive(
     charging_curve(car, t)?
         .into_iter()
         .reduce(|a, b| if b.efficiency > a.efficiency { b } else { a })
-        .ok_or_else(|| RulesError::Derive(format!("{}: no feasible charging point", car.name)))
+        .ok_or_else(|| RulesError::Derive(format!("{}: no feasible charging point", car.name())))
 }
 
 /// Fuel (g) to add for a change `delta_energy_j` of stored battery energy over a run:

@@ -8,7 +8,11 @@ use std::fmt::Write as _;
 /// with `mode` written as [`RuleRun::mode_labels`] (e.g. `E!soc_window`), then two more:
 /// `intended_mode` and `fallback` (empty when none).
 pub fn trajectory_csv(run: &RuleRun) -> String {
-    let mut out = format!("{},intended_mode,fallback\n", drivetrain::TRAJECTORY_HEADER);
+    let slots = run.machine_slots;
+    let mut out = format!(
+        "{},intended_mode,fallback\n",
+        drivetrain::trajectory_header(slots)
+    );
     let labels = run.mode_labels();
     for (k, p) in run.points.iter().enumerate() {
         let note = run.notes.get(k);
@@ -18,6 +22,7 @@ pub fn trajectory_csv(run: &RuleRun) -> String {
             p,
             &labels[k],
             run.soc.get(k + 1).copied().unwrap_or(f64::NAN),
+            slots,
         );
         let _ = writeln!(
             out,

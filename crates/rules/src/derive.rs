@@ -15,7 +15,7 @@ use crate::segment::{
 use crate::simulate::{Prepared, RuleRun, SimOptions};
 use crate::torque_split::TorqueSplit;
 use cycles::Cycle;
-use drivetrain::{Powertrain, Toggles};
+use drivetrain::{GearMode, Powertrain, Toggles};
 use serde::Serialize;
 use std::collections::BTreeMap;
 use std::fmt::Write as _;
@@ -23,7 +23,6 @@ use std::fmt::Write as _;
 /// Which controller to derive.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
 #[serde(rename_all = "snake_case")]
-#[non_exhaustive]
 pub enum RuleKind {
     /// Regions on drive power ([`PowerSplit`]).
     PowerSplit,
@@ -98,7 +97,6 @@ pub struct DeriveOptions {
 /// How the refinement prices a run's change of stored energy ΔE: objective = fuel − price·ΔE.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 #[serde(rename_all = "snake_case")]
-#[non_exhaustive]
 pub enum Price {
     /// The fig. 6.4 price, as the reported SOC-corrected fuel ([`crate::charging_optimum`]).
     ChargingOptimum,
@@ -218,7 +216,8 @@ pub fn derive(
     t: &Toggles,
     opts: &DeriveOptions,
 ) -> Result<Derived, RulesError> {
-    let prep = Prepared::new(car, cycle, t, &SimOptions::default())?;
+    let layout = car.layout(t, GearMode::Cycle);
+    let prep = Prepared::new(car, layout.as_ref(), cycle, &SimOptions::default())?;
     if dp.points.len() != prep.cycle().n_steps()
         || dp.problem.cycle.speed_m_s != prep.cycle().speed_m_s
     {
@@ -239,8 +238,8 @@ pub fn derive(
         .filter_map(|(c, p)| {
             let mode = region_mode(p.mode)?;
             let y = match axis {
-                Axis::Power => p.motor_w,
-                Axis::Torque => p.motor_w / c.shaft_speed_rad_s.max(1e-9),
+                Axis::Power => p.machines_mech_w(),
+                Axis::Torque => p.machines_mech_w() / c.shaft_speed_rad_s.max(1e-9),
             };
             Some(Sample {
                 x: axis.value(c),
@@ -364,11 +363,7 @@ fn refine(
     let x0 = params(initial);
     let s0 = steps(initial, 4.0 * width, intercept_step);
     let tol = opts.soc_tolerance.max(0.0);
-    let e_cap = prep
-        .car()
-        .battery
-        .as_ref()
-        .map_or(1.0, |b| b.energy_capacity_j);
+    let e_cap = prep.car().battery().map_or(1.0, |b| b.energy_capacity_j);
     let objective = |p: &[f64]| -> Result<f64, RulesError> {
         let Some(regs) = with_params(initial, p) else {
             return Ok(f64::INFINITY);

@@ -4,7 +4,6 @@ use drivetrain::{Infeasible, StepError};
 
 /// A rule-based simulation or derivation that failed.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
-#[non_exhaustive]
 pub enum RulesError {
     /// The vehicle has no motor and battery to control.
     #[error("{0} has no motor and battery: there is nothing for a controller to split")]

@@ -1,16 +1,13 @@
 //! Turning a controller's decision into a feasible operating point: the decision as asked,
 //! else the nearest thing the car can do, and a note saying which fallback was taken.
 
-use crate::context::{motor_range_w, Context, Decision};
-use components::EngineLimit;
-use cycles::Step;
-use drivetrain::{Demand, Infeasible, OperatingPoint, Powertrain, Toggles};
+use crate::context::{Context, Decision};
+use drivetrain::{Infeasible, OperatingPoint, StepModel};
 use serde::Serialize;
 
 /// Which fallback produced a step's operating point (none: the decision as asked).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize)]
 #[serde(rename_all = "snake_case")]
-#[non_exhaustive]
 pub enum Fallback {
     /// The motor power was clipped to the motor's or battery's range at this speed.
     MotorLimit,
@@ -53,30 +50,38 @@ const CLIP_TOL_W: f64 = 1.0;
 /// Battery power step of the last-resort search (W).
 const SEARCH_STEP_W: f64 = 100.0;
 
-/// What the resolver needs about the step and the battery.
-pub(crate) struct Resolver<'a> {
-    pub car: &'a Powertrain,
-    pub t: &'a Toggles,
+/// What the resolver needs about the battery.
+pub(crate) struct Resolver {
     pub soc: f64,
     /// Internal battery power range that keeps the SOC in its window over this step.
     pub window_w: (f64, f64),
+    /// Internal battery power range the battery's terminal limits allow at this SOC.
+    pub battery_w: Option<(f64, f64)>,
     /// Whether a step the car cannot follow gets what engine and motor can give.
     pub best_effort: bool,
 }
 
 type Attempt = Result<(OperatingPoint, Option<Fallback>), Infeasible>;
 
-impl Resolver<'_> {
-    fn attempt(&self, d: &Demand, range: (f64, f64), motor_w: f64, engine_on: bool) -> Attempt {
+/// A step's machine power range, as its view gives it.
+fn range_of(step: &dyn StepModel) -> (f64, f64) {
+    step.view()
+        .map_or((0.0, 0.0), |v| (v.machine_min_w, v.machine_max_w))
+}
+
+impl Resolver {
+    fn attempt(
+        &self,
+        step: &dyn StepModel,
+        range: (f64, f64),
+        motor_w: f64,
+        engine_on: bool,
+    ) -> Attempt {
         let m = motor_w.clamp(range.0, range.1);
         let clipped = (m - motor_w).abs() > CLIP_TOL_W;
-        let internal = self
-            .car
-            .internal_for_motor_power(d, m, engine_on, self.t, self.soc)?;
+        let internal = step.internal_for_machine(m, engine_on, self.soc)?;
         let cut = internal.clamp(self.window_w.0, self.window_w.1);
-        let p = self
-            .car
-            .evaluate_at_soc(d, cut, engine_on, self.t, self.soc)?;
+        let p = step.at(cut, engine_on, self.soc)?;
         let note = if cut != internal {
             Some(Fallback::SocWindow)
         } else if clipped {
@@ -87,76 +92,69 @@ impl Resolver<'_> {
         Ok((p, note))
     }
 
-    /// The demands of the gears below the prescribed one, highest first.
-    fn lower_gears(&self, step: &Step, d: &Demand) -> Vec<Demand> {
-        (1..d.gear)
-            .rev()
-            .filter_map(|g| {
-                let r = self.car.gear_ratio(g)?;
-                self.car.demand(step, Some((g, r)), self.t).ok()
-            })
-            .collect()
-    }
-
     /// The operating point for `dec`, or the first fallback that is feasible; the error is
     /// the limit the decision itself broke.
-    pub fn resolve(&self, step: &Step, d: &Demand, ctx: &Context, dec: &Decision) -> Attempt {
+    pub fn resolve(&self, step: &dyn StepModel, ctx: &Context, dec: &Decision) -> Attempt {
         let range = (ctx.motor_min_w, ctx.motor_max_w);
-        let reason = match self.attempt(d, range, dec.motor_w, dec.engine_on) {
+        let reason = match self.attempt(step, range, dec.motor_w, dec.engine_on) {
             Ok(ok) => return Ok(ok),
             Err(e) => e,
         };
-        let mut wot = is_wot(&reason);
+        let mut wot = reason.is_above_wot();
         if !dec.engine_on {
-            match self.attempt(d, range, dec.motor_w, true) {
+            match self.attempt(step, range, dec.motor_w, true) {
                 Ok((p, _)) => return Ok((p, Some(Fallback::EngineOn))),
-                Err(e) => wot |= is_wot(&e),
+                Err(e) => wot |= e.is_above_wot(),
             }
         }
         if wot {
             // As a driver would: a lower gear first, then all the motor can give.
-            let lower = self.lower_gears(step, d);
+            let lower = step.downshifts();
             for dl in &lower {
-                let rl = motor_range_w(self.car, dl, self.t);
-                if let Ok((p, _)) = self.attempt(dl, rl, dec.motor_w, true) {
+                if let Ok((p, _)) =
+                    self.attempt(dl.as_ref(), range_of(dl.as_ref()), dec.motor_w, true)
+                {
                     return Ok((p, Some(Fallback::Downshift)));
                 }
             }
-            for (dl, rl) in std::iter::once((d, range)).chain(
-                lower
-                    .iter()
-                    .map(|dl| (dl, motor_range_w(self.car, dl, self.t))),
-            ) {
+            for (dl, rl) in std::iter::once((step, range))
+                .chain(lower.iter().map(|dl| (dl.as_ref(), range_of(dl.as_ref()))))
+            {
                 if let Ok((p, _)) = self.attempt(dl, rl, rl.1, true) {
                     return Ok((p, Some(Fallback::MaxAssist)));
                 }
             }
         }
-        if let Ok((p, _)) = self.attempt(d, range, 0.0, true) {
+        if let Ok((p, _)) = self.attempt(step, range, 0.0, true) {
             return Ok((p, Some(Fallback::EngineOnly)));
         }
-        if let Some(found) = self.search(step, d) {
+        if let Some(found) = self.search(step) {
             return Ok(found);
         }
         if self.best_effort && wot {
-            if let Some(found) = self.unmet(d, range) {
+            if let Some(found) = self.unmet(step, range) {
                 return Ok(found);
             }
         }
         Err(reason)
     }
 
-    /// The demand cut to what the engine at full load and the motor at its most can put on
-    /// the shaft (less where the SOC window holds the motor back); the point's
-    /// `shaft_demand_w` then says what was delivered.
-    fn unmet(&self, d: &Demand, range: (f64, f64)) -> Option<(OperatingPoint, Option<Fallback>)> {
-        let w = d.shaft_speed_rad_s;
-        let engine_w = self.car.engine.max_torque_nm(w).ok()? * w;
+    /// The demand cut to what the engine at full load and the motor at its most can give
+    /// (less where the SOC window holds the motor back); the point's `shaft_demand_w` then
+    /// says what was delivered.
+    fn unmet(
+        &self,
+        step: &dyn StepModel,
+        range: (f64, f64),
+    ) -> Option<(OperatingPoint, Option<Fallback>)> {
+        let engine_w = step.view().ok()?.engine_max_w;
+        if engine_w <= 0.0 {
+            return None;
+        }
         for motor_w in [range.1, 0.0] {
             for frac in [1.0 - 1e-6, 0.99, 0.97, 0.95, 0.9, 0.8, 0.6, 0.4, 0.2, 0.0] {
-                let mut capped = d.clone();
-                capped.shaft_demand_w = frac * engine_w + motor_w;
-                if let Ok((p, _)) = self.attempt(&capped, range, motor_w, true) {
+                let capped = step.capped(frac * engine_w + motor_w)?;
+                if let Ok((p, _)) = self.attempt(capped.as_ref(), range, motor_w, true) {
                     return Some((p, Some(Fallback::Unmet)));
                 }
             }
@@ -166,9 +164,8 @@ impl Resolver<'_> {
 
     /// Last resort: battery powers from zero outwards inside the window and the battery's
     /// range, engine on, the prescribed gear then lower ones.
-    fn search(&self, step: &Step, d: &Demand) -> Option<(OperatingPoint, Option<Fallback>)> {
-        let batt = self.car.battery.as_ref()?;
-        let (b_lo, b_hi) = batt.internal_range_w(self.soc).ok()?;
+    fn search(&self, step: &dyn StepModel) -> Option<(OperatingPoint, Option<Fallback>)> {
+        let (b_lo, b_hi) = self.battery_w?;
         let lo = b_lo.max(self.window_w.0);
         let hi = b_hi.min(self.window_w.1);
         let n = ((hi - lo).max(0.0) / SEARCH_STEP_W).ceil().min(1e5) as usize;
@@ -176,25 +173,14 @@ impl Resolver<'_> {
             .map(|i| (lo + i as f64 * SEARCH_STEP_W).min(hi))
             .collect();
         powers.sort_by(|a, b| a.abs().total_cmp(&b.abs()));
-        let mut demands = vec![d.clone()];
-        demands.extend(self.lower_gears(step, d));
-        for dl in &demands {
+        let lower = step.downshifts();
+        for dl in std::iter::once(step).chain(lower.iter().map(|d| d.as_ref())) {
             for p_s in &powers {
-                if let Ok(p) = self.car.evaluate_at_soc(dl, *p_s, true, self.t, self.soc) {
+                if let Ok(p) = dl.at(*p_s, true, self.soc) {
                     return Some((p, Some(Fallback::Search)));
                 }
             }
         }
         None
     }
-}
-
-fn is_wot(e: &Infeasible) -> bool {
-    matches!(
-        e,
-        Infeasible::Engine {
-            limit: EngineLimit::AboveWot { .. },
-            ..
-        }
-    )
 }

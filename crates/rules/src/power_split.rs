@@ -50,7 +50,7 @@ impl Default for PowerSplit {
 
 #[typetag::serde(name = "power_split")]
 impl Controller for PowerSplit {
-    fn decide(&mut self, ctx: &Context) -> Decision {
+    fn decide(&mut self, ctx: &Context, _step: &dyn drivetrain::StepModel) -> Decision {
         regions::decide(&self.regions, Axis::Power, ctx)
     }
     fn validate(&self) -> Result<(), RulesError> {

@@ -10,7 +10,6 @@ use std::fmt::Write as _;
 /// regions: every controller recovers braking power and stops the engine at standstill.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
-#[non_exhaustive]
 pub enum RegionMode {
     /// M: the motor covers the whole drive power.
     MotorOnly,
@@ -90,7 +89,6 @@ impl Region {
 /// Which quantity the regions are laid on.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
-#[non_exhaustive]
 pub enum Axis {
     /// Drive power at the gearbox input P_v (W); laws give motor power (W).
     Power,

@@ -1,14 +1,15 @@
 //! Forward simulation of a controller over a cycle: the battery SOC stepped with the
 //! battery model, every decision made feasible, fuel raw and SOC-corrected.
 
-use crate::context::{motor_range_w, Context};
+use crate::context::Context;
 use crate::controller::Controller;
-use crate::correction::{charging_optimum, soc_correction_g, ChargePoint};
+use crate::correction::{soc_correction_g, ChargePoint};
 use crate::error::RulesError;
 use crate::fallback::{Fallback, Resolver};
 use cycles::Cycle;
 use drivetrain::{
-    summarize, Demand, Mode, OperatingPoint, Powertrain, SimResult, StepError, Toggles,
+    summarize, GearMode, Layout, Mode, OperatingPoint, Powertrain, SimResult, StepError, StepModel,
+    StepView, Toggles,
 };
 use rayon::prelude::*;
 use serde::Serialize;
@@ -108,6 +109,9 @@ pub struct RuleRun {
     /// Mean speed of every step (m/s), for the per-step CSV.
     #[serde(skip)]
     pub speed_m_s: Vec<f64>,
+    /// The vehicle's machine slots, for the per-step CSV's column groups.
+    #[serde(skip)]
+    pub machine_slots: &'static [&'static str],
 }
 
 impl RuleRun {
@@ -126,29 +130,30 @@ impl RuleRun {
 }
 
 /// A cycle made ready for repeated forward runs: gears filled, repeats laid out, every
-/// step's demand and motor range and the charging price computed once. Derivation runs
-/// thousands of simulations on one of these.
+/// step's model and view and the charging price computed once. Derivation runs thousands of
+/// simulations on one of these.
 #[derive(Debug)]
 pub struct Prepared<'a> {
     car: &'a Powertrain,
-    t: Toggles,
     cycle: Cycle,
-    demands: Vec<(Demand, (f64, f64))>,
+    steps: Vec<(Box<dyn StepModel + 'a>, StepView)>,
+    slots: &'static [&'static str],
     charge: ChargePoint,
     soc0: f64,
     best_effort: bool,
 }
 
 impl<'a> Prepared<'a> {
-    /// Prepares `cycle` for `car` under model `t`.
+    /// Prepares `cycle` for `car` under `layout` (the car under a model, see
+    /// [`Powertrain::layout`]; controllers drive the prescribed gears).
     pub fn new(
         car: &'a Powertrain,
+        layout: &'a dyn Layout,
         cycle: &Cycle,
-        t: &Toggles,
         opts: &SimOptions,
     ) -> Result<Self, RulesError> {
-        let Some(batt) = car.battery.as_ref().filter(|_| car.is_hybrid()) else {
-            return Err(RulesError::NotHybrid(car.name.clone()));
+        let Some(batt) = car.battery().filter(|_| car.is_hybrid()) else {
+            return Err(RulesError::NotHybrid(car.name().to_string()));
         };
         if opts.repeat == 0 || opts.repeat > 1000 {
             return Err(RulesError::Setting {
@@ -165,28 +170,28 @@ impl<'a> Prepared<'a> {
                 value: soc0,
             });
         }
-        let one = car
+        let one = layout
             .prepare_cycle(cycle)
             .map_err(|e| RulesError::Cycle(e.to_string()))?;
         let cycle = one.repeat(opts.repeat);
         // Steps are independent here: both cores share them, and the order is kept.
-        let demands = (0..cycle.n_steps())
+        let steps = (0..cycle.n_steps())
             .into_par_iter()
             .map(|k| {
-                let d = step_demand(car, &cycle, k, t).map_err(|source| RulesError::Step {
+                let step = layout.step(&cycle, k);
+                let view = step.view().map_err(|r| RulesError::Step {
                     cycle: cycle.name.clone(),
-                    source,
+                    source: StepError::Cannot(r),
                 })?;
-                let r = motor_range_w(car, &d, t);
-                Ok((d, r))
+                Ok((step, view))
             })
             .collect::<Result<Vec<_>, RulesError>>()?;
         Ok(Self {
             car,
-            t: *t,
-            charge: charging_optimum(car, t)?,
+            charge: crate::correction::charging_optimum_of(car, layout)?,
             cycle,
-            demands,
+            steps,
+            slots: layout.machine_slots(),
             soc0,
             best_effort: opts.best_effort,
         })
@@ -207,14 +212,22 @@ impl<'a> Prepared<'a> {
         &self.charge
     }
 
+    /// The SOC window.
+    fn window(&self) -> (f64, f64) {
+        self.car
+            .battery()
+            .map_or((0.0, 1.0), |b| (b.soc_min, b.soc_max))
+    }
+
     /// The contexts of the steps at a given SOC trace (`soc[k]` at the start of step `k`).
     pub fn contexts(&self, soc: &[f64]) -> Vec<Context> {
-        self.demands
+        let window = self.window();
+        self.steps
             .iter()
             .enumerate()
-            .map(|(k, (d, r))| {
+            .map(|(k, (_, view))| {
                 let s = soc.get(k).copied().unwrap_or(self.soc0);
-                Context::with_range(self.car, d, &self.t, s, *r)
+                Context::new(view, s, window)
             })
             .collect()
     }
@@ -225,28 +238,27 @@ impl<'a> Prepared<'a> {
         controller.reset();
         let car = self.car;
         let batt = car
-            .battery
-            .as_ref()
-            .ok_or_else(|| RulesError::NotHybrid(car.name.clone()))?;
+            .battery()
+            .ok_or_else(|| RulesError::NotHybrid(car.name().to_string()))?;
         let e_cap = batt.energy_capacity_j;
-        let n = self.demands.len();
+        let window = self.window();
+        let n = self.steps.len();
         let mut soc = self.soc0;
         let mut socs = Vec::with_capacity(n + 1);
         socs.push(soc);
         let mut points = Vec::with_capacity(n);
         let mut notes = Vec::with_capacity(n);
-        for (k, (d, range)) in self.demands.iter().enumerate() {
-            let ctx = Context::with_range(car, d, &self.t, soc, *range);
-            let dec = controller.decide(&ctx);
+        for (k, (step, view)) in self.steps.iter().enumerate() {
+            let ctx = Context::new(view, soc, window);
+            let dec = controller.decide(&ctx, step.as_ref());
             let resolver = Resolver {
-                car,
-                t: &self.t,
                 soc,
                 window_w: ((batt.soc_min - soc) * e_cap, (batt.soc_max - soc) * e_cap),
+                battery_w: batt.internal_range_w(soc).ok(),
                 best_effort: self.best_effort,
             };
             let (p, fallback) = resolver
-                .resolve(&self.cycle.step(k), d, &ctx, &dec)
+                .resolve(step.as_ref(), &ctx, &dec)
                 .map_err(|reason| RulesError::NoFeasiblePoint {
                     cycle: self.cycle.name.clone(),
                     k,
@@ -261,7 +273,7 @@ impl<'a> Prepared<'a> {
                 intended: dec.mode,
                 asked_motor_w: dec.motor_w,
                 fallback,
-                unmet_w: (d.shaft_demand_w - p.shaft_demand_w).max(0.0),
+                unmet_w: (view.drive_w - p.shaft_demand_w).max(0.0),
             });
         }
         Ok(self.summarize(controller.tag(), points, notes, socs))
@@ -275,7 +287,7 @@ impl<'a> Prepared<'a> {
         soc: Vec<f64>,
     ) -> RuleRun {
         let car = self.car;
-        let e_cap = car.battery.as_ref().map_or(1.0, |b| b.energy_capacity_j);
+        let e_cap = car.battery().map_or(1.0, |b| b.energy_capacity_j);
         let detail = summarize(car, &self.cycle, &points);
         let soc_start = soc[0];
         let soc_end = soc[soc.len() - 1];
@@ -285,7 +297,7 @@ impl<'a> Prepared<'a> {
         let per_g = if detail.fuel_g > 0.0 {
             detail.fuel_l_per_100km / detail.fuel_g
         } else {
-            let litres_per_g = 1.0 / (1000.0 * car.engine.fuel_density_kg_l);
+            let litres_per_g = 1.0 / (1000.0 * car.engine().fuel_density_kg_l);
             litres_per_g / (detail.distance_km / 100.0).max(1e-12)
         };
         let mut fallbacks = BTreeMap::new();
@@ -297,7 +309,7 @@ impl<'a> Prepared<'a> {
             *intended.entry(n.intended.name().to_string()).or_insert(0) += 1;
         }
         RuleRun {
-            vehicle: car.name.clone(),
+            vehicle: car.name().to_string(),
             cycle: self.cycle.name.clone(),
             controller: tag.to_string(),
             fuel_g: detail.fuel_g,
@@ -322,33 +334,10 @@ impl<'a> Prepared<'a> {
             soc,
             points,
             notes,
-            speed_m_s: self.demands.iter().map(|(d, _)| d.speed_m_s).collect(),
+            speed_m_s: self.steps.iter().map(|(_, v)| v.speed_m_s).collect(),
+            machine_slots: self.slots,
         }
     }
-}
-
-/// The demand a controller decides on: the prescribed gear of a stepped gearbox; for a CVT
-/// the ratio that puts the engine on its optimal operating line for the drive power (the
-/// drivetrain's fixed point, run with the engine covering the demand alone: the ratio is
-/// chosen before the split, so the controller's own motor power does not move it).
-fn step_demand(
-    car: &Powertrain,
-    cycle: &Cycle,
-    k: usize,
-    t: &Toggles,
-) -> Result<Demand, StepError> {
-    let step = cycle.step(k);
-    // A CVT's ratio follows the engine's OOL for the shaft demand (the split comes later);
-    // a stepped gearbox, or standstill, takes the prescribed gear or none.
-    let Some(mut ratio) = car.ool_ratio(&step, 0.0) else {
-        return car.demand(&step, car.engaged(cycle, k), t);
-    };
-    let mut d = car.demand(&step, Some((0, ratio)), t)?;
-    for _ in 0..drivetrain::CVT_ITERATIONS {
-        ratio = car.ool_ratio(&step, d.shaft_demand_w).unwrap_or(ratio);
-        d = car.demand(&step, Some((0, ratio)), t)?;
-    }
-    Ok(d)
 }
 
 /// Runs `controller` forward over `cycle` (see [`Prepared`] to run many controllers on one
@@ -369,5 +358,7 @@ pub fn simulate(
     t: &Toggles,
     opts: &SimOptions,
 ) -> Result<RuleRun, RulesError> {
-    Prepared::new(car, cycle, t, opts)?.run(controller)
+    let layout = car.layout(t, GearMode::Cycle);
+    let run = Prepared::new(car, layout.as_ref(), cycle, opts)?.run(controller);
+    run
 }

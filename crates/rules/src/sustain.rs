@@ -98,13 +98,13 @@ impl Clone for ChargeSustaining {
 
 #[typetag::serde(name = "charge_sustaining")]
 impl Controller for ChargeSustaining {
-    fn decide(&mut self, ctx: &Context) -> Decision {
+    fn decide(&mut self, ctx: &Context, step: &dyn drivetrain::StepModel) -> Decision {
         if ctx.soc <= self.soc_low + REACHED {
             self.recovering = true;
         } else if ctx.soc >= self.soc_release {
             self.recovering = false;
         }
-        let d = self.inner.decide(ctx);
+        let d = self.inner.decide(ctx, step);
         let driving = !ctx.standstill && !ctx.braking;
         if self.recovering && driving && d.motor_w > 0.0 {
             return Decision::charge(ctx, -self.charge_w);

@@ -51,7 +51,7 @@ impl Default for TorqueSplit {
 
 #[typetag::serde(name = "torque_split")]
 impl Controller for TorqueSplit {
-    fn decide(&mut self, ctx: &Context) -> Decision {
+    fn decide(&mut self, ctx: &Context, _step: &dyn drivetrain::StepModel) -> Decision {
         regions::decide(&self.regions, Axis::Torque, ctx)
     }
     fn validate(&self) -> Result<(), RulesError> {

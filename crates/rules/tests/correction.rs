@@ -27,7 +27,7 @@ fn charging_optimum_is_plausible() {
 fn correction_is_zero_at_zero_and_grows_with_the_difference() {
     let car = common::civic();
     let cp = charging_optimum(&car, &common::model_v()).unwrap();
-    let e_cap = car.battery.as_ref().unwrap().energy_capacity_j;
+    let e_cap = car.battery().unwrap().energy_capacity_j;
     assert_eq!(soc_correction_g(0.0, &cp), 0.0);
     let mut last = 0.0;
     for i in 1..=20 {

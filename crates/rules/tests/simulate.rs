@@ -16,11 +16,14 @@ fn run(c: &mut dyn Controller, cycle: &str, t: &Toggles, opts: &SimOptions) -> R
 /// Every point feasible: finite, non-negative fuel, SOC inside the window.
 fn assert_feasible(r: &RuleRun) {
     let car = common::civic();
-    let b = car.battery.as_ref().unwrap();
+    let b = car.battery().unwrap();
     assert_eq!(r.points.len() + 1, r.soc.len());
     for (k, p) in r.points.iter().enumerate() {
         assert!(p.fuel_g_s.is_finite() && p.fuel_g_s >= 0.0, "k {k}: {p:?}");
-        assert!(p.engine_w.is_finite() && p.motor_w.is_finite(), "k {k}");
+        assert!(
+            p.engine_w.is_finite() && p.motor().mech_w.is_finite(),
+            "k {k}"
+        );
     }
     for s in &r.soc {
         assert!(

@@ -18,7 +18,7 @@ pub fn power_split(
         .collect();
     let em = moving
         .iter()
-        .map(|p| (p.shaft_demand_w / 1e3, p.motor_w / 1e3))
+        .map(|p| (p.shaft_demand_w / 1e3, p.motor().mech_w / 1e3))
         .collect();
     chart(
         &dir.join(file),
@@ -41,16 +41,16 @@ pub fn torque_split(
 ) -> Result<(), String> {
     let moving: Vec<&OperatingPoint> = points
         .iter()
-        .filter(|p| p.wheel_w != 0.0 && p.motor_speed_rad_s > 0.0)
+        .filter(|p| p.wheel_w != 0.0 && p.motor().speed_rad_s > 0.0)
         .collect();
-    let drive = |p: &OperatingPoint| p.shaft_demand_w / p.motor_speed_rad_s;
+    let drive = |p: &OperatingPoint| p.shaft_demand_w / p.motor().speed_rad_s;
     let ice = moving
         .iter()
         .map(|p| (drive(p), p.engine_torque_nm))
         .collect();
     let em = moving
         .iter()
-        .map(|p| (drive(p), p.motor_torque_nm))
+        .map(|p| (drive(p), p.motor().torque_nm))
         .collect();
     chart(
         &dir.join(file),
@@ -86,7 +86,7 @@ pub fn engine_map(
     car: &Powertrain,
     points: &[OperatingPoint],
 ) -> Result<(), String> {
-    let e = &car.engine;
+    let e = car.engine();
     let (lo, hi) = (e.min_speed_rad_s(), e.max_speed_rad_s());
     let t_top = (0..=100)
         .map(|i| e.wot_nm.eval(lo + (hi - lo) * f64::from(i) / 100.0))
@@ -99,7 +99,7 @@ pub fn engine_map(
         .map(|w| (w, e.wot_nm.eval(w)))
         .collect();
     let ool: Vec<(f64, f64)> = car
-        .ool
+        .ool()
         .points
         .iter()
         .filter(|p| p.power_w > 0.0)
@@ -132,7 +132,7 @@ pub fn motor_map(
     car: &Powertrain,
     points: &[OperatingPoint],
 ) -> Result<(), String> {
-    let Some(m) = &car.motor else { return Ok(()) };
+    let Some(m) = car.motor() else { return Ok(()) };
     let w_max = 400.0_f64.min(m.max_speed_rad_s());
     let t_max = m.max_torque_nm.eval(0.0);
     let grid = MapGrid::sample((0.0, w_max), (-t_max, t_max), 50, (0.95, 0.6), |w, t| {
@@ -140,8 +140,8 @@ pub fn motor_map(
     });
     let ops: Vec<(f64, f64)> = points
         .iter()
-        .filter(|p| p.motor_w.abs() > drivetrain::MODE_ZERO_W)
-        .map(|p| (p.motor_speed_rad_s, p.motor_torque_nm))
+        .filter(|p| p.motor().mech_w.abs() > drivetrain::MODE_ZERO_W)
+        .map(|p| (p.motor().speed_rad_s, p.motor().torque_nm))
         .collect();
     map(
         &dir.join(file),

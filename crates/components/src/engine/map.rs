@@ -4,7 +4,6 @@ use crate::table::{Curve, Map2};
 
 /// Why an engine operating point cannot be run.
 #[derive(Debug, Clone, Copy, PartialEq, thiserror::Error)]
-#[non_exhaustive]
 pub enum EngineLimit {
     /// Shaft speed below the map.
     #[error("engine speed {speed_rad_s:.1} rad/s is below the map's {min_rad_s:.1} rad/s")]
@@ -104,6 +103,20 @@ impl EngineMap {
                 w * self.wot_nm.eval(w)
             })
             .fold(0.0, f64::max)
+    }
+
+    /// The same engine without drag torque (a model that leaves engine drag out, built once
+    /// when the drivetrain is assembled).
+    pub fn without_drag(&self) -> Self {
+        let zero = |c: &Curve| {
+            Curve::new("drag", c.xs().to_vec(), vec![0.0; c.xs().len()])
+                .expect("the breakpoints of a validated curve stay valid")
+        };
+        Self {
+            drag_nm: zero(&self.drag_nm),
+            drag_cis_nm: zero(&self.drag_cis_nm),
+            ..self.clone()
+        }
     }
 
     /// Closed-throttle drag torque (positive), with or without cylinder idling.

@@ -4,7 +4,6 @@ use crate::table::{Curve, Map2};
 
 /// Why a motor operating point cannot be run.
 #[derive(Debug, Clone, Copy, PartialEq, thiserror::Error)]
-#[non_exhaustive]
 pub enum MotorLimit {
     /// Speed above the map.
     #[error("motor speed {speed_rad_s:.1} rad/s is above its {max_rad_s:.1} rad/s")]
@@ -76,14 +75,14 @@ impl MotorMap {
         Ok((lo, hi))
     }
 
-    /// Electrical power drawn (> 0) or returned (< 0) at a torque; `losses = false` gives the
-    /// ideal machine (η = 1).
-    pub fn electrical_power_w(
-        &self,
-        speed_rad_s: f64,
-        torque_nm: f64,
-        losses: bool,
-    ) -> Result<f64, MotorLimit> {
+    /// `torque_nm` if the torque curves and the power limit at this speed allow it (the
+    /// check an ideal, lossless machine with this map's limits makes).
+    pub fn check_torque(&self, speed_rad_s: f64, torque_nm: f64) -> Result<f64, MotorLimit> {
+        self.limited(speed_rad_s, torque_nm).map(|_| torque_nm)
+    }
+
+    /// The torque range at this speed after checking `torque_nm` against it.
+    fn limited(&self, speed_rad_s: f64, torque_nm: f64) -> Result<(f64, f64), MotorLimit> {
         let (lo, hi) = self.torque_range_nm(speed_rad_s)?;
         let tol = 1e-9;
         if torque_nm > hi + tol {
@@ -100,10 +99,13 @@ impl MotorMap {
                 speed_rad_s,
             });
         }
+        Ok((lo, hi))
+    }
+
+    /// Electrical power drawn (> 0) or returned (< 0) at a torque, losses included.
+    pub fn electrical_power_w(&self, speed_rad_s: f64, torque_nm: f64) -> Result<f64, MotorLimit> {
+        let (lo, hi) = self.limited(speed_rad_s, torque_nm)?;
         let mech = torque_nm * speed_rad_s;
-        if !losses {
-            return Ok(mech);
-        }
         let t = torque_nm.clamp(lo, hi);
         Ok(mech + self.loss_w.eval(speed_rad_s.max(0.0), t).unwrap_or(0.0))
     }
@@ -111,7 +113,7 @@ impl MotorMap {
     /// Efficiency: mechanical / electrical when motoring, electrical / mechanical when
     /// generating (in (0, 1]); 1 at zero torque.
     pub fn efficiency(&self, speed_rad_s: f64, torque_nm: f64) -> Result<f64, MotorLimit> {
-        let pe = self.electrical_power_w(speed_rad_s, torque_nm, true)?;
+        let pe = self.electrical_power_w(speed_rad_s, torque_nm)?;
         let pm = speed_rad_s * torque_nm;
         Ok(if pm == 0.0 {
             1.0
@@ -129,17 +131,11 @@ impl MotorMap {
     }
 
     /// The machine at one speed, prepared to invert electrical power into torque quickly.
-    pub fn at_speed(&self, speed_rad_s: f64, losses: bool) -> Result<MotorAtSpeed, MotorLimit> {
+    pub fn at_speed(&self, speed_rad_s: f64) -> Result<MotorAtSpeed, MotorLimit> {
         let (lo, hi) = self.torque_range_nm(speed_rad_s)?;
         let w = speed_rad_s.max(0.0);
         let ys = self.loss_w.ys();
-        let end_loss = |t: f64| {
-            if losses {
-                self.loss_w.eval(w, t).unwrap_or(0.0)
-            } else {
-                0.0
-            }
-        };
+        let end_loss = |t: f64| self.loss_w.eval(w, t).unwrap_or(0.0);
         // The breakpoints strictly inside (lo, hi), and where zero torque falls among them.
         let a = ys.partition_point(|t| *t <= lo);
         let b = ys.partition_point(|t| *t < hi).max(a);
@@ -152,11 +148,7 @@ impl MotorMap {
         // The loss profile at this speed is linear in speed between two map rows: find the
         // row pair once, then each breakpoint is one blend of two stored values.
         let xs = self.loss_w.xs();
-        let blend = if losses {
-            crate::table::cell(xs, w).map(|i| (i, (w - xs[i]) / (xs[i + 1] - xs[i])))
-        } else {
-            None
-        };
+        let blend = crate::table::cell(xs, w).map(|i| (i, (w - xs[i]) / (xs[i + 1] - xs[i])));
         let z = self.loss_w.values();
         let (nr, zs) = (z.nrows(), z.as_slice());
         let push_range = |from: usize, to: usize, ts: &mut Vec<f64>, ps: &mut Vec<f64>| {
@@ -166,8 +158,7 @@ impl MotorMap {
                     .extend((from..to).map(|j| {
                         ys[j] * w + ((1.0 - f) * zs[i + j * nr] + f * zs[i + 1 + j * nr])
                     })),
-                None if losses => ps.extend(ys[from..to].iter().map(|t| t * w + end_loss(*t))),
-                None => ps.extend(ys[from..to].iter().map(|t| t * w)),
+                None => ps.extend(ys[from..to].iter().map(|t| t * w + end_loss(*t))),
             }
         };
         push_range(a, z0, &mut ts, &mut ps);

@@ -75,16 +75,7 @@ impl Transmission for Cvt {
         self.final_drive_ratio
     }
 
-    fn input_power_w(
-        &self,
-        wheel_w: f64,
-        input_speed_rad_s: f64,
-        _ratio: f64,
-        losses: bool,
-    ) -> f64 {
-        if !losses {
-            return wheel_w;
-        }
+    fn input_power_w(&self, wheel_w: f64, input_speed_rad_s: f64, _ratio: f64) -> f64 {
         let secondary = if wheel_w >= 0.0 {
             wheel_w / self.final_drive_efficiency
         } else {

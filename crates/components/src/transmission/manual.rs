@@ -56,16 +56,7 @@ impl Transmission for ManualTransmission {
         self.final_drive_ratio
     }
 
-    fn input_power_w(
-        &self,
-        wheel_w: f64,
-        _input_speed_rad_s: f64,
-        _ratio: f64,
-        losses: bool,
-    ) -> f64 {
-        if !losses {
-            return wheel_w;
-        }
+    fn input_power_w(&self, wheel_w: f64, _input_speed_rad_s: f64, _ratio: f64) -> f64 {
         let eta = self.gearbox_efficiency * self.final_drive_efficiency;
         if wheel_w >= 0.0 {
             wheel_w / eta

@@ -13,7 +13,6 @@ use crate::error::FieldError;
 
 /// The ratios a transmission offers (gearbox only; the final drive is separate).
 #[derive(Debug, Clone, PartialEq)]
-#[non_exhaustive]
 pub enum Ratios {
     /// Fixed gears, `ratios[g-1]` for gear `g` (input speed / output speed).
     Discrete(Vec<f64>),
@@ -38,8 +37,9 @@ pub trait Transmission: Send + Sync + std::fmt::Debug {
     /// Power needed at the input shaft to put `wheel_w` on the wheels (negative: power that
     /// arrives at the input while braking), at that input speed and gearbox ratio. Losses are
     /// taken in the direction of the flow, so `|input| > |wheel|` driving and `<` braking.
-    /// With `losses = false` the transmission is ideal.
-    fn input_power_w(&self, wheel_w: f64, input_speed_rad_s: f64, ratio: f64, losses: bool) -> f64;
+    /// (A model without transmission losses replaces the whole part when the drivetrain is
+    /// assembled; the part itself always has its losses.)
+    fn input_power_w(&self, wheel_w: f64, input_speed_rad_s: f64, ratio: f64) -> f64;
     /// Inertia of the transmission's own rotating parts reflected to the input shaft.
     fn input_inertia_kg_m2(&self, ratio: f64) -> f64;
 }

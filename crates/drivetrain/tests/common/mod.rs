@@ -13,6 +13,14 @@ pub fn car(name: &str) -> Powertrain {
     Powertrain::assemble(VehicleFile::resolve(name).expect("preset loads")).expect("assembles")
 }
 
+/// Gearbox ratio of gear `g` (1-based) of a stepped gearbox.
+pub fn gear_ratio(car: &Powertrain, g: u8) -> f64 {
+    match car.transmission().ratios() {
+        components::Ratios::Discrete(r) => r[usize::from(g) - 1],
+        components::Ratios::Continuous { .. } => panic!("not a stepped gearbox"),
+    }
+}
+
 /// A preset's JSON, to edit.
 pub fn json(name: &str) -> Value {
     let (_, text) = PRESETS

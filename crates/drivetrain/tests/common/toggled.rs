@@ -1,9 +1,9 @@
 //! Runs of NEDC under toggles, and comparisons of their demands.
 
-use drivetrain::{Demand, Infeasible, OperatingPoint, Powertrain, Toggles};
+use drivetrain::{GearMode, Infeasible, OperatingPoint, Powertrain, StepView, Toggles};
 
-/// One step's demand and point.
-pub type Run = Vec<(Demand, Result<OperatingPoint, Infeasible>)>;
+/// One step's view (the demand in the prescribed gear) and point.
+pub type Run = Vec<(StepView, Result<OperatingPoint, Infeasible>)>;
 
 /// Model V, the full IMA.
 pub fn v() -> Toggles {
@@ -13,21 +13,24 @@ pub fn v() -> Toggles {
 /// Every step's demand and point (internal power `ps`, engine on) under `t`.
 pub fn run(car: &Powertrain, t: &Toggles, ps: f64) -> Run {
     let nedc = super::nedc(car);
+    let layout = car.layout(t, GearMode::Cycle);
+    let soc = car.battery().map_or(0.5, |b| b.soc_initial);
     (0..nedc.n_steps())
         .filter_map(|k| {
-            let d = car.demand(&nedc.step(k), car.engaged(&nedc, k), t).ok()?;
-            let p = car.evaluate(&d, ps, true, t);
+            let step = layout.step(&nedc, k);
+            let d = step.view().ok()?;
+            let p = step.at(ps, true, soc);
             Some((d, p))
         })
         .collect()
 }
 
 /// The demand as numbers, to compare between toggles.
-pub fn fields(d: &Demand) -> [f64; 10] {
+pub fn fields(d: &StepView) -> [f64; 10] {
     [
         d.wheel_w,
         d.shaft_speed_rad_s,
-        d.shaft_demand_w,
+        d.drive_w,
         d.transmission_loss_w,
         d.clutch_loss_w,
         d.drag_w,
@@ -40,8 +43,8 @@ pub fn fields(d: &Demand) -> [f64; 10] {
 
 /// Asserts both runs have the same demands, except the fields named by index.
 pub fn same_demands(
-    a: &[(Demand, Result<OperatingPoint, Infeasible>)],
-    b: &[(Demand, Result<OperatingPoint, Infeasible>)],
+    a: &[(StepView, Result<OperatingPoint, Infeasible>)],
+    b: &[(StepView, Result<OperatingPoint, Infeasible>)],
     except: &[usize],
 ) {
     assert_eq!(a.len(), b.len());
@@ -54,7 +57,7 @@ pub fn same_demands(
     }
 }
 
-pub fn points(run: &[(Demand, Result<OperatingPoint, Infeasible>)]) -> Vec<OperatingPoint> {
+pub fn points(run: &[(StepView, Result<OperatingPoint, Infeasible>)]) -> Vec<OperatingPoint> {
     run.iter()
         .filter_map(|(_, p)| p.as_ref().ok().copied())
         .collect()

@@ -1,33 +1,11 @@
-//! Linear and bilinear interpolation on validated breakpoint tables.
+//! Validated breakpoint tables, linear and bilinear, on the workspace's one interpolation
+//! (the `interp` crate).
 
 use crate::error::{check, FieldError};
 use nalgebra::DMatrix;
 
-/// Index `i` of the cell `[xs[i], xs[i+1]]` holding `x`, or `None` outside `[xs[0], xs[n-1]]`.
-#[inline]
-pub fn cell(xs: &[f64], x: f64) -> Option<usize> {
-    let n = xs.len();
-    if n < 2 || !(x >= xs[0] && x <= xs[n - 1]) {
-        return None;
-    }
-    // partition_point gives the first breakpoint above x; the cell starts one before it.
-    let i = xs.partition_point(|b| *b <= x);
-    Some(i.saturating_sub(1).min(n - 2))
-}
-
-/// Cell index with the position clamped into the table (for curves that extend flat).
-#[inline]
-fn cell_clamped(xs: &[f64], x: f64) -> (usize, f64) {
-    let n = xs.len();
-    if x <= xs[0] {
-        return (0, 0.0);
-    }
-    if x >= xs[n - 1] {
-        return (n - 2, 1.0);
-    }
-    let i = xs.partition_point(|b| *b <= x).saturating_sub(1).min(n - 2);
-    (i, (x - xs[i]) / (xs[i + 1] - xs[i]))
-}
+pub use interp::cell;
+use interp::{cell_clamped, lerp};
 
 /// A 1-D table `y(x)`, linear between breakpoints.
 #[derive(Debug, Clone, PartialEq)]
@@ -61,7 +39,7 @@ impl Curve {
     #[inline]
     pub fn eval(&self, x: f64) -> f64 {
         let (i, f) = cell_clamped(&self.xs, x);
-        self.ys[i] + f * (self.ys[i + 1] - self.ys[i])
+        lerp(self.ys[i], self.ys[i + 1], f)
     }
 
     /// Linear interpolation, `None` outside the breakpoints.
@@ -69,7 +47,7 @@ impl Curve {
     pub fn eval_inside(&self, x: f64) -> Option<f64> {
         let i = cell(&self.xs, x)?;
         let f = (x - self.xs[i]) / (self.xs[i + 1] - self.xs[i]);
-        Some(self.ys[i] + f * (self.ys[i + 1] - self.ys[i]))
+        Some(lerp(self.ys[i], self.ys[i + 1], f))
     }
 }
 

@@ -183,12 +183,12 @@ fn advisor_insight_map_swaps_in_through_json() {
 /// OOL: fuel never falls as power rises, each point is on the map, no cheaper speed exists.
 fn check_ool(m: &EngineMap) {
     let ool = m.ool(60, 80);
-    assert!(ool.points.len() >= 30, "{} points", ool.points.len());
-    for pair in ool.points.windows(2) {
+    assert!(ool.points().len() >= 30, "{} points", ool.points().len());
+    for pair in ool.points().windows(2) {
         assert!(pair[1].power_w > pair[0].power_w);
         assert!(pair[1].fuel_g_s >= pair[0].fuel_g_s, "{pair:?}");
     }
-    for p in &ool.points {
+    for p in ool.points() {
         assert_relative_eq!(
             m.fuel_rate_g_s(p.speed_rad_s, p.torque_nm).unwrap(),
             p.fuel_g_s

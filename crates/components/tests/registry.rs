@@ -7,39 +7,60 @@ use serde::{de::DeserializeOwned, Serialize};
 use serde_json::Value;
 use std::collections::BTreeSet;
 
+/// The tags serde accepts for a trait object, read off its own "unknown variant" message:
+/// the registry typetag built, independent of the `inventory` list of kinds.
+fn accepted_tags<T: DeserializeOwned>() -> BTreeSet<String> {
+    let msg = match serde_json::from_str::<T>(r#"{"type": "-"}"#) {
+        Err(e) => e.to_string(),
+        Ok(_) => panic!("`-` is no tag"),
+    };
+    let list = msg
+        .split_once("expected")
+        .map_or("", |(_, rest)| rest)
+        .split(" at line")
+        .next()
+        .unwrap_or("");
+    list.split('`')
+        .skip(1)
+        .step_by(2)
+        .map(str::to_string)
+        .collect()
+}
+
+fn listed(role: &str) -> BTreeSet<String> {
+    kinds()
+        .iter()
+        .filter(|k| k.role == role)
+        .map(|k| k.tag.to_string())
+        .collect()
+}
+
 #[test]
-fn exactly_the_component_kinds_are_registered() {
-    let mut tags: Vec<&str> = kinds().iter().map(|k| k.tag).collect();
-    tags.sort_unstable();
-    assert_eq!(
-        tags,
-        [
-            "cvt",
-            "friction_clutch",
-            "internal_resistance_battery",
-            "loss_model_motor",
-            "manual_transmission",
-            "tabulated_engine",
-            "tabulated_motor",
-            "willans_engine",
-        ]
-    );
-    let pairs: Vec<(&str, &str)> = kinds().iter().map(|k| (k.role, k.tag)).collect();
-    assert_eq!(
-        pairs,
-        [
-            ("battery", "internal_resistance_battery"),
-            ("clutch", "friction_clutch"),
-            ("engine", "tabulated_engine"),
-            ("engine", "willans_engine"),
-            ("motor", "loss_model_motor"),
-            ("motor", "tabulated_motor"),
-            ("transmission", "cvt"),
-            ("transmission", "manual_transmission"),
-        ],
-        "kinds() is sorted by role, then tag"
-    );
-    assert!(kinds().iter().all(|k| !k.summary.trim().is_empty()));
+fn the_kinds_list_is_what_typetag_registered() {
+    for (role, accepted) in [
+        ("engine", accepted_tags::<Box<dyn Engine>>()),
+        ("motor", accepted_tags::<Box<dyn Motor>>()),
+        ("battery", accepted_tags::<Box<dyn Battery>>()),
+        ("transmission", accepted_tags::<Box<dyn Transmission>>()),
+        ("clutch", accepted_tags::<Box<dyn Clutch>>()),
+    ] {
+        assert!(!accepted.is_empty(), "{role}: no kind registered");
+        assert_eq!(listed(role), accepted, "{role}: kinds() against typetag");
+    }
+    let all = kinds();
+    let mut sorted = all.clone();
+    sorted.sort_by(|a, b| (a.role, a.tag).cmp(&(b.role, b.tag)));
+    assert_eq!(all, sorted, "kinds() is sorted by role, then tag");
+    for k in &all {
+        assert!(!k.summary.trim().is_empty(), "{}: no summary", k.tag);
+        assert!(
+            k.tag
+                .chars()
+                .all(|c| c.is_ascii_lowercase() || c.is_ascii_digit() || c == '_'),
+            "{}: tags are snake_case",
+            k.tag
+        );
+    }
 }
 
 /// Numbers compare as f64 (`0` and `0.0` are one value); every key of `given` must survive.

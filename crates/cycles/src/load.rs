@@ -382,7 +382,7 @@ impl Grid {
                     (Some(&ti), Some(&vi)) if (ti - t).abs() < Self::EPS_S || i == 0 => vi,
                     (Some(&ti), Some(&vi)) => {
                         let (tp, vp) = (self.t_s[i - 1], values[i - 1]);
-                        vp + (vi - vp) * (t - tp) / (ti - tp)
+                        interp::lerp(vp, vi, (t - tp) / (ti - tp))
                     }
                     _ => values.last().copied().unwrap_or(0.0),
                 }

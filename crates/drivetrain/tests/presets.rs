@@ -10,27 +10,24 @@ fn vehicles_dir() -> PathBuf {
 }
 
 #[test]
-fn registered_kinds_include_the_architectures() {
-    let mut pairs: Vec<(&str, &str)> = components::kinds()
+fn the_architectures_listed_are_the_layouts_typetag_registered() {
+    let msg = match serde_json::from_str::<Box<dyn drivetrain::Architecture>>(r#"{"type": "-"}"#) {
+        Err(e) => e.to_string(),
+        Ok(_) => panic!("`-` is no layout"),
+    };
+    let list = msg.split_once("expected").map_or("", |(_, r)| r);
+    let list = list.split(" at line").next().unwrap_or("");
+    let accepted: std::collections::BTreeSet<&str> = list.split('`').skip(1).step_by(2).collect();
+    let listed: std::collections::BTreeSet<&str> = components::kinds()
         .iter()
-        .map(|k| (k.role, k.tag))
+        .filter(|k| k.role == "architecture")
+        .map(|k| k.tag)
         .collect();
-    pairs.sort_unstable();
-    assert_eq!(
-        pairs,
-        [
-            ("architecture", "cvt"),
-            ("architecture", "parallel"),
-            ("battery", "internal_resistance_battery"),
-            ("clutch", "friction_clutch"),
-            ("engine", "tabulated_engine"),
-            ("engine", "willans_engine"),
-            ("motor", "loss_model_motor"),
-            ("motor", "tabulated_motor"),
-            ("transmission", "cvt"),
-            ("transmission", "manual_transmission"),
-        ]
+    assert!(
+        listed.contains("parallel") && listed.contains("cvt"),
+        "{listed:?}"
     );
+    assert_eq!(listed, accepted);
 }
 
 #[test]

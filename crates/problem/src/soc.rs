@@ -33,17 +33,13 @@ impl dp::StateCost for SocDependentCost {
     }
 
     fn cost(&self, k: usize, x: usize, j: usize) -> f64 {
-        let s = self.soc(x);
-        let n = self.nodes_soc.len();
-        let i = self.nodes_soc.partition_point(|v| *v <= s).clamp(1, n - 1) - 1;
-        let (s0, s1) = (self.nodes_soc[i], self.nodes_soc[i + 1]);
-        let f = ((s - s0) / (s1 - s0)).clamp(0.0, 1.0);
+        let (i, f) = interp::segment(&self.nodes_soc, self.soc(x));
         let at = k * self.n_controls + j;
         let (c0, c1) = (self.tables[i][at], self.tables[i + 1][at]);
         if c0.is_infinite() || c1.is_infinite() {
             return f64::INFINITY;
         }
-        c0 + f * (c1 - c0)
+        interp::lerp(c0, c1, f.clamp(0.0, 1.0))
     }
 }
 

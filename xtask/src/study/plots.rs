@@ -100,7 +100,7 @@ pub fn engine_map(
         .collect();
     let ool: Vec<(f64, f64)> = car
         .ool()
-        .points
+        .points()
         .iter()
         .filter(|p| p.power_w > 0.0)
         .map(|p| (p.speed_rad_s, p.torque_nm))

@@ -202,7 +202,10 @@ impl EngineMap {
                 points.push(b);
             }
         }
-        Ool { points }
+        Ool {
+            powers_w: points.iter().map(|p| p.power_w).collect(),
+            points,
+        }
     }
 }
 
@@ -223,10 +226,17 @@ pub struct OolPoint {
 #[derive(Debug, Clone, PartialEq)]
 pub struct Ool {
     /// Points in increasing power.
-    pub points: Vec<OolPoint>,
+    points: Vec<OolPoint>,
+    /// The points' powers, for the search.
+    powers_w: Vec<f64>,
 }
 
 impl Ool {
+    /// The points, in increasing power.
+    pub fn points(&self) -> &[OolPoint] {
+        &self.points
+    }
+
     /// The OOL speed for a power, linear between points, end values outside.
     pub fn speed_for_power(&self, power_w: f64) -> f64 {
         let pts = &self.points;
@@ -236,12 +246,11 @@ impl Ool {
         if power_w <= pts[0].power_w {
             return pts[0].speed_rad_s;
         }
-        let i = pts.partition_point(|p| p.power_w <= power_w);
-        if i >= pts.len() {
-            return pts[pts.len() - 1].speed_rad_s;
+        let last = pts[pts.len() - 1];
+        if power_w >= last.power_w {
+            return last.speed_rad_s;
         }
-        let (a, b) = (pts[i - 1], pts[i]);
-        let f = (power_w - a.power_w) / (b.power_w - a.power_w);
-        a.speed_rad_s + f * (b.speed_rad_s - a.speed_rad_s)
+        let (i, f) = interp::segment(&self.powers_w, power_w);
+        interp::lerp(pts[i].speed_rad_s, pts[i + 1].speed_rad_s, f)
     }
 }

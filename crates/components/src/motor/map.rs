@@ -216,18 +216,8 @@ impl MotorAtSpeed {
 
     /// Electrical power at a torque inside the range (linear between nodes).
     pub fn electrical_w(&self, torque_nm: f64) -> f64 {
-        let ts = &self.torques_nm;
-        let i = ts
-            .partition_point(|t| *t <= torque_nm)
-            .clamp(1, ts.len() - 1)
-            - 1;
-        let (t0, t1) = (ts[i], ts[i + 1]);
-        let f = if t1 > t0 {
-            (torque_nm - t0) / (t1 - t0)
-        } else {
-            0.0
-        };
-        self.electrical_w[i] + f * (self.electrical_w[i + 1] - self.electrical_w[i])
+        let (i, f) = interp::segment(&self.torques_nm, torque_nm);
+        interp::lerp(self.electrical_w[i], self.electrical_w[i + 1], f)
     }
 
     /// The torque that draws (> 0) or returns (< 0) `electrical_w`: searched from zero torque

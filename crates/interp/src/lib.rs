@@ -1,0 +1,79 @@
+//! Breakpoint search and linear interpolation: the one implementation that every table of
+//! the workspace uses (component curves and maps, the OOL, a machine at one speed, costs
+//! between SOC nodes, resampled drive-cycle traces).
+//!
+//! Breakpoints are sorted ascending; a cell `i` spans `[xs[i], xs[i+1]]`.
+//!
+//! ```
+//! let xs = [0.0, 1.0, 3.0];
+//! let ys = [10.0, 20.0, 0.0];
+//! assert_eq!(interp::cell(&xs, 2.0), Some(1));
+//! let (i, f) = interp::cell_clamped(&xs, 2.0);
+//! assert_eq!(interp::lerp(ys[i], ys[i + 1], f), 10.0);
+//! assert_eq!(interp::cell_clamped(&xs, -1.0), (0, 0.0));
+//! ```
+
+/// Index `i` of the cell `[xs[i], xs[i+1]]` holding `x`, or `None` outside `[xs[0], xs[n-1]]`
+/// (and for NaN).
+#[inline]
+pub fn cell(xs: &[f64], x: f64) -> Option<usize> {
+    let n = xs.len();
+    if n < 2 || !(x >= xs[0] && x <= xs[n - 1]) {
+        return None;
+    }
+    // partition_point gives the first breakpoint above x; the cell starts one before it.
+    let i = xs.partition_point(|b| *b <= x);
+    Some(i.saturating_sub(1).min(n - 2))
+}
+
+/// The cell and the position in it, clamped into the table (`f` in `[0, 1]`): a curve that
+/// extends flat beyond its ends. Needs two breakpoints or more.
+#[inline]
+pub fn cell_clamped(xs: &[f64], x: f64) -> (usize, f64) {
+    let n = xs.len();
+    if x <= xs[0] {
+        return (0, 0.0);
+    }
+    if x >= xs[n - 1] {
+        return (n - 2, 1.0);
+    }
+    let i = xs.partition_point(|b| *b <= x).saturating_sub(1).min(n - 2);
+    (i, (x - xs[i]) / (xs[i + 1] - xs[i]))
+}
+
+/// The cell nearest `x` and the position in it, not clamped (beyond the ends the first or
+/// last cell extends linearly; a zero-width cell gives 0). Needs two breakpoints or more.
+#[inline]
+pub fn segment(xs: &[f64], x: f64) -> (usize, f64) {
+    let i = xs.partition_point(|t| *t <= x).clamp(1, xs.len() - 1) - 1;
+    let (x0, x1) = (xs[i], xs[i + 1]);
+    (i, if x1 > x0 { (x - x0) / (x1 - x0) } else { 0.0 })
+}
+
+/// `a` and `b` blended at `f` (0: `a`, 1: `b`).
+#[inline]
+pub fn lerp(a: f64, b: f64, f: f64) -> f64 {
+    a + f * (b - a)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn cells_cover_the_table_and_nothing_outside() {
+        let xs = [0.0, 1.0, 2.0, 4.0];
+        assert_eq!(cell(&xs, 0.0), Some(0));
+        assert_eq!(cell(&xs, 1.0), Some(1));
+        assert_eq!(cell(&xs, 4.0), Some(2));
+        assert_eq!(cell(&xs, 4.000001), None);
+        assert_eq!(cell(&xs, f64::NAN), None);
+        assert_eq!(cell(&[1.0], 1.0), None);
+        assert_eq!(cell_clamped(&xs, 3.0), (2, 0.5));
+        assert_eq!(cell_clamped(&xs, 9.0), (2, 1.0));
+        assert_eq!(segment(&xs, 5.0), (2, 1.5));
+        assert_eq!(segment(&xs, -1.0), (0, -1.0));
+        assert_eq!(segment(&[1.0, 1.0], 3.0), (0, 0.0));
+        approx::assert_relative_eq!(lerp(2.0, 4.0, 0.25), 2.5);
+    }
+}

@@ -10,6 +10,7 @@ use crate::point::{classify, ClutchState, MachinePoint, OperatingPoint};
 use crate::Infeasible;
 use components::{Clutch, EngineMap, Transmission};
 use cycles::Step;
+use std::borrow::Cow;
 
 /// One step's demand on the shaft for one gear (or CVT ratio); independent of the control.
 #[derive(Debug, Clone)]
@@ -90,7 +91,8 @@ pub(crate) struct Rules {
 #[derive(Debug)]
 pub(crate) struct Shaft<'a, E> {
     pub body: &'a Body,
-    pub engine: EngineMap,
+    /// The engine (a drag-free copy when the model leaves drag out).
+    pub engine: Cow<'a, EngineMap>,
     pub transmission: &'a dyn Transmission,
     pub gearing: Box<dyn Gearing + 'a>,
     pub launch: Option<Launch<'a>>,
@@ -109,9 +111,9 @@ impl<'a, E: ElectricPath> Shaft<'a, E> {
         Self {
             body: &parts.body,
             engine: if t.engine_drag {
-                parts.engine.clone()
+                Cow::Borrowed(&parts.engine)
             } else {
-                parts.engine.without_drag()
+                Cow::Owned(parts.engine.without_drag())
             },
             transmission: parts.transmission.as_ref(),
             gearing: if t.transmission_losses {

@@ -3,7 +3,7 @@
 //! difference at the most efficient charging power.
 
 use crate::error::RulesError;
-use drivetrain::{GearMode, Layout, Powertrain, Toggles};
+use drivetrain::{ChargeRange, GearMode, Layout, Powertrain, Toggles};
 use serde::Serialize;
 
 /// Charging power step of the search (W).
@@ -38,18 +38,21 @@ pub fn charging_curve(car: &Powertrain, t: &Toggles) -> Result<Vec<ChargePoint>,
         return Err(RulesError::NotHybrid(car.name().to_string()));
     }
     let layout = car.layout(t, GearMode::Cycle);
-    let n_p = (layout.charge_range().power_max_w / POWER_STEP_W)
-        .floor()
-        .clamp(0.0, 1e5) as usize;
+    let range = layout.charge_range();
+    let n_p = (range.power_max_w / POWER_STEP_W).floor().clamp(0.0, 1e5) as usize;
     Ok((1..=n_p)
-        .filter_map(|ip| charge_point_at(car, layout.as_ref(), ip as f64 * POWER_STEP_W))
+        .filter_map(|ip| charge_point_at(car, layout.as_ref(), &range, ip as f64 * POWER_STEP_W))
         .collect())
 }
 
 /// The best speed for charging with engine power `p`, or `None` if no speed can.
-fn charge_point_at(car: &Powertrain, layout: &dyn Layout, p: f64) -> Option<ChargePoint> {
+fn charge_point_at(
+    car: &Powertrain,
+    layout: &dyn Layout,
+    range: &ChargeRange,
+    p: f64,
+) -> Option<ChargePoint> {
     let soc = car.battery()?.soc_initial;
-    let range = layout.charge_range();
     let (w_lo, w_hi) = (range.speed_min_rad_s, range.speed_max_rad_s);
     let lhv = car.engine().lhv_j_g;
     let mut best: Option<ChargePoint> = None;
@@ -100,12 +103,13 @@ pub(crate) fn charging_optimum_of(
     // Coarse powers first, then every power step around the best coarse one: the same
     // optimum as the whole curve where η_charge has one peak (tested), at a third of the cost.
     let coarse = 5.0 * POWER_STEP_W;
+    let range = layout.charge_range();
     let best_of = |powers: &mut dyn Iterator<Item = f64>| -> Option<ChargePoint> {
         powers
-            .filter_map(|p| charge_point_at(car, layout, p))
+            .filter_map(|p| charge_point_at(car, layout, &range, p))
             .reduce(|a, b| if b.efficiency > a.efficiency { b } else { a })
     };
-    let p_max = layout.charge_range().power_max_w;
+    let p_max = range.power_max_w;
     let n = (p_max / coarse).floor().clamp(0.0, 1e5) as usize;
     let first = best_of(&mut (1..=n).map(|i| i as f64 * coarse));
     let around = first.map(|b| b.engine_w);

@@ -2,6 +2,7 @@
 //! else the nearest thing the car can do, and a note saying which fallback was taken.
 
 use crate::context::{Context, Decision};
+use components::BatteryModel;
 use drivetrain::{Infeasible, OperatingPoint, StepModel};
 use serde::Serialize;
 
@@ -51,12 +52,12 @@ const CLIP_TOL_W: f64 = 1.0;
 const SEARCH_STEP_W: f64 = 100.0;
 
 /// What the resolver needs about the battery.
-pub(crate) struct Resolver {
+pub(crate) struct Resolver<'a> {
     pub soc: f64,
     /// Internal battery power range that keeps the SOC in its window over this step.
     pub window_w: (f64, f64),
-    /// Internal battery power range the battery's terminal limits allow at this SOC.
-    pub battery_w: Option<(f64, f64)>,
+    /// The battery, for the range its terminal limits allow at this SOC.
+    pub battery: &'a BatteryModel,
     /// Whether a step the car cannot follow gets what engine and motor can give.
     pub best_effort: bool,
 }
@@ -69,7 +70,7 @@ fn range_of(step: &dyn StepModel) -> (f64, f64) {
         .map_or((0.0, 0.0), |v| (v.machine_min_w, v.machine_max_w))
 }
 
-impl Resolver {
+impl Resolver<'_> {
     fn attempt(
         &self,
         step: &dyn StepModel,
@@ -165,7 +166,7 @@ impl Resolver {
     /// Last resort: battery powers from zero outwards inside the window and the battery's
     /// range, engine on, the prescribed gear then lower ones.
     fn search(&self, step: &dyn StepModel) -> Option<(OperatingPoint, Option<Fallback>)> {
-        let (b_lo, b_hi) = self.battery_w?;
+        let (b_lo, b_hi) = self.battery.internal_range_w(self.soc).ok()?;
         let lo = b_lo.max(self.window_w.0);
         let hi = b_hi.min(self.window_w.1);
         let n = ((hi - lo).max(0.0) / SEARCH_STEP_W).ceil().min(1e5) as usize;

@@ -254,7 +254,7 @@ impl<'a> Prepared<'a> {
             let resolver = Resolver {
                 soc,
                 window_w: ((batt.soc_min - soc) * e_cap, (batt.soc_max - soc) * e_cap),
-                battery_w: batt.internal_range_w(soc).ok(),
+                battery: batt,
                 best_effort: self.best_effort,
             };
             let (p, fallback) = resolver

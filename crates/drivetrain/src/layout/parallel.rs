@@ -13,6 +13,7 @@ use crate::Infeasible;
 use components::{FieldError, Kind, Ratios};
 use cycles::{Cycle, CycleError, GearSchedule, Step};
 use serde::{Deserialize, Serialize};
+use std::sync::OnceLock;
 
 /// Engine and machine on one shaft, clutch and stepped gearbox (the Honda IMA).
 #[derive(Debug, Clone, Default, Serialize, Deserialize)]
@@ -136,16 +137,12 @@ impl<E: ElectricPath> Layout for ParallelLayout<'_, E> {
         } else {
             self.shaft.demand(&step, prescribed)
         };
-        let candidates = self
-            .candidates(prescribed, &step)
-            .into_iter()
-            .map(|e| self.shaft.demand(&step, e))
-            .collect();
         Box::new(ParallelStep {
             layout: self,
             step,
+            prescribed,
             natural,
-            candidates,
+            candidates: OnceLock::new(),
         })
     }
 
@@ -166,14 +163,18 @@ impl<E: ElectricPath> Layout for ParallelLayout<'_, E> {
     }
 }
 
-/// One step of the parallel layout: the demand in the prescribed gear and in every gear
-/// the model may use.
+/// The demands of one step in the gears it may be driven in, in the order they are tried.
+type Candidates<A> = Vec<Result<Demand<A>, Infeasible>>;
+
+/// One step of the parallel layout: the demand in the prescribed gear, and (computed when
+/// the optimiser first asks) in every gear the model may use.
 #[derive(Debug)]
 struct ParallelStep<'s, 'a, E: ElectricPath> {
     layout: &'s ParallelLayout<'a, E>,
     step: Step,
+    prescribed: Option<(u8, f64)>,
     natural: Result<Demand<E::AtSpeed>, Infeasible>,
-    candidates: Vec<Result<Demand<E::AtSpeed>, Infeasible>>,
+    candidates: OnceLock<Candidates<E::AtSpeed>>,
 }
 
 impl<E: ElectricPath> ParallelStep<'_, '_, E> {
@@ -182,8 +183,20 @@ impl<E: ElectricPath> ParallelStep<'_, '_, E> {
         Box::new(ParallelStep {
             layout: self.layout,
             step: self.step,
+            prescribed: (d.gear > 0).then_some((d.gear, d.ratio)),
             natural: Ok(d.clone()),
-            candidates: vec![Ok(d)],
+            candidates: OnceLock::from(vec![Ok(d)]),
+        })
+    }
+
+    fn candidates(&self) -> &Candidates<E::AtSpeed> {
+        self.candidates.get_or_init(|| {
+            let shaft = &self.layout.shaft;
+            self.layout
+                .candidates(self.prescribed, &self.step)
+                .into_iter()
+                .map(|e| shaft.demand(&self.step, e))
+                .collect()
         })
     }
 }
@@ -204,8 +217,9 @@ impl<E: ElectricPath> StepModel for ParallelStep<'_, '_, E> {
         let shaft = &self.layout.shaft;
         let off_allowed = shaft.engine_off_allowed(self.step.is_standstill());
         let mut cheapest = Cheapest::default();
-        let n = self.candidates.len();
-        for (gi, d) in self.candidates.iter().enumerate() {
+        let candidates = self.candidates();
+        let n = candidates.len();
+        for (gi, d) in candidates.iter().enumerate() {
             let (mut gear_ok, mut wot) = (false, false);
             for on in engine_states(q, off_allowed) {
                 let res = match d {

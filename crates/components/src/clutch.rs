@@ -20,8 +20,9 @@ pub trait Clutch: Send + Sync + std::fmt::Debug {
     /// faster) where `capacity_nm` — the most torque the input side gives at a speed —
     /// covers the torque there; else, as a driver raises the revs for a hard launch, the
     /// lowest speed up to `max_speed_rad_s` where it covers the torque with a 1 % reserve
-    /// (so that a controller's discrete battery powers can reach it). Where no speed does,
-    /// idle speed, and the step is infeasible as it stands.
+    /// (so that a controller's discrete battery powers can reach it), or where none has the
+    /// reserve, the speed of the most torque if that covers it. Where no speed covers the
+    /// torque, idle speed, and the step is infeasible as it stands.
     fn slip_speed_rad_s(
         &self,
         output_speed_rad_s: f64,
@@ -34,12 +35,14 @@ pub trait Clutch: Send + Sync + std::fmt::Debug {
         if capacity_nm(base) >= torque_nm || max_speed_rad_s <= base {
             return base;
         }
+        let n = 400;
+        let speed = |i: u32| base + (max_speed_rad_s - base) * f64::from(i) / f64::from(n);
         let need = 1.01 * torque_nm;
-        let n = 64;
-        let mut lo = base;
+        let mut most = (base, capacity_nm(base));
         for i in 1..=n {
-            let hi = base + (max_speed_rad_s - base) * f64::from(i) / f64::from(n);
-            if capacity_nm(hi) >= need {
+            let (lo, hi) = (speed(i - 1), speed(i));
+            let c = capacity_nm(hi);
+            if c >= need {
                 let (mut a, mut b) = (lo, hi);
                 for _ in 0..40 {
                     let m = 0.5 * (a + b);
@@ -51,9 +54,15 @@ pub trait Clutch: Send + Sync + std::fmt::Debug {
                 }
                 return b;
             }
-            lo = hi;
+            if c > most.1 {
+                most = (hi, c);
+            }
         }
-        base
+        if most.1 >= torque_nm {
+            most.0
+        } else {
+            base
+        }
     }
 }
 

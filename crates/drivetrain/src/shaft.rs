@@ -165,11 +165,12 @@ impl<'a, E: ElectricPath> Shaft<'a, E> {
         }
     }
 
-    /// The most torque engine and machine give together at `w` (machine at its torque
-    /// limit), or 0 outside the engine's speed range.
-    fn torque_capacity_nm(&self, w: f64) -> f64 {
+    /// The most torque engine and machine give together at `w` (the machine at its limit
+    /// with `aux_w` on the bus), or the machine's alone outside the engine's speed range.
+    fn torque_capacity_nm(&self, w: f64, aux_w: f64) -> f64 {
         let engine = self.engine.max_torque_nm(w).unwrap_or(0.0);
-        let (_, machine_w) = self.bus.machine_range_w(None, w, 0.0);
+        let at = self.bus.at_speed(w);
+        let (_, machine_w) = self.bus.machine_range_w(at.as_ref(), w, aux_w);
         engine + machine_w / w.max(1e-9)
     }
 
@@ -255,7 +256,7 @@ impl<'a, E: ElectricPath> Shaft<'a, E> {
                         idle,
                         torque + aux_shaft_w / idle,
                         self.engine.max_speed_rad_s(),
-                        &|w| self.torque_capacity_nm(w),
+                        &|w| self.torque_capacity_nm(w, aux_electric_w),
                     );
                     d.clutch = ClutchState::Slipping;
                     d.wheel_w = p;

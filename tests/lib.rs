@@ -19,6 +19,7 @@ pub fn spec(model: &str, grid_j: f64) -> problem::Spec {
         toggles: Toggles::model(model).expect("known model"),
         grid_j,
         gear: problem::GearMode::Cycle,
+        best_effort: false,
     }
 }
 

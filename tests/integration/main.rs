@@ -1,5 +1,6 @@
 //! Integration tests across crates: the DP optimum of the Civic IMA and its invariants.
 
+mod best_effort;
 mod dp_problem;
 mod kinds;
 mod trends;

@@ -33,6 +33,7 @@ fn one(grid_j: f64, runs: usize) -> Result<(), String> {
         toggles: Toggles::model("V").unwrap_or_default(),
         grid_j,
         gear: GearMode::Cycle,
+        best_effort: false,
     };
     let mut build = Vec::new();
     let mut solve = Vec::new();

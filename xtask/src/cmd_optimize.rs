@@ -44,6 +44,10 @@ pub struct OptimizeArgs {
     /// Write the cost matrix as JSON.
     #[arg(long)]
     pub export_cost_matrix: Option<PathBuf>,
+    /// Where the car cannot follow the trace, drive those steps at the most engine and
+    /// motor give and report the shortfall instead of failing.
+    #[arg(long)]
+    pub best_effort: bool,
 }
 
 /// The problem spec the arguments describe; every nonsensical value is an error.
@@ -111,6 +115,7 @@ pub fn spec_from(a: &OptimizeArgs) -> Result<Spec, String> {
         toggles: t,
         grid_j: a.grid_j,
         gear,
+        best_effort: a.best_effort,
     })
 }
 

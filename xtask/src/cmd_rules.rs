@@ -144,6 +144,7 @@ pub fn derive(a: &DeriveArgs) -> Result<(), String> {
         toggles: t,
         grid_j: a.grid_j,
         gear: problem::GearMode::Cycle,
+        best_effort: false,
     };
     let dp = problem::optimize_named(&car, &cycle, &spec, &a.model).map_err(|e| e.to_string())?;
     let d = rules::derive(

@@ -15,6 +15,10 @@ pub struct Spec {
     pub grid_j: f64,
     /// Gear choice.
     pub gear: GearMode,
+    /// Where the car cannot follow the trace (no control drives a step in any gear), drive
+    /// the step at the most the engine and the machine give in the gear that gives the most,
+    /// and report the shortfall, instead of failing.
+    pub best_effort: bool,
 }
 
 impl Default for Spec {
@@ -23,6 +27,7 @@ impl Default for Spec {
             toggles: Toggles::default(),
             grid_j: 100.0,
             gear: GearMode::Cycle,
+            best_effort: false,
         }
     }
 }
@@ -84,6 +89,9 @@ pub struct EmsProblem {
     pub energy_capacity_j: f64,
     /// The prepared cycle (gears filled in).
     pub cycle: Cycle,
+    /// Steps the car could not follow (best-effort problems only): the step and the power
+    /// demanded of the sources but not delivered.
+    pub unmet: Vec<(usize, f64)>,
 }
 
 /// The query for one cost: the battery at `soc`, at most one grid step thrown away.
@@ -95,8 +103,43 @@ pub(crate) fn query(spec: &Spec, soc: f64, relaxed: bool) -> Query {
     }
 }
 
-/// One row of the cost matrix with its choices, or why the step cannot be driven.
-type RowResult = Result<(Vec<f64>, Vec<Choice>), StepError>;
+/// One row of the cost matrix with its choices and the power left unmet (best effort), or
+/// why the step cannot be driven.
+type RowResult = Result<(Vec<f64>, Vec<Choice>, f64), StepError>;
+
+/// Shares of the most the sources give that a best-effort step tries, largest first (the
+/// most itself is rarely reachable on a control grid).
+const EFFORT_SHARES: [f64; 8] = [1.0 - 1e-6, 0.995, 0.99, 0.98, 0.97, 0.95, 0.9, 0.8];
+
+/// For a step that no control can drive: `with` gets the step cut to the most that engine
+/// and machine give, in the gear (the step's own or a lower one) where that is the most,
+/// then to less of it, then the same in the gear that gives the next most, until `with`
+/// finds it drivable (`Some`); returns that and the power left unmet, or `None` where
+/// nothing can be driven. Deterministic, so the optimum's
+/// reconstruction finds the same step.
+pub(crate) fn best_effort<T>(
+    step: &dyn StepModel,
+    mut with: impl FnMut(&dyn StepModel) -> Option<T>,
+) -> Option<(T, f64)> {
+    let demanded = step.view().ok()?.drive_w;
+    let lower = step.downshifts();
+    let mut options: Vec<(&dyn StepModel, f64)> = std::iter::once(step)
+        .chain(lower.iter().map(|b| b.as_ref()))
+        .filter_map(|s| {
+            let v = s.view().ok()?;
+            Some((s, v.engine_max_w + v.machine_max_w))
+        })
+        .collect();
+    // The gear that gives the most first; stable, so ties keep the higher gear.
+    options.sort_by(|a, b| b.1.total_cmp(&a.1));
+    options.iter().find_map(|(s, most)| {
+        EFFORT_SHARES.iter().find_map(|share| {
+            let drive_w = share * most;
+            let capped = s.capped(drive_w)?;
+            with(capped.as_ref()).map(|t| (t, (demanded - drive_w).max(0.0)))
+        })
+    })
+}
 
 /// The costs of every control at one step (the battery at `soc`): as the model chooses
 /// first; where that leaves every control infeasible, with the alternatives a driver takes
@@ -143,9 +186,35 @@ pub(crate) fn cost_row(
     }
     if costs.iter().all(|c| c.is_infinite()) {
         let reason = reason.unwrap_or(drivetrain::Infeasible::NoGear { k: step.k() });
+        if spec.best_effort {
+            let q = query(spec, soc, false);
+            let fill = |capped: &dyn StepModel| {
+                let row: Vec<Option<(f64, Choice)>> = controls_w
+                    .iter()
+                    .map(|u| {
+                        let p = capped.best(*u, &q).ok()?;
+                        let c = Choice {
+                            engine_on: p.engine_on,
+                            gear: p.gear,
+                        };
+                        Some((p.fuel_g_s, c))
+                    })
+                    .collect();
+                row.iter().any(Option::is_some).then_some(row)
+            };
+            if let Some((row, unmet_w)) = best_effort(step, fill) {
+                for (j, cell) in row.into_iter().enumerate() {
+                    if let Some((c, ch)) = cell {
+                        costs[j] = c;
+                        choice[j] = ch;
+                    }
+                }
+                return Ok((costs, choice, unmet_w));
+            }
+        }
         return Err(no_control(step, reason));
     }
-    Ok((costs, choice))
+    Ok((costs, choice, 0.0))
 }
 
 /// The cost rows of every step of a prepared cycle, the battery at `soc`, in parallel; each
@@ -231,13 +300,17 @@ pub fn build(car: &Powertrain, cycle: &Cycle, spec: &Spec) -> Result<EmsProblem,
     );
     let mut data = Vec::with_capacity(n_t * n_u);
     let mut choices = Vec::with_capacity(n_t * n_u);
-    for row in rows {
-        let (c, ch) = row.map_err(|source| ProblemError::Infeasible {
+    let mut unmet = Vec::new();
+    for (k, row) in rows.into_iter().enumerate() {
+        let (c, ch, short_w) = row.map_err(|source| ProblemError::Infeasible {
             cycle: cycle.name.clone(),
             source,
         })?;
         data.extend(c);
         choices.extend(ch);
+        if short_w > 0.0 {
+            unmet.push((k, short_w));
+        }
     }
     let cost =
         dp::CostMatrix::new(n_t, n_u, data).map_err(|e| ProblemError::Cycle(e.to_string()))?;
@@ -250,5 +323,6 @@ pub fn build(car: &Powertrain, cycle: &Cycle, spec: &Spec) -> Result<EmsProblem,
         energy_min_j: e_min,
         energy_capacity_j: e_cap,
         cycle,
+        unmet,
     })
 }

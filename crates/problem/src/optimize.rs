@@ -1,6 +1,6 @@
 //! Solving the problem and turning the optimal controls back into operating points.
 
-use crate::build::{build, query, EmsProblem, ProblemError, Spec};
+use crate::build::{best_effort, build, query, EmsProblem, ProblemError, Spec};
 use cycles::Cycle;
 use drivetrain::{summarize, Layout, OperatingPoint, Powertrain, SimResult};
 use serde::Serialize;
@@ -54,6 +54,11 @@ pub struct DpResult {
     pub mean_battery_efficiency: f64,
     /// Mean motor efficiency over steps where it works.
     pub mean_motor_efficiency: f64,
+    /// Steps the car could not follow (best effort only): driven at the most the engine and
+    /// the machine give.
+    pub unmet_steps: Vec<usize>,
+    /// Energy demanded of the power sources but not delivered at those steps (J).
+    pub unmet_energy_j: f64,
 }
 
 /// A solved run: the problem, the solution and the optimal trajectory.
@@ -109,6 +114,15 @@ pub(crate) fn point_on_path(
     let step = layout.step(cycle, k);
     step.best(p_s, &query(spec, soc, false))
         .or_else(|_| step.best(p_s, &query(spec, soc, true)))
+        .or_else(|e| {
+            let at_most = |capped: &dyn drivetrain::StepModel| {
+                capped.best(p_s, &query(spec, soc, false)).ok()
+            };
+            match best_effort(step.as_ref(), at_most) {
+                Some((p, _)) if spec.best_effort => Ok(p),
+                _ => Err(e),
+            }
+        })
         .map_err(|_| OptimizeError::Reconstruct {
             cycle: cycle.name.clone(),
             k,
@@ -240,6 +254,8 @@ pub(crate) fn finish(
         detail,
         mean_battery_efficiency: if nb > 0 { eb / f64::from(nb) } else { 1.0 },
         mean_motor_efficiency: if nm > 0 { em / f64::from(nm) } else { 1.0 },
+        unmet_steps: problem.unmet.iter().map(|(k, _)| *k).collect(),
+        unmet_energy_j: problem.unmet.iter().map(|(_, w)| w).sum(),
     };
     Run {
         problem,

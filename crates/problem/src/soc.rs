@@ -84,7 +84,7 @@ pub fn optimize_soc_dependent(
         );
         let rows: Vec<Vec<f64>> = rows
             .into_iter()
-            .map(|r| r.map_or_else(|_| vec![f64::INFINITY; n_u], |(c, _)| c))
+            .map(|r| r.map_or_else(|_| vec![f64::INFINITY; n_u], |(c, _, _)| c))
             .collect();
         tables.push(rows.concat());
     }

@@ -28,6 +28,7 @@ fn dp(car: &Powertrain, c: &cycles::Cycle, t: Toggles) -> Res<problem::Run> {
         toggles: t,
         grid_j: 100.0,
         gear: problem::GearMode::Cycle,
+        best_effort: false,
     };
     Ok(problem::optimize_named(car, c, &spec, "V")?)
 }

@@ -141,22 +141,30 @@ impl Resolver<'_> {
     }
 
     /// The demand cut to what the engine at full load and the motor at its most can give
-    /// (less where the SOC window holds the motor back); the point's `shaft_demand_w` then
-    /// says what was delivered.
+    /// (less where the SOC window holds the motor back), in the gear where they give the
+    /// most (the step's own or a lower one); the point's `shaft_demand_w` then says what
+    /// was delivered.
     fn unmet(
         &self,
         step: &dyn StepModel,
         range: (f64, f64),
     ) -> Option<(OperatingPoint, Option<Fallback>)> {
-        let engine_w = step.view().ok()?.engine_max_w;
-        if engine_w <= 0.0 {
-            return None;
-        }
-        for motor_w in [range.1, 0.0] {
-            for frac in [1.0 - 1e-6, 0.99, 0.97, 0.95, 0.9, 0.8, 0.6, 0.4, 0.2, 0.0] {
-                let capped = step.capped(frac * engine_w + motor_w)?;
-                if let Ok((p, _)) = self.attempt(capped.as_ref(), range, motor_w, true) {
-                    return Some((p, Some(Fallback::Unmet)));
+        let lower = step.downshifts();
+        let mut options: Vec<(&dyn StepModel, (f64, f64), f64)> = std::iter::once((step, range))
+            .chain(lower.iter().map(|d| (d.as_ref(), range_of(d.as_ref()))))
+            .filter_map(|(s, r)| {
+                let engine_w = s.view().ok()?.engine_max_w;
+                (engine_w > 0.0).then_some((s, r, engine_w))
+            })
+            .collect();
+        options.sort_by(|a, b| (b.2 + b.1 .1).total_cmp(&(a.2 + a.1 .1)));
+        for (s, r, engine_w) in options {
+            for motor_w in [r.1, 0.0] {
+                for frac in [1.0 - 1e-6, 0.99, 0.97, 0.95, 0.9, 0.8, 0.6, 0.4, 0.2, 0.0] {
+                    let capped = s.capped(frac * engine_w + motor_w)?;
+                    if let Ok((p, _)) = self.attempt(capped.as_ref(), r, motor_w, true) {
+                        return Some((p, Some(Fallback::Unmet)));
+                    }
                 }
             }
         }

@@ -20,7 +20,7 @@
 //! let run = rules::simulate(&car, &nedc, &mut ps, &t, &rules::SimOptions::default()).unwrap();
 //! println!("power split: {:.2} l/100 km, {:.2} SOC-corrected", run.fuel_l_per_100km, run.fuel_corrected_l_per_100km);
 //!
-//! let spec = problem::Spec { toggles: t, grid_j: 100.0, gear: problem::GearMode::Cycle };
+//! let spec = problem::Spec { toggles: t, grid_j: 100.0, ..problem::Spec::default() };
 //! let dp = problem::optimize_named(&car, &nedc, &spec, "V").unwrap();
 //! let derived = rules::derive(&car, &nedc, &dp, rules::RuleKind::TorqueSplit, &t, &Default::default()).unwrap();
 //! println!("{}", derived.report);

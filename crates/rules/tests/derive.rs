@@ -93,6 +93,7 @@ fn derivation_works_on_a_coarse_grid() {
         toggles: t,
         grid_j: 1000.0,
         gear: problem::GearMode::Cycle,
+        best_effort: false,
     };
     let dp = problem::optimize_named(&car, &ece, &spec, "V").unwrap();
     let opts = DeriveOptions {

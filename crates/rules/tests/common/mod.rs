@@ -24,6 +24,7 @@ pub fn dp(car: &Powertrain, c: &cycles::Cycle) -> problem::Run {
         toggles: model_v(),
         grid_j: 100.0,
         gear: problem::GearMode::Cycle,
+        best_effort: false,
     };
     problem::optimize_named(car, c, &spec, "V").expect("DP")
 }

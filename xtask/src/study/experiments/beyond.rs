@@ -64,6 +64,7 @@ pub fn beyond(ctx: &Ctx) -> Result<Section, String> {
                 toggles: t,
                 grid_j: ctx.grid_j,
                 gear,
+                best_effort: false,
             },
             "V",
         )
@@ -94,6 +95,7 @@ pub fn beyond(ctx: &Ctx) -> Result<Section, String> {
         toggles: t,
         grid_j: g,
         gear: GearMode::Cycle,
+        best_effort: false,
     };
     let fixed = problem::optimize_named(&car, &nedc, &spec, "V").map_err(|e| e.to_string())?;
     let varying =

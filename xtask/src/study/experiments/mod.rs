@@ -32,10 +32,23 @@ pub(super) fn dp(
     grid_j: f64,
     label: &str,
 ) -> Result<problem::Run, String> {
+    dp_with(car, cyc, t, grid_j, label, false)
+}
+
+/// [`dp`], optionally best effort where the car cannot follow the trace.
+pub(super) fn dp_with(
+    car: &Powertrain,
+    cyc: &cycles::Cycle,
+    t: Toggles,
+    grid_j: f64,
+    label: &str,
+    best_effort: bool,
+) -> Result<problem::Run, String> {
     let spec = Spec {
         toggles: t,
         grid_j,
         gear: GearMode::Cycle,
+        best_effort,
     };
     problem::optimize_named(car, cyc, &spec, label).map_err(|e| format!("model {label}: {e}"))
 }

@@ -2,7 +2,7 @@
 
 use super::super::plots;
 use super::super::{Ctx, Row, Section};
-use super::{car, cycle, dp, toggles};
+use super::{car, cycle, dp, dp_with, toggles};
 use drivetrain::{Powertrain, Toggles};
 
 /// The cycles of the robustness table: built-ins, then those read from `../shared/cycles/`.
@@ -32,16 +32,26 @@ pub fn robustness_cycles(quick: bool) -> Vec<(String, Result<cycles::Cycle, Stri
 }
 
 pub fn robustness_dp(ctx: &Ctx) -> Result<Section, String> {
-    let mut s = Section { what: format!("The DP optimum of model V on each cycle ({} J grid), the reference for the rule-based controllers derived on NEDC. UDDS, HWFET and the cycles read from `../shared/cycles/` run on the default gear schedule.", ctx.grid_j), ..Section::default() };
+    let mut s = Section { what: format!("The DP optimum of model V on each cycle ({} J grid), the reference for the rule-based controllers derived on NEDC. UDDS, HWFET and the cycles read from `../shared/cycles/` run on the default gear schedule. Where the car cannot follow a trace (no gear and no control deliver a step's demand), the DP and the rules drive that step at the most engine and motor give, and the shortfall is reported.", ctx.grid_j), ..Section::default() };
     let car = car("civic_ima_mt")?;
     let mut failures = Vec::new();
     for (name, cyc) in robustness_cycles(ctx.quick) {
-        match cyc.and_then(|c| dp(&car, &c, toggles("V").unwrap_or_default(), ctx.grid_j, "V")) {
-            Ok(r) => s.rows.push(Row::fuel(
-                format!("robustness/{name}/dp"),
-                r.result.fuel_l_per_100km,
-                None,
-            )),
+        let t = toggles("V").unwrap_or_default();
+        match cyc.and_then(|c| dp_with(&car, &c, t, ctx.grid_j, "V", true)) {
+            Ok(r) => {
+                s.rows.push(Row::fuel(
+                    format!("robustness/{name}/dp"),
+                    r.result.fuel_l_per_100km,
+                    None,
+                ));
+                if !r.result.unmet_steps.is_empty() {
+                    s.notes.push(format!(
+                        "{name}: the car cannot follow the trace at t = {:?} s (engine at full load and the motor at its limit in the gear that gives the most); the DP drives those steps at what they give and leaves {:.1} kJ of the demand unmet.",
+                        r.result.unmet_steps,
+                        r.result.unmet_energy_j / 1e3
+                    ));
+                }
+            }
             Err(e) => failures.push(format!("{name}: {e}")),
         }
     }
@@ -60,10 +70,22 @@ fn rule_run(
     t: &Toggles,
     repeat: usize,
 ) -> Result<rules::RuleRun, String> {
+    rule_run_with(car, cyc, controller, t, repeat, false)
+}
+
+/// [`rule_run`], optionally best effort where the car cannot follow the trace.
+fn rule_run_with(
+    car: &Powertrain,
+    cyc: &cycles::Cycle,
+    controller: &dyn rules::Controller,
+    t: &Toggles,
+    repeat: usize,
+    best_effort: bool,
+) -> Result<rules::RuleRun, String> {
     let opts = rules::SimOptions {
         repeat,
         soc0: None,
-        best_effort: false,
+        best_effort,
     };
     let mut c = controller.clone_box();
     rules::simulate(car, cyc, c.as_mut(), t, &opts).map_err(|e| e.to_string())
@@ -294,9 +316,15 @@ pub fn torque_split_62(ctx: &Ctx) -> Result<Section, String> {
         let mut fails = Vec::new();
         for (name, cyc) in robustness_cycles(false) {
             let Ok(cyc) = cyc else { continue };
-            let dpr = dp(&car, &cyc, t, ctx.grid_j, "V");
-            match rule_run(&car, &cyc, rules_c, &t, 1) {
+            let dpr = dp_with(&car, &cyc, t, ctx.grid_j, "V", true);
+            match rule_run_with(&car, &cyc, rules_c, &t, 1, true) {
                 Ok(rr) => {
+                    if rr.unmet_energy_j > 0.0 {
+                        s.notes.push(format!(
+                            "{name}: the rules, too, deliver what engine and motor give where the car cannot follow; {:.1} kJ unmet.",
+                            rr.unmet_energy_j / 1e3
+                        ));
+                    }
                     s.rows.push(Row::fuel(
                         format!("robustness/{name}/torque_split"),
                         rr.fuel_corrected_l_per_100km,

@@ -1,0 +1,214 @@
+//! Equivalent-consumption minimisation: `ecms` (a constant equivalence factor), `a_ecms`
+//! (the factor adapted to the SOC by a PI law) and PMP (the constant factor found by shooting
+//! so that the run ends at its starting SOC).
+//!
+//! At every step the controller evaluates candidate machine powers through the step's model
+//! and takes the one that minimises the Hamiltonian
+//! `H = ṁ_f − s · P_s`, with `P_s` the battery's internal power (> 0 charging, so stored
+//! energy earns a credit) and `s` the fuel-equivalent price of stored energy in g/J. For a
+//! battery whose losses do not depend on the SOC, Pontryagin's costate is constant, so PMP
+//! is ECMS with the one `s` that meets the final SOC; our cells' V_oc and R vary little over
+//! the window (the SOC-dependent DP differs by 0.003 %), so a constant `s` is kept.
+//!
+//! References: G. Paganelli et al., "Equivalent consumption minimization strategy for
+//! parallel hybrid powertrains", VTC 2002; S. Onori, L. Serrao, G. Rizzoni, *Hybrid Electric
+//! Vehicles: Energy Management Strategies*, Springer 2016, ch. 5 (PMP) and 6 (A-ECMS).
+
+use crate::context::{Context, Decision};
+use crate::controller::Controller;
+use crate::error::RulesError;
+use components::Kind;
+use drivetrain::StepModel;
+use serde::{Deserialize, Serialize};
+
+/// Machine powers tried per step between the machine's limits (plus zero and the whole
+/// drive power).
+pub const CANDIDATES: usize = 41;
+
+/// The candidate that minimises `fuel − s·P_s` at this step; engine on and off as allowed.
+fn minimise(ctx: &Context, step: &dyn StepModel, s_g_per_j: f64) -> Decision {
+    let (lo, hi) = (ctx.motor_min_w, ctx.motor_max_w);
+    let mut powers: Vec<f64> = (0..CANDIDATES)
+        .map(|i| lo + (hi - lo) * i as f64 / (CANDIDATES - 1) as f64)
+        .collect();
+    powers.push(0.0);
+    if ctx.drive_w > lo && ctx.drive_w < hi {
+        // Motor only and full recovery sit exactly on the drive power.
+        powers.push(ctx.drive_w + 1e-6 * ctx.drive_w.abs() + 1e-3);
+        powers.push(ctx.drive_w);
+    }
+    let mut best: Option<(f64, Decision)> = None;
+    for engine_on in [true, false] {
+        if !engine_on && !ctx.engine_off_allowed {
+            continue;
+        }
+        for &m in &powers {
+            let Ok(ps) = step.internal_for_machine(m, engine_on, ctx.soc) else {
+                continue;
+            };
+            let Ok(p) = step.at(ps, engine_on, ctx.soc) else {
+                continue;
+            };
+            let h = p.fuel_g_s - s_g_per_j * ps;
+            if best.is_none_or(|(b, _)| h < b) {
+                let d = Decision {
+                    mode: p.mode,
+                    motor_w: m,
+                    engine_on,
+                };
+                best = Some((h, d));
+            }
+        }
+    }
+    best.map_or_else(|| Decision::engine(ctx), |(_, d)| d)
+}
+
+/// ECMS with a constant equivalence factor.
+///
+/// ```
+/// let c: Box<dyn rules::Controller> =
+///     serde_json::from_str(r#"{"type": "ecms", "equivalence_g_per_j": 1.0e-4}"#).unwrap();
+/// assert_eq!(c.tag(), "ecms");
+/// ```
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Ecms {
+    /// Fuel-equivalent price of stored battery energy, s (g/J).
+    pub equivalence_g_per_j: f64,
+}
+
+#[typetag::serde(name = "ecms")]
+impl Controller for Ecms {
+    fn decide(&mut self, ctx: &Context, step: &dyn StepModel) -> Decision {
+        minimise(ctx, step, self.equivalence_g_per_j)
+    }
+    fn validate(&self) -> Result<(), RulesError> {
+        check_factor("ecms", "equivalence_g_per_j", self.equivalence_g_per_j)
+    }
+    fn clone_box(&self) -> Box<dyn Controller> {
+        Box::new(self.clone())
+    }
+    fn tag(&self) -> &'static str {
+        "ecms"
+    }
+    fn describe(&self) -> String {
+        format!(
+            "ECMS: minimise fuel − s·P_s over {CANDIDATES} machine powers per step, s = {:.4e} g/J",
+            self.equivalence_g_per_j
+        )
+    }
+}
+
+fn check_factor(kind: &'static str, field: &str, s: f64) -> Result<(), RulesError> {
+    if s.is_finite() && (0.0..=1e-2).contains(&s) {
+        Ok(())
+    } else {
+        Err(RulesError::Parameter {
+            kind,
+            field: field.to_string(),
+            rule: format!("must be a price of stored energy in [0, 0.01] g/J, got {s}"),
+        })
+    }
+}
+
+/// Adaptive ECMS: `s(t) = s₀ · (1 + k_p (SOC_ref − SOC) + k_i ∫(SOC_ref − SOC) dt)`, the PI
+/// adaptation of Onori, Serrao & Rizzoni written relative to `s₀`, so the gains are
+/// dimensionless per unit of SOC (and per second for `k_i`). It sustains the charge with no
+/// knowledge of the cycle.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct AEcms {
+    /// The factor at the reference SOC, s₀ (g/J), e.g. the DP's price on a training cycle.
+    pub equivalence_g_per_j: f64,
+    /// SOC the factor steers to; `None`: the SOC at the run's first step.
+    #[serde(default)]
+    pub soc_ref: Option<f64>,
+    /// Proportional gain per unit of SOC.
+    #[serde(default = "default_kp")]
+    pub kp: f64,
+    /// Integral gain per unit of SOC and second.
+    #[serde(default = "default_ki")]
+    pub ki_per_s: f64,
+    #[serde(skip)]
+    state: Option<(f64, f64)>,
+}
+
+fn default_kp() -> f64 {
+    10.0
+}
+fn default_ki() -> f64 {
+    0.02
+}
+
+impl AEcms {
+    /// With the documented default gains (k_p = 10, k_i = 0.02 /s) around `s₀`.
+    pub fn new(equivalence_g_per_j: f64) -> Self {
+        Self {
+            equivalence_g_per_j,
+            soc_ref: None,
+            kp: default_kp(),
+            ki_per_s: default_ki(),
+            state: None,
+        }
+    }
+}
+
+#[typetag::serde(name = "a_ecms")]
+impl Controller for AEcms {
+    fn decide(&mut self, ctx: &Context, step: &dyn StepModel) -> Decision {
+        let (soc_ref, integral) = self
+            .state
+            .get_or_insert((self.soc_ref.unwrap_or(ctx.soc), 0.0));
+        let error = *soc_ref - ctx.soc;
+        // 1 s steps: the integral is the sum of the errors so far.
+        let s = self.equivalence_g_per_j * (1.0 + self.kp * error + self.ki_per_s * *integral);
+        *integral += error;
+        minimise(ctx, step, s.max(0.0))
+    }
+    fn reset(&mut self) {
+        self.state = None;
+    }
+    fn validate(&self) -> Result<(), RulesError> {
+        check_factor("a_ecms", "equivalence_g_per_j", self.equivalence_g_per_j)?;
+        let bad = |field: &str, rule: &str| RulesError::Parameter {
+            kind: "a_ecms",
+            field: field.to_string(),
+            rule: rule.to_string(),
+        };
+        if let Some(r) = self.soc_ref {
+            if !(r.is_finite() && (0.0..=1.0).contains(&r)) {
+                return Err(bad("soc_ref", "must be a SOC in [0, 1]"));
+            }
+        }
+        if !(self.kp.is_finite() && (0.0..=1e3).contains(&self.kp)) {
+            return Err(bad("kp", "must be in [0, 1000]"));
+        }
+        if !(self.ki_per_s.is_finite() && (0.0..=10.0).contains(&self.ki_per_s)) {
+            return Err(bad("ki_per_s", "must be in [0, 10] per second"));
+        }
+        Ok(())
+    }
+    fn clone_box(&self) -> Box<dyn Controller> {
+        Box::new(self.clone())
+    }
+    fn tag(&self) -> &'static str {
+        "a_ecms"
+    }
+    fn describe(&self) -> String {
+        format!(
+            "A-ECMS: s = s0 (1 + {} (SOC_ref − SOC) + {} ∫(SOC_ref − SOC) dt), s0 = {:.4e} g/J, SOC_ref {}",
+            self.kp,
+            self.ki_per_s,
+            self.equivalence_g_per_j,
+            self.soc_ref
+                .map_or_else(|| "the starting SOC".to_string(), |r| format!("{r}"))
+        )
+    }
+}
+
+inventory::submit! {
+    Kind { tag: "ecms", role: "controller", summary: "equivalent consumption minimisation: per step the machine power minimising fuel - s x stored power, s constant" }
+}
+inventory::submit! {
+    Kind { tag: "a_ecms", role: "controller", summary: "adaptive ECMS: the equivalence factor steered to a reference SOC by a PI law (Onori, Serrao, Rizzoni)" }
+}

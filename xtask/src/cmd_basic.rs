@@ -27,7 +27,7 @@ pub fn cycles(json: bool) -> Result<(), String> {
             serde_json::to_string_pretty(&s).map_err(|e| e.to_string())?
         );
     } else {
-        print!("{}", cycles::format_summaries(&s));
+        say!("{}", cycles::format_summaries(&s).trim_end());
     }
     Ok(())
 }

@@ -1,7 +1,7 @@
 //! `cargo xtask optimize`: the DP optimum of a hybrid on a cycle, for any model I–XI.
 
 use crate::cmd_basic::load;
-use crate::output::{trajectory_csv, write_atomic};
+use crate::output::{trajectory_csv, write_files};
 use clap::Args;
 use drivetrain::Toggles;
 use problem::{GearMode, Spec};
@@ -144,38 +144,20 @@ pub fn optimize(a: &OptimizeArgs) -> Result<(), String> {
     let run = problem::optimize_with_progress(&car, &cycle, &spec, &label, Some(&tick))
         .map_err(|e| e.to_string())?;
     bar.finish_and_clear();
+    // Both files are staged first and renamed together: never a new one beside an old one.
+    let mut files: Vec<(&std::path::Path, Vec<u8>)> = Vec::new();
     if let Some(path) = &a.trajectory {
-        write_atomic(
+        files.push((
             path,
-            &trajectory_csv(&run.problem.cycle, &run.points, &run.soc),
-        )?;
+            trajectory_csv(&run.problem.cycle, &run.points, &run.soc),
+        ));
     }
     if let Some(path) = &a.export_cost_matrix {
-        let p = &run.problem;
-        let rows: Vec<Vec<Option<f64>>> = (0..p.cost.n_steps())
-            .map(|k| {
-                p.cost
-                    .row(k)
-                    .iter()
-                    .map(|c| c.is_finite().then_some(*c))
-                    .collect()
-            })
-            .collect();
-        let (x_end, _) = p.grid.end.range();
-        let doc = serde_json::json!({
-            "n_x": p.grid.n_states,
-            "x0": p.grid.x0,
-            "x_end": x_end,
-            "u_steps": p.grid.u_steps,
-            "cost": rows,
-        });
-        write_atomic(
-            path,
-            serde_json::to_string(&doc)
-                .map_err(|e| e.to_string())?
-                .as_bytes(),
-        )?;
+        files.push((path, cost_matrix_json(&run.problem)?));
     }
+    let refs: Vec<(&std::path::Path, &[u8])> =
+        files.iter().map(|(p, b)| (*p, b.as_slice())).collect();
+    write_files(&refs)?;
     let r = &run.result;
     if a.json {
         say!(
@@ -200,4 +182,26 @@ pub fn optimize(a: &OptimizeArgs) -> Result<(), String> {
         say!("  modes: {}", modes.join(", "));
     }
     Ok(())
+}
+
+/// The cost matrix as JSON: grid, controls and one row per step (`null` = infeasible).
+fn cost_matrix_json(p: &problem::EmsProblem) -> Result<Vec<u8>, String> {
+    let rows: Vec<Vec<Option<f64>>> = (0..p.cost.n_steps())
+        .map(|k| {
+            p.cost
+                .row(k)
+                .iter()
+                .map(|c| c.is_finite().then_some(*c))
+                .collect()
+        })
+        .collect();
+    let (x_end, _) = p.grid.end.range();
+    let doc = serde_json::json!({
+        "n_x": p.grid.n_states,
+        "x0": p.grid.x0,
+        "x_end": x_end,
+        "u_steps": p.grid.u_steps,
+        "cost": rows,
+    });
+    serde_json::to_vec(&doc).map_err(|e| e.to_string())
 }

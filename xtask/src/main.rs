@@ -13,6 +13,7 @@ mod cmd_optimize;
 mod cmd_rules;
 mod output;
 mod study;
+mod temps;
 
 use clap::{Parser, Subcommand};
 use std::path::PathBuf;
@@ -84,6 +85,7 @@ pub fn project_root() -> PathBuf {
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
+    temps::install_signal_handler();
     let result = match cli.command {
         Command::Study(a) => study::study(&a),
         Command::Bench { fine, runs } => cmd_bench::bench(fine, runs),

@@ -2,13 +2,16 @@
 
 mod experiments;
 mod figures;
+mod outdir;
 mod plots;
 mod report;
+mod saved;
 
 use clap::Args;
 use indicatif::{MultiProgress, ProgressBar, ProgressDrawTarget, ProgressStyle};
 use rayon::prelude::*;
-use serde::Serialize;
+use saved::{Manifest, Saved};
+use serde::{Deserialize, Serialize};
 use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
@@ -16,9 +19,14 @@ use std::time::Instant;
 /// Options of the study.
 #[derive(Debug, Args)]
 pub struct StudyArgs {
-    /// Output directory (replaced whole at the end of a run).
-    #[arg(long, default_value = "target/study")]
-    pub out: PathBuf,
+    /// Output directory, against the current directory (default: the project's
+    /// `target/study`). Replaced at the end of a run only if it is empty or a study's own
+    /// output; `--only` keeps the sections it does not rerun.
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+    /// Replace `--out` even if it holds files the study did not write (they are deleted).
+    #[arg(long)]
+    pub force: bool,
     /// Comma-separated experiment ids to run (e.g. `5.5,6.2`); default all.
     #[arg(long)]
     pub only: Option<String>,
@@ -31,7 +39,8 @@ pub struct StudyArgs {
 }
 
 /// One row of `summary.json`.
-#[derive(Debug, Clone, Serialize)]
+#[derive(Debug, Clone, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct Row {
     /// Stable id, e.g. `5.5/V`.
     pub id: String,
@@ -194,51 +203,62 @@ pub const EXPERIMENTS: &[(&str, &str, Run)] = &[
     ),
 ];
 
-/// Runs the study; returns the process's success.
-pub fn study(a: &StudyArgs) -> Result<(), String> {
-    let started = Instant::now();
-    let wanted: Option<Vec<String>> = a.only.as_ref().map(|s| {
-        s.split(',')
-            .map(|x| x.trim().to_string())
-            .filter(|x| !x.is_empty())
-            .collect()
-    });
-    if let Some(w) = &wanted {
-        for id in w {
-            if !EXPERIMENTS.iter().any(|(e, _, _)| e == id) {
-                let known: Vec<&str> = EXPERIMENTS.iter().map(|(e, _, _)| *e).collect();
-                return Err(format!(
-                    "--only: unknown experiment `{id}` (known: {})",
-                    known.join(", ")
-                ));
-            }
-        }
-    }
-    let chosen: Vec<&(&str, &str, Run)> = EXPERIMENTS
-        .iter()
-        .filter(|(id, _, _)| wanted.as_ref().is_none_or(|w| w.iter().any(|x| x == id)))
+/// The experiments `--only` names (all without it); an empty or unknown selection is an error.
+fn select(only: Option<&str>) -> Result<Vec<&'static (&'static str, &'static str, Run)>, String> {
+    let known = || {
+        EXPERIMENTS
+            .iter()
+            .map(|(e, _, _)| *e)
+            .collect::<Vec<_>>()
+            .join(", ")
+    };
+    let Some(only) = only else {
+        return Ok(EXPERIMENTS.iter().collect());
+    };
+    let wanted: Vec<&str> = only
+        .split(',')
+        .map(str::trim)
+        .filter(|x| !x.is_empty())
         .collect();
-    let out = if a.out.is_absolute() {
-        a.out.clone()
-    } else {
-        crate::project_root().join(&a.out)
-    };
-    let parent = out.parent().unwrap_or(Path::new(".")).to_path_buf();
-    let name = out
-        .file_name()
-        .map(|n| n.to_string_lossy().to_string())
-        .unwrap_or_else(|| "study".into());
-    let tmp = parent.join(format!(".{name}.tmp{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&tmp);
-    std::fs::create_dir_all(tmp.join("figures")).map_err(|e| format!("{}: {e}", tmp.display()))?;
-    std::fs::create_dir_all(tmp.join("csv")).map_err(|e| format!("{}: {e}", tmp.display()))?;
-    let ctx = Ctx {
-        quick: a.quick,
-        fine: a.fine,
-        grid_j: if a.quick { 1000.0 } else { 100.0 },
-        figures_dir: tmp.join("figures"),
-    };
+    if wanted.is_empty() {
+        return Err(format!(
+            "--only `{only}` names no experiment (known: {})",
+            known()
+        ));
+    }
+    if let Some(id) = wanted
+        .iter()
+        .find(|id| !EXPERIMENTS.iter().any(|(e, _, _)| e == *id))
+    {
+        return Err(format!(
+            "--only: unknown experiment `{id}` (known: {})",
+            known()
+        ));
+    }
+    Ok(EXPERIMENTS
+        .iter()
+        .filter(|(id, _, _)| wanted.contains(id))
+        .collect())
+}
 
+/// The command line that reproduces this run, for the report and the manifest.
+fn command_line(a: &StudyArgs) -> String {
+    format!(
+        "cargo xtask study{}{}{}",
+        if a.quick { " --quick" } else { "" },
+        if a.fine { " --fine" } else { "" },
+        a.only
+            .as_ref()
+            .map(|o| format!(" --only {o}"))
+            .unwrap_or_default(),
+    )
+}
+
+type Outcome = (String, String, Result<Section, String>, f64);
+
+/// Runs the chosen experiments in parallel, with a spinner each on a terminal and plain
+/// lines otherwise.
+fn run_all(chosen: &[&(&str, &str, Run)], ctx: &Ctx) -> Vec<Outcome> {
     let terminal = std::io::stderr().is_terminal();
     let multi = MultiProgress::with_draw_target(if terminal {
         ProgressDrawTarget::stderr()
@@ -247,7 +267,7 @@ pub fn study(a: &StudyArgs) -> Result<(), String> {
     });
     let style = ProgressStyle::with_template("{spinner} {prefix:>8} {wide_msg} {elapsed}")
         .unwrap_or_else(|_| ProgressStyle::default_spinner());
-    let results: Vec<(String, String, Result<Section, String>, f64)> = chosen
+    chosen
         .par_iter()
         .map(|(id, title, run)| {
             let bar = multi.add(ProgressBar::new_spinner());
@@ -259,7 +279,7 @@ pub fn study(a: &StudyArgs) -> Result<(), String> {
                 eprintln!("study: {id} {title} ...");
             }
             let t = Instant::now();
-            let res = run(&ctx);
+            let res = run(ctx);
             let secs = t.elapsed().as_secs_f64();
             let verdict = if res.is_ok() { "done" } else { "FAILED" };
             bar.finish_with_message(format!("{title}: {verdict}"));
@@ -268,39 +288,97 @@ pub fn study(a: &StudyArgs) -> Result<(), String> {
             }
             (id.to_string(), title.to_string(), res, secs)
         })
-        .collect();
+        .collect()
+}
+
+/// The sections of the new output in report order: the fresh ones, and with `--only` the
+/// earlier output's other sections (their files copied into `tmp`).
+fn merge(
+    fresh: Vec<Saved>,
+    earlier: Option<&Manifest>,
+    out: &Path,
+    tmp: &Path,
+) -> Result<Vec<Saved>, String> {
+    let Some(m) = earlier else {
+        return Ok(fresh);
+    };
+    let mut all = Vec::new();
+    for (id, _, _) in EXPERIMENTS {
+        if let Some(s) = fresh.iter().find(|s| s.id == *id) {
+            all.push(s.clone());
+        } else if let Some(s) = m.sections.iter().find(|s| s.id == *id) {
+            s.copy_files(out, tmp)?;
+            all.push(s.clone());
+        }
+    }
+    Ok(all)
+}
+
+/// Runs the study; returns the process's success.
+///
+/// The output directory is replaced only if it is empty, missing, or a study's own output
+/// (its manifest lists every file in it), or with `--force`; with `--only`, the sections
+/// not rerun are kept from it. The new output is built beside it and swapped in whole.
+pub fn study(a: &StudyArgs) -> Result<(), String> {
+    let started = Instant::now();
+    let chosen = select(a.only.as_deref())?;
+    let out = outdir::resolve(a.out.as_deref())?;
+    outdir::clean_stale(&out);
+    let existing = outdir::check(&out, a.force)?;
+    if matches!(existing, outdir::Existing::Forced) {
+        eprintln!(
+            "study: --force: {} will be replaced whole, files this program did not write included",
+            out.display()
+        );
+    }
+    let tmp = outdir::temp_beside(&out)?;
+    // The manifest goes in first, so a killed run's leftover is recognisably ours.
+    Manifest::new(Vec::new()).write(tmp.path())?;
+    let ctx = Ctx {
+        quick: a.quick,
+        fine: a.fine,
+        grid_j: if a.quick { 1000.0 } else { 100.0 },
+        figures_dir: tmp.path().join("figures"),
+    };
+    let results = run_all(&chosen, &ctx);
     let total = started.elapsed().as_secs_f64();
-    for (_, _, res, _) in &results {
+    let run = command_line(a);
+    let mut fresh = Vec::new();
+    for (id, title, res, secs) in &results {
         if let Ok(sec) = res {
             for (file, bytes) in &sec.csv {
-                std::fs::write(tmp.join("csv").join(file), bytes)
+                std::fs::write(tmp.path().join("csv").join(file), bytes)
                     .map_err(|e| format!("{file}: {e}"))?;
             }
         }
+        fresh.push(Saved::new(id, title, &run, *secs, res));
     }
-    let rows: Vec<&Row> = results
-        .iter()
-        .filter_map(|(_, _, r, _)| r.as_ref().ok())
-        .flat_map(|s| s.rows.iter())
-        .collect();
+    let earlier = match (&existing, &a.only) {
+        (outdir::Existing::Ours(m), Some(_)) => Some(m),
+        _ => None,
+    };
+    let sections = merge(fresh, earlier, &out, tmp.path())?;
+    let rows: Vec<&Row> = sections.iter().flat_map(|s| s.rows.iter()).collect();
     let summary = serde_json::to_string_pretty(&rows).map_err(|e| e.to_string())?;
-    std::fs::write(tmp.join("summary.json"), summary).map_err(|e| e.to_string())?;
-    let md = report::markdown(&results, total, a);
-    std::fs::write(tmp.join("REPORT.md"), md).map_err(|e| e.to_string())?;
-    // Replace the old output only now, whole: an interrupted run leaves no half report.
-    if out.exists() {
-        std::fs::remove_dir_all(&out)
-            .map_err(|e| format!("{}: cannot replace: {e}", out.display()))?;
-    }
-    std::fs::rename(&tmp, &out).map_err(|e| format!("{}: {e}", out.display()))?;
+    std::fs::write(tmp.path().join("summary.json"), summary).map_err(|e| e.to_string())?;
+    let md = report::markdown(&sections, &run, results.len(), total);
+    std::fs::write(tmp.path().join("REPORT.md"), md).map_err(|e| e.to_string())?;
+    Manifest::new(sections.clone()).write(tmp.path())?;
+    outdir::swap(tmp, &out)?;
     say!("{}", report::summary_table(&rows));
     let failed: Vec<String> = results
         .iter()
         .filter_map(|(id, _, r, _)| r.as_ref().err().map(|e| format!("{id}: {e}")))
         .collect();
+    let kept = sections.len() - results.len();
     eprintln!(
-        "study: {} experiments in {total:.1} s; report at {}",
+        "study: {} experiments in {total:.1} s{}; report at {}",
         results.len(),
+        if kept > 0 {
+            format!(", {kept} sections kept from the earlier output")
+        } else {
+            String::new()
+        },
         out.join("REPORT.md").display()
     );
     if failed.is_empty() {

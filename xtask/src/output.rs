@@ -16,6 +16,15 @@ enum Target {
 
 /// Follows `path` through symlinks (up to 40) to the file a write should reach.
 fn resolve(path: &Path) -> Result<Target, String> {
+    // What the kernel reaches (also through `/proc/self/fd` links to pipes).
+    if let Ok(m) = std::fs::metadata(path) {
+        if m.is_dir() {
+            return Err(format!("{}: is a directory, not a file", path.display()));
+        }
+        if !m.is_file() {
+            return Ok(Target::Special(path.to_path_buf()));
+        }
+    }
     let mut p = path.to_path_buf();
     for _ in 0..40 {
         let meta = match std::fs::symlink_metadata(&p) {

@@ -110,7 +110,7 @@ fn quick_study_writes_a_complete_report() {
             .unwrap()
             .file_name()
             .to_string_lossy()
-            .contains(".tmp")),
+            .starts_with(&format!(".study-quick-{}.", std::process::id()))),
         "temporary directory left behind"
     );
     let _ = std::fs::remove_dir_all(&out);

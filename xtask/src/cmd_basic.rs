@@ -32,11 +32,25 @@ pub fn cycles(json: bool) -> Result<(), String> {
     Ok(())
 }
 
+/// Checks a vehicle (assembled whole), a component or a controller file.
 pub fn validate(file: &Path) -> Result<(), String> {
-    let text = std::fs::read_to_string(file)
-        .map_err(|e| format!("{}: cannot read: {e}", file.display()))?;
-    let what =
-        drivetrain::validate_json(&file.display().to_string(), &text).map_err(|e| e.to_string())?;
+    let text = drivetrain::read_text(file).map_err(|e| e.to_string())?;
+    let name = file.display().to_string();
+    let tag = serde_json::from_str::<serde_json::Value>(&text)
+        .ok()
+        .and_then(|v| v.get("type")?.as_str().map(str::to_owned));
+    let controller = tag.as_deref().filter(|t| {
+        components::kinds()
+            .iter()
+            .any(|k| k.tag == *t && k.role == "controller")
+    });
+    let what = match controller {
+        Some(t) => {
+            rules::controller_from_json(&text).map_err(|e| format!("{name}: {e}"))?;
+            format!("controller {t}")
+        }
+        None => drivetrain::validate_json(&name, &text).map_err(|e| e.to_string())?,
+    };
     eprintln!("{what}");
     say!("ok");
     Ok(())

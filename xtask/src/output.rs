@@ -34,8 +34,7 @@ fn resolve(path: &Path) -> Result<Target, String> {
         };
         let kind = meta.file_type();
         if kind.is_symlink() {
-            let link =
-                std::fs::read_link(&p).map_err(|e| format!("{}: {e}", path.display()))?;
+            let link = std::fs::read_link(&p).map_err(|e| format!("{}: {e}", path.display()))?;
             p = match p.parent() {
                 Some(dir) if link.is_relative() => dir.join(link),
                 _ => link,

@@ -12,7 +12,9 @@ static TEMPS: Mutex<Vec<PathBuf>> = Mutex::new(Vec::new());
 pub const TAG: &str = "-hybrid-ems-";
 
 fn lock() -> std::sync::MutexGuard<'static, Vec<PathBuf>> {
-    TEMPS.lock().unwrap_or_else(std::sync::PoisonError::into_inner)
+    TEMPS
+        .lock()
+        .unwrap_or_else(std::sync::PoisonError::into_inner)
 }
 
 fn remove(path: &Path) {

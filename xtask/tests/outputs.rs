@@ -50,11 +50,23 @@ fn study_refuses_a_folder_it_did_not_write_and_force_replaces_it() {
     let t = thesis_folder(&dir);
     let (ok, _, err) = xtask_in(&dir, &[&QUICK[..], &["--out", "thesis"]].concat());
     assert!(!ok, "must refuse");
-    assert!(err.contains("did not write") && err.contains("--force"), "{err}");
-    assert_eq!(std::fs::read_to_string(t.join("thesis.docx")).unwrap(), "my thesis");
-    assert_eq!(std::fs::read_to_string(t.join("sub/data.csv")).unwrap(), "1,2\n");
+    assert!(
+        err.contains("did not write") && err.contains("--force"),
+        "{err}"
+    );
+    assert_eq!(
+        std::fs::read_to_string(t.join("thesis.docx")).unwrap(),
+        "my thesis"
+    );
+    assert_eq!(
+        std::fs::read_to_string(t.join("sub/data.csv")).unwrap(),
+        "1,2\n"
+    );
     assert!(leftovers(&dir).is_empty(), "{:?}", leftovers(&dir));
-    let (ok, _, err) = xtask_in(&dir, &[&QUICK[..], &["--out", "thesis", "--force"]].concat());
+    let (ok, _, err) = xtask_in(
+        &dir,
+        &[&QUICK[..], &["--out", "thesis", "--force"]].concat(),
+    );
     assert!(ok, "{err}");
     assert!(t.join("REPORT.md").is_file() && !t.join("thesis.docx").exists());
 }
@@ -78,7 +90,10 @@ fn relative_out_resolves_against_the_current_directory() {
     assert!(ok, "{err}");
     assert!(dir.join("vehicles/REPORT.md").is_file());
     let checkout = Path::new(env!("CARGO_MANIFEST_DIR")).join("../vehicles/civic_ima_mt.json");
-    assert!(checkout.is_file(), "the checkout's vehicles/ must be untouched");
+    assert!(
+        checkout.is_file(),
+        "the checkout's vehicles/ must be untouched"
+    );
 }
 
 #[test]
@@ -105,7 +120,10 @@ fn an_empty_only_is_an_error_and_leaves_the_output() {
         assert!(!ok, "--only {only:?} must fail");
         assert!(err.contains("names no experiment"), "{err}");
     }
-    assert_eq!(std::fs::read_to_string(dir.join("out/REPORT.md")).unwrap(), before);
+    assert_eq!(
+        std::fs::read_to_string(dir.join("out/REPORT.md")).unwrap(),
+        before
+    );
 }
 
 #[test]
@@ -118,7 +136,10 @@ fn only_updates_its_own_sections_and_keeps_the_others() {
     run("5.5");
     run("3.1");
     let report = std::fs::read_to_string(dir.join("out/REPORT.md")).unwrap();
-    assert!(report.contains("## 3.1") && report.contains("## 5.5"), "{report}");
+    assert!(
+        report.contains("## 3.1") && report.contains("## 5.5"),
+        "{report}"
+    );
     assert!(report.contains("from an earlier run: `cargo xtask study --quick --only 5.5`"));
     assert!(dir.join("out/figures/power_split_V.svg").is_file());
     assert!(dir.join("out/csv/dp_nedc_model_V.csv").is_file());
@@ -126,7 +147,10 @@ fn only_updates_its_own_sections_and_keeps_the_others() {
         serde_json::from_str(&std::fs::read_to_string(dir.join("out/summary.json")).unwrap())
             .unwrap();
     let ids: Vec<&str> = summary.iter().map(|r| r["id"].as_str().unwrap()).collect();
-    assert!(ids.contains(&"5.5/V") && ids.contains(&"3.1/jazz_mt/city"), "{ids:?}");
+    assert!(
+        ids.contains(&"5.5/V") && ids.contains(&"3.1/jazz_mt/city"),
+        "{ids:?}"
+    );
     // Rerunning 3.1 again keeps 5.5 once, in experiment order.
     run("3.1");
     let report = std::fs::read_to_string(dir.join("out/REPORT.md")).unwrap();
@@ -144,8 +168,11 @@ fn stale_temporaries_of_killed_runs_are_cleaned_and_an_old_output_put_back() {
     let dead = 4_194_303;
     let tmp = dir.join(format!(".out.tmp-hybrid-ems-{dead}"));
     std::fs::create_dir_all(&tmp).unwrap();
-    std::fs::copy(dir.join("out/.hybrid-ems-study.json"), tmp.join(".hybrid-ems-study.json"))
-        .unwrap();
+    std::fs::copy(
+        dir.join("out/.hybrid-ems-study.json"),
+        tmp.join(".hybrid-ems-study.json"),
+    )
+    .unwrap();
     let aside = dir.join(format!(".out.old-hybrid-ems-{dead}"));
     std::fs::rename(dir.join("out"), &aside).unwrap();
     // Not ours (no manifest): must stay.
@@ -178,9 +205,17 @@ fn ctrl_c_leaves_the_old_output_and_no_temporary() {
         .unwrap();
     assert!(killed.success());
     let out = child.wait_with_output().unwrap();
-    assert_eq!(out.status.code(), Some(130), "{}", String::from_utf8_lossy(&out.stderr));
+    assert_eq!(
+        out.status.code(),
+        Some(130),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     assert!(leftovers(&dir).is_empty(), "{:?}", leftovers(&dir));
-    assert_eq!(std::fs::read_to_string(dir.join("out/REPORT.md")).unwrap(), before);
+    assert_eq!(
+        std::fs::read_to_string(dir.join("out/REPORT.md")).unwrap(),
+        before
+    );
 }
 
 const TRAJ: [&str; 6] = [
@@ -217,7 +252,11 @@ fn single_file_writers_write_into_special_files() {
     let null = std::fs::metadata("/dev/null").unwrap();
     assert!(!null.is_file(), "/dev/null must stay a device");
     let fifo = dir.join("fifo");
-    assert!(Command::new("mkfifo").arg(&fifo).status().unwrap().success());
+    assert!(Command::new("mkfifo")
+        .arg(&fifo)
+        .status()
+        .unwrap()
+        .success());
     let reader = {
         let fifo = fifo.clone();
         std::thread::spawn(move || std::fs::read_to_string(fifo).unwrap())
@@ -247,7 +286,10 @@ fn files_written_together_are_all_new_or_all_old() {
         ],
     );
     assert!(!ok && err.contains("cost.json"), "{err}");
-    assert_eq!(std::fs::read_to_string(dir.join("traj.csv")).unwrap(), "old");
+    assert_eq!(
+        std::fs::read_to_string(dir.join("traj.csv")).unwrap(),
+        "old"
+    );
     assert!(leftovers(&dir).is_empty(), "{:?}", leftovers(&dir));
 }
 

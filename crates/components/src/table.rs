@@ -74,7 +74,8 @@ impl Map2 {
         check::breakpoints(x_path, &xs)?;
         check::breakpoints(y_path, &ys)?;
         check::len(path, rows.len(), xs.len(), &format!("{x_path} breakpoint"))?;
-        let mut z = DMatrix::zeros(xs.len(), ys.len());
+        // Every row's length before the matrix is allocated: a short file that claims
+        // 20 000 × 20 000 breakpoints must fail here, not after taking gigabytes.
         for (i, row) in rows.iter().enumerate() {
             check::len(
                 &format!("{path}[{i}]"),
@@ -82,6 +83,9 @@ impl Map2 {
                 ys.len(),
                 &format!("{y_path} breakpoint"),
             )?;
+        }
+        let mut z = DMatrix::zeros(xs.len(), ys.len());
+        for (i, row) in rows.iter().enumerate() {
             for (j, v) in row.iter().enumerate() {
                 value_check(&format!("{path}[{i}][{j}]"), *v)?;
                 z[(i, j)] = *v;

@@ -290,6 +290,13 @@ impl Cycle {
                 duration_s: n as f64,
             });
         }
+        if n as f64 > crate::load::MAX_DURATION_S {
+            return Err(CycleError::TooLong {
+                place: Place::new(origin, Location::Whole),
+                duration_s: n as f64,
+                max_s: crate::load::MAX_DURATION_S,
+            });
+        }
         if let Some(k) = self
             .speed_m_s
             .iter()
@@ -313,6 +320,12 @@ impl Cycle {
         }
         if let Some(k) = self.grade.iter().position(|g| !g.is_finite()) {
             return Err(invalid(Location::Step(k), "grade is not finite".into()));
+        }
+        for (k, g) in self.grade.iter().enumerate() {
+            crate::load::check_plausible(|| Place::new(origin, Location::Step(k)), *g, 0.0)?;
+        }
+        for (k, v) in self.speed_m_s.iter().enumerate() {
+            crate::load::check_plausible(|| Place::new(origin, Location::Element(k)), 0.0, *v)?;
         }
         if let Some(g) = &self.gear {
             if g.len() != n {

@@ -200,6 +200,18 @@ pub enum CycleError {
         /// The limit in force.
         max_m_s2: f64,
     },
+    /// A value beyond what roads and cars have (it would give nonsense, not an error, later).
+    #[error("{place}: {what} {value} is outside the plausible range {range}")]
+    Implausible {
+        /// The row or step.
+        place: Place,
+        /// The quantity (`grade`, `speed`).
+        what: &'static str,
+        /// The value, in the unit of `range`.
+        value: f64,
+        /// The range accepted, with its unit and why.
+        range: &'static str,
+    },
     /// A cycle read whole (JSON) is inconsistent.
     #[error("{place}: {rule}")]
     InvalidCycle {

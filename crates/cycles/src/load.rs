@@ -9,7 +9,63 @@ use crate::table::{self, Cell, Parsed, Table};
 
 /// Longest trace accepted (s), about 11.6 days: resampling a longer one to 1 s would mostly
 /// fill memory, and it more likely has time in milliseconds.
-const MAX_DURATION_S: f64 = 1e6;
+pub(crate) const MAX_DURATION_S: f64 = 1e6;
+
+/// Steepest grade accepted (rise over run): the steepest public streets reach about 0.35.
+pub const MAX_GRADE: f64 = 0.5;
+const GRADE_RANGE: &str = "[-0.5, 0.5] (rise over run; the steepest streets reach 0.35)";
+/// Highest speed accepted (m/s), 360 km/h.
+pub const MAX_SPEED_M_S: f64 = 100.0;
+const SPEED_RANGE: &str = "[0, 100] m/s (360 km/h)";
+
+/// Checks a grade and a speed (m/s) against what roads and cars have.
+pub(crate) fn check_plausible(
+    place: impl Fn() -> Place,
+    grade: f64,
+    speed_m_s: f64,
+) -> Result<(), CycleError> {
+    if grade.abs() > MAX_GRADE {
+        return Err(CycleError::Implausible {
+            place: place(),
+            what: "grade",
+            value: grade,
+            range: GRADE_RANGE,
+        });
+    }
+    if speed_m_s > MAX_SPEED_M_S {
+        return Err(CycleError::Implausible {
+            place: place(),
+            what: "speed (m/s)",
+            value: speed_m_s,
+            range: SPEED_RANGE,
+        });
+    }
+    Ok(())
+}
+
+/// Largest trace file read (bytes): 10 MB holds a 1 s trace of the longest accepted
+/// duration with room to spare, and keeps `/dev/zero` or a wrong file from filling memory.
+pub const MAX_FILE_BYTES: u64 = 10_000_000;
+
+/// Reads at most `max` bytes of `path`; a longer file (or an endless one such as
+/// `/dev/zero`) is an error that says the limit, before more than `max` bytes are held.
+pub fn read_capped(path: &Path, max: u64) -> std::io::Result<Vec<u8>> {
+    use std::io::Read;
+    let mut bytes = Vec::new();
+    std::fs::File::open(path)?
+        .take(max + 1)
+        .read_to_end(&mut bytes)?;
+    if bytes.len() as u64 > max {
+        return Err(std::io::Error::new(
+            std::io::ErrorKind::InvalidData,
+            format!(
+                "larger than {} MB, the most a file may hold here",
+                max / 1_000_000
+            ),
+        ));
+    }
+    Ok(bytes)
+}
 
 /// How to read a trace.
 #[derive(Debug, Clone, PartialEq)]
@@ -46,7 +102,7 @@ impl Default for LoadOptions {
 /// optionally `gear` and `grade`. The cycle is named after the file's stem.
 pub fn load(path: &Path, opts: &LoadOptions) -> Result<Cycle, CycleError> {
     let origin = path.display().to_string();
-    let bytes = std::fs::read(path).map_err(|source| CycleError::Io {
+    let bytes = read_capped(path, MAX_FILE_BYTES).map_err(|source| CycleError::Io {
         origin: origin.clone(),
         source,
     })?;
@@ -177,10 +233,10 @@ fn missing_column(t: &Table, origin: &str, what: &'static str, expected: &str) -
         place: Place::new(origin, t.header_at),
         what,
         expected: expected.to_owned(),
-        found: if t.headers.is_empty() {
+        found: if t.all_headers.is_empty() {
             "nothing".into()
         } else {
-            t.headers.join(", ")
+            t.all_headers.join(", ")
         },
     }
 }
@@ -282,8 +338,13 @@ fn from_table(
                 unit: unit.symbol(),
             });
         }
-        if let Some(c) = grade_col {
-            grade.push(number(t, row, c, origin)? * grade_scale);
+        let g = match grade_col {
+            Some(c) => number(t, row, c, origin)? * grade_scale,
+            None => 0.0,
+        };
+        check_plausible(|| Place::new(origin, row.at), g, v * unit.to_m_s())?;
+        if grade_col.is_some() {
+            grade.push(g);
         }
         if let Some(c) = gear_col {
             let g = gear_number(t, row, c, origin)?;

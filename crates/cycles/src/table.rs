@@ -7,6 +7,17 @@ use crate::columns;
 use crate::cycle::Cycle;
 use crate::error::{CycleError, Location, Place};
 
+/// Most distinct columns (JSON keys) a trace may have.
+const MAX_COLUMNS: usize = 64;
+
+/// Whether the loader has a use for a column called `h`.
+fn relevant(h: &str) -> bool {
+    columns::is_time(h)
+        || columns::speed_unit(h).is_some()
+        || columns::is_gear(h)
+        || columns::grade_scale(h).is_some()
+}
+
 /// One cell as read, before any check.
 #[derive(Debug, Clone, PartialEq)]
 pub(crate) enum Cell {
@@ -36,7 +47,12 @@ pub(crate) struct Row {
 pub(crate) struct Table {
     /// Where the header sits, for missing-column messages.
     pub(crate) header_at: Location,
+    /// The columns the loader can use (time, speed, gear, grade), in file order; each row
+    /// holds one cell per such column. Other columns are not stored, so a file with many
+    /// of them costs no memory per row.
     pub(crate) headers: Vec<String>,
+    /// Every column the file names, for messages.
+    pub(crate) all_headers: Vec<String>,
     pub(crate) rows: Vec<Row>,
     /// A name the file gives itself (JSON `"name"`).
     pub(crate) name: Option<String>,
@@ -77,7 +93,11 @@ pub(crate) fn read_csv(text: &str, origin: &str) -> Result<Table, CycleError> {
     };
     let header_record = reader.headers().map_err(syntax)?.clone();
     let header_at = Location::Line(header_record.position().map_or(1, |p| p.line() as usize));
-    let headers = header_record.iter().map(str::to_owned).collect();
+    let all_headers: Vec<String> = header_record.iter().map(str::to_owned).collect();
+    let keep: Vec<usize> = (0..all_headers.len())
+        .filter(|&i| relevant(&all_headers[i]))
+        .collect();
+    let headers = keep.iter().map(|&i| all_headers[i].clone()).collect();
     let mut rows = Vec::new();
     for record in reader.records() {
         let record = record.map_err(syntax)?;
@@ -85,14 +105,11 @@ pub(crate) fn read_csv(text: &str, origin: &str) -> Result<Table, CycleError> {
             continue;
         }
         let line = record.position().map_or(0, |p| p.line() as usize);
-        let cells = record
+        let cells = keep
             .iter()
-            .map(|s| {
-                if s.is_empty() {
-                    Cell::Missing
-                } else {
-                    Cell::Text(s.to_owned())
-                }
+            .map(|&i| match record.get(i) {
+                None | Some("") => Cell::Missing,
+                Some(s) => Cell::Text(s.to_owned()),
             })
             .collect();
         rows.push(Row {
@@ -103,6 +120,7 @@ pub(crate) fn read_csv(text: &str, origin: &str) -> Result<Table, CycleError> {
     Ok(Table {
         header_at,
         headers,
+        all_headers,
         rows,
         name: None,
     })
@@ -135,8 +153,15 @@ pub(crate) fn read_json(text: &str, origin: &str) -> Result<Parsed, CycleError> 
     };
     match value {
         Value::Object(map) if map.keys().any(|k| columns::is_time(k)) => {
+            if map.len() > MAX_COLUMNS {
+                return Err(invalid(
+                    Location::Whole,
+                    &format!("has more than {MAX_COLUMNS} columns (a trace has a few: time, speed, gear, grade)"),
+                ));
+            }
             let name = map.get("name").and_then(Value::as_str).map(str::to_owned);
             let mut headers = Vec::new();
+            let mut all_headers = Vec::new();
             let mut cols = Vec::new();
             for (key, v) in &map {
                 if key == "name" {
@@ -148,8 +173,11 @@ pub(crate) fn read_json(text: &str, origin: &str) -> Result<Parsed, CycleError> 
                         &format!("\"{key}\" is not an array (each column is a list of values)"),
                     ));
                 };
-                headers.push(key.clone());
-                cols.push(items);
+                all_headers.push(key.clone());
+                if relevant(key) {
+                    headers.push(key.clone());
+                    cols.push(items);
+                }
             }
             let len = cols.iter().map(|c| c.len()).max().unwrap_or(0);
             let rows = (0..len)
@@ -164,6 +192,7 @@ pub(crate) fn read_json(text: &str, origin: &str) -> Result<Parsed, CycleError> 
             Ok(Parsed::Table(Table {
                 header_at: Location::Whole,
                 headers,
+                all_headers,
                 rows,
                 name,
             }))
@@ -180,16 +209,33 @@ pub(crate) fn read_json(text: &str, origin: &str) -> Result<Parsed, CycleError> 
             Ok(Parsed::Cycle(Box::new(cycle)))
         }
         Value::Array(items) => {
-            let mut headers: Vec<String> = Vec::new();
-            for item in &items {
+            // An index of the keys seen, so many distinct keys cost no quadratic search,
+            // and a cap on them, so the rows × keys table below stays small.
+            let mut all_headers: Vec<String> = Vec::new();
+            let mut seen = std::collections::HashSet::new();
+            for (i, item) in items.iter().enumerate() {
                 if let Value::Object(m) = item {
                     for k in m.keys() {
-                        if !headers.contains(k) {
-                            headers.push(k.clone());
+                        if seen.insert(k.as_str()) {
+                            all_headers.push(k.clone());
                         }
                     }
                 }
+                if all_headers.len() > MAX_COLUMNS {
+                    return Err(invalid(
+                        Location::Element(i),
+                        &format!(
+                            "rows use more than {MAX_COLUMNS} distinct keys (a trace has a \
+                             few columns: time, speed, gear, grade)"
+                        ),
+                    ));
+                }
             }
+            let headers: Vec<String> = all_headers
+                .iter()
+                .filter(|h| relevant(h))
+                .cloned()
+                .collect();
             let mut rows = Vec::with_capacity(items.len());
             for (i, item) in items.iter().enumerate() {
                 let Value::Object(m) = item else {
@@ -210,6 +256,7 @@ pub(crate) fn read_json(text: &str, origin: &str) -> Result<Parsed, CycleError> 
             Ok(Parsed::Table(Table {
                 header_at: Location::Whole,
                 headers,
+                all_headers,
                 rows,
                 name: None,
             }))

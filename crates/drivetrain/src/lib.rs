@@ -49,4 +49,4 @@ pub use simulate::{
     simulate_conventional, summarize, PhaseResult, SimError, SimResult, TractionEnergy,
 };
 pub use validate::validate_json;
-pub use vehicle::{parse_json, LoadError, VehicleFile, PRESETS};
+pub use vehicle::{parse_json, read_text, LoadError, VehicleFile, PRESETS};

@@ -1,4 +1,5 @@
-//! `cargo xtask validate FILE`: a vehicle or a single component file, checked as a user wrote it.
+//! `cargo xtask validate FILE`: a vehicle (assembled whole) or a single component file,
+//! checked as a user wrote it.
 
 use crate::layout::Architecture;
 use crate::vehicle::{parse_json, LoadError, VehicleFile};
@@ -13,8 +14,12 @@ pub fn validate_json(file: &str, text: &str) -> Result<String, LoadError> {
         source,
     };
     if value.get("body").is_some() {
+        // The whole assembly, as every command does it: a file that `validate` calls ok
+        // is one the commands accept.
         let v = VehicleFile::from_json(file, text)?;
-        return Ok(format!("vehicle {}", v.name));
+        let name = v.name.clone();
+        crate::Powertrain::assemble(v).map_err(invalid)?;
+        return Ok(format!("vehicle {name}"));
     }
     let tag = value
         .get("type")

@@ -105,9 +105,23 @@ pub const PRESETS: [(&str, &str); 7] = [
     ),
 ];
 
-/// Deserializes with the JSON path of the first error.
+/// Deserializes with the JSON path of the first error; anything but whitespace after the
+/// value (a second vehicle pasted below the first, stray text) is an error too.
 pub fn parse_json<T: serde::de::DeserializeOwned>(file: &str, text: &str) -> Result<T, LoadError> {
     let de = &mut serde_json::Deserializer::from_str(text);
+    let value = parse_value(file, &mut *de)?;
+    de.end().map_err(|e| LoadError::Json {
+        file: file.to_string(),
+        path: "(after the top level)".to_string(),
+        message: format!("trailing content after the JSON value ({e})"),
+    })?;
+    Ok(value)
+}
+
+fn parse_value<'de, T: serde::de::DeserializeOwned>(
+    file: &str,
+    de: &mut serde_json::Deserializer<serde_json::de::StrRead<'de>>,
+) -> Result<T, LoadError> {
     serde_path_to_error::deserialize(de).map_err(|e| {
         let path = e.path().to_string();
         let inner = e.into_inner();
@@ -121,6 +135,17 @@ pub fn parse_json<T: serde::de::DeserializeOwned>(file: &str, text: &str) -> Res
             message: inner.to_string(),
         }
     })
+}
+
+/// Reads a JSON file of at most [`cycles::MAX_FILE_BYTES`] as UTF-8 text.
+pub fn read_text(path: &Path) -> Result<String, LoadError> {
+    let io = |source| LoadError::Io {
+        file: path.to_path_buf(),
+        source,
+    };
+    let bytes = cycles::read_capped(path, cycles::MAX_FILE_BYTES).map_err(io)?;
+    String::from_utf8(bytes)
+        .map_err(|e| io(std::io::Error::new(std::io::ErrorKind::InvalidData, e)))
 }
 
 impl VehicleFile {
@@ -155,10 +180,7 @@ impl VehicleFile {
 
     /// Reads a vehicle file.
     pub fn load(path: &Path) -> Result<Self, LoadError> {
-        let text = std::fs::read_to_string(path).map_err(|source| LoadError::Io {
-            file: path.to_path_buf(),
-            source,
-        })?;
+        let text = read_text(path)?;
         Self::from_json(&path.display().to_string(), &text)
     }
 

@@ -42,7 +42,7 @@ pub fn controller_by_name_or_path(arg: &str) -> Result<Box<dyn Controller>, Rule
                     CONTROLLER_NAMES.join(", ")
                 )));
             }
-            let text = std::fs::read_to_string(path).map_err(|e| load(e.to_string()))?;
+            let text = drivetrain::read_text(path).map_err(|e| load(e.to_string()))?;
             controller_from_json(&text).map_err(|e| match e {
                 RulesError::Load { detail, .. } => load(detail),
                 other => other,

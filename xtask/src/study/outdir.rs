@@ -184,7 +184,10 @@ pub fn swap(tmp: Temp, out: &Path) -> Result<(), String> {
                 let _ = std::fs::rename(&aside, out);
                 registry.retain(|p| *p != aside);
             }
-            return Err(format!("{}: cannot put the new output in place: {e}", out.display()));
+            return Err(format!(
+                "{}: cannot put the new output in place: {e}",
+                out.display()
+            ));
         }
         registry.retain(|p| p != tmp.path());
         Ok(had_old.then(|| aside.clone()))

@@ -46,12 +46,16 @@ impl Manifest {
     pub fn is_sane(&self) -> bool {
         let plain = |n: &str| {
             let mut c = Path::new(n).components();
-            matches!((c.next(), c.next()), (Some(std::path::Component::Normal(_)), None))
+            matches!(
+                (c.next(), c.next()),
+                (Some(std::path::Component::Normal(_)), None)
+            )
         };
         self.written_by == WRITTEN_BY
-            && self.sections.iter().all(|s| {
-                s.figures.iter().all(|(n, _)| plain(n)) && s.csv.iter().all(|n| plain(n))
-            })
+            && self
+                .sections
+                .iter()
+                .all(|s| s.figures.iter().all(|(n, _)| plain(n)) && s.csv.iter().all(|n| plain(n)))
     }
 
     /// Writes the manifest into `dir`.

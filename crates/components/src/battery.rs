@@ -158,6 +158,36 @@ impl BatteryModel {
     }
 }
 
+impl InternalResistanceBattery {
+    /// Plausible ranges: beyond them a value is a typo or a unit mix-up, and the optimiser's
+    /// grid (one control per `grid_j` of power) would need unbounded memory.
+    fn check_ranges(&self) -> Result<(), FieldError> {
+        let v = &self.open_circuit_voltage_v;
+        check::all_in("open_circuit_voltage_v", v, 0.0, 2000.0, "V")?;
+        for (name, r) in [
+            ("discharge_resistance_ohm", &self.discharge_resistance_ohm),
+            ("charge_resistance_ohm", &self.charge_resistance_ohm),
+        ] {
+            check::all_in(name, r, 1e-6, 100.0, "Ω")?;
+        }
+        check::positive_up_to("capacity_ah", self.capacity_ah, 10_000.0, "Ah")?;
+        check::positive_up_to("nominal_voltage_v", self.nominal_voltage_v, 2000.0, "V")?;
+        if let Some(e) = self.energy_capacity_j {
+            check::positive_up_to("energy_capacity_j", e, 1e10, "J")?;
+        }
+        for (name, p) in [
+            ("max_discharge_power_w", self.max_discharge_power_w),
+            ("max_charge_power_w", self.max_charge_power_w),
+        ] {
+            check::positive_up_to(name, p, MAX_POWER_W, "W")?;
+        }
+        Ok(())
+    }
+}
+
+/// Largest terminal power (W) a battery may declare: beyond any car's (5 MW).
+pub const MAX_POWER_W: f64 = 5e6;
+
 #[typetag::serde(name = "internal_resistance_battery")]
 impl Battery for InternalResistanceBattery {
     fn validate(&self) -> Result<(), FieldError> {
@@ -197,6 +227,7 @@ impl Battery for InternalResistanceBattery {
         check::within("soc_initial", self.soc_initial, self.soc_min, self.soc_max)?;
         check::positive("max_discharge_power_w", self.max_discharge_power_w)?;
         check::positive("max_charge_power_w", self.max_charge_power_w)?;
+        self.check_ranges()?;
         let xs = self.soc_breakpoints.clone();
         let model = BatteryModel {
             voc_v: Curve::new(

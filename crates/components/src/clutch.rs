@@ -77,7 +77,14 @@ pub struct FrictionClutch {
 #[typetag::serde(name = "friction_clutch")]
 impl Clutch for FrictionClutch {
     fn validate(&self) -> Result<(), FieldError> {
-        check::non_negative("engage_wheel_speed_rad_s", self.engage_wheel_speed_rad_s)
+        check::non_negative("engage_wheel_speed_rad_s", self.engage_wheel_speed_rad_s)?;
+        check::range(
+            "engage_wheel_speed_rad_s",
+            self.engage_wheel_speed_rad_s,
+            0.0,
+            1000.0,
+            "rad/s",
+        )
     }
 
     fn engage_wheel_speed_rad_s(&self) -> f64 {

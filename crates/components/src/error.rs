@@ -93,6 +93,46 @@ pub mod check {
         }
     }
 
+    /// `x` must lie in the plausible range `[lo, hi]` (in `unit`): beyond it a value is a typo
+    /// or a unit mix-up, and downstream arithmetic would give nonsense (inf, NaN) instead of
+    /// an error. The message gives the range and its unit.
+    pub fn range(path: &str, x: f64, lo: f64, hi: f64, unit: &str) -> Result<(), FieldError> {
+        if x.is_finite() && x >= lo && x <= hi {
+            Ok(())
+        } else {
+            Err(FieldError::new(
+                path,
+                format!("must be in the plausible range [{lo}, {hi}] {unit}")
+                    .trim_end()
+                    .to_string(),
+                x,
+            ))
+        }
+    }
+
+    /// `x` must be > 0 and at most the plausible `hi` (in `unit`).
+    pub fn positive_up_to(path: &str, x: f64, hi: f64, unit: &str) -> Result<(), FieldError> {
+        if x.is_finite() && x > 0.0 && x <= hi {
+            Ok(())
+        } else {
+            Err(FieldError::new(
+                path,
+                format!("must be in the plausible range (0, {hi}] {unit}")
+                    .trim_end()
+                    .to_string(),
+                x,
+            ))
+        }
+    }
+
+    /// Every entry of `xs` by [`range`], its index in the path.
+    pub fn all_in(path: &str, xs: &[f64], lo: f64, hi: f64, unit: &str) -> Result<(), FieldError> {
+        for (i, x) in xs.iter().enumerate() {
+            range(&format!("{path}[{i}]"), *x, lo, hi, unit)?;
+        }
+        Ok(())
+    }
+
     /// Breakpoints: at least two, finite, strictly increasing.
     pub fn breakpoints(path: &str, xs: &[f64]) -> Result<(), FieldError> {
         if xs.len() < 2 {

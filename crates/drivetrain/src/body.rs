@@ -51,7 +51,22 @@ impl Body {
         check::non_negative("wheel_inertia_kg_m2", self.wheel_inertia_kg_m2)?;
         check::non_negative("aux_power_w", self.aux_power_w)?;
         check::within("ber_fraction", self.ber_fraction, 0.0, 1.0)?;
-        check::positive("gravity_m_s2", self.gravity_m_s2)
+        check::positive("gravity_m_s2", self.gravity_m_s2)?;
+        // Plausible ranges: beyond them a value is a typo or a unit mix-up.
+        check::positive_up_to("mass_kg", self.mass_kg, 50_000.0, "kg")?;
+        check::range("drag_coefficient", self.drag_coefficient, 0.0, 2.0, "")?;
+        check::range("frontal_area_m2", self.frontal_area_m2, 0.0, 20.0, "m²")?;
+        check::positive_up_to("air_density_kg_m3", self.air_density_kg_m3, 3.0, "kg/m³")?;
+        check::positive_up_to("wheel_radius_m", self.wheel_radius_m, 2.0, "m")?;
+        check::range(
+            "wheel_inertia_kg_m2",
+            self.wheel_inertia_kg_m2,
+            0.0,
+            1000.0,
+            "kg·m²",
+        )?;
+        check::range("aux_power_w", self.aux_power_w, 0.0, 100_000.0, "W")?;
+        check::range("gravity_m_s2", self.gravity_m_s2, 1.0, 30.0, "m/s²")
     }
 
     /// Road load without inertia: aerodynamic drag, rolling resistance (only while moving)

@@ -41,6 +41,21 @@ pub struct TabulatedEngine {
     pub idle_fuel_g_s: Option<f64>,
 }
 
+/// Plausible limits shared by the engine kinds: beyond them a value is a typo or a unit
+/// mix-up (a ship's engine aside), and the power flow would give inf or NaN, not an error.
+pub(crate) const MAX_SPEED_RAD_S: f64 = 2000.0;
+/// Largest torque (N·m).
+pub(crate) const MAX_TORQUE_NM: f64 = 10_000.0;
+/// Largest fuel flow (g/s): a 1 MW engine at 20 % efficiency burns about 110 g/s.
+pub(crate) const MAX_FUEL_G_S: f64 = 1000.0;
+
+/// Heating value and density of a real fuel (gasoline 44 000 J/g and 0.745 kg/l; hydrogen
+/// 120 000 J/g).
+pub(crate) fn check_fuel(lhv_j_g: f64, density_kg_l: f64) -> Result<(), FieldError> {
+    check::range("lhv_j_g", lhv_j_g, 1000.0, 200_000.0, "J/g")?;
+    check::range("fuel_density_kg_l", density_kg_l, 0.05, 2.0, "kg/l")
+}
+
 fn one() -> f64 {
     1.0
 }
@@ -66,12 +81,26 @@ impl Engine for TabulatedEngine {
             self.torque_breakpoints_nm.clone(),
             &self.fuel_map_g_s,
             |p, v| {
-                if v.is_finite() && v >= 0.0 {
-                    Ok(())
-                } else {
+                if !(v.is_finite() && v >= 0.0) {
                     Err(FieldError::new(p, "fuel rate must be finite and >= 0", v))
+                } else {
+                    check::range(p, v, 0.0, MAX_FUEL_G_S, "g/s")
                 }
             },
+        )?;
+        check::all_in(
+            "speed_breakpoints_rad_s",
+            &self.speed_breakpoints_rad_s,
+            0.0,
+            MAX_SPEED_RAD_S,
+            "rad/s",
+        )?;
+        check::all_in(
+            "torque_breakpoints_nm",
+            &self.torque_breakpoints_nm,
+            -MAX_TORQUE_NM,
+            MAX_TORQUE_NM,
+            "N·m",
         )?;
         check::positive(
             "speed_breakpoints_rad_s[0]",
@@ -96,6 +125,22 @@ impl Engine for TabulatedEngine {
         for (i, t) in self.drag_torque_nm.iter().enumerate() {
             check::non_negative(&format!("drag_torque_nm[{i}]"), *t)?;
         }
+        check::all_in(
+            "wot_torque_nm",
+            &self.wot_torque_nm,
+            0.0,
+            MAX_TORQUE_NM,
+            "N·m",
+        )?;
+        check::all_in(
+            "drag_torque_nm",
+            &self.drag_torque_nm,
+            0.0,
+            MAX_TORQUE_NM,
+            "N·m",
+        )?;
+        check::positive_up_to("inertia_kg_m2", self.inertia_kg_m2, 100.0, "kg·m²")?;
+        check_fuel(self.lhv_j_g, self.fuel_density_kg_l)?;
         check::efficiency(
             "cylinder_idling_drag_factor",
             self.cylinder_idling_drag_factor,
@@ -120,6 +165,7 @@ impl Engine for TabulatedEngine {
         let idle_fuel = match self.idle_fuel_g_s {
             Some(f) => {
                 check::non_negative("idle_fuel_g_s", f)?;
+                check::range("idle_fuel_g_s", f, 0.0, MAX_FUEL_G_S, "g/s")?;
                 f
             }
             None => fuel.eval(self.idle_speed_rad_s, 0.0).ok_or_else(|| {

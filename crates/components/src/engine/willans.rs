@@ -18,7 +18,9 @@
 //! Torques scale with displacement at equal mean effective pressures, so a larger engine of
 //! the same design is the same file with another `displacement_l` (`scale_wot_with_displacement`).
 
-use super::tabulated::{gasoline_density, gasoline_lhv};
+use super::tabulated::{
+    check_fuel, gasoline_density, gasoline_lhv, MAX_SPEED_RAD_S, MAX_TORQUE_NM,
+};
 use super::{Engine, EngineMap};
 use crate::error::{check, FieldError};
 use crate::registry::Kind;
@@ -140,6 +142,48 @@ impl WillansEngine {
         (t + self.friction_nm(w) + pump) * w / (e * self.lhv_j_g)
     }
 
+    /// Plausible ranges of every parameter (after the sign and order checks).
+    fn check_ranges(&self) -> Result<(), FieldError> {
+        check::positive_up_to("displacement_l", self.displacement_l, 30.0, "l")?;
+        if let Some(r) = self.reference_displacement_l {
+            check::positive_up_to("reference_displacement_l", r, 30.0, "l")?;
+        }
+        check::positive_up_to(
+            "max_speed_rad_s",
+            self.max_speed_rad_s,
+            MAX_SPEED_RAD_S,
+            "rad/s",
+        )?;
+        check::positive_up_to("max_torque_nm", self.max_torque_nm, MAX_TORQUE_NM, "N·m")?;
+        check::positive_up_to("max_power_w", self.max_power_w, 5e6, "W")?;
+        check::positive_up_to(
+            "low_speed_rad_s",
+            self.low_speed_rad_s,
+            MAX_SPEED_RAD_S,
+            "rad/s",
+        )?;
+        let [c0, c1, c2] = self.fmep_pa;
+        check::range("fmep_pa[0]", c0, 0.0, 1e6, "Pa")?;
+        check::range("fmep_pa[1]", c1, 0.0, 1e4, "Pa/(rad/s)")?;
+        check::range("fmep_pa[2]", c2, 0.0, 100.0, "Pa/(rad/s)²")?;
+        check::range(
+            "pumping_mep_closed_pa",
+            self.pumping_mep_closed_pa,
+            0.0,
+            1e6,
+            "Pa",
+        )?;
+        check::range(
+            "pumping_mep_pa_per_rad_s",
+            self.pumping_mep_pa_per_rad_s,
+            0.0,
+            1e4,
+            "Pa/(rad/s)",
+        )?;
+        check::positive_up_to("inertia_kg_m2", self.inertia_kg_m2, 100.0, "kg·m²")?;
+        check_fuel(self.lhv_j_g, self.fuel_density_kg_l)
+    }
+
     fn check(&self) -> Result<(), FieldError> {
         check::positive("displacement_l", self.displacement_l)?;
         if let Some(r) = self.reference_displacement_l {
@@ -197,6 +241,7 @@ impl WillansEngine {
         check::positive("inertia_kg_m2", self.inertia_kg_m2)?;
         check::positive("lhv_j_g", self.lhv_j_g)?;
         check::positive("fuel_density_kg_l", self.fuel_density_kg_l)?;
+        self.check_ranges()?;
         for (i, n) in self.map_points.iter().enumerate() {
             if !(4..=1000).contains(n) {
                 return Err(FieldError::new(

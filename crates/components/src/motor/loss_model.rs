@@ -5,6 +5,7 @@
 //! where the inverter is off. Reference: Guzzella & Sciarretta, *Vehicle Propulsion Systems*,
 //! §4.3 (loss-based electric motor models).
 
+use super::limits::{check_inertia_voltage, check_ranges, MAX_POWER_W};
 use super::{Motor, MotorMap};
 use crate::error::{check, FieldError};
 use crate::registry::Kind;
@@ -98,6 +99,35 @@ impl Motor for LossModelMotor {
         check::non_negative("constant_loss_w", self.constant_loss_w)?;
         check::positive("inertia_kg_m2", self.inertia_kg_m2)?;
         check::positive("rated_voltage_v", self.rated_voltage_v)?;
+        check_ranges(
+            &self.speed_breakpoints_rad_s,
+            &self.max_torque_nm,
+            "max_torque_nm",
+        )?;
+        check::positive_up_to("max_power_w", self.max_power_w, MAX_POWER_W, "W")?;
+        check::range(
+            "copper_loss_w_per_nm2",
+            self.copper_loss_w_per_nm2,
+            0.0,
+            1000.0,
+            "W/(N·m)²",
+        )?;
+        check::range(
+            "iron_loss_w_per_rad_s",
+            self.iron_loss_w_per_rad_s,
+            0.0,
+            1e4,
+            "W/(rad/s)",
+        )?;
+        check::range(
+            "windage_loss_w_per_rad2_s2",
+            self.windage_loss_w_per_rad2_s2,
+            0.0,
+            100.0,
+            "W/(rad/s)²",
+        )?;
+        check::range("constant_loss_w", self.constant_loss_w, 0.0, 1e5, "W")?;
+        check_inertia_voltage(self.inertia_kg_m2, self.rated_voltage_v)?;
         let [ns, nt] = self.map_points;
         if !(4..=1000).contains(&ns) || !(2..=1000).contains(&nt) {
             return Err(FieldError::new(

@@ -1,5 +1,6 @@
 //! The motor role: the serialized trait and the loss map the power-flow code uses.
 
+mod limits;
 mod loss_model;
 mod map;
 mod tabulated;

@@ -1,5 +1,6 @@
 //! `tabulated_motor`: a machine given as a measured efficiency map (ADVISOR-style).
 
+use super::limits::{check_inertia_voltage, check_ranges, MAX_POWER_W, MAX_TORQUE_NM};
 use super::{Motor, MotorMap};
 use crate::error::{check, FieldError};
 use crate::registry::Kind;
@@ -93,6 +94,23 @@ impl Motor for TabulatedMotor {
         }
         check::positive("inertia_kg_m2", self.inertia_kg_m2)?;
         check::positive("rated_voltage_v", self.rated_voltage_v)?;
+        check_ranges(
+            &self.speed_breakpoints_rad_s,
+            &self.max_torque_nm,
+            "max_torque_nm",
+        )?;
+        check::all_in("max_generating_torque_nm", &gen, 0.0, MAX_TORQUE_NM, "N·m")?;
+        check::all_in(
+            "torque_breakpoints_nm",
+            &self.torque_breakpoints_nm,
+            -MAX_TORQUE_NM,
+            MAX_TORQUE_NM,
+            "N·m",
+        )?;
+        if let Some(p) = self.max_power_w {
+            check::positive_up_to("max_power_w", p, MAX_POWER_W, "W")?;
+        }
+        check_inertia_voltage(self.inertia_kg_m2, self.rated_voltage_v)?;
 
         let ws = self.speed_breakpoints_rad_s.clone();
         let mut ts = self.torque_breakpoints_nm.clone();

@@ -56,6 +56,28 @@ impl Transmission for Cvt {
             "pump_loss_torque_nm_per_rad_s",
             self.pump_loss_torque_nm_per_rad_s,
         )?;
+        check::positive_up_to("ratio_max", self.ratio_max, 50.0, "")?;
+        check::positive_up_to("final_drive_ratio", self.final_drive_ratio, 50.0, "")?;
+        for (name, j) in [
+            ("primary_inertia_kg_m2", self.primary_inertia_kg_m2),
+            ("secondary_inertia_kg_m2", self.secondary_inertia_kg_m2),
+        ] {
+            check::range(name, j, 0.0, 10.0, "kg·m²")?;
+        }
+        check::range(
+            "pump_loss_torque_nm",
+            self.pump_loss_torque_nm,
+            0.0,
+            1000.0,
+            "N·m",
+        )?;
+        check::range(
+            "pump_loss_torque_nm_per_rad_s",
+            self.pump_loss_torque_nm_per_rad_s,
+            0.0,
+            100.0,
+            "N·m/(rad/s)",
+        )?;
         check::within(
             "mechanical_loss_fraction",
             self.mechanical_loss_fraction,

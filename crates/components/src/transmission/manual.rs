@@ -44,6 +44,8 @@ impl Transmission for ManualTransmission {
             }
         }
         check::positive("final_drive_ratio", self.final_drive_ratio)?;
+        check::all_in("gear_ratios", &self.gear_ratios, 0.0, 50.0, "")?;
+        check::positive_up_to("final_drive_ratio", self.final_drive_ratio, 50.0, "")?;
         check::efficiency("gearbox_efficiency", self.gearbox_efficiency)?;
         check::efficiency("final_drive_efficiency", self.final_drive_efficiency)
     }

@@ -127,10 +127,12 @@ pub fn optimize(a: &OptimizeArgs) -> Result<(), String> {
         Some(e) => format!("VI (eta_s = {e})"),
         None => a.model.clone(),
     };
-    // A bar for the big grids, where the solve takes seconds; only on a terminal.
-    let big = a.grid_j <= 20.0 && std::io::IsTerminal::is_terminal(&std::io::stderr());
+    let size = announce_grid(&car, &cycle, &spec)?;
+    // Progress for the grids that take seconds: a bar on a terminal, plain lines elsewhere.
+    let big = size.seconds > 5.0;
+    let terminal = std::io::IsTerminal::is_terminal(&std::io::stderr());
     let bar = indicatif::ProgressBar::new(cycle.n_steps() as u64);
-    if big {
+    if big && terminal {
         bar.set_style(
             indicatif::ProgressStyle::with_template(
                 "solving {bar:40} {pos}/{len} steps {elapsed}/{eta}",
@@ -140,7 +142,23 @@ pub fn optimize(a: &OptimizeArgs) -> Result<(), String> {
     } else {
         bar.set_draw_target(indicatif::ProgressDrawTarget::hidden());
     }
-    let tick = |k: usize| bar.set_position(k as u64);
+    let started = std::time::Instant::now();
+    let printed = std::sync::atomic::AtomicUsize::new(0);
+    let n_t = cycle.n_steps().max(1);
+    let tick = |k: usize| {
+        bar.set_position(k as u64);
+        let tenth = k * 10 / n_t;
+        if big
+            && !terminal
+            && printed.fetch_max(tenth, std::sync::atomic::Ordering::Relaxed) < tenth
+        {
+            eprintln!(
+                "solving: {} % ({k}/{n_t} steps) after {:.0} s",
+                tenth * 10,
+                started.elapsed().as_secs_f64()
+            );
+        }
+    };
     let run = problem::optimize_with_progress(&car, &cycle, &spec, &label, Some(&tick))
         .map_err(|e| e.to_string())?;
     bar.finish_and_clear();
@@ -182,6 +200,34 @@ pub fn optimize(a: &OptimizeArgs) -> Result<(), String> {
         say!("  modes: {}", modes.join(", "));
     }
     Ok(())
+}
+
+/// Says up front what a grid that takes long or much memory will need; a grid past the
+/// limit is refused here, before anything is allocated.
+pub fn announce_grid(
+    car: &drivetrain::Powertrain,
+    cycle: &cycles::Cycle,
+    spec: &Spec,
+) -> Result<problem::GridSize, String> {
+    let size = problem::grid_size(car, cycle, spec).map_err(|e| e.to_string())?;
+    if size.bytes > problem::MAX_GRID_BYTES {
+        return Err(problem::ProblemError::TooBig { size }.to_string());
+    }
+    if size.bytes > 500e6 || size.seconds > 10.0 {
+        eprintln!(
+            "grid: {} states x {} controls x {} steps: needs up to {:.2} GB and roughly {}",
+            size.n_x,
+            size.n_u,
+            size.n_t,
+            size.bytes / 1e9,
+            if size.seconds < 120.0 {
+                format!("{:.0} s", size.seconds)
+            } else {
+                format!("{:.0} min", size.seconds / 60.0)
+            }
+        );
+    }
+    Ok(size)
 }
 
 /// The cost matrix as JSON: grid, controls and one row per step (`null` = infeasible).

@@ -146,6 +146,7 @@ pub fn derive(a: &DeriveArgs) -> Result<(), String> {
         gear: problem::GearMode::Cycle,
         best_effort: false,
     };
+    crate::cmd_optimize::announce_grid(&car, &cycle, &spec)?;
     let dp = problem::optimize_named(&car, &cycle, &spec, &a.model).map_err(|e| e.to_string())?;
     let d = rules::derive(
         &car,

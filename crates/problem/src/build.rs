@@ -51,6 +51,14 @@ pub enum ProblemError {
     /// The cycle does not fit the vehicle.
     #[error("{0}")]
     Cycle(String),
+    /// The grid would need more memory than [`MAX_GRID_BYTES`].
+    #[error("this grid needs {:.1} GB ({} states x {} controls x {} steps; at most {:.0} GB \
+             is allowed): choose a coarser grid_j", .size.bytes / 1e9, .size.n_x, .size.n_u,
+             .size.n_t, MAX_GRID_BYTES / 1e9)]
+    TooBig {
+        /// The grid asked for.
+        size: GridSize,
+    },
     /// A step no control can drive.
     #[error("{cycle}: {source}")]
     Infeasible {
@@ -59,6 +67,69 @@ pub enum ProblemError {
         /// The step and the limit.
         source: StepError,
     },
+}
+
+/// The size of the DP grid a spec gives, and what it will cost, known before anything is
+/// allocated.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct GridSize {
+    /// States.
+    pub n_x: usize,
+    /// Controls.
+    pub n_u: usize,
+    /// Steps.
+    pub n_t: usize,
+    /// Peak memory, estimated from above (bytes): the cost matrix and its choices twice
+    /// (rows, then the matrix), the solver's checkpoints (at most 128 MB) and layers.
+    pub bytes: f64,
+    /// Rough time (s) of cost matrix and solve on a 2-core machine.
+    pub seconds: f64,
+}
+
+/// Most memory (bytes) a grid may need before [`build`] refuses it.
+pub const MAX_GRID_BYTES: f64 = 8e9;
+
+/// The grid `spec` gives on `cycle` (states, controls, steps) and its estimated peak memory
+/// and time; the same arithmetic [`build`] uses, so it can refuse before allocating.
+pub fn grid_size(car: &Powertrain, cycle: &Cycle, spec: &Spec) -> Result<GridSize, ProblemError> {
+    let Some(batt) = car.battery().filter(|_| car.is_hybrid()) else {
+        return Err(ProblemError::NotHybrid(car.name().to_string()));
+    };
+    let layout = car.layout(&spec.toggles, spec.gear);
+    let (u_lo, u_hi) = control_range(layout.as_ref(), batt, spec)?;
+    let e_cap = batt.energy_capacity_j;
+    let n_cells = ((batt.soc_max - batt.soc_min) * e_cap / spec.grid_j).round();
+    let n_x = n_cells + 1.0;
+    let n_u = (u_hi - u_lo + 1) as f64;
+    let n_t = cycle.n_steps() as f64;
+    let cell = (std::mem::size_of::<f64>() + std::mem::size_of::<Choice>()) as f64;
+    let bytes = 2.0 * n_t * n_u * cell + (n_t * n_x * 8.0).min(128e6) + 16.0 * n_x * 8.0 + 50e6;
+    // Rates measured with `cargo xtask bench`: about 1.2e7 points per second for the cost
+    // matrix, 5e10 state-control-steps per second for the solver.
+    let seconds = n_t * n_u / 1.2e7 + n_x * n_u * n_t / 5e10;
+    let size = |x: f64| x.min(usize::MAX as f64) as usize;
+    Ok(GridSize {
+        n_x: size(n_x),
+        n_u: size(n_u),
+        n_t: size(n_t),
+        bytes,
+        seconds,
+    })
+}
+
+/// The control range in grid steps, from the battery's terminal limits (thesis Appendix H.1).
+fn control_range(
+    layout: &dyn Layout,
+    batt: &components::BatteryModel,
+    spec: &Spec,
+) -> Result<(i64, i64), ProblemError> {
+    let (p_lo, p_hi) = layout
+        .internal_range_w(batt.soc_initial)
+        .map_err(|e| ProblemError::Cycle(e.to_string()))?;
+    Ok((
+        (p_lo / spec.grid_j).floor() as i64,
+        (p_hi / spec.grid_j).ceil() as i64,
+    ))
 }
 
 /// What was chosen for one (step, control) cell: the engine state and gear behind its cost.
@@ -264,6 +335,10 @@ pub fn build(car: &Powertrain, cycle: &Cycle, spec: &Spec) -> Result<EmsProblem,
             });
         }
     }
+    let size = grid_size(car, cycle, spec)?;
+    if size.bytes > MAX_GRID_BYTES {
+        return Err(ProblemError::TooBig { size });
+    }
     let layout = car.layout(t, spec.gear);
     let cycle = layout
         .prepare_cycle(cycle)
@@ -280,12 +355,7 @@ pub fn build(car: &Powertrain, cycle: &Cycle, spec: &Spec) -> Result<EmsProblem,
     }
     let n_states = n_cells as usize + 1;
     let x0 = ((batt.soc_initial - batt.soc_min) * e_cap / spec.grid_j).round() as usize;
-    // Control range from the battery's terminal limits (thesis Appendix H.1).
-    let (p_lo, p_hi) = layout
-        .internal_range_w(batt.soc_initial)
-        .map_err(|e| ProblemError::Cycle(e.to_string()))?;
-    let u_lo = (p_lo / spec.grid_j).floor() as i64;
-    let u_hi = (p_hi / spec.grid_j).ceil() as i64;
+    let (u_lo, u_hi) = control_range(layout.as_ref(), batt, spec)?;
     let u_steps: Vec<i64> = (u_lo..=u_hi).collect();
     let controls_w: Vec<f64> = u_steps.iter().map(|u| *u as f64 * spec.grid_j).collect();
     let n_u = u_steps.len();

@@ -19,7 +19,9 @@ mod build;
 mod optimize;
 mod soc;
 
-pub use build::{build, Choice, EmsProblem, GearMode, ProblemError, Spec};
+pub use build::{
+    build, grid_size, Choice, EmsProblem, GearMode, GridSize, ProblemError, Spec, MAX_GRID_BYTES,
+};
 pub use optimize::{
     optimize, optimize_named, optimize_with_progress, reconstruct, DpResult, GridInfo,
     OptimizeError, Run,

@@ -64,7 +64,7 @@ pub fn load(vehicle: &str) -> Result<Powertrain, String> {
 pub fn simulate(
     vehicle: &str,
     cycle: &str,
-    json: bool,
+    as_json: bool,
     trajectory: Option<&Path>,
 ) -> Result<(), String> {
     let car = load(vehicle)?;
@@ -72,6 +72,8 @@ pub fn simulate(
     let t = Toggles::CONVENTIONAL;
     let (res, points) =
         drivetrain::simulate_conventional(&car, &cyc, &t).map_err(|e| e.to_string())?;
+    crate::checks::finite_points("simulate", &points)?;
+    let mut json = crate::checks::finite("simulate", &res)?;
     if let Some(path) = trajectory {
         let soc = vec![f64::NAN; points.len() + 1];
         write_atomic(
@@ -83,25 +85,26 @@ pub fn simulate(
             ),
         )?;
     }
-    if json {
+    if as_json {
+        crate::checks::undefined_per_distance(&mut json, res.distance_km);
         say!(
             "{}",
-            serde_json::to_string_pretty(&res).map_err(|e| e.to_string())?
+            serde_json::to_string_pretty(&json).map_err(|e| e.to_string())?
         );
     } else {
         say!(
-            "{} on {}: {:.1} g, {:.2} l/100km over {:.3} km",
+            "{} on {}: {:.1} g, {} over {:.3} km",
             res.vehicle,
             res.cycle,
             res.fuel_g,
-            res.fuel_l_per_100km,
+            crate::checks::per_100km(res.fuel_l_per_100km, res.distance_km, 2),
             res.distance_km
         );
         for (name, p) in &res.phases {
             say!(
-                "  {name:<22} {:8.1} g {:6.2} l/100km {:7.3} km",
+                "  {name:<22} {:8.1} g {:>14} {:7.3} km",
                 p.fuel_g,
-                p.fuel_l_per_100km,
+                crate::checks::per_100km(p.fuel_l_per_100km, p.distance_km, 2),
                 p.distance_km
             );
         }

@@ -79,6 +79,7 @@ pub fn spec_from(a: &OptimizeArgs) -> Result<Spec, String> {
     if a.engine_off {
         t.engine_off_unloaded = true;
     }
+    let mut seen: Vec<(&str, bool)> = Vec::new();
     for s in &a.set {
         let (name, val) = s
             .split_once('=')
@@ -88,6 +89,17 @@ pub fn spec_from(a: &OptimizeArgs) -> Result<Spec, String> {
             "off" | "false" => false,
             _ => return Err(format!("--set {s}: value must be on or off")),
         };
+        if a.engine_off && name == "engine_off_unloaded" && !on {
+            return Err(format!(
+                "--set {s} contradicts --engine-off (which sets engine_off_unloaded=on)"
+            ));
+        }
+        if let Some((_, before)) = seen.iter().find(|(n, _)| *n == name) {
+            if *before != on {
+                return Err(format!("--set {name} is given both on and off"));
+            }
+        }
+        seen.push((name, on));
         let field = match name {
             "battery_efficiency" => &mut t.battery_efficiency,
             "motor_efficiency" => &mut t.motor_efficiency,
@@ -162,6 +174,9 @@ pub fn optimize(a: &OptimizeArgs) -> Result<(), String> {
     let run = problem::optimize_with_progress(&car, &cycle, &spec, &label, Some(&tick))
         .map_err(|e| e.to_string())?;
     bar.finish_and_clear();
+    crate::checks::finite_points("optimize", &run.points)?;
+    let mut json = crate::checks::finite("optimize", &run.result)?;
+    say_soc_snap(&car, &run.result);
     // Both files are staged first and renamed together: never a new one beside an old one.
     let mut files: Vec<(&std::path::Path, Vec<u8>)> = Vec::new();
     if let Some(path) = &a.trajectory {
@@ -178,14 +193,15 @@ pub fn optimize(a: &OptimizeArgs) -> Result<(), String> {
     write_files(&refs)?;
     let r = &run.result;
     if a.json {
+        crate::checks::undefined_per_distance(&mut json, r.distance_km);
         say!(
             "{}",
-            serde_json::to_string_pretty(r).map_err(|e| e.to_string())?
+            serde_json::to_string_pretty(&json).map_err(|e| e.to_string())?
         );
     } else {
         say!(
-            "{} on {}, model {}: {:.1} g, {:.3} l/100km over {:.3} km; SOC {:.3} -> {:.3} (min {:.3}, max {:.3})",
-            r.vehicle, r.cycle, r.model, r.fuel_g, r.fuel_l_per_100km, r.distance_km, r.soc_start, r.soc_end, r.soc_min_reached, r.soc_max_reached
+            "{} on {}, model {}: {:.1} g, {} over {:.3} km; SOC {:.3} -> {:.3} (min {:.3}, max {:.3})",
+            r.vehicle, r.cycle, r.model, r.fuel_g, crate::checks::per_100km(r.fuel_l_per_100km, r.distance_km, 3), r.distance_km, r.soc_start, r.soc_end, r.soc_min_reached, r.soc_max_reached
         );
         say!(
             "  grid {} states x {} controls x {} steps ({} J); cost matrix {:.3} s, solve {:.3} s; mean efficiency battery {:.3}, motor {:.3}",
@@ -200,6 +216,20 @@ pub fn optimize(a: &OptimizeArgs) -> Result<(), String> {
         say!("  modes: {}", modes.join(", "));
     }
     Ok(())
+}
+
+/// Says so when the grid cannot hold the battery's start SOC exactly and the DP ran from
+/// (and back to) the nearest node instead.
+fn say_soc_snap(car: &drivetrain::Powertrain, r: &problem::DpResult) {
+    if let Some(b) = &car.battery {
+        if (r.soc_start - b.soc_initial).abs() > 1e-9 {
+            eprintln!(
+                "note: SOC {} is not on the {} J grid; the DP starts and ends at the nearest \
+                 node, SOC {:.4} (a grid_j that divides the SOC window's energy avoids this)",
+                b.soc_initial, r.grid.step_j, r.soc_start
+            );
+        }
+    }
 }
 
 /// Says up front what a grid that takes long or much memory will need; a grid past the

@@ -77,18 +77,23 @@ pub fn simulate(a: &SimulateArgs) -> Result<(), String> {
     };
     let run =
         rules::simulate(&car, &cycle, controller.as_mut(), &t, &opts).map_err(|e| e.to_string())?;
+    crate::checks::finite_points("simulate", &run.points)?;
+    let mut json = crate::checks::finite("simulate", &run)?;
     if let Some(path) = &a.trajectory {
         write_atomic(path, rules::trajectory_csv(&run).as_bytes())?;
     }
+    let km = run.distance_km;
     if a.json {
+        crate::checks::undefined_per_distance(&mut json, km);
         say!(
             "{}",
-            serde_json::to_string_pretty(&run).map_err(|e| e.to_string())?
+            serde_json::to_string_pretty(&json).map_err(|e| e.to_string())?
         );
     } else {
+        let per = |x| crate::checks::per_100km(x, km, 3);
         say!(
-            "{} on {} with {}: {:.1} g, {:.3} l/100km raw; SOC {:.3} -> {:.3} (min {:.3}, max {:.3}); SOC-corrected {:.1} g, {:.3} l/100km",
-            run.vehicle, run.cycle, run.controller, run.fuel_g, run.fuel_l_per_100km, run.soc_start, run.soc_end, run.soc_min_reached, run.soc_max_reached, run.fuel_corrected_g, run.fuel_corrected_l_per_100km
+            "{} on {} with {}: {:.1} g, {} raw; SOC {:.3} -> {:.3} (min {:.3}, max {:.3}); SOC-corrected {:.1} g, {}",
+            run.vehicle, run.cycle, run.controller, run.fuel_g, per(run.fuel_l_per_100km), run.soc_start, run.soc_end, run.soc_min_reached, run.soc_max_reached, run.fuel_corrected_g, per(run.fuel_corrected_l_per_100km)
         );
         let modes: Vec<String> = run
             .mode_seconds
@@ -157,6 +162,7 @@ pub fn derive(a: &DeriveArgs) -> Result<(), String> {
         &rules::DeriveOptions::default(),
     )
     .map_err(|e| e.to_string())?;
+    crate::checks::finite("derive", &d.controller)?;
     say!("{}", d.report);
     if let Some(out) = &a.out {
         let json = serde_json::to_string_pretty(&d.controller).map_err(|e| e.to_string())?;

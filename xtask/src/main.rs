@@ -7,6 +7,7 @@ macro_rules! say {
     };
 }
 
+mod checks;
 mod cmd_basic;
 mod cmd_bench;
 mod cmd_optimize;

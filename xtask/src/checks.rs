@@ -92,3 +92,50 @@ pub fn undefined_per_distance(v: &mut Value, distance_km: f64) {
         eprintln!("note: the trace drives no distance: l/100 km is undefined (null in the JSON)");
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[derive(Serialize)]
+    struct Phase {
+        fuel_g: f64,
+    }
+    #[derive(Serialize)]
+    struct Result {
+        distance_km: f64,
+        phases: Vec<Phase>,
+    }
+
+    #[test]
+    fn a_non_finite_number_is_an_error_naming_its_field() {
+        for bad in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
+            let r = Result {
+                distance_km: 1.0,
+                phases: vec![Phase { fuel_g: 1.0 }, Phase { fuel_g: bad }],
+            };
+            let e = finite("simulate", &r).unwrap_err();
+            assert!(
+                e.starts_with("simulate: phases[1].fuel_g is not a finite number"),
+                "{e}"
+            );
+        }
+        let ok = Result {
+            distance_km: 1.0,
+            phases: vec![Phase { fuel_g: 2.0 }],
+        };
+        assert!(finite("simulate", &ok).is_ok());
+    }
+
+    #[test]
+    fn consumption_over_no_distance_is_undefined() {
+        assert_eq!(per_100km(4.4541, 11.0, 3), "4.454 l/100km");
+        assert!(per_100km(0.0, 0.0, 2).contains("undefined"));
+        let mut v = serde_json::json!({"fuel_l_per_100km": 0.0, "phases": {"a": {"fuel_corrected_l_per_100km": 1e8}}});
+        undefined_per_distance(&mut v, 0.0);
+        assert!(
+            v["fuel_l_per_100km"].is_null()
+                && v["phases"]["a"]["fuel_corrected_l_per_100km"].is_null()
+        );
+    }
+}

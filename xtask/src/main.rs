@@ -12,6 +12,7 @@ mod cmd_basic;
 mod cmd_bench;
 mod cmd_optimize;
 mod cmd_rules;
+mod fuzz;
 mod output;
 mod study;
 mod temps;
@@ -76,6 +77,19 @@ enum Command {
     Simulate(cmd_rules::SimulateArgs),
     /// Derive a rule-based controller from the DP optimum of a cycle.
     Derive(cmd_rules::DeriveArgs),
+    /// Feed every loader mutated valid files (nightly-style; the test suite runs a few
+    /// thousand cases): no panic, no case over a second, no non-finite result.
+    Fuzz {
+        /// Cases in all, spread over the loaders.
+        #[arg(long, default_value_t = 100_000)]
+        cases: u32,
+        /// Seed of the mutations (a run is reproducible from it).
+        #[arg(long, default_value_t = 11)]
+        seed: u64,
+        /// Only this loader: vehicle, component, cycle-csv, cycle-json, controller.
+        #[arg(long)]
+        target: Option<String>,
+    },
 }
 
 /// The workspace root (xtask lives one level below it).
@@ -97,6 +111,11 @@ fn main() -> ExitCode {
         Command::Engine { vehicle, json } => cmd_basic::engine(&vehicle, json),
         Command::Simulate(a) => cmd_rules::simulate(&a),
         Command::Derive(a) => cmd_rules::derive(&a),
+        Command::Fuzz {
+            cases,
+            seed,
+            target,
+        } => fuzz::fuzz(cases, seed, target.as_deref()),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

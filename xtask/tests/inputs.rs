@@ -272,13 +272,13 @@ fn absurd_parameters_name_their_plausible_range() {
             "body",
             "mass_kg",
             json!(1e9),
-            "body.mass_kg: must be in the plausible range (0, 50000] kg",
+            "body.mass_kg: must be in the plausible range [50, 50000] kg",
         ),
         (
             "transmission",
             "final_drive_ratio",
             json!(1e5),
-            "transmission.final_drive_ratio: must be in the plausible range (0, 50]",
+            "transmission.final_drive_ratio: must be in the plausible range [0.1, 50]",
         ),
     ];
     for (role, field, value, message) in cases {

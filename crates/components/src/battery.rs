@@ -163,17 +163,23 @@ impl InternalResistanceBattery {
     /// grid (one control per `grid_j` of power) would need unbounded memory.
     fn check_ranges(&self) -> Result<(), FieldError> {
         let v = &self.open_circuit_voltage_v;
-        check::all_in("open_circuit_voltage_v", v, 0.0, 2000.0, "V")?;
+        check::all_in("open_circuit_voltage_v", v, 1.0, 2000.0, "V")?;
         for (name, r) in [
             ("discharge_resistance_ohm", &self.discharge_resistance_ohm),
             ("charge_resistance_ohm", &self.charge_resistance_ohm),
         ] {
             check::all_in(name, r, 1e-6, 100.0, "Ω")?;
         }
-        check::positive_up_to("capacity_ah", self.capacity_ah, 10_000.0, "Ah")?;
-        check::positive_up_to("nominal_voltage_v", self.nominal_voltage_v, 2000.0, "V")?;
+        check::range("capacity_ah", self.capacity_ah, 0.01, 10_000.0, "Ah")?;
+        check::range(
+            "nominal_voltage_v",
+            self.nominal_voltage_v,
+            1.0,
+            2000.0,
+            "V",
+        )?;
         if let Some(e) = self.energy_capacity_j {
-            check::positive_up_to("energy_capacity_j", e, 1e10, "J")?;
+            check::range("energy_capacity_j", e, 1000.0, 1e10, "J")?;
         }
         for (name, p) in [
             ("max_discharge_power_w", self.max_discharge_power_w),

@@ -53,11 +53,17 @@ impl Body {
         check::within("ber_fraction", self.ber_fraction, 0.0, 1.0)?;
         check::positive("gravity_m_s2", self.gravity_m_s2)?;
         // Plausible ranges: beyond them a value is a typo or a unit mix-up.
-        check::positive_up_to("mass_kg", self.mass_kg, 50_000.0, "kg")?;
+        check::range("mass_kg", self.mass_kg, 50.0, 50_000.0, "kg")?;
         check::range("drag_coefficient", self.drag_coefficient, 0.0, 2.0, "")?;
         check::range("frontal_area_m2", self.frontal_area_m2, 0.0, 20.0, "m²")?;
-        check::positive_up_to("air_density_kg_m3", self.air_density_kg_m3, 3.0, "kg/m³")?;
-        check::positive_up_to("wheel_radius_m", self.wheel_radius_m, 2.0, "m")?;
+        check::range(
+            "air_density_kg_m3",
+            self.air_density_kg_m3,
+            0.1,
+            3.0,
+            "kg/m³",
+        )?;
+        check::range("wheel_radius_m", self.wheel_radius_m, 0.05, 2.0, "m")?;
         check::range(
             "wheel_inertia_kg_m2",
             self.wheel_inertia_kg_m2,

@@ -95,6 +95,13 @@ impl Engine for TabulatedEngine {
             MAX_SPEED_RAD_S,
             "rad/s",
         )?;
+        check::range(
+            "speed_breakpoints_rad_s[0]",
+            self.speed_breakpoints_rad_s[0],
+            1.0,
+            MAX_SPEED_RAD_S,
+            "rad/s",
+        )?;
         check::all_in(
             "torque_breakpoints_nm",
             &self.torque_breakpoints_nm,

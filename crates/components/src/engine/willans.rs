@@ -144,9 +144,9 @@ impl WillansEngine {
 
     /// Plausible ranges of every parameter (after the sign and order checks).
     fn check_ranges(&self) -> Result<(), FieldError> {
-        check::positive_up_to("displacement_l", self.displacement_l, 30.0, "l")?;
+        check::range("displacement_l", self.displacement_l, 0.01, 30.0, "l")?;
         if let Some(r) = self.reference_displacement_l {
-            check::positive_up_to("reference_displacement_l", r, 30.0, "l")?;
+            check::range("reference_displacement_l", r, 0.01, 30.0, "l")?;
         }
         check::positive_up_to(
             "max_speed_rad_s",
@@ -154,7 +154,29 @@ impl WillansEngine {
             MAX_SPEED_RAD_S,
             "rad/s",
         )?;
+        check::range(
+            "min_speed_rad_s",
+            self.min_speed_rad_s,
+            10.0,
+            MAX_SPEED_RAD_S,
+            "rad/s",
+        )?;
         check::positive_up_to("max_torque_nm", self.max_torque_nm, MAX_TORQUE_NM, "N·m")?;
+        // Efficiencies of real engines: a tiny positive one divides fuel into infinity.
+        check::range(
+            "indicated_efficiency",
+            self.indicated_efficiency,
+            0.1,
+            0.6,
+            "",
+        )?;
+        check::range(
+            "min_speed_torque_fraction",
+            self.min_speed_torque_fraction,
+            0.05,
+            1.0,
+            "",
+        )?;
         check::positive_up_to("max_power_w", self.max_power_w, 5e6, "W")?;
         check::positive_up_to(
             "low_speed_rad_s",

@@ -100,6 +100,10 @@ impl Motor for TabulatedMotor {
             "max_torque_nm",
         )?;
         check::all_in("max_generating_torque_nm", &gen, 0.0, MAX_TORQUE_NM, "N·m")?;
+        for (i, row) in self.efficiency_map.iter().enumerate() {
+            // A tiny efficiency makes the loss T·ω·(1/η − 1) infinite.
+            check::all_in(&format!("efficiency_map[{i}]"), row, 0.01, 1.0, "")?;
+        }
         check::all_in(
             "torque_breakpoints_nm",
             &self.torque_breakpoints_nm,

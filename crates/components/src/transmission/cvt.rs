@@ -56,8 +56,16 @@ impl Transmission for Cvt {
             "pump_loss_torque_nm_per_rad_s",
             self.pump_loss_torque_nm_per_rad_s,
         )?;
+        check::range("ratio_min", self.ratio_min, 0.1, 50.0, "")?;
         check::positive_up_to("ratio_max", self.ratio_max, 50.0, "")?;
-        check::positive_up_to("final_drive_ratio", self.final_drive_ratio, 50.0, "")?;
+        check::range("final_drive_ratio", self.final_drive_ratio, 0.1, 50.0, "")?;
+        check::range(
+            "final_drive_efficiency",
+            self.final_drive_efficiency,
+            0.5,
+            1.0,
+            "",
+        )?;
         for (name, j) in [
             ("primary_inertia_kg_m2", self.primary_inertia_kg_m2),
             ("secondary_inertia_kg_m2", self.secondary_inertia_kg_m2),

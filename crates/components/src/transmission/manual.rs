@@ -44,10 +44,19 @@ impl Transmission for ManualTransmission {
             }
         }
         check::positive("final_drive_ratio", self.final_drive_ratio)?;
-        check::all_in("gear_ratios", &self.gear_ratios, 0.0, 50.0, "")?;
-        check::positive_up_to("final_drive_ratio", self.final_drive_ratio, 50.0, "")?;
+        check::all_in("gear_ratios", &self.gear_ratios, 0.1, 50.0, "")?;
+        check::range("final_drive_ratio", self.final_drive_ratio, 0.1, 50.0, "")?;
         check::efficiency("gearbox_efficiency", self.gearbox_efficiency)?;
-        check::efficiency("final_drive_efficiency", self.final_drive_efficiency)
+        check::efficiency("final_drive_efficiency", self.final_drive_efficiency)?;
+        // A tiny efficiency divides the wheel power into infinity.
+        check::range("gearbox_efficiency", self.gearbox_efficiency, 0.5, 1.0, "")?;
+        check::range(
+            "final_drive_efficiency",
+            self.final_drive_efficiency,
+            0.5,
+            1.0,
+            "",
+        )
     }
 
     fn ratios(&self) -> Ratios {

@@ -14,7 +14,13 @@ fn mutated_files_never_panic_hang_or_give_non_finite_results() {
         .unwrap();
     let err = String::from_utf8_lossy(&out.stderr);
     assert!(out.status.success(), "{err}");
-    for target in ["vehicle", "component", "cycle-csv", "cycle-json", "controller"] {
+    for target in [
+        "vehicle",
+        "component",
+        "cycle-csv",
+        "cycle-json",
+        "controller",
+    ] {
         let line = err
             .lines()
             .find(|l| l.starts_with(&format!("fuzz: {target} ")))

@@ -242,6 +242,24 @@ fn single_file_writers_write_through_symlinks() {
 }
 
 #[test]
+fn stale_single_file_temporaries_are_cleaned_and_foreign_ones_kept() {
+    let dir = scratch("stale-file");
+    let stale = dir.join(".traj.csv.tmp-hybrid-ems-4194303");
+    let live = dir.join(format!(".traj.csv.tmp-hybrid-ems-{}", std::process::id()));
+    let other = dir.join(".traj.csv.tmp4194303"); // not our naming
+    for f in [&stale, &live, &other] {
+        std::fs::write(f, "half").unwrap();
+    }
+    let (ok, _, err) = xtask_in(&dir, &[&TRAJ[..], &["traj.csv"]].concat());
+    assert!(ok, "{err}");
+    assert!(!stale.exists(), "a dead run's temporary is removed");
+    assert!(
+        live.exists() && other.exists(),
+        "a live run's and a foreign file stay"
+    );
+}
+
+#[test]
 fn single_file_writers_write_into_special_files() {
     let dir = scratch("special");
     let (ok, out, err) = xtask_in(&dir, &[&TRAJ[..], &["/dev/stdout"]].concat());

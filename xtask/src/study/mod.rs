@@ -324,7 +324,7 @@ pub fn study(a: &StudyArgs) -> Result<(), String> {
     let chosen = select(a.only.as_deref())?;
     let out = outdir::resolve(a.out.as_deref())?;
     outdir::clean_stale(&out);
-    let existing = outdir::check(&out, a.force)?;
+    let existing = outdir::check(&out, a.force, a.out.is_none())?;
     if matches!(existing, outdir::Existing::Forced) {
         eprintln!(
             "study: --force: {} will be replaced whole, files this program did not write included",
@@ -333,7 +333,7 @@ pub fn study(a: &StudyArgs) -> Result<(), String> {
     }
     let tmp = outdir::temp_beside(&out)?;
     // The manifest goes in first, so a killed run's leftover is recognisably ours.
-    Manifest::new(Vec::new()).write(tmp.path())?;
+    Manifest::new(Vec::new(), Vec::new()).write(tmp.path())?;
     let ctx = Ctx {
         quick: a.quick,
         fine: a.fine,
@@ -363,7 +363,13 @@ pub fn study(a: &StudyArgs) -> Result<(), String> {
     std::fs::write(tmp.path().join("summary.json"), summary).map_err(|e| e.to_string())?;
     let md = report::markdown(&sections, &run, results.len(), total);
     std::fs::write(tmp.path().join("REPORT.md"), md).map_err(|e| e.to_string())?;
-    Manifest::new(sections.clone()).write(tmp.path())?;
+    // The manifest lists every file now in the output, whoever among the experiments and
+    // the report wrote it: exactly what a later run may replace.
+    let mut files = Vec::new();
+    outdir::list_files(tmp.path(), Path::new(""), &mut files)
+        .map_err(|e| format!("{}: {e}", tmp.path().display()))?;
+    files.retain(|f| f != outdir::MANIFEST);
+    Manifest::new(sections.clone(), files).write(tmp.path())?;
     outdir::swap(tmp, &out)?;
     say!("{}", report::summary_table(&rows));
     let failed: Vec<String> = results

@@ -50,9 +50,20 @@ pub enum Existing {
     Forced,
 }
 
+/// Whether `files` are exactly what studies wrote before they had a manifest.
+fn legacy_layout(files: &[String]) -> bool {
+    files.iter().all(|f| {
+        matches!(f.as_str(), "REPORT.md" | "summary.json" | "timings.json")
+            || (f.starts_with("figures/") && f.ends_with(".svg") && f.matches('/').count() == 1)
+            || (f.starts_with("csv/") && f.ends_with(".csv") && f.matches('/').count() == 1)
+    })
+}
+
 /// Decides whether `out` may be replaced: refused if it is not a directory, or holds any
 /// file this program did not write (the manifest lists what it wrote), unless `force`.
-pub fn check(out: &Path, force: bool) -> Result<Existing, String> {
+/// `legacy` (the default output under the project's `target/`) also accepts an output of
+/// the studies before manifests, recognised by its layout.
+pub fn check(out: &Path, force: bool, legacy: bool) -> Result<Existing, String> {
     let meta = match std::fs::metadata(out) {
         Ok(m) => m,
         Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(Existing::Nothing),
@@ -76,7 +87,7 @@ pub fn check(out: &Path, force: bool) -> Result<Existing, String> {
         .filter(Manifest::is_sane);
     let foreign = match &manifest {
         Some(m) => {
-            let ours = m.files();
+            let ours = &m.files;
             files
                 .iter()
                 .find(|f| f.as_str() != MANIFEST && !ours.contains(f))
@@ -86,6 +97,7 @@ pub fn check(out: &Path, force: bool) -> Result<Existing, String> {
     };
     match (foreign, manifest) {
         (None, Some(m)) => Ok(Existing::Ours(m)),
+        (Some(_), None) if legacy && legacy_layout(&files) => Ok(Existing::Nothing),
         (_, _) if force => Ok(Existing::Forced),
         (Some(f), m) => Err(format!(
             "{}: holds `{f}`, which {}; the study replaces only its own output. Choose a new \
@@ -102,7 +114,7 @@ pub fn check(out: &Path, force: bool) -> Result<Existing, String> {
 }
 
 /// Every file under `dir` (symlinks count as files), as paths relative to the output.
-fn list_files(dir: &Path, rel: &Path, out: &mut Vec<String>) -> std::io::Result<()> {
+pub fn list_files(dir: &Path, rel: &Path, out: &mut Vec<String>) -> std::io::Result<()> {
     for e in std::fs::read_dir(dir)? {
         let e = e?;
         let rel = rel.join(e.file_name());
@@ -197,4 +209,23 @@ pub fn swap(tmp: Temp, out: &Path) -> Result<(), String> {
         drop(Temp::adopt(old));
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::legacy_layout;
+
+    #[test]
+    fn only_the_pre_manifest_layout_counts_as_an_old_study() {
+        let files = |f: &[&str]| f.iter().map(|s| (*s).to_string()).collect::<Vec<_>>();
+        assert!(legacy_layout(&files(&[
+            "REPORT.md",
+            "summary.json",
+            "figures/soc_V.svg",
+            "csv/dp_nedc_model_V.csv"
+        ])));
+        assert!(!legacy_layout(&files(&["REPORT.md", "thesis.docx"])));
+        assert!(!legacy_layout(&files(&["figures/sub/x.svg"])));
+        assert!(!legacy_layout(&files(&["csv/data.xlsx"])));
+    }
 }

@@ -14,6 +14,9 @@ pub struct Manifest {
     pub written_by: String,
     /// Layout version of this file.
     pub format: u32,
+    /// Every file the output holds besides the manifest, relative to it: what a later
+    /// run may replace.
+    pub files: Vec<String>,
     /// Every section of the report, in report order.
     pub sections: Vec<Saved>,
 }
@@ -22,23 +25,14 @@ pub struct Manifest {
 pub const WRITTEN_BY: &str = "cargo xtask study (hybrid-ems)";
 
 impl Manifest {
-    /// A manifest of `sections`.
-    pub fn new(sections: Vec<Saved>) -> Self {
+    /// A manifest of `sections` and `files`.
+    pub fn new(sections: Vec<Saved>, files: Vec<String>) -> Self {
         Self {
             written_by: WRITTEN_BY.into(),
             format: 1,
+            files,
             sections,
         }
-    }
-
-    /// Every file the output holds besides the manifest, relative to it.
-    pub fn files(&self) -> Vec<String> {
-        let mut f = vec!["REPORT.md".to_string(), "summary.json".to_string()];
-        for s in &self.sections {
-            f.extend(s.figures.iter().map(|(n, _)| format!("figures/{n}")));
-            f.extend(s.csv.iter().map(|n| format!("csv/{n}")));
-        }
-        f
     }
 
     /// Whether every name it lists is a plain file name (no `/`, no `..`): a hand-edited

@@ -32,6 +32,6 @@ fn mutated_files_never_panic_hang_or_give_non_finite_results() {
             .and_then(|s| s.split(' ').next())
             .and_then(|n| n.parse().ok())
             .unwrap();
-        assert!(accepted >= 20 && accepted <= 500, "{line}");
+        assert!((20..=500).contains(&accepted), "{line}");
     }
 }

@@ -221,7 +221,7 @@ pub fn optimize(a: &OptimizeArgs) -> Result<(), String> {
 /// Says so when the grid cannot hold the battery's start SOC exactly and the DP ran from
 /// (and back to) the nearest node instead.
 fn say_soc_snap(car: &drivetrain::Powertrain, r: &problem::DpResult) {
-    if let Some(b) = &car.battery {
+    if let Some(b) = car.battery() {
         if (r.soc_start - b.soc_initial).abs() > 1e-9 {
             eprintln!(
                 "note: SOC {} is not on the {} J grid; the DP starts and ends at the nearest \

@@ -98,7 +98,7 @@ fn battery_power_is_bounded_and_a_huge_grid_is_refused_before_allocating() {
     fails_with(
         &dir,
         &["optimize", "--vehicle", &f, "--grid-j", "1"],
-        &["this grid needs 11.6 GB", "choose a coarser grid_j"],
+        &["this grid needs 12.9 GB", "choose a coarser grid_j"],
     );
 }
 

@@ -80,7 +80,9 @@ pub struct GridSize {
     /// Steps.
     pub n_t: usize,
     /// Peak memory, estimated from above (bytes): the cost matrix and its choices twice
-    /// (rows, then the matrix), the solver's checkpoints (at most 128 MB) and layers.
+    /// (rows, then the matrix), the solver's checkpoints (at most 128 MB) and the layers it
+    /// recomputes to backtrack. Measured peaks (`/usr/bin/time`) lie below: 72 MB at 100 J
+    /// (estimate 0.18 GB), 1.23 GB at 1 J (estimate 2.2 GB).
     pub bytes: f64,
     /// Rough time (s) of cost matrix and solve on a 2-core machine.
     pub seconds: f64,
@@ -103,7 +105,11 @@ pub fn grid_size(car: &Powertrain, cycle: &Cycle, spec: &Spec) -> Result<GridSiz
     let n_u = (u_hi - u_lo + 1) as f64;
     let n_t = cycle.n_steps() as f64;
     let cell = (std::mem::size_of::<f64>() + std::mem::size_of::<Choice>()) as f64;
-    let bytes = 2.0 * n_t * n_u * cell + (n_t * n_x * 8.0).min(128e6) + 16.0 * n_x * 8.0 + 50e6;
+    // The solver keeps a checkpoint every `stride` steps within 128 MB and recomputes one
+    // segment of `stride` layers to backtrack; at worst those layers are the grid's width.
+    let layer = n_x * 8.0;
+    let stride = (n_t * layer / 128e6).ceil().max(1.0);
+    let bytes = 2.0 * n_t * n_u * cell + (n_t * layer).min(128e6) + (stride + 8.0) * layer + 50e6;
     // Rates measured with `cargo xtask bench`: about 1.2e7 points per second for the cost
     // matrix, 5e10 state-control-steps per second for the solver.
     let seconds = n_t * n_u / 1.2e7 + n_x * n_u * n_t / 5e10;

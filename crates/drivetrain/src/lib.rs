@@ -39,6 +39,7 @@ pub use csv::{trajectory_header, trajectory_row};
 pub use error::{Infeasible, StepError};
 pub use layout::{
     no_control, Architecture, ChargeRange, CvtOol, Layout, Parallel, Query, StepModel, StepView,
+    Steps,
 };
 pub use model::{GearMode, Toggles, UnloadedEngine};
 pub use point::{

@@ -165,12 +165,13 @@ impl<'a, E: ElectricPath> Shaft<'a, E> {
         }
     }
 
-    /// The most torque engine and machine give together at `w` (the machine at its limit
-    /// with `aux_w` on the bus), or the machine's alone outside the engine's speed range.
+    /// The most torque engine and machine give together at `w` (the machine at its torque
+    /// limit, or where the battery's terminal power with `aux_w` on the bus limits it first,
+    /// at that power without its losses: at launch speeds the torque limit binds), or the
+    /// machine's alone outside the engine's speed range.
     fn torque_capacity_nm(&self, w: f64, aux_w: f64) -> f64 {
         let engine = self.engine.max_torque_nm(w).unwrap_or(0.0);
-        let at = self.bus.at_speed(w);
-        let (_, machine_w) = self.bus.machine_range_w(at.as_ref(), w, aux_w);
+        let (_, machine_w) = self.bus.machine_range_w(None, w, aux_w);
         engine + machine_w / w.max(1e-9)
     }
 

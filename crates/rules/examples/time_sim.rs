@@ -13,6 +13,9 @@ fn median(mut v: Vec<f64>) -> f64 {
 }
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
+    if std::env::args().any(|a| a == "--parts") {
+        return parts();
+    }
     let car = Powertrain::assemble(VehicleFile::resolve("civic_ima_mt")?)?;
     let nedc = cycles::by_name("nedc")?;
     let t = Toggles::model("V").ok_or("model V")?;
@@ -69,5 +72,38 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         "charging optimum: {:.3} ms",
         t0.elapsed().as_secs_f64() * 10.0
     );
+    Ok(())
+}
+
+/// The parts of a one-shot simulation, timed apart.
+#[allow(dead_code)]
+fn parts() -> Result<(), Box<dyn std::error::Error>> {
+    let car = Powertrain::assemble(VehicleFile::resolve("civic_ima_mt")?)?;
+    let nedc = cycles::by_name("nedc")?;
+    let t = Toggles::model("V").ok_or("model V")?;
+    let opts = rules::SimOptions::default();
+    let time = |what: &str, f: &mut dyn FnMut()| {
+        let mut v = Vec::new();
+        for _ in 0..200 {
+            let t0 = Instant::now();
+            f();
+            v.push(t0.elapsed().as_secs_f64());
+        }
+        println!("{what}: {:.3} ms", median(v) * 1e3);
+    };
+    time("layout", &mut || {
+        std::hint::black_box(car.layout(&t, GearMode::Cycle));
+    });
+    let layout = car.layout(&t, GearMode::Cycle);
+    time("prepared (steps, views, charging)", &mut || {
+        std::hint::black_box(rules::Prepared::new(&car, layout.as_ref(), &nedc, &opts).unwrap());
+    });
+    time("one-shot simulate", &mut || {
+        let mut ps = rules::PowerSplit::default();
+        std::hint::black_box(rules::simulate(&car, &nedc, &mut ps, &t, &opts).unwrap());
+    });
+    time("charging optimum", &mut || {
+        std::hint::black_box(rules::charging_optimum(&car, &t).unwrap());
+    });
     Ok(())
 }

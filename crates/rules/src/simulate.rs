@@ -8,8 +8,8 @@ use crate::error::RulesError;
 use crate::fallback::{Fallback, Resolver};
 use cycles::Cycle;
 use drivetrain::{
-    summarize, GearMode, Layout, Mode, OperatingPoint, Powertrain, SimResult, StepError, StepModel,
-    StepView, Toggles,
+    summarize, GearMode, Layout, Mode, OperatingPoint, Powertrain, SimResult, StepError, StepView,
+    Steps, Toggles,
 };
 use rayon::prelude::*;
 use serde::Serialize;
@@ -136,7 +136,8 @@ impl RuleRun {
 pub struct Prepared<'a> {
     car: &'a Powertrain,
     cycle: Cycle,
-    steps: Vec<(Box<dyn StepModel + 'a>, StepView)>,
+    steps: Box<dyn Steps + 'a>,
+    views: Vec<StepView>,
     slots: &'static [&'static str],
     charge: ChargePoint,
     soc0: f64,
@@ -175,15 +176,14 @@ impl<'a> Prepared<'a> {
             .map_err(|e| RulesError::Cycle(e.to_string()))?;
         let cycle = one.repeat(opts.repeat);
         // Steps are independent here: both cores share them, and the order is kept.
-        let steps = (0..cycle.n_steps())
+        let steps = layout.steps(&cycle);
+        let views = (0..steps.len())
             .into_par_iter()
             .map(|k| {
-                let step = layout.step(&cycle, k);
-                let view = step.view().map_err(|r| RulesError::Step {
+                steps.get(k).view().map_err(|r| RulesError::Step {
                     cycle: cycle.name.clone(),
                     source: StepError::Cannot(r),
-                })?;
-                Ok((step, view))
+                })
             })
             .collect::<Result<Vec<_>, RulesError>>()?;
         Ok(Self {
@@ -191,6 +191,7 @@ impl<'a> Prepared<'a> {
             charge: crate::correction::charging_optimum_of(car, layout)?,
             cycle,
             steps,
+            views,
             slots: layout.machine_slots(),
             soc0,
             best_effort: opts.best_effort,
@@ -222,10 +223,10 @@ impl<'a> Prepared<'a> {
     /// The contexts of the steps at a given SOC trace (`soc[k]` at the start of step `k`).
     pub fn contexts(&self, soc: &[f64]) -> Vec<Context> {
         let window = self.window();
-        self.steps
+        self.views
             .iter()
             .enumerate()
-            .map(|(k, (_, view))| {
+            .map(|(k, view)| {
                 let s = soc.get(k).copied().unwrap_or(self.soc0);
                 Context::new(view, s, window)
             })
@@ -242,28 +243,29 @@ impl<'a> Prepared<'a> {
             .ok_or_else(|| RulesError::NotHybrid(car.name().to_string()))?;
         let e_cap = batt.energy_capacity_j;
         let window = self.window();
-        let n = self.steps.len();
+        let n = self.views.len();
         let mut soc = self.soc0;
         let mut socs = Vec::with_capacity(n + 1);
         socs.push(soc);
         let mut points = Vec::with_capacity(n);
         let mut notes = Vec::with_capacity(n);
-        for (k, (step, view)) in self.steps.iter().enumerate() {
+        for (k, view) in self.views.iter().enumerate() {
+            let step = self.steps.get(k);
             let ctx = Context::new(view, soc, window);
-            let dec = controller.decide(&ctx, step.as_ref());
+            let dec = controller.decide(&ctx, step);
             let resolver = Resolver {
                 soc,
                 window_w: ((batt.soc_min - soc) * e_cap, (batt.soc_max - soc) * e_cap),
                 battery: batt,
                 best_effort: self.best_effort,
             };
-            let (p, fallback) = resolver
-                .resolve(step.as_ref(), &ctx, &dec)
-                .map_err(|reason| RulesError::NoFeasiblePoint {
+            let (p, fallback) = resolver.resolve(step, &ctx, &dec).map_err(|reason| {
+                RulesError::NoFeasiblePoint {
                     cycle: self.cycle.name.clone(),
                     k,
                     reason,
-                })?;
+                }
+            })?;
             // Energy-based SOC, as the DP: ΔSOC = P_s · 1 s / E_cap; the window was enforced
             // on P_s, the clamp only removes rounding.
             soc = (soc + p.battery_internal_w / e_cap).clamp(batt.soc_min, batt.soc_max);
@@ -334,7 +336,7 @@ impl<'a> Prepared<'a> {
             soc,
             points,
             notes,
-            speed_m_s: self.steps.iter().map(|(_, v)| v.speed_m_s).collect(),
+            speed_m_s: self.views.iter().map(|v| v.speed_m_s).collect(),
             machine_slots: self.slots,
         }
     }

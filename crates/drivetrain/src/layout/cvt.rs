@@ -3,8 +3,8 @@
 //! (for the engine power after the split); a controller sees the ratio chosen before the
 //! split, for the engine covering the whole drive power.
 
+use super::{collect_steps, ChargeRange, Query, StepModel, StepView, Steps};
 use super::{engine_states, with_electric, Architecture, Cheapest, Layout, LayoutFactory};
-use super::{ChargeRange, Query, StepModel, StepView};
 use crate::electric::ElectricPath;
 use crate::model::{GearMode, Toggles};
 use crate::point::OperatingPoint;
@@ -83,7 +83,7 @@ struct CvtLayout<'a, E> {
     max: f64,
 }
 
-impl<E: ElectricPath> CvtLayout<'_, E> {
+impl<'a, E: ElectricPath> CvtLayout<'a, E> {
     /// For a moving step, the ratio that runs the engine on its OOL for `engine_w`, within
     /// the CVT's range and, where that range allows, the engine's speed range.
     fn ool_ratio(&self, step: &Step, engine_w: f64) -> f64 {
@@ -96,6 +96,14 @@ impl<E: ElectricPath> CvtLayout<'_, E> {
             .max(self.min);
         let lo = self.min.max(s.engine.min_speed_rad_s() / w_out).min(hi);
         (self.ool.speed_for_power(engine_w.max(0.0)) / w_out).clamp(lo, hi)
+    }
+
+    fn make(&self, step: Step) -> CvtStep<'_, 'a, E> {
+        CvtStep {
+            layout: self,
+            step,
+            natural: self.controller_demand(&step),
+        }
     }
 
     fn demand(&self, step: &Step, ratio: f64) -> Result<Demand<E::AtSpeed>, Infeasible> {
@@ -148,11 +156,11 @@ impl<E: ElectricPath> Layout for CvtLayout<'_, E> {
     }
 
     fn step_of(&self, step: Step, _gear: Option<u8>) -> Box<dyn StepModel + '_> {
-        Box::new(CvtStep {
-            layout: self,
-            step,
-            natural: self.controller_demand(&step),
-        })
+        Box::new(self.make(step))
+    }
+
+    fn steps(&self, cycle: &Cycle) -> Box<dyn Steps + '_> {
+        collect_steps(cycle, |s, _| self.make(s))
     }
 
     fn machine_slots(&self) -> &'static [&'static str] {

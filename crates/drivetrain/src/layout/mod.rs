@@ -121,6 +121,9 @@ pub trait Layout: Send + Sync + std::fmt::Debug {
     /// A step given directly, `gear` the gear it prescribes for traction (`None`: neutral;
     /// gearless layouts ignore it). `step.gear` is `None` when its cycle prescribes no gears.
     fn step_of(&self, step: cycles::Step, gear: Option<u8>) -> Box<dyn StepModel + '_>;
+    /// Every step of a prepared cycle, built in parallel and stored together (what a
+    /// forward simulation that runs the cycle many times keeps).
+    fn steps(&self, cycle: &Cycle) -> Box<dyn Steps + '_>;
     /// The slots of the electric machines, in the order operating points list them.
     fn machine_slots(&self) -> &'static [&'static str];
     /// The internal battery power range the terminal limits allow at `soc`.
@@ -174,6 +177,43 @@ pub trait StepModel: Send + Sync + std::fmt::Debug {
     /// The step with the power-source demand cut to `drive_w` (for runs that go on where the
     /// car cannot follow the trace); `None` when the view's gear cannot drive the step.
     fn capped(&self, drive_w: f64) -> Option<Box<dyn StepModel + '_>>;
+}
+
+/// The steps of one cycle, stored together.
+pub trait Steps: Send + Sync + std::fmt::Debug {
+    /// Number of steps.
+    fn len(&self) -> usize;
+    /// Whether there are none.
+    fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+    /// Step `k` (`k < len()`).
+    fn get(&self, k: usize) -> &dyn StepModel;
+}
+
+#[derive(Debug)]
+struct StepList<T>(Vec<T>);
+
+impl<T: StepModel> Steps for StepList<T> {
+    fn len(&self) -> usize {
+        self.0.len()
+    }
+    fn get(&self, k: usize) -> &dyn StepModel {
+        &self.0[k]
+    }
+}
+
+/// A layout's steps of `cycle`, made by `make` (step, prescribed gear) on all cores, in order.
+pub(crate) fn collect_steps<'a, T: StepModel + 'a>(
+    cycle: &Cycle,
+    make: impl Fn(cycles::Step, Option<u8>) -> T + Sync,
+) -> Box<dyn Steps + 'a> {
+    use rayon::prelude::*;
+    let steps: Vec<T> = (0..cycle.n_steps())
+        .into_par_iter()
+        .map(|k| make(cycle.step(k), cycle.traction_gear(k)))
+        .collect();
+    Box::new(StepList(steps))
 }
 
 /// The error for a step at which no control is feasible, from the reason at the least

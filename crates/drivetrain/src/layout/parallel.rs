@@ -2,8 +2,8 @@
 //! Honda IMA, thesis ch. 2). The gear is the cycle's (or a schedule's), one lower where the
 //! engine cannot deliver in it, or under [`GearMode::Optimal`] the cheapest per control.
 
+use super::{collect_steps, ChargeRange, Query, StepModel, StepView, Steps};
 use super::{engine_states, with_electric, Architecture, Cheapest, Layout, LayoutFactory};
-use super::{ChargeRange, Query, StepModel, StepView};
 use crate::electric::ElectricPath;
 use crate::model::{GearMode, Toggles};
 use crate::point::OperatingPoint;
@@ -95,7 +95,25 @@ struct ParallelLayout<'a, E> {
     gear: GearMode,
 }
 
-impl<E: ElectricPath> ParallelLayout<'_, E> {
+impl<'a, E: ElectricPath> ParallelLayout<'a, E> {
+    /// The step model of `step` with `gear` prescribed.
+    fn make(&self, step: Step, gear: Option<u8>) -> ParallelStep<'_, 'a, E> {
+        let k = step.k;
+        let prescribed = gear.and_then(|g| self.gear(g));
+        let natural = if prescribed.is_none() && !step.is_standstill() && step.gear.is_none() {
+            Err(Infeasible::NoGear { k })
+        } else {
+            self.shaft.demand(&step, prescribed)
+        };
+        ParallelStep {
+            layout: self,
+            step,
+            prescribed,
+            natural,
+            candidates: OnceLock::new(),
+        }
+    }
+
     fn n_gears(&self) -> u8 {
         u8::try_from(self.ratios.len()).unwrap_or(u8::MAX)
     }
@@ -130,20 +148,11 @@ impl<E: ElectricPath> Layout for ParallelLayout<'_, E> {
     }
 
     fn step_of(&self, step: Step, gear: Option<u8>) -> Box<dyn StepModel + '_> {
-        let k = step.k;
-        let prescribed = gear.and_then(|g| self.gear(g));
-        let natural = if prescribed.is_none() && !step.is_standstill() && step.gear.is_none() {
-            Err(Infeasible::NoGear { k })
-        } else {
-            self.shaft.demand(&step, prescribed)
-        };
-        Box::new(ParallelStep {
-            layout: self,
-            step,
-            prescribed,
-            natural,
-            candidates: OnceLock::new(),
-        })
+        Box::new(self.make(step, gear))
+    }
+
+    fn steps(&self, cycle: &Cycle) -> Box<dyn Steps + '_> {
+        collect_steps(cycle, |s, g| self.make(s, g))
     }
 
     fn machine_slots(&self) -> &'static [&'static str] {

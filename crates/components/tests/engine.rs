@@ -149,22 +149,22 @@ fn efficiency_and_bsfc_follow_eq_2_4() {
 
 #[test]
 fn advisor_insight_map_swaps_in_through_json() {
-    let fc = advisor::load("FC_INSIGHT");
+    let fc = advisor::insight_engine(false);
     // Without a zero-torque column the idle fuel must be given: a clear error, not a guess.
-    let e: Box<dyn Engine> = serde_json::from_value(advisor::engine(&fc, false)).unwrap();
+    let e: Box<dyn Engine> = serde_json::from_value(fc.clone()).unwrap();
     let err = e.validate().expect_err("no idle fuel");
     assert_eq!(err.path, "idle_fuel_g_s");
-    let m = map_of(advisor::engine(&fc, true));
-    let ws = advisor::values(&fc, "speed_breakpoints");
-    let ts = advisor::values(&fc, "torque_breakpoints");
+    let m = map_of(advisor::insight_engine(true));
+    let ws = advisor::nums(&fc, "speed_breakpoints_rad_s");
+    let ts = advisor::nums(&fc, "torque_breakpoints_nm");
     check_against_table(
         &m,
         &ws,
         &ts,
-        &advisor::rows(&fc, "fuel_map"),
-        &advisor::values(&fc, "max_torque"),
+        &advisor::table(&fc, "fuel_map_g_s"),
+        &advisor::nums(&fc, "wot_torque_nm"),
     );
-    assert_relative_eq!(m.lhv_j_g, advisor::scalar(&fc, "fuel_lhv"));
+    assert_relative_eq!(m.lhv_j_g, fc["lhv_j_g"].as_f64().unwrap());
     // Below the map's lowest torque is outside the map (no zero-torque column).
     assert!(matches!(
         m.fuel_rate_g_s(ws[3], 0.5 * ts[0]),

@@ -17,7 +17,7 @@ fn civic() -> MotorMap {
 }
 
 fn advisor_motor() -> MotorMap {
-    map_of(advisor::motor(&advisor::load("MC_INSIGHT_draft"), 144.0))
+    map_of(advisor::insight_motor())
 }
 
 /// (speed, torque) on a grid covering the whole allowed range, zero torque and speed left out.
@@ -139,11 +139,11 @@ fn torque_for_electrical_inverts_electrical_w() {
 
 #[test]
 fn advisor_motor_map_is_exact_on_breakpoints_and_linear_between() {
-    let mc = advisor::load("MC_INSIGHT_draft");
+    let mc = advisor::insight_motor();
     let m = advisor_motor();
-    let ws = advisor::values(&mc, "speed_breakpoints");
-    let ts = advisor::values(&mc, "torque_breakpoints");
-    let eff = advisor::rows(&mc, "efficiency_map");
+    let ws = advisor::nums(&mc, "speed_breakpoints_rad_s");
+    let ts = advisor::nums(&mc, "torque_breakpoints_nm");
+    let eff = advisor::table(&mc, "efficiency_map");
     let loss = |i: usize, j: usize| {
         let pm = (ws[i] * ts[j]).abs();
         if ts[j] > 0.0 {
@@ -179,7 +179,7 @@ fn advisor_motor_map_is_exact_on_breakpoints_and_linear_between() {
         }
     }
     assert!(checked > 100, "{checked}");
-    assert_relative_eq!(m.inertia_kg_m2, advisor::scalar(&mc, "inertia"));
-    let gen = advisor::values(&mc, "max_gen_torque");
-    assert_relative_eq!(m.max_generating_torque_nm.eval(ws[5]), gen[5].abs());
+    assert_relative_eq!(m.inertia_kg_m2, mc["inertia_kg_m2"].as_f64().unwrap());
+    let gen = advisor::nums(&mc, "max_generating_torque_nm");
+    assert_relative_eq!(m.max_generating_torque_nm.eval(ws[5]), gen[5]);
 }

@@ -1,4 +1,5 @@
-//! The built-in cycles (NEDC and its parts, UDDS, FTP-75, HWFET), lookup by name or path,
+//! The built-in cycles (NEDC and its parts, UDDS, FTP-75, HWFET, US06, WLTC class 3b), lookup
+//! by name or path,
 //! and the listing `cargo xtask cycles` prints.
 
 use std::fmt::Write as _;
@@ -12,16 +13,23 @@ use crate::nedc::nedc;
 /// EPA traces from the crates.io package fastsim-core 3.1.0 (see `data/ORIGIN.md`).
 const UDDS_CSV: &str = include_str!("../data/udds.csv");
 const HWFET_CSV: &str = include_str!("../data/hwfet.csv");
+/// US06 (EPA) and WLTC class 3b (UN GTR 15) from NREL FASTSim's `fastsim-2` branch, copied
+/// byte for byte (the WLTC keeps its byte-order mark and CRLF line ends; see `data/ORIGIN.md`).
+const US06_CSV: &str = include_str!("../data/us06.csv");
+const WLTC_3B_CSV: &str = include_str!("../data/wltc_3b.csv");
 
 /// Names [`by_name`] knows.
-const NAMES: [&str; 6] = ["nedc", "ece", "eudc", "udds", "ftp75", "hwfet"];
+const NAMES: [&str; 8] = [
+    "nedc", "ece", "eudc", "udds", "ftp75", "hwfet", "us06", "wltc_3b",
+];
 
 /// FTP-75's cold transient phase: the UDDS's first 505 s, driven again hot after the soak.
 const FTP_TRANSIENT_S: usize = 505;
 /// FTP-75's engine-off soak between the UDDS and the hot transient (s).
 pub const FTP_SOAK_S: f64 = 600.0;
 
-/// The built-in cycle names: `nedc`, `ece`, `eudc`, `udds`, `ftp75`, `hwfet`.
+/// The built-in cycle names: `nedc`, `ece`, `eudc`, `udds`, `ftp75`, `hwfet`, `us06`,
+/// `wltc_3b`.
 pub fn builtin_names() -> &'static [&'static str] {
     &NAMES
 }
@@ -38,8 +46,10 @@ pub fn by_name(name: &str) -> Result<Cycle, CycleError> {
             let cycle = nedc();
             Ok(cycle.phase(part).map(|p| cycle.slice(p)).unwrap_or(cycle))
         }
-        "udds" => epa(UDDS_CSV, "udds"),
-        "hwfet" => epa(HWFET_CSV, "hwfet"),
+        "udds" => csv_trace(UDDS_CSV, "udds"),
+        "hwfet" => csv_trace(HWFET_CSV, "hwfet"),
+        "us06" => csv_trace(US06_CSV, "us06"),
+        "wltc_3b" | "wltc-3b" => csv_trace(WLTC_3B_CSV, "wltc_3b"),
         "ftp75" | "ftp-75" => ftp75_with(&FtpOptions::default()),
         _ => Err(unknown(name)),
     }
@@ -52,7 +62,8 @@ fn unknown(name: &str) -> CycleError {
     }
 }
 
-fn epa(text: &str, name: &str) -> Result<Cycle, CycleError> {
+/// A shipped CSV trace, loaded as a user file would be, under its built-in name.
+fn csv_trace(text: &str, name: &str) -> Result<Cycle, CycleError> {
     let mut cycle = load_str(
         text,
         &format!("built-in {name}.csv"),

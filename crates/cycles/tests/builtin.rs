@@ -67,7 +67,7 @@ fn ftp75_with_soak_stands_still_for_600_s() {
 fn names_resolve_and_unknown_ones_are_refused() {
     assert_eq!(
         builtin_names(),
-        ["nedc", "ece", "eudc", "udds", "ftp75", "hwfet"]
+        ["nedc", "ece", "eudc", "udds", "ftp75", "hwfet", "us06", "wltc_3b"]
     );
     for name in builtin_names() {
         assert_eq!(&resolve(name).unwrap().name, name);
@@ -77,17 +77,53 @@ fn names_resolve_and_unknown_ones_are_refused() {
     assert!(matches!(err, CycleError::UnknownCycle { .. }));
     assert!(err.to_string().contains("no_such_cycle.csv"), "{err}");
     assert!(err.to_string().contains("nedc, ece"), "{err}");
-    let wltc = concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/../../../shared/cycles/wltc_3b.csv"
-    );
+    let wltc = concat!(env!("CARGO_MANIFEST_DIR"), "/data/wltc_3b.csv");
     assert_eq!(resolve(wltc).unwrap().n_steps(), 1800);
+    assert_eq!(by_name("WLTC-3b").unwrap().name, "wltc_3b");
+}
+
+#[test]
+fn us06_and_wltc_3b() {
+    // SOURCES.md of the traces: 600 s / 12.89 km / 129.2 km/h and 1800 s / 23.27 km / 131.3 km/h.
+    let us06 = by_name("us06").unwrap();
+    assert_eq!((us06.name.as_str(), us06.n_steps()), ("us06", 600));
+    assert_relative_eq!(us06.distance_m(), 12_890.0, max_relative = 0.001);
+    assert_relative_eq!(us06.summary().max_speed_kmh, 129.2, max_relative = 0.001);
+    let wltc = by_name("wltc_3b").unwrap();
+    assert_eq!((wltc.name.as_str(), wltc.n_steps()), ("wltc_3b", 1800));
+    assert_relative_eq!(wltc.distance_m(), 23_270.0, max_relative = 0.001);
+    assert_relative_eq!(wltc.summary().max_speed_kmh, 131.3, max_relative = 0.001);
+    assert!(us06.gear.is_none() && wltc.gear.is_none());
+}
+
+/// The shipped traces are the shared ones: bytes for the two copied as they are, speeds and
+/// grades for UDDS and HWFET (shipped from fastsim-core 3.1.0, whose columns are named
+/// differently). Skips without `../shared`.
+#[test]
+fn shipped_traces_equal_the_shared_ones() {
+    let data = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("data");
+    for name in ["us06", "wltc_3b"] {
+        let Some(shared) = test_support::shared(&format!("cycles/{name}.csv")) else {
+            return;
+        };
+        let ours = std::fs::read(data.join(format!("{name}.csv"))).unwrap();
+        assert_eq!(ours, std::fs::read(shared).unwrap(), "{name}.csv");
+    }
+    for name in ["udds", "hwfet"] {
+        let Some(shared) = test_support::shared(&format!("cycles/{name}.csv")) else {
+            return;
+        };
+        let theirs = cycles::load(&shared, &cycles::LoadOptions::default()).unwrap();
+        let ours = by_name(name).unwrap();
+        assert_eq!(ours.speed_m_s, theirs.speed_m_s, "{name}");
+        assert_eq!(ours.grade, theirs.grade, "{name}");
+    }
 }
 
 #[test]
 fn listing_and_its_json() {
     let summaries = builtin_summaries().unwrap();
-    assert_eq!(summaries.len(), 6);
+    assert_eq!(summaries.len(), builtin_names().len());
     let json: serde_json::Value = serde_json::to_value(&summaries).unwrap();
     let first = json[0].as_object().unwrap();
     let mut keys: Vec<_> = first.keys().map(String::as_str).collect();
@@ -106,7 +142,7 @@ fn listing_and_its_json() {
     assert_eq!(json[0]["duration_s"], 1180.0);
     let table = format_summaries(&summaries);
     println!("{table}");
-    assert_eq!(table.lines().count(), 7);
+    assert_eq!(table.lines().count(), 1 + builtin_names().len());
     assert!(
         table.lines().nth(5).unwrap().starts_with("ftp75 "),
         "{table}"

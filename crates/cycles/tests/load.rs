@@ -1,4 +1,4 @@
-//! Loading user traces: the WLTC from the shared data, accepted formats, and one test per
+//! Loading user traces: the shipped WLTC file (with its BOM), accepted formats, and one test per
 //! class of bad input, each checking the error names file, line and rule.
 
 use std::path::PathBuf;
@@ -30,7 +30,7 @@ fn error(name: &str, text: &str, opts: &LoadOptions) -> (CycleError, String) {
 
 #[test]
 fn wltc_class_3b_with_byte_order_mark() {
-    let path = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../../shared/cycles/wltc_3b.csv");
+    let path = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("data/wltc_3b.csv");
     let bytes = std::fs::read(&path).unwrap();
     assert!(
         bytes.starts_with(b"\xEF\xBB\xBF"),

@@ -74,7 +74,7 @@ pub enum LoadError {
 }
 
 /// The built-in vehicles, by name, as the JSON shipped in `vehicles/`.
-pub const PRESETS: [(&str, &str); 7] = [
+pub const PRESETS: [(&str, &str); 8] = [
     (
         "civic_ima_mt",
         include_str!("../../../vehicles/civic_ima_mt.json"),
@@ -102,6 +102,10 @@ pub const PRESETS: [(&str, &str); 7] = [
     (
         "jazz_1.4_cvt",
         include_str!("../../../vehicles/jazz_1.4_cvt.json"),
+    ),
+    (
+        "civic_ima_insight_maps",
+        include_str!("../../../vehicles/civic_ima_insight_maps.json"),
     ),
 ];
 

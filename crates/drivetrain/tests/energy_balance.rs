@@ -119,6 +119,19 @@ fn hybrid_balances_at_every_step() {
 }
 
 #[test]
+fn measured_map_hybrid_balances_wherever_feasible() {
+    // Every feasible point passes `check_point`; the shares (0.88 / 0.60 / 0.51 measured) are
+    // lower than the presets' because the Insight map has no torque below 7.6 N·m.
+    for name in common::HYBRID_MEASURED_MAPS {
+        let share = run(name, &[-3000.0, 0.0, 2000.0]);
+        assert!(
+            share.iter().all(|s| *s > 0.4),
+            "{name}: feasible shares {share:?}"
+        );
+    }
+}
+
+#[test]
 fn conventional_balances_at_every_step() {
     for name in common::CONVENTIONAL {
         let share = run(name, &[0.0]);

@@ -26,7 +26,7 @@ fn json_error(text: &str) -> (String, String) {
 
 fn civic_with_insight_engine() -> Value {
     let mut v = common::json("civic_ima_mt");
-    v["engine"] = advisor::engine(&advisor::load("FC_INSIGHT"), true);
+    v["engine"] = advisor::insight_engine(true);
     v
 }
 
@@ -134,7 +134,7 @@ fn component_rules_are_prefixed_with_their_slot() {
         assert!(err.to_string().starts_with(&format!("{path}: ")), "{err}");
     }
     let mut v = common::json("civic_ima_mt");
-    v["motor"] = advisor::motor(&advisor::load("MC_INSIGHT_draft"), 144.0);
+    v["motor"] = advisor::insight_motor();
     v["motor"]["efficiency_map"][4][2] = json!(0.0);
     let err = invalid(&v);
     assert_eq!(
@@ -197,12 +197,12 @@ fn assembly_cross_checks_name_the_slot() {
 
 #[test]
 fn advisor_insight_engine_swaps_into_the_civic() {
-    let fc = advisor::load("FC_INSIGHT");
+    let fc = advisor::insight_engine(true);
     let car = Powertrain::assemble(common::parse(&civic_with_insight_engine()))
         .unwrap_or_else(|e| panic!("the Insight engine should fit: {e}"));
-    let ws = advisor::values(&fc, "speed_breakpoints");
-    let ts = advisor::values(&fc, "torque_breakpoints");
-    let fuel = advisor::rows(&fc, "fuel_map");
+    let ws = advisor::nums(&fc, "speed_breakpoints_rad_s");
+    let ts = advisor::nums(&fc, "torque_breakpoints_nm");
+    let fuel = advisor::table(&fc, "fuel_map_g_s");
     assert_eq!(car.engine().min_speed_rad_s(), ws[0]);
     assert_eq!(
         car.engine().fuel_rate_g_s(ws[4], ts[5]).unwrap(),
@@ -237,7 +237,7 @@ fn advisor_insight_engine_swaps_into_the_civic() {
 #[test]
 fn advisor_insight_motor_swaps_into_the_civic() {
     let mut v = common::json("civic_ima_mt");
-    v["motor"] = advisor::motor(&advisor::load("MC_INSIGHT_draft"), 144.0);
+    v["motor"] = advisor::insight_motor();
     let car = Powertrain::assemble(common::parse(&v)).unwrap_or_else(|e| panic!("{e}"));
     let m = car.motor().unwrap();
     assert!(m.efficiency(300.0, 20.0).unwrap() > 0.8);

@@ -1,26 +1,17 @@
 //! The chapter-6 figures of the README: `cargo run --release -p rules --example results`.
 //! Power split (thesis table), derived torque split, engine-off variant, and the robustness
-//! table over cycles (US06 and WLTC 3b read from `../shared/cycles/` beside the workspace).
+//! table over cycles (all built in, US06 and WLTC 3b included).
 
 use drivetrain::{Powertrain, Toggles, VehicleFile};
 use rules::{
     derive, dp_fuel_at_end_soc, simulate, ChargeSustaining, Controller, DeriveOptions, PowerSplit,
     RuleKind, RuleRun, SimOptions,
 };
-use std::path::Path;
 
 type Res<T> = Result<T, Box<dyn std::error::Error>>;
 
 fn cycle(name: &str) -> Res<cycles::Cycle> {
-    Ok(match cycles::by_name(name) {
-        Ok(c) => c,
-        Err(_) => {
-            let p = Path::new(env!("CARGO_MANIFEST_DIR"))
-                .join("../../../shared/cycles")
-                .join(format!("{name}.csv"));
-            cycles::load(&p, &Default::default())?
-        }
-    })
+    Ok(cycles::by_name(name)?)
 }
 
 fn dp(car: &Powertrain, c: &cycles::Cycle, t: Toggles) -> Res<problem::Run> {

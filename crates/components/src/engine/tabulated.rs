@@ -13,6 +13,9 @@ use serde::{Deserialize, Serialize};
 #[derive(Debug, Clone, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct TabulatedEngine {
+    /// Where the tables come from (free text, e.g. the ADVISOR file and its licence); not used.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub source: Option<String>,
     /// Speed breakpoints, strictly increasing.
     pub speed_breakpoints_rad_s: Vec<f64>,
     /// Torque breakpoints, strictly increasing.

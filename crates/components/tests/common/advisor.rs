@@ -1,17 +1,64 @@
-//! Adapters from ADVISOR's JSON exports (`../shared/data/advisor/*.json`, read at run time,
-//! never copied) to this project's `tabulated_engine` / `tabulated_motor` JSON.
+//! ADVISOR data for tests: the project's shipped copies (`data/advisor/*.json`, already in the
+//! `tabulated_engine` / `tabulated_motor` format), and adapters from ADVISOR's own JSON exports
+//! in `../shared/data/advisor/` that check those copies where that folder exists.
 
 use serde_json::{json, Value};
-use std::path::PathBuf;
 
-/// An ADVISOR file by name (`FC_INSIGHT`), from `<workspace>/../shared/data/advisor/`.
-pub fn load(name: &str) -> Value {
-    let path = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-        .join("../../../shared/data/advisor")
-        .join(format!("{name}.json"));
+/// A shipped copy by name (`FC_INSIGHT`), from `data/advisor/` of this repository.
+pub fn shipped(name: &str) -> Value {
+    let path = test_support::project_file(&format!("data/advisor/{name}.json"));
+    let text = std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{path:?}: {e}"));
+    serde_json::from_str(&text).unwrap_or_else(|e| panic!("{path:?}: {e}"))
+}
+
+/// The shipped Insight engine, with the idle fuel the example vehicle gives (the map's value at
+/// its lowest speed and torque, an upper bound, since the map has no zero-torque column).
+pub fn insight_engine(with_idle_fuel: bool) -> Value {
+    let mut e = shipped("FC_INSIGHT");
+    if with_idle_fuel {
+        e["idle_fuel_g_s"] = e["fuel_map_g_s"][0][0].clone();
+    }
+    e
+}
+
+/// The shipped Insight motor (`MC_INSIGHT_draft`, 144 V).
+pub fn insight_motor() -> Value {
+    shipped("MC_INSIGHT_draft")
+}
+
+/// The numbers of an array field `v[key]` of a shipped copy.
+pub fn nums(v: &Value, key: &str) -> Vec<f64> {
+    v[key]
+        .as_array()
+        .unwrap_or_else(|| panic!("{key} is an array"))
+        .iter()
+        .map(|x| x.as_f64().expect("number"))
+        .collect()
+}
+
+/// The rows of a 2-D field `v[key]` of a shipped copy.
+pub fn table(v: &Value, key: &str) -> Vec<Vec<f64>> {
+    v[key]
+        .as_array()
+        .unwrap_or_else(|| panic!("{key} is an array"))
+        .iter()
+        .map(|r| {
+            r.as_array()
+                .expect("row")
+                .iter()
+                .map(|x| x.as_f64().expect("number"))
+                .collect()
+        })
+        .collect()
+}
+
+/// ADVISOR's own export by name from `../shared/data/advisor/`; `None` (a visible skip) when
+/// that folder is absent, a failure then if `HYBRID_EMS_REQUIRE_SHARED=1`.
+pub fn shared(name: &str) -> Option<Value> {
+    let path = test_support::shared(&format!("data/advisor/{name}.json"))?;
     let text = std::fs::read_to_string(&path)
         .unwrap_or_else(|e| panic!("{path:?} (shared ADVISOR data, read-only): {e}"));
-    serde_json::from_str(&text).unwrap_or_else(|e| panic!("{path:?}: {e}"))
+    Some(serde_json::from_str(&text).unwrap_or_else(|e| panic!("{path:?}: {e}")))
 }
 
 /// The numbers of an array field `v[key]["values"]`.

@@ -51,6 +51,9 @@ pub const CONVENTIONAL: [&str; 5] = [
 ];
 /// Hybrid presets.
 pub const HYBRID: [&str; 2] = ["civic_ima_mt", "civic_ima_cvt"];
+/// The hybrid with ADVISOR's measured Insight maps: its fuel map starts at 7.6 N·m, so low
+/// engine torques are outside it and fewer steps are feasible at a given battery power.
+pub const HYBRID_MEASURED_MAPS: [&str; 1] = ["civic_ima_insight_maps"];
 
 /// Demand runs under toggles.
 pub mod toggled;

@@ -5,34 +5,18 @@ use super::super::{Ctx, Row, Section};
 use super::{car, cycle, dp, dp_with, toggles};
 use drivetrain::{Powertrain, Toggles};
 
-/// The cycles of the robustness table: built-ins, then those read from `../shared/cycles/`.
+/// The cycles of the robustness table, all built in (US06 and WLTC 3b ship in `crates/cycles/data`).
 pub fn robustness_cycles(quick: bool) -> Vec<(String, Result<cycles::Cycle, String>)> {
-    let mut out: Vec<(String, Result<cycles::Cycle, String>)> = Vec::new();
-    if quick {
-        out.push(("nedc".into(), cycle("nedc")));
-        return out;
-    }
-    for name in ["ftp75", "udds", "hwfet"] {
-        out.push((name.into(), cycle(name)));
-    }
-    let shared = crate::project_root()
-        .join("..")
-        .join("shared")
-        .join("cycles");
-    for (name, file) in [("us06", "us06.csv"), ("wltc_3b", "wltc_3b.csv")] {
-        let path = shared.join(file);
-        if path.exists() {
-            out.push((
-                name.into(),
-                cycles::load(&path, &cycles::LoadOptions::default()).map_err(|e| e.to_string()),
-            ));
-        }
-    }
-    out
+    let names: &[&str] = if quick {
+        &["nedc"]
+    } else {
+        &["ftp75", "udds", "hwfet", "us06", "wltc_3b"]
+    };
+    names.iter().map(|n| ((*n).to_owned(), cycle(n))).collect()
 }
 
 pub fn robustness_dp(ctx: &Ctx) -> Result<Section, String> {
-    let mut s = Section { what: format!("The DP optimum of model V on each cycle ({} J grid), the reference for the rule-based controllers derived on NEDC. UDDS, HWFET and the cycles read from `../shared/cycles/` run on the default gear schedule. Where the car cannot follow a trace (no gear and no control deliver a step's demand), the DP and the rules drive that step at the most engine and motor give, and the shortfall is reported.", ctx.grid_j), ..Section::default() };
+    let mut s = Section { what: format!("The DP optimum of model V on each cycle ({} J grid), the reference for the rule-based controllers derived on NEDC. UDDS, HWFET, US06 and WLTC class 3b (no prescribed gears) run on the default gear schedule. Where the car cannot follow a trace (no gear and no control deliver a step's demand), the DP and the rules drive that step at the most engine and motor give, and the shortfall is reported.", ctx.grid_j), ..Section::default() };
     let car = car("civic_ima_mt")?;
     let mut failures = Vec::new();
     for (name, cyc) in robustness_cycles(ctx.quick) {

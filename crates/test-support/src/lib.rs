@@ -1,0 +1,85 @@
+//! Test helpers: the one way a test reaches `../shared` beside the repository.
+//!
+//! A fresh clone has no `../shared`, and the README's `cargo test --workspace --release` must
+//! pass there: a test that needs it calls [`shared`], which returns the path when it exists and
+//! otherwise prints `SKIP: <test>: needs ../shared/<rel>` to stderr and returns `None`. CI sets
+//! `HYBRID_EMS_REQUIRE_SHARED=1` (`.ci/run`), and then a missing file is a failure, so those
+//! tests really run there.
+//!
+//! ```no_run
+//! let Some(path) = test_support::shared("cycles/us06.csv") else { return };
+//! let text = std::fs::read_to_string(path).unwrap();
+//! ```
+
+use std::path::{Path, PathBuf};
+
+/// The environment variable that turns a skip into a failure.
+pub const REQUIRE_VAR: &str = "HYBRID_EMS_REQUIRE_SHARED";
+
+/// The workspace root (this crate is `crates/test-support`).
+pub fn workspace_root() -> PathBuf {
+    let here = Path::new(env!("CARGO_MANIFEST_DIR"));
+    here.parent()
+        .and_then(Path::parent)
+        .map(Path::to_path_buf)
+        .unwrap_or_else(|| here.to_path_buf())
+}
+
+/// A file of the repository itself, e.g. `data/advisor/FC_INSIGHT.json`.
+pub fn project_file(rel: &str) -> PathBuf {
+    workspace_root().join(rel)
+}
+
+/// `../shared/<rel>` when it exists; otherwise a visible skip (`None`), or a panic when
+/// `HYBRID_EMS_REQUIRE_SHARED=1`.
+pub fn shared(rel: &str) -> Option<PathBuf> {
+    let require = std::env::var(REQUIRE_VAR).is_ok_and(|v| v.trim() == "1");
+    shared_in(&workspace_root().join("..").join("shared"), rel, require)
+}
+
+/// [`shared`] with the folder and the requirement given, so both branches can be tested.
+pub fn shared_in(dir: &Path, rel: &str, require: bool) -> Option<PathBuf> {
+    let path = dir.join(rel);
+    if path.exists() {
+        return Some(path);
+    }
+    let test = std::thread::current()
+        .name()
+        .unwrap_or("this test")
+        .to_owned();
+    assert!(
+        !require,
+        "{test}: needs ../shared/{rel} ({} is missing) and {REQUIRE_VAR}=1 is set",
+        path.display()
+    );
+    eprintln!("SKIP: {test}: needs ../shared/{rel} (not found beside the repository)");
+    None
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn present_file_is_returned() {
+        let dir = workspace_root();
+        assert_eq!(
+            shared_in(&dir, "Cargo.toml", true),
+            Some(dir.join("Cargo.toml"))
+        );
+    }
+
+    #[test]
+    fn missing_file_skips_without_the_requirement() {
+        assert_eq!(
+            shared_in(&workspace_root(), "no/such/file.json", false),
+            None
+        );
+    }
+
+    #[test]
+    #[should_panic(expected = "needs ../shared/no/such/file.json")]
+    fn missing_file_fails_with_the_requirement() {
+        let _ = shared_in(&workspace_root(), "no/such/file.json", true);
+    }
+}

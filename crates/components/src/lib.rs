@@ -26,6 +26,7 @@ mod engine;
 mod error;
 mod motor;
 mod registry;
+pub mod schema;
 mod table;
 mod transmission;
 

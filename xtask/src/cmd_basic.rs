@@ -1,23 +1,8 @@
-//! The small subcommands: kinds, cycles, validate, simulate.
+//! The small subcommands: cycles, validate, simulate, engine.
 
 use crate::output::{trajectory_csv, write_atomic};
 use drivetrain::{Powertrain, Toggles, VehicleFile};
 use std::path::Path;
-
-pub fn kinds(json: bool) -> Result<(), String> {
-    let kinds = components::kinds();
-    if json {
-        say!(
-            "{}",
-            serde_json::to_string_pretty(&kinds).map_err(|e| e.to_string())?
-        );
-    } else {
-        for k in kinds {
-            say!("{:<13} {:<28} {}", k.role, k.tag, k.summary);
-        }
-    }
-    Ok(())
-}
 
 pub fn cycles(json: bool) -> Result<(), String> {
     let s = cycles::builtin_summaries().map_err(|e| e.to_string())?;

@@ -13,6 +13,7 @@ mod cmd_bench;
 mod cmd_optimize;
 mod cmd_rules;
 mod fuzz;
+mod kinds;
 mod output;
 mod study;
 mod temps;
@@ -44,11 +45,14 @@ enum Command {
         #[arg(long, default_value_t = 9)]
         runs: usize,
     },
-    /// List every registered component kind.
+    /// List every registered component kind, or the fields of one (--schema).
     Kinds {
-        /// Print a JSON list of {tag, role, summary}.
+        /// Print JSON: the list of {tag, role, summary}, or with --schema a JSON Schema.
         #[arg(long)]
         json: bool,
+        /// The fields of one kind (its tag, or `vehicle`, `body`): unit, range, default, meaning.
+        #[arg(long, value_name = "KIND")]
+        schema: Option<String>,
     },
     /// List the built-in drive cycles.
     Cycles {
@@ -104,7 +108,10 @@ fn main() -> ExitCode {
     let result = match cli.command {
         Command::Study(a) => study::study(&a),
         Command::Bench { fine, runs } => cmd_bench::bench(fine, runs),
-        Command::Kinds { json } => cmd_basic::kinds(json),
+        Command::Kinds { json, schema } => match schema {
+            Some(tag) => kinds::schema(&tag, json),
+            None => kinds::kinds(json),
+        },
         Command::Cycles { json } => cmd_basic::cycles(json),
         Command::Validate { file } => cmd_basic::validate(&file),
         Command::Optimize(a) => cmd_optimize::optimize(&a),

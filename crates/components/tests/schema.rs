@@ -68,7 +68,10 @@ fn tables_match_what_the_kinds_deserialize() {
         let names: BTreeSet<&str> = schema.fields.iter().map(|f| f.name).collect();
         let out = parse(&role, &example).unwrap();
         for key in out.as_object().unwrap().keys().filter(|k| *k != "type") {
-            assert!(names.contains(key.as_str()), "{tag}: `{key}` not in the table");
+            assert!(
+                names.contains(key.as_str()),
+                "{tag}: `{key}` not in the table"
+            );
         }
         for f in schema.fields {
             let mut without = example.clone();
@@ -78,7 +81,10 @@ fn tables_match_what_the_kinds_deserialize() {
                 Presence::Required => {
                     assert!(had, "{tag}: the example lacks required `{}`", f.name);
                     let err = res.expect_err(f.name);
-                    assert!(err.contains(&format!("missing field `{}`", f.name)), "{err}");
+                    assert!(
+                        err.contains(&format!("missing field `{}`", f.name)),
+                        "{err}"
+                    );
                 }
                 Presence::Value(_) | Presence::Computed(_) => {
                     res.unwrap_or_else(|e| panic!("{tag}: optional `{}`: {e}", f.name));
@@ -91,7 +97,11 @@ fn tables_match_what_the_kinds_deserialize() {
         }
         checked.insert((role, tag));
     }
-    assert_eq!(checked.len(), kinds().len(), "every kind has an example: {checked:?}");
+    assert_eq!(
+        checked.len(),
+        kinds().len(),
+        "every kind has an example: {checked:?}"
+    );
 }
 
 #[test]
@@ -114,6 +124,9 @@ fn json_schema_lists_fields_units_and_required() {
         .collect();
     assert!(required.contains(&"fuel_map_g_s") && !required.contains(&"idle_fuel_g_s"));
     let text = s.text();
-    assert!(text.contains("rows = speed") || text.contains("one row per speed"), "{text}");
+    assert!(
+        text.contains("rows = speed") || text.contains("one row per speed"),
+        "{text}"
+    );
     assert!(text.contains("positive number"), "{text}");
 }

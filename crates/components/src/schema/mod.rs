@@ -140,7 +140,10 @@ impl Field {
 
     fn number_schema(&self, integer: bool) -> Value {
         let mut m = Map::new();
-        m.insert("type".into(), json!(if integer { "integer" } else { "number" }));
+        m.insert(
+            "type".into(),
+            json!(if integer { "integer" } else { "number" }),
+        );
         match self.bound {
             Bound::Positive => {
                 m.insert("exclusiveMinimum".into(), json!(0.0));
@@ -231,19 +234,21 @@ impl Schema {
     /// The table `kinds --schema` prints: one line per field, notes below.
     pub fn text(&self) -> String {
         let mut out = format!("{} `{}`\n", self.role, self.tag);
-        if self.role != self.tag {
-            let _ = writeln!(out, "  type        \"{}\" (required)", self.tag);
-        }
         let w = self.fields.iter().map(|f| f.name.len()).max().unwrap_or(4);
+        if self.role != self.tag {
+            let _ = writeln!(out, "  {:<w$}  \"{}\" (required)", "type", self.tag);
+        }
         for f in self.fields {
+            let range = f.range_text();
             let _ = writeln!(
                 out,
-                "  {:<w$}  {:<9} {:<22} {}\n  {:<w$}  {}",
+                "  {:<w$}  {:<9}  {}\n  {:<w$}  {}{}{}",
                 f.name,
                 f.unit,
-                f.range_text(),
                 f.default_text(),
                 "",
+                range,
+                if range.is_empty() { "" } else { ". " },
                 f.meaning,
             );
         }

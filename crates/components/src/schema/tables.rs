@@ -134,7 +134,7 @@ inventory::submit! { Schema { role: "transmission", tag: "manual_transmission", 
 ]}}
 
 inventory::submit! { Schema { role: "transmission", tag: "cvt", notes: &[
-    "Ratio = primary speed / secondary speed, between ratio_min (overdrive) and ratio_max; loss torque T_loss = pump_loss_torque_nm + pump_loss_torque_nm_per_rad_s·ω_p + mechanical_loss_fraction·|T_p|.",
+    "Ratio = primary speed / secondary speed, between ratio_min (overdrive) and ratio_max; loss torque on the primary T_loss = pump_loss_torque_nm + pump_loss_torque_nm_per_rad_s·ω_p + mechanical_loss_fraction·|T_p|.",
 ], fields: &[
     F::new("ratio_min", S::Number, "-", B::Positive, P::Required, "Lowest ratio (overdrive)."),
     F::new("ratio_max", S::Number, "-", B::Positive, P::Required, "Highest ratio (underdrive).").rule("> ratio_min"),
@@ -144,7 +144,7 @@ inventory::submit! { Schema { role: "transmission", tag: "cvt", notes: &[
     F::new("secondary_inertia_kg_m2", S::Number, "kg·m²", B::NonNegative, P::Required, "Secondary pulley inertia."),
     F::new("pump_loss_torque_nm", S::Number, "N·m", B::NonNegative, P::Required, "Pump loss torque at standstill of the primary."),
     F::new("pump_loss_torque_nm_per_rad_s", S::Number, "N·m/(rad/s)", B::NonNegative, P::Required, "Growth of the pump loss torque with primary speed."),
-    F::new("mechanical_loss_fraction", S::Number, "-", B::Closed(0.0, 0.5), P::Required, "Mechanical loss as a share k of the primary torque.").rule("< 0.5"),
+    F::new("mechanical_loss_fraction", S::Number, "-", B::Closed(0.0, 0.49), P::Required, "Mechanical loss as a share k of the primary torque."),
 ]}}
 
 inventory::submit! { Schema { role: "clutch", tag: "friction_clutch", notes: &[], fields: &[

@@ -1,0 +1,139 @@
+//! What a newcomer meets first: the kinds list, each kind's fields (`kinds --schema`), the
+//! shipped example with tabulated maps, and the built-in cycles beyond the thesis's.
+
+use std::process::Command;
+
+fn xtask(args: &[&str]) -> (bool, String, String) {
+    let out = Command::new(env!("CARGO_BIN_EXE_xtask"))
+        .args(args)
+        .output()
+        .expect("xtask runs");
+    (
+        out.status.success(),
+        String::from_utf8_lossy(&out.stdout).into_owned(),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
+}
+
+#[test]
+fn kinds_columns_line_up_for_long_tags() {
+    let (ok, out, err) = xtask(&["kinds"]);
+    assert!(ok, "{err}");
+    let rows: Vec<&str> = out.lines().take_while(|l| !l.is_empty()).collect();
+    assert!(rows.len() >= 8, "{out}");
+    // The summary starts in the same column on every line, after the longest tag.
+    let col = |l: &str, tag: &str| l.find(tag).map(|i| i + tag.len());
+    let summary_at: Vec<usize> = rows
+        .iter()
+        .map(|l| {
+            let tag = l.split_whitespace().nth(1).unwrap();
+            let after = col(l, tag).unwrap();
+            after + l[after..].len() - l[after..].trim_start().len()
+        })
+        .collect();
+    assert!(summary_at.windows(2).all(|w| w[0] == w[1]), "{out}");
+    assert!(
+        out.contains("--schema"),
+        "the listing says how to see the fields"
+    );
+}
+
+#[test]
+fn schema_of_every_component_kind_names_fields_units_and_defaults() {
+    let (ok, out, _) = xtask(&["kinds", "--json"]);
+    assert!(ok);
+    let kinds: Vec<serde_json::Value> = serde_json::from_str(&out).unwrap();
+    let mut tables = 0;
+    for k in &kinds {
+        let (role, tag) = (k["role"].as_str().unwrap(), k["tag"].as_str().unwrap());
+        let (ok, text, err) = xtask(&["kinds", "--schema", &format!("{role}/{tag}")]);
+        assert!(ok, "{tag}: {err}");
+        if text.contains("no field table") {
+            assert!(
+                matches!(role, "architecture" | "controller"),
+                "{tag}: {text}"
+            );
+            continue;
+        }
+        let (ok, json, err) = xtask(&["kinds", "--schema", &format!("{role}/{tag}"), "--json"]);
+        assert!(ok, "{tag}: {err}");
+        let schema: serde_json::Value = serde_json::from_str(&json).expect("a JSON Schema");
+        assert_eq!(schema["type"], "object");
+        assert_eq!(schema["properties"]["type"]["const"], tag);
+        for (name, p) in schema["properties"].as_object().unwrap() {
+            assert!(text.contains(name.as_str()), "{tag}: text lacks {name}");
+            if name != "type" {
+                assert!(p["description"].as_str().is_some_and(|d| !d.is_empty()));
+            }
+            // A field whose name carries a unit says that unit.
+            for (suffix, unit) in [
+                ("_rad_s", "rad/s"),
+                ("_nm", "N·m"),
+                ("_g_s", "g/s"),
+                ("_w", "W"),
+            ] {
+                if name.ends_with(suffix) {
+                    assert!(
+                        p["description"].as_str().unwrap().contains(unit),
+                        "{tag}.{name}"
+                    );
+                }
+            }
+        }
+        tables += 1;
+    }
+    assert!(tables >= 8, "{tables}");
+    let (_, text, _) = xtask(&["kinds", "--schema", "tabulated_engine"]);
+    for must in [
+        "kg/l",
+        "positive number",
+        "one row per speed",
+        "idle_fuel_g_s is needed",
+    ] {
+        assert!(
+            text.contains(must),
+            "tabulated_engine schema lacks {must:?}:\n{text}"
+        );
+    }
+    for table in ["vehicle", "body"] {
+        let (ok, text, err) = xtask(&["kinds", "--schema", table]);
+        assert!(ok && text.contains("required"), "{table}: {err}");
+    }
+    let (ok, _, err) = xtask(&["kinds", "--schema", "warp_drive"]);
+    assert!(!ok && err.contains("no kind `warp_drive`") && err.contains("tabulated_engine"));
+}
+
+#[test]
+fn example_with_tabulated_maps_validates_and_optimizes() {
+    let file = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../vehicles/civic_ima_insight_maps.json"
+    );
+    let text = std::fs::read_to_string(file).unwrap();
+    let v: serde_json::Value = serde_json::from_str(&text).unwrap();
+    assert_eq!(v["engine"]["type"], "tabulated_engine");
+    assert_eq!(v["motor"]["type"], "tabulated_motor");
+    let (ok, out, err) = xtask(&["validate", file]);
+    assert!(ok && out.trim() == "ok", "{err}");
+    let (ok, out, err) = xtask(&[
+        "optimize",
+        "--vehicle",
+        "civic_ima_insight_maps",
+        "--cycle",
+        "nedc",
+        "--grid-j",
+        "1000",
+        "--json",
+    ]);
+    assert!(ok, "{err}");
+    let r: serde_json::Value = serde_json::from_str(&out).unwrap();
+    let l = r["fuel_l_per_100km"].as_f64().unwrap();
+    assert!(l.is_finite() && l > 2.0 && l < 8.0, "{l}");
+}
+
+#[test]
+fn us06_and_wltc_are_built_in() {
+    let (ok, out, err) = xtask(&["cycles"]);
+    assert!(ok, "{err}");
+    assert!(out.contains("us06") && out.contains("wltc_3b"), "{out}");
+}

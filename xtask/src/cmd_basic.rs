@@ -37,13 +37,18 @@ pub fn validate(file: &Path) -> Result<(), String> {
         None => drivetrain::validate_json(&name, &text).map_err(|e| e.to_string())?,
     };
     eprintln!("{what}");
+    crate::warnings::print(&name, &crate::warnings::of_file(&name, &text));
     say!("ok");
     Ok(())
 }
 
+/// A preset or vehicle file, assembled; its plausibility warnings go to stderr.
 pub fn load(vehicle: &str) -> Result<Powertrain, String> {
     let v = VehicleFile::resolve(vehicle).map_err(|e| e.to_string())?;
-    Powertrain::assemble(v).map_err(|e| format!("{vehicle}: {e}"))
+    let (ah, volts) = crate::warnings::facts(&v);
+    let car = Powertrain::assemble(v).map_err(|e| format!("{vehicle}: {e}"))?;
+    crate::warnings::print(vehicle, &crate::warnings::car(&car, ah, volts));
+    Ok(car)
 }
 
 pub fn simulate(

@@ -17,6 +17,7 @@ mod kinds;
 mod output;
 mod study;
 mod temps;
+mod warnings;
 
 use clap::{Parser, Subcommand};
 use std::path::PathBuf;

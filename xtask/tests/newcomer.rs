@@ -137,3 +137,51 @@ fn us06_and_wltc_are_built_in() {
     assert!(ok, "{err}");
     assert!(out.contains("us06") && out.contains("wltc_3b"), "{out}");
 }
+
+fn tmp(name: &str) -> std::path::PathBuf {
+    let dir = std::env::temp_dir().join(format!("xtask-newcomer-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    dir.join(name)
+}
+
+/// The example vehicle with ADVISOR's g/l density and a transposed fuel map: still valid,
+/// but `validate` and every command that loads it warn, naming the field and the mistake.
+#[test]
+fn plausibility_warnings_on_validate_and_on_every_load() {
+    let file = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../vehicles/civic_ima_insight_maps.json"
+    );
+    let mut v: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(file).unwrap()).unwrap();
+    v["engine"]["fuel_density_kg_l"] = serde_json::json!(749.0);
+    let z: Vec<Vec<f64>> = serde_json::from_value(v["engine"]["fuel_map_g_s"].clone()).unwrap();
+    let t: Vec<Vec<f64>> = (0..z.len())
+        .map(|i| z.iter().map(|r| r[i]).collect())
+        .collect();
+    v["engine"]["fuel_map_g_s"] = serde_json::json!(t);
+    let bad = tmp("g_per_l.json");
+    std::fs::write(&bad, v.to_string()).unwrap();
+    let bad = bad.to_str().unwrap();
+    let (ok, out, err) = xtask(&["validate", bad]);
+    assert!(ok && out.trim() == "ok", "warnings are not errors: {err}");
+    for must in [
+        "warning: ",
+        "engine.fuel_density_kg_l: 749 kg/l",
+        "g/l",
+        "engine.fuel_map_g_s: looks transposed",
+    ] {
+        assert!(err.contains(must), "validate: {must:?} in {err}");
+    }
+    let (ok, _, err) = xtask(&["engine", "--vehicle", bad]);
+    assert!(ok && err.contains("engine.fuel_density_kg_l"), "{err}");
+    let (_, _, err) = xtask(&["simulate", "--vehicle", bad, "--cycle", "nedc", "--json"]);
+    assert!(err.contains("engine.fuel_density_kg_l"), "{err}");
+    // A component file on its own warns too; a preset warns nothing.
+    let engine = tmp("engine.json");
+    std::fs::write(&engine, v["engine"].to_string()).unwrap();
+    let (ok, _, err) = xtask(&["validate", engine.to_str().unwrap()]);
+    assert!(ok && err.contains("fuel_density_kg_l: 749"), "{err}");
+    let (ok, _, err) = xtask(&["validate", file]);
+    assert!(ok && !err.contains("warning"), "{err}");
+}

@@ -25,6 +25,7 @@ mod clutch;
 mod engine;
 mod error;
 mod motor;
+pub mod plausible;
 mod registry;
 pub mod schema;
 mod table;

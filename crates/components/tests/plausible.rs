@@ -1,0 +1,147 @@
+//! Plausibility warnings: none on the shipped data, and each likely mistake named.
+
+mod common;
+
+use common::advisor;
+use components::{plausible, Battery, Engine, Motor};
+use serde_json::{json, Value};
+
+fn engine_warnings(v: &Value) -> Vec<String> {
+    let e: Box<dyn Engine> = serde_json::from_value(v.clone()).expect("parses");
+    let m = e.map().expect("valid: a warning is not an error");
+    plausible::engine(&m)
+        .iter()
+        .map(ToString::to_string)
+        .collect()
+}
+
+fn motor_warnings(v: &Value) -> Vec<String> {
+    let m: Box<dyn Motor> = serde_json::from_value(v.clone()).expect("parses");
+    let map = m.map().expect("valid");
+    plausible::motor(&map, m.rated_voltage_v())
+        .iter()
+        .map(ToString::to_string)
+        .collect()
+}
+
+fn battery_warnings(v: &Value) -> Vec<String> {
+    let b: Box<dyn Battery> = serde_json::from_value(v.clone()).expect("parses");
+    let model = b.model().expect("valid");
+    plausible::battery(&model, v["capacity_ah"].as_f64())
+        .iter()
+        .map(ToString::to_string)
+        .collect()
+}
+
+#[test]
+fn shipped_presets_and_advisor_copies_warn_nothing() {
+    for name in common::preset_names() {
+        let v = common::preset(&name);
+        assert_eq!(
+            engine_warnings(&v["engine"]),
+            Vec::<String>::new(),
+            "{name}"
+        );
+        if v["motor"].is_object() {
+            assert_eq!(motor_warnings(&v["motor"]), Vec::<String>::new(), "{name}");
+            assert_eq!(
+                battery_warnings(&v["battery"]),
+                Vec::<String>::new(),
+                "{name}"
+            );
+        }
+    }
+    assert!(engine_warnings(&advisor::insight_engine(true)).is_empty());
+    assert!(motor_warnings(&advisor::insight_motor()).is_empty());
+    assert!(engine_warnings(&common::small_engine()).is_empty());
+}
+
+#[test]
+fn density_in_grams_per_litre_is_named() {
+    let mut e = advisor::insight_engine(true);
+    e["fuel_density_kg_l"] = json!(749.0);
+    let w = engine_warnings(&e);
+    assert_eq!(w.len(), 1, "{w:?}");
+    assert!(w[0].starts_with("fuel_density_kg_l: 749 kg/l"), "{w:?}");
+    assert!(w[0].contains("g/l") && w[0].contains("0.749"), "{w:?}");
+}
+
+#[test]
+fn heating_value_in_kj_per_g_is_named() {
+    let mut e = advisor::insight_engine(true);
+    e["lhv_j_g"] = json!(42.6);
+    let w = engine_warnings(&e);
+    assert!(
+        w.iter()
+            .any(|m| m.starts_with("lhv_j_g") && m.contains("kJ/g")),
+        "{w:?}"
+    );
+}
+
+#[test]
+fn transposed_square_map_is_named() {
+    let mut e = advisor::insight_engine(true);
+    let rows = advisor::table(&e, "fuel_map_g_s");
+    let n = rows.len();
+    assert_eq!(n, rows[0].len(), "the Insight map is square (12 x 12)");
+    let t: Vec<Vec<f64>> = (0..n)
+        .map(|i| (0..n).map(|j| rows[j][i]).collect())
+        .collect();
+    e["fuel_map_g_s"] = json!(t);
+    let w = engine_warnings(&e);
+    assert!(w.iter().any(|m| m.contains("looks transposed")), "{w:?}");
+}
+
+#[test]
+fn bsfc_outside_what_engines_do_is_named() {
+    let scaled = |k: f64| {
+        let mut e = advisor::insight_engine(true);
+        let rows: Vec<Vec<f64>> = advisor::table(&e, "fuel_map_g_s")
+            .iter()
+            .map(|r| r.iter().map(|v| v * k).collect())
+            .collect();
+        e["fuel_map_g_s"] = json!(rows);
+        e["idle_fuel_g_s"] = json!(0.1 * k);
+        engine_warnings(&e)
+    };
+    // Fuel in mg/s: a thousand times too thirsty.
+    let w = scaled(1000.0);
+    assert!(
+        w.iter().any(|m| m.contains("far below what engines do")),
+        "{w:?}"
+    );
+    // A map a third of ADVISOR's: brake efficiency above 1.
+    let w = scaled(0.3);
+    assert!(w.iter().any(|m| m.contains("above 1")), "{w:?}");
+    let w = scaled(0.7);
+    assert!(
+        w.iter().any(|m| m.contains("beyond what engines do")),
+        "{w:?}"
+    );
+}
+
+#[test]
+fn motor_and_battery_unit_slips_are_named() {
+    let mut m = common::small_motor();
+    m["efficiency_map"] = json!([
+        [0.99, 0.995, 0.99],
+        [0.99, 0.995, 0.99],
+        [0.99, 0.995, 0.99]
+    ]);
+    m["max_power_w"] = json!(10.0);
+    let w = motor_warnings(&m);
+    assert!(
+        w.iter()
+            .any(|s| s.starts_with("efficiency_map: peak efficiency")),
+        "{w:?}"
+    );
+    assert!(w.iter().any(|s| s.starts_with("max_power_w")), "{w:?}");
+
+    let mut b = common::preset("civic_ima_mt")["battery"].clone();
+    b["energy_capacity_j"] = json!(3.1);
+    let w = battery_warnings(&b);
+    assert!(
+        w.iter().any(|s| s.starts_with("energy_capacity_j")),
+        "{w:?}"
+    );
+}

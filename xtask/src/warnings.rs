@@ -1,0 +1,132 @@
+//! Plausibility warnings after a vehicle or component file is loaded: printed on stderr as
+//! `warning: FILE: PATH: why`, once per load, outside every hot loop. Warnings never stop a run.
+
+use components::plausible::{self, Warning};
+use drivetrain::{Body, Powertrain, VehicleFile};
+
+/// Warnings on the body: the usual slips are a unit off by 1000 or a percentage.
+fn body(b: &Body) -> Vec<Warning> {
+    let mut out = Vec::new();
+    let mut warn = |path: &str, ok: bool, message: String| {
+        if !ok {
+            out.push(Warning {
+                path: format!("body.{path}"),
+                message,
+            });
+        }
+    };
+    warn("mass_kg", (300.0..=40_000.0).contains(&b.mass_kg),
+        format!("{} kg is outside what road vehicles weigh (300-40 000 kg): tonnes given where kg are expected?", b.mass_kg));
+    warn(
+        "drag_coefficient",
+        b.drag_coefficient <= 1.5,
+        format!(
+            "{} is above any road vehicle's c_d (cars 0.25-0.40, trucks up to about 1)",
+            b.drag_coefficient
+        ),
+    );
+    warn(
+        "frontal_area_m2",
+        b.frontal_area_m2 <= 12.0,
+        format!(
+            "{} m² is above any road vehicle's frontal area (cars about 2 m²): cm² or dm²?",
+            b.frontal_area_m2
+        ),
+    );
+    warn("rolling_resistance", b.rolling_resistance <= 0.05,
+        format!("{} is far above a tyre's c_r (0.007-0.015): per cent given where a fraction is expected?", b.rolling_resistance));
+    warn("wheel_radius_m", (0.15..=1.5).contains(&b.wheel_radius_m),
+        format!("{} m is outside what wheels measure (0.25-0.6 m for cars): mm or cm given where m is expected?", b.wheel_radius_m));
+    warn(
+        "aux_power_w",
+        b.aux_power_w <= 20_000.0,
+        format!(
+            "{} W of auxiliaries is implausible (cars 200-2000 W)",
+            b.aux_power_w
+        ),
+    );
+    out
+}
+
+/// Every warning on an assembled car; `battery_capacity_ah` from the file when it has one.
+pub fn car(
+    car: &Powertrain,
+    battery_capacity_ah: Option<f64>,
+    rated_voltage_v: Option<f64>,
+) -> Vec<Warning> {
+    let mut out = body(&car.body);
+    out.extend(
+        plausible::engine(&car.engine)
+            .into_iter()
+            .map(|w| w.within("engine")),
+    );
+    if let (Some(m), Some(v)) = (&car.motor, rated_voltage_v) {
+        out.extend(
+            plausible::motor(m, v)
+                .into_iter()
+                .map(|w| w.within("motor")),
+        );
+    }
+    if let Some(b) = &car.battery {
+        out.extend(
+            plausible::battery(b, battery_capacity_ah)
+                .into_iter()
+                .map(|w| w.within("battery")),
+        );
+    }
+    out
+}
+
+/// What [`car`] needs from the file before assembly consumes it.
+pub fn facts(v: &VehicleFile) -> (Option<f64>, Option<f64>) {
+    let ah = v
+        .battery
+        .as_ref()
+        .and_then(|b| serde_json::to_value(b).ok())
+        .and_then(|j| j["capacity_ah"].as_f64());
+    (ah, v.motor.as_ref().map(|m| m.rated_voltage_v()))
+}
+
+/// Prints each warning on stderr, naming the file.
+pub fn print(file: &str, warnings: &[Warning]) {
+    for w in warnings {
+        eprintln!("warning: {file}: {w}");
+    }
+}
+
+/// Warnings on a file `validate` accepted: a vehicle (assembled) or one engine, motor or battery.
+pub fn of_file(file: &str, text: &str) -> Vec<Warning> {
+    let Ok(value) = serde_json::from_str::<serde_json::Value>(text) else {
+        return Vec::new();
+    };
+    if value.get("body").is_some() {
+        let Ok(v) = VehicleFile::from_json(file, text) else {
+            return Vec::new();
+        };
+        let (ah, volts) = facts(&v);
+        return Powertrain::assemble(v).map_or_else(|_| Vec::new(), |c| car(&c, ah, volts));
+    }
+    let tag = value
+        .get("type")
+        .and_then(|t| t.as_str())
+        .unwrap_or_default();
+    let role = components::kinds()
+        .into_iter()
+        .find(|k| k.tag == tag)
+        .map(|k| k.role);
+    let component = match role {
+        Some("engine") => serde_json::from_value::<Box<dyn components::Engine>>(value.clone())
+            .ok()
+            .and_then(|e| e.map().ok())
+            .map(|m| plausible::engine(&m)),
+        Some("motor") => serde_json::from_value::<Box<dyn components::Motor>>(value.clone())
+            .ok()
+            .and_then(|m| Some(plausible::motor(&m.map().ok()?, m.rated_voltage_v()))),
+        Some("battery") => serde_json::from_value::<Box<dyn components::Battery>>(value.clone())
+            .ok()
+            .and_then(|b| b.model().ok())
+            .map(|b| plausible::battery(&b, value["capacity_ah"].as_f64())),
+        _ => None,
+    };
+    component.unwrap_or_default()
+}

@@ -75,15 +75,29 @@ pub fn simulate(
             ),
         )?;
     }
+    // A hybrid without a controller runs as the conventional car it also is: say so.
+    let how = if car.is_hybrid() {
+        "no controller, so battery idle: motor unused, no idle stop, no braking recovery"
+    } else {
+        "conventional car"
+    };
     if as_json {
         crate::checks::undefined_per_distance(&mut json, res.distance_km);
+        let mut s = crate::settings::model("VII", &t, false);
+        s.insert("command".into(), "simulate".into());
+        s.insert("vehicle".into(), crate::settings::vehicle(vehicle));
+        s.insert("cycle".into(), crate::settings::cycle(cycle));
+        s.insert("controller".into(), serde_json::Value::Null);
+        s.insert("mode".into(), how.into());
+        s.insert("program".into(), crate::settings::program());
+        let v = crate::settings::wrap(&json, s)?;
         say!(
             "{}",
-            serde_json::to_string_pretty(&json).map_err(|e| e.to_string())?
+            serde_json::to_string_pretty(&v).map_err(|e| e.to_string())?
         );
     } else {
         say!(
-            "{} on {}: {:.1} g, {} over {:.3} km",
+            "{} on {} ({how}): {:.1} g, {} over {:.3} km",
             res.vehicle,
             res.cycle,
             res.fuel_g,
@@ -141,9 +155,18 @@ pub fn engine(vehicle: &str, json: bool) -> Result<(), String> {
         "ool_10kw_fuel_g_s": f10,
     });
     if json {
+        let mut s = serde_json::Map::new();
+        s.insert("command".into(), "engine".into());
+        s.insert("vehicle".into(), crate::settings::vehicle(vehicle));
+        s.insert(
+            "search_grid".into(),
+            "301 speeds x 300 torques up to WOT".into(),
+        );
+        s.insert("program".into(), crate::settings::program());
+        let v = crate::settings::wrap(&facts, s)?;
         say!(
             "{}",
-            serde_json::to_string_pretty(&facts).map_err(|x| x.to_string())?
+            serde_json::to_string_pretty(&v).map_err(|x| x.to_string())?
         );
     } else {
         say!("idle {:.4} g/s at {:.0} rpm; best efficiency {:.3} at {:.0} rpm, {:.1} N·m; max power {:.1} kW; OOL at 10 kW: {:.0} rpm, {:.3} g/s",

@@ -16,8 +16,13 @@ pub struct OptimizeArgs {
     /// Built-in cycle name or trace file.
     #[arg(long, default_value = "nedc")]
     pub cycle: String,
-    /// Thesis model: I, II, III, IV, IV+drag, IV+drag+aux, V, VI, VII, VIII, IX, X, XI.
-    #[arg(long, default_value = "V")]
+    /// Thesis model (tables 5.1-5.3): I no battery/motor losses, no drag, no auxiliaries;
+    /// II + battery losses; III + motor losses (not battery); IV both; IV+drag + engine drag;
+    /// IV+drag+aux + auxiliaries; V the full IMA (+ clutch slip); VI IV with a constant
+    /// battery+motor efficiency (--eta-s); VII conventional driving (no idle stop, BER,
+    /// charging); VIII V with idle stop only (no BER, no charging); IX V without charging;
+    /// X V without BER; XI = V.
+    #[arg(long, default_value = "V", verbatim_doc_comment)]
     pub model: String,
     /// Constant efficiency of battery + motor (model VI), in [0, 1].
     #[arg(long)]
@@ -192,16 +197,33 @@ pub fn optimize(a: &OptimizeArgs) -> Result<(), String> {
         files.iter().map(|(p, b)| (*p, b.as_slice())).collect();
     write_files(&refs)?;
     let r = &run.result;
+    let optimal = matches!(spec.gear, GearMode::Optimal);
     if a.json {
         crate::checks::undefined_per_distance(&mut json, r.distance_km);
+        let mut s = crate::settings::model(&a.model, &spec.toggles, optimal);
+        s.insert("command".into(), "optimize".into());
+        s.insert("vehicle".into(), crate::settings::vehicle(&a.vehicle));
+        s.insert("cycle".into(), crate::settings::cycle(&a.cycle));
+        s.insert("gear".into(), a.gear.clone().into());
+        s.insert("grid_j".into(), a.grid_j.into());
+        s.insert("eta_s".into(), serde_json::json!(a.eta_s));
+        s.insert("engine_off".into(), a.engine_off.into());
+        s.insert("set".into(), serde_json::json!(a.set));
+        s.insert(
+            "grid".into(),
+            serde_json::to_value(r.grid).map_err(|e| e.to_string())?,
+        );
+        s.insert("program".into(), crate::settings::program());
+        let v = crate::settings::wrap(&json, s)?;
         say!(
             "{}",
-            serde_json::to_string_pretty(&json).map_err(|e| e.to_string())?
+            serde_json::to_string_pretty(&v).map_err(|e| e.to_string())?
         );
     } else {
+        let model = crate::settings::effective_model(&a.model, &spec.toggles, optimal);
         say!(
-            "{} on {}, model {}: {:.1} g, {} over {:.3} km; SOC {:.3} -> {:.3} (min {:.3}, max {:.3})",
-            r.vehicle, r.cycle, r.model, r.fuel_g, crate::checks::per_100km(r.fuel_l_per_100km, r.distance_km, 3), r.distance_km, r.soc_start, r.soc_end, r.soc_min_reached, r.soc_max_reached
+            "{} on {}, {}: {:.1} g, {} over {:.3} km; SOC {:.3} -> {:.3} (min {:.3}, max {:.3})",
+            r.vehicle, r.cycle, model, r.fuel_g, crate::checks::per_100km(r.fuel_l_per_100km, r.distance_km, 3), r.distance_km, r.soc_start, r.soc_end, r.soc_min_reached, r.soc_max_reached
         );
         say!(
             "  grid {} states x {} controls x {} steps ({} J); cost matrix {:.3} s, solve {:.3} s; mean efficiency battery {:.3}, motor {:.3}",

@@ -22,7 +22,8 @@ pub struct SimulateArgs {
     /// Drive the cycle this many times back to back, the SOC carried over.
     #[arg(long, default_value_t = 1)]
     pub repeat: usize,
-    /// Thesis model for the hybrid's losses and modes (I, ..., V, VII, ..., XI).
+    /// Thesis model for the hybrid's losses and modes (I, ..., V, VII, ..., XI; what each
+    /// is: `cargo xtask optimize --help`).
     #[arg(long, default_value = "V")]
     pub model: String,
     /// Switch the engine off in motor-only and braking modes (thesis §6.3).
@@ -85,15 +86,25 @@ pub fn simulate(a: &SimulateArgs) -> Result<(), String> {
     let km = run.distance_km;
     if a.json {
         crate::checks::undefined_per_distance(&mut json, km);
+        let mut s = crate::settings::model(&a.model, &t, false);
+        s.insert("command".into(), "simulate".into());
+        s.insert("vehicle".into(), crate::settings::vehicle(&a.vehicle));
+        s.insert("cycle".into(), crate::settings::cycle(&a.cycle));
+        s.insert("controller".into(), controller_settings(name));
+        s.insert("repeat".into(), a.repeat.into());
+        s.insert("engine_off".into(), a.engine_off.into());
+        s.insert("best_effort".into(), a.best_effort.into());
+        s.insert("program".into(), crate::settings::program());
+        let v = crate::settings::wrap(&json, s)?;
         say!(
             "{}",
-            serde_json::to_string_pretty(&json).map_err(|e| e.to_string())?
+            serde_json::to_string_pretty(&v).map_err(|e| e.to_string())?
         );
     } else {
         let per = |x| crate::checks::per_100km(x, km, 3);
         say!(
-            "{} on {} with {}: {:.1} g, {} raw; SOC {:.3} -> {:.3} (min {:.3}, max {:.3}); SOC-corrected {:.1} g, {}",
-            run.vehicle, run.cycle, run.controller, run.fuel_g, per(run.fuel_l_per_100km), run.soc_start, run.soc_end, run.soc_min_reached, run.soc_max_reached, run.fuel_corrected_g, per(run.fuel_corrected_l_per_100km)
+            "{} on {} with {}, {}: {:.1} g, {} raw; SOC {:.3} -> {:.3} (min {:.3}, max {:.3}); SOC-corrected {:.1} g, {}",
+            run.vehicle, run.cycle, run.controller, crate::settings::effective_model(&a.model, &t, false), run.fuel_g, per(run.fuel_l_per_100km), run.soc_start, run.soc_end, run.soc_min_reached, run.soc_max_reached, run.fuel_corrected_g, per(run.fuel_corrected_l_per_100km)
         );
         let modes: Vec<String> = run
             .mode_seconds
@@ -109,6 +120,17 @@ pub fn simulate(a: &SimulateArgs) -> Result<(), String> {
         );
     }
     Ok(())
+}
+
+/// A controller as given: a built-in name, or a file with its hash.
+fn controller_settings(given: &str) -> serde_json::Value {
+    if rules::CONTROLLER_NAMES.contains(&given) {
+        return serde_json::json!({ "built_in": given });
+    }
+    match std::fs::read(given) {
+        Ok(bytes) => serde_json::json!({"file": given, "sha256": crate::settings::sha256(&bytes)}),
+        Err(_) => serde_json::json!({ "file": given }),
+    }
 }
 
 /// Options of `derive`.

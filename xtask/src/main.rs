@@ -15,6 +15,7 @@ mod cmd_rules;
 mod fuzz;
 mod kinds;
 mod output;
+mod settings;
 mod study;
 mod temps;
 mod warnings;
@@ -77,8 +78,8 @@ enum Command {
     },
     /// The DP optimum of a hybrid on a cycle.
     Optimize(cmd_optimize::OptimizeArgs),
-    /// Drive a cycle forward (conventional cars; battery idle).
-    /// Drive a cycle forward: a conventional car, or a hybrid under a rule-based controller.
+    /// Drive a cycle forward: a conventional car, or a hybrid under a rule-based controller
+    /// (a hybrid without --controller runs with its battery idle, and says so).
     Simulate(cmd_rules::SimulateArgs),
     /// Derive a rule-based controller from the DP optimum of a cycle.
     Derive(cmd_rules::DeriveArgs),

@@ -185,3 +185,88 @@ fn plausibility_warnings_on_validate_and_on_every_load() {
     let (ok, _, err) = xtask(&["validate", file]);
     assert!(ok && !err.contains("warning"), "{err}");
 }
+
+/// `optimize --gear optimal --engine-off --set auxiliaries=off` says so in text and in JSON.
+#[test]
+fn results_say_what_produced_them() {
+    let args = [
+        "optimize",
+        "--grid-j",
+        "1000",
+        "--gear",
+        "optimal",
+        "--engine-off",
+        "--set",
+        "auxiliaries=off",
+    ];
+    let (ok, text, err) = xtask(&args);
+    assert!(ok, "{err}");
+    assert!(
+        text.contains("model V + optimal gears + auxiliaries off + engine off in M and BER"),
+        "{text}"
+    );
+    let mut json_args = args.to_vec();
+    json_args.push("--json");
+    let (ok, out, err) = xtask(&json_args);
+    assert!(ok, "{err}");
+    let r: serde_json::Value = serde_json::from_str(&out).unwrap();
+    let s = &r["settings"];
+    assert_eq!(s["model"], "V");
+    assert_eq!(s["gear"], "optimal");
+    assert_eq!(s["grid_j"], 1000.0);
+    assert_eq!(s["toggles"]["auxiliaries"], false);
+    assert_eq!(s["toggles_changed_from_model"]["engine_off_unloaded"], true);
+    assert_eq!(s["vehicle"]["preset"], "civic_ima_mt");
+    assert_eq!(s["vehicle"]["sha256"].as_str().map(str::len), Some(64));
+    assert_eq!(s["cycle"]["built_in"], "nedc");
+    assert_eq!(s["grid"]["n_x"], r["grid"]["n_x"]);
+    assert_eq!(s["program"]["version"], env!("CARGO_PKG_VERSION"));
+    assert!(
+        r["fuel_l_per_100km"].is_number(),
+        "the result itself is unchanged"
+    );
+
+    // A hybrid without a controller says its battery is idle; JSON says no controller.
+    let (ok, text, err) = xtask(&["simulate", "--vehicle", "civic_ima_mt", "--cycle", "nedc"]);
+    assert!(ok && text.contains("battery idle"), "{text}{err}");
+    let (ok, out, _) = xtask(&[
+        "simulate",
+        "--vehicle",
+        "civic_ima_mt",
+        "--cycle",
+        "nedc",
+        "--json",
+    ]);
+    let r: serde_json::Value = serde_json::from_str(&out).unwrap();
+    assert!(ok && r["settings"]["controller"].is_null());
+    assert!(r["settings"]["mode"]
+        .as_str()
+        .unwrap()
+        .contains("battery idle"));
+    let (ok, out, _) = xtask(&[
+        "simulate",
+        "--vehicle",
+        "civic_ima_mt",
+        "--cycle",
+        "nedc",
+        "--controller",
+        "power-split",
+        "--json",
+    ]);
+    let r: serde_json::Value = serde_json::from_str(&out).unwrap();
+    assert!(ok && r["settings"]["controller"]["built_in"] == "power-split");
+    let (ok, out, _) = xtask(&["engine", "--vehicle", "civic_ima_mt", "--json"]);
+    let r: serde_json::Value = serde_json::from_str(&out).unwrap();
+    assert!(ok && r["settings"]["vehicle"]["preset"] == "civic_ima_mt");
+}
+
+#[test]
+fn help_explains_models_and_simulate_once() {
+    let (ok, out, _) = xtask(&["optimize", "--help"]);
+    assert!(ok);
+    for must in ["VII conventional", "IX V without charging", "XI = V"] {
+        assert!(out.contains(must), "optimize --help lacks {must:?}");
+    }
+    let (_, out, _) = xtask(&["simulate", "--help"]);
+    assert_eq!(out.matches("Drive a cycle forward").count(), 1, "{out}");
+}

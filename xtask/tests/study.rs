@@ -21,8 +21,13 @@ fn quick_study_writes_a_complete_report() {
         !report.contains("**Failed:**"),
         "an experiment failed:\n{report}"
     );
-    let summary: Vec<serde_json::Value> =
+    let doc: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    assert_eq!(
+        doc["settings"]["quick"], true,
+        "summary.json says what made it"
+    );
+    let summary: Vec<serde_json::Value> = serde_json::from_value(doc["rows"].clone()).unwrap();
     let ids: Vec<&str> = summary.iter().map(|r| r["id"].as_str().unwrap()).collect();
     let mut expected: Vec<String> = Vec::new();
     for car in [

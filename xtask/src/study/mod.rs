@@ -359,8 +359,21 @@ pub fn study(a: &StudyArgs) -> Result<(), String> {
     };
     let sections = merge(fresh, earlier, &out, tmp.path())?;
     let rows: Vec<&Row> = sections.iter().flat_map(|s| s.rows.iter()).collect();
-    let summary = serde_json::to_string_pretty(&rows).map_err(|e| e.to_string())?;
+    // Rows in seconds are the optimiser's wall-clock times, which vary run to run: they go to
+    // timings.json with the experiments' times, so two runs write byte-identical summaries.
+    let (timed, rows): (Vec<&Row>, Vec<&Row>) = rows.into_iter().partition(|r| r.unit == "s");
+    let settings = crate::settings::study(a.quick, a.fine, a.only.as_deref(), ctx.grid_j);
+    let summary = serde_json::json!({ "settings": settings, "rows": rows });
+    let summary = serde_json::to_string_pretty(&summary).map_err(|e| e.to_string())?;
     std::fs::write(tmp.path().join("summary.json"), summary).map_err(|e| e.to_string())?;
+    let timings: Vec<serde_json::Value> = results
+        .iter()
+        .map(|(id, _, _, secs)| serde_json::json!({ "id": id, "seconds": secs }))
+        .collect();
+    let timings =
+        serde_json::json!({ "total_seconds": total, "experiments": timings, "rows": timed });
+    let timings = serde_json::to_string_pretty(&timings).map_err(|e| e.to_string())?;
+    std::fs::write(tmp.path().join("timings.json"), timings).map_err(|e| e.to_string())?;
     let md = report::markdown(&sections, &run, results.len(), total);
     std::fs::write(tmp.path().join("REPORT.md"), md).map_err(|e| e.to_string())?;
     // The manifest lists every file now in the output, whoever among the experiments and

@@ -88,7 +88,7 @@ const TIME_NAMES: [&str; 8] = [
 ];
 
 /// The names listed in error messages.
-pub(crate) const TIME_HINT: &str = "time, t, time_s, cycSecs, time_seconds";
+pub(crate) const TIME_HINT: &str = "time, t, time_s, secs, seconds, cycSecs, time_seconds";
 pub(crate) const SPEED_HINT: &str = "speed_m_s, speed_kmh, speed_mph, cycMps, speed [km/h], v";
 
 /// Longest first, so `velocity_kmh` is not read as `v` + `elocitykmh`.

@@ -127,7 +127,10 @@ fn parse_value<'de, T: serde::de::DeserializeOwned>(
     de: &mut serde_json::Deserializer<serde_json::de::StrRead<'de>>,
 ) -> Result<T, LoadError> {
     serde_path_to_error::deserialize(de).map_err(|e| {
+        // `?` stands for a key not read yet (a syntax error such as a trailing comma between
+        // fields): the enclosing object is the place to name.
         let path = e.path().to_string();
+        let path = path.trim_end_matches('?').trim_end_matches('.').to_string();
         let inner = e.into_inner();
         LoadError::Json {
             file: file.to_string(),

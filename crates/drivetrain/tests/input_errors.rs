@@ -242,3 +242,16 @@ fn advisor_insight_motor_swaps_into_the_civic() {
     let m = car.motor().unwrap();
     assert!(m.efficiency(300.0, 20.0).unwrap() > 0.8);
 }
+
+#[test]
+fn trailing_comma_names_the_enclosing_object_not_a_question_mark() {
+    let text = common::json("civic_ima_mt").to_string();
+    let in_body = text.replacen("\"wheel_radius_m\":0.31}", "\"wheel_radius_m\":0.31,}", 1);
+    assert_ne!(in_body, text);
+    let (path, message) = json_error(&in_body);
+    assert_eq!(path, "body", "{message}");
+    assert!(message.contains("trailing comma"), "{message}");
+    let top = format!("{},}}", &text[..text.len() - 1]);
+    let (path, message) = json_error(&top);
+    assert_eq!(path, "(top level)", "{message}");
+}

@@ -37,6 +37,19 @@ fn quick_study_matches_its_snapshot_and_repeats_byte_for_byte() {
     let timings: serde_json::Value =
         serde_json::from_slice(&std::fs::read(base.join("a/timings.json")).unwrap()).unwrap();
     assert!(timings["total_seconds"].as_f64().is_some_and(|s| s > 0.0));
+    // The maps read as maps: rpm, labelled iso-lines, a colour bar with its unit.
+    let svg = |f: &str| {
+        let text = std::fs::read_to_string(base.join("a/figures").join(f)).unwrap();
+        text.replace('\n', "")
+    };
+    let engine = svg("engine_map_V.svg");
+    for must in ["engine speed [rpm]", "BSFC [g/kWh]", ">260<", ">300<"] {
+        assert!(engine.contains(must), "engine_map_V.svg lacks {must}");
+    }
+    let motor = svg("motor_map_V.svg");
+    for must in ["motor speed [rpm]", "efficiency [-]", ">0.90<"] {
+        assert!(motor.contains(must), "motor_map_V.svg lacks {must}");
+    }
     let _ = std::fs::remove_dir_all(&base);
 
     let doc: serde_json::Value = serde_json::from_slice(&first).unwrap();

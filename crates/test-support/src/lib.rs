@@ -11,6 +11,7 @@
 //! let text = std::fs::read_to_string(path).unwrap();
 //! ```
 
+use std::io::Write as _;
 use std::path::{Path, PathBuf};
 
 /// The environment variable that turns a skip into a failure.
@@ -52,7 +53,12 @@ pub fn shared_in(dir: &Path, rel: &str, require: bool) -> Option<PathBuf> {
         "{test}: needs ../shared/{rel} ({} is missing) and {REQUIRE_VAR}=1 is set",
         path.display()
     );
-    eprintln!("SKIP: {test}: needs ../shared/{rel} (not found beside the repository)");
+    // Straight to the stderr handle, not `eprintln!`: the test harness captures the macros'
+    // output of a passing test, and a skip must be seen.
+    let _ = writeln!(
+        std::io::stderr(),
+        "SKIP: {test}: needs ../shared/{rel} (not found beside the repository)"
+    );
     None
 }
 

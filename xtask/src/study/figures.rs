@@ -10,8 +10,12 @@ pub struct Series {
     pub name: String,
     /// Points.
     pub points: Vec<(f64, f64)>,
-    /// Joined by lines (else markers).
+    /// Joined by lines.
     pub line: bool,
+    /// A marker at each point (where the points are samples).
+    pub markers: bool,
+    /// Text beside each point (empty: none).
+    pub labels: Vec<String>,
 }
 
 impl Series {
@@ -21,6 +25,8 @@ impl Series {
             name: name.to_string(),
             points,
             line: false,
+            markers: true,
+            labels: Vec::new(),
         }
     }
     /// A line.
@@ -29,17 +35,35 @@ impl Series {
             name: name.to_string(),
             points,
             line: true,
+            markers: false,
+            labels: Vec::new(),
         }
+    }
+    /// Samples joined by a line: markers where the data are, the line between.
+    pub fn samples(name: &str, points: Vec<(f64, f64)>) -> Self {
+        Self {
+            markers: true,
+            ..Self::line(name, points)
+        }
+    }
+    /// The same series with a text beside each point.
+    #[must_use]
+    pub fn labelled(mut self, labels: Vec<String>) -> Self {
+        self.labels = labels;
+        self
     }
 }
 
-type Chart<'a, 'b> = ChartContext<'a, SVGBackend<'b>, Cartesian2d<RangedCoordf64, RangedCoordf64>>;
+pub(super) type Chart<'a, 'b> =
+    ChartContext<'a, SVGBackend<'b>, Cartesian2d<RangedCoordf64, RangedCoordf64>>;
 
-/// Draws each series (a line or markers, colours from `first_colour` on) and the legend.
-fn draw_series<'a, 'b: 'a>(
+/// Draws each series (a line, markers, labels; colours from `first_colour` on) and the
+/// legend, in the corner of `view` with the fewest points.
+pub(super) fn draw_series<'a, 'b: 'a>(
     chart: &mut Chart<'a, 'b>,
     series: &[Series],
     first_colour: usize,
+    view: (f64, f64, f64, f64),
     err: &dyn Fn(&dyn std::fmt::Display) -> String,
 ) -> Result<(), String> {
     for (i, s) in series.iter().enumerate() {
@@ -50,29 +74,99 @@ fn draw_series<'a, 'b: 'a>(
             .copied()
             .filter(|(x, y)| x.is_finite() && y.is_finite())
             .collect();
-        if s.line {
+        let (line, markers) = (s.line, s.markers);
+        let anno = if line {
             chart
-                .draw_series(LineSeries::new(pts, c.stroke_width(2)))
+                .draw_series(LineSeries::new(pts.clone(), c.stroke_width(2)))
                 .map_err(|e| err(&e))?
-                .label(s.name.clone())
-                .legend(move |(x, y)| {
-                    PathElement::new(vec![(x, y), (x + 16, y)], c.stroke_width(2))
-                });
         } else {
             chart
-                .draw_series(pts.into_iter().map(|p| Circle::new(p, 2, c.filled())))
+                .draw_series(std::iter::empty::<Circle<(f64, f64), i32>>())
                 .map_err(|e| err(&e))?
-                .label(s.name.clone())
-                .legend(move |(x, y)| Circle::new((x + 8, y), 3, c.filled()));
+        };
+        // Line and marker both in every entry; the one a series lacks is drawn invisible.
+        let line_style = if line {
+            c.stroke_width(2)
+        } else {
+            c.mix(0.0).stroke_width(0)
+        };
+        let dot_style = if markers {
+            c.filled()
+        } else {
+            c.mix(0.0).filled()
+        };
+        anno.label(s.name.clone()).legend(move |(x, y)| {
+            EmptyElement::at((x, y))
+                + PathElement::new(vec![(0, 0), (16, 0)], line_style)
+                + Circle::new((8, 0), 3, dot_style)
+        });
+        if markers {
+            let r = if line { 3 } else { 2 };
+            chart
+                .draw_series(pts.iter().map(|p| Circle::new(*p, r, c.filled())))
+                .map_err(|e| err(&e))?;
         }
+        let font = ("sans-serif", 14).into_font().color(&c);
+        chart
+            .draw_series(
+                pts.iter().zip(&s.labels).map(|(p, l)| {
+                    EmptyElement::at(*p) + Text::new(l.clone(), (6, -16), font.clone())
+                }),
+            )
+            .map_err(|e| err(&e))?;
     }
     chart
         .configure_series_labels()
-        .background_style(WHITE.mix(0.8))
+        .position(emptiest_corner(series, view))
+        .background_style(WHITE.mix(0.85))
         .border_style(BLACK)
         .draw()
         .map_err(|e| err(&e))?;
     Ok(())
+}
+
+/// The legend's corner: the one whose quarter-width, third-height box holds fewest points.
+fn emptiest_corner(
+    series: &[Series],
+    (x0, x1, y0, y1): (f64, f64, f64, f64),
+) -> SeriesLabelPosition {
+    let (wx, wy) = ((x1 - x0) * 0.35, (y1 - y0) * 0.3);
+    let corners = [
+        (SeriesLabelPosition::UpperRight, x1 - wx, x1, y1 - wy, y1),
+        (SeriesLabelPosition::UpperLeft, x0, x0 + wx, y1 - wy, y1),
+        (SeriesLabelPosition::LowerRight, x1 - wx, x1, y0, y0 + wy),
+        (SeriesLabelPosition::LowerLeft, x0, x0 + wx, y0, y0 + wy),
+    ];
+    let count = |(a, b, c, d): (f64, f64, f64, f64)| {
+        series
+            .iter()
+            .flat_map(|s| {
+                // A line covers the space between its points too: sample along it.
+                let dense: Vec<(f64, f64)> = if s.line {
+                    s.points
+                        .windows(2)
+                        .flat_map(|w| {
+                            (0..8).map(move |k| {
+                                let f = f64::from(k) / 8.0;
+                                (
+                                    w[0].0 + f * (w[1].0 - w[0].0),
+                                    w[0].1 + f * (w[1].1 - w[0].1),
+                                )
+                            })
+                        })
+                        .collect()
+                } else {
+                    s.points.clone()
+                };
+                dense.into_iter()
+            })
+            .filter(|(x, y)| *x >= a && *x <= b && *y >= c && *y <= d)
+            .count()
+    };
+    corners
+        .iter()
+        .min_by_key(|(_, a, b, c, d)| count((*a, *b, *c, *d)))
+        .map_or(SeriesLabelPosition::UpperRight, |c| c.0.clone())
 }
 
 const COLORS: [RGBColor; 6] = [
@@ -110,7 +204,7 @@ fn bounds(series: &[Series]) -> (f64, f64, f64, f64) {
 }
 
 /// Caption, axes with labels and mesh over the given ranges.
-fn axes<'a, 'b: 'a>(
+pub(super) fn axes<'a, 'b: 'a>(
     root: &'a DrawingArea<SVGBackend<'b>, plotters::coord::Shift>,
     title: &str,
     (x_label, y_label): (&str, &str),
@@ -146,80 +240,6 @@ pub fn chart(
     root.fill(&WHITE).map_err(|e| err(&e))?;
     let (x0, x1, y0, y1) = bounds(series);
     let mut chart = axes(&root, title, (x_label, y_label), (x0, x1, y0, y1), &err)?;
-    draw_series(&mut chart, series, 0, &err)?;
+    draw_series(&mut chart, series, 0, (x0, x1, y0, y1), &err)?;
     root.present().map_err(|e| err(&e))
-}
-
-/// A colour map `z(x, y)` (e.g. BSFC or efficiency) with series drawn over it.
-pub fn map(
-    path: &Path,
-    title: &str,
-    x_label: &str,
-    y_label: &str,
-    grid: &MapGrid,
-    over: &[Series],
-) -> Result<(), String> {
-    let root = SVGBackend::new(path, (800, 560)).into_drawing_area();
-    let err = |e: &dyn std::fmt::Display| format!("{}: {e}", path.display());
-    root.fill(&WHITE).map_err(|e| err(&e))?;
-    let (x0, x1) = (grid.xs[0], grid.xs[grid.xs.len() - 1]);
-    let (y0, y1) = (grid.ys[0], grid.ys[grid.ys.len() - 1]);
-    let mut chart = axes(&root, title, (x_label, y_label), (x0, x1, y0, y1), &err)?;
-    let (zlo, zhi) = (grid.z_range.0, grid.z_range.1);
-    let mut cells = Vec::new();
-    for i in 0..grid.xs.len() - 1 {
-        for j in 0..grid.ys.len() - 1 {
-            let Some(z) = grid.z[i][j] else { continue };
-            let f = ((z - zlo) / (zhi - zlo)).clamp(0.0, 1.0);
-            // Light (good) to dark (poor), whichever way the caller oriented the range.
-            let shade = (255.0 - 150.0 * f) as u8;
-            let colour = RGBColor(shade, shade, 255);
-            cells.push(Rectangle::new(
-                [(grid.xs[i], grid.ys[j]), (grid.xs[i + 1], grid.ys[j + 1])],
-                colour.filled(),
-            ));
-        }
-    }
-    chart.draw_series(cells).map_err(|e| err(&e))?;
-    draw_series(&mut chart, over, 1, &err)?;
-    root.present().map_err(|e| err(&e))
-}
-
-/// A sampled map for [`map`]: `z[i][j]` at `(xs[i], ys[j])`, `None` outside the feasible region;
-/// `z_range` maps light to dark.
-pub struct MapGrid {
-    /// Column edges.
-    pub xs: Vec<f64>,
-    /// Row edges.
-    pub ys: Vec<f64>,
-    /// Values.
-    pub z: Vec<Vec<Option<f64>>>,
-    /// Light..dark.
-    pub z_range: (f64, f64),
-}
-
-impl MapGrid {
-    /// `n × n` cells over the ranges, each valued at its centre by `f` (`None`: infeasible).
-    pub fn sample(
-        (x0, x1): (f64, f64),
-        (y0, y1): (f64, f64),
-        n: u32,
-        z_range: (f64, f64),
-        f: impl Fn(f64, f64) -> Option<f64>,
-    ) -> Self {
-        let edges = |a: f64, b: f64| -> Vec<f64> {
-            (0..=n)
-                .map(|i| a + (b - a) * f64::from(i) / f64::from(n))
-                .collect()
-        };
-        let (xs, ys) = (edges(x0, x1), edges(y0, y1));
-        let z = (0..xs.len() - 1)
-            .map(|i| {
-                (0..ys.len() - 1)
-                    .map(|j| f((xs[i] + xs[i + 1]) / 2.0, (ys[j] + ys[j + 1]) / 2.0))
-                    .collect()
-            })
-            .collect();
-        Self { xs, ys, z, z_range }
-    }
 }

@@ -1,5 +1,7 @@
 //! `cargo xtask study`: every experiment of the thesis (SPEC §4), compared, with figures.
 
+mod colour_map;
+mod contour;
 mod experiments;
 mod figures;
 mod outdir;

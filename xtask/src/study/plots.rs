@@ -1,6 +1,7 @@
 //! The report's figures built from runs: power and torque split, SOC, engine and motor maps.
 
-use super::figures::{chart, map, MapGrid, Series};
+use super::colour_map::{map, MapGrid};
+use super::figures::{chart, Series};
 use drivetrain::{OperatingPoint, Powertrain};
 use std::path::Path;
 
@@ -91,30 +92,40 @@ pub fn engine_map(
     let t_top = (0..=100)
         .map(|i| e.wot_nm.eval(lo + (hi - lo) * f64::from(i) / 100.0))
         .fold(0.0, f64::max);
-    let grid = MapGrid::sample((lo, hi), (0.0, t_top), 60, (230.0, 600.0), |w, t| {
-        e.bsfc_g_kwh(w, t).ok().filter(|b| b.is_finite())
-    });
+    // Plotted in rpm, as engine maps are read; the model works in rad/s.
+    let grid = MapGrid::sample(
+        (rpm(lo), rpm(hi)),
+        (0.0, t_top),
+        60,
+        (230.0, 600.0),
+        |n, t| e.bsfc_g_kwh(rad_s(n), t).ok().filter(|b| b.is_finite()),
+    )
+    .with_levels(
+        &[260.0, 270.0, 280.0, 300.0, 330.0, 370.0, 450.0, 600.0],
+        "BSFC [g/kWh]",
+        |v| format!("{v:.0}"),
+    );
     let wot: Vec<(f64, f64)> = (0..=100)
         .map(|i| lo + (hi - lo) * f64::from(i) / 100.0)
-        .map(|w| (w, e.wot_nm.eval(w)))
+        .map(|w| (rpm(w), e.wot_nm.eval(w)))
         .collect();
     let ool: Vec<(f64, f64)> = car
         .ool()
         .points()
         .iter()
         .filter(|p| p.power_w > 0.0)
-        .map(|p| (p.speed_rad_s, p.torque_nm))
+        .map(|p| (rpm(p.speed_rad_s), p.torque_nm))
         .collect();
     let ops: Vec<(f64, f64)> = points
         .iter()
         .filter(|p| p.engine_w > 0.0)
-        .map(|p| (p.engine_speed_rad_s, p.engine_torque_nm))
+        .map(|p| (rpm(p.engine_speed_rad_s), p.engine_torque_nm))
         .collect();
     map(
         &dir.join(file),
         title,
-        "engine speed [rad/s]",
-        "engine torque [N·m] (shade: BSFC 230 light .. 600 g/kWh dark)",
+        "engine speed [rpm]",
+        "engine torque [N·m]",
         &grid,
         &[
             Series::line("WOT", wot),
@@ -135,22 +146,37 @@ pub fn motor_map(
     let Some(m) = car.motor() else { return Ok(()) };
     let w_max = 400.0_f64.min(m.max_speed_rad_s());
     let t_max = m.max_torque_nm.eval(0.0);
-    let grid = MapGrid::sample((0.0, w_max), (-t_max, t_max), 50, (0.95, 0.6), |w, t| {
-        m.efficiency(w, t).ok()
+    let grid = MapGrid::sample(
+        (0.0, rpm(w_max)),
+        (-t_max, t_max),
+        60,
+        (0.95, 0.6),
+        |n, t| m.efficiency(rad_s(n), t).ok(),
+    )
+    .with_levels(&[0.7, 0.8, 0.85, 0.88, 0.9, 0.92], "efficiency [-]", |v| {
+        format!("{v:.2}")
     });
     let ops: Vec<(f64, f64)> = points
         .iter()
         .filter(|p| p.motor().mech_w.abs() > drivetrain::MODE_ZERO_W)
-        .map(|p| (p.motor().speed_rad_s, p.motor().torque_nm))
+        .map(|p| (rpm(p.motor().speed_rad_s), p.motor().torque_nm))
         .collect();
     map(
         &dir.join(file),
         title,
-        "motor speed [rad/s]",
-        "motor torque [N·m] (shade: efficiency 0.95 light .. 0.6 dark)",
+        "motor speed [rpm]",
+        "motor torque [N·m] (negative: generating)",
         &grid,
         &[Series::dots("operating points", ops)],
     )
+}
+
+fn rpm(w_rad_s: f64) -> f64 {
+    w_rad_s * 30.0 / std::f64::consts::PI
+}
+
+fn rad_s(n_rpm: f64) -> f64 {
+    n_rpm * std::f64::consts::PI / 30.0
 }
 
 /// A curve of results, e.g. fuel against η_s or against the grid step.

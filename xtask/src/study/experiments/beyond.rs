@@ -42,7 +42,7 @@ pub fn grid_series(ctx: &Ctx) -> Result<Section, String> {
         "Fuel of the model-V optimum against the grid step",
         "grid step [J]",
         "fuel [l/100 km]",
-        vec![Series::line("model V, NEDC", pts)],
+        vec![Series::samples("model V, NEDC", pts)],
     )?;
     s.figures.push((
         "fuel_vs_grid.svg".into(),

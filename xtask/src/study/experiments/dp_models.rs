@@ -175,8 +175,12 @@ pub fn eta_s_57(ctx: &Ctx) -> Result<Section, String> {
         "η_s [-]",
         "fuel [l/100 km]",
         vec![
-            Series::line("model VI", pts),
-            Series::dots("models II-IV at their mean η_s", means),
+            Series::samples("model VI", pts),
+            Series::dots("models II-IV at their mean η_s", means).labelled(vec![
+                "II".into(),
+                "III".into(),
+                "IV".into(),
+            ]),
         ],
     )?;
     s.figures.push(("fuel_vs_eta_s.svg".into(), "Fuel of the DP optimum against a constant η_s (line) and models II–IV at their mean efficiencies (dots), as the thesis's figure 5.7".into()));

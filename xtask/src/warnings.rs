@@ -54,20 +54,20 @@ pub fn car(
     battery_capacity_ah: Option<f64>,
     rated_voltage_v: Option<f64>,
 ) -> Vec<Warning> {
-    let mut out = body(&car.body);
+    let mut out = body(car.body());
     out.extend(
-        plausible::engine(&car.engine)
+        plausible::engine(car.engine())
             .into_iter()
             .map(|w| w.within("engine")),
     );
-    if let (Some(m), Some(v)) = (&car.motor, rated_voltage_v) {
+    if let (Some(m), Some(v)) = (car.motor(), rated_voltage_v) {
         out.extend(
             plausible::motor(m, v)
                 .into_iter()
                 .map(|w| w.within("motor")),
         );
     }
-    if let Some(b) = &car.battery {
+    if let Some(b) = car.battery() {
         out.extend(
             plausible::battery(b, battery_capacity_ah)
                 .into_iter()

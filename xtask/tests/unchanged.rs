@@ -21,7 +21,9 @@ const MOVED: [(&str, f64); 6] = [
 ];
 
 fn by_id(text: &str) -> Vec<(String, Option<f64>)> {
-    let rows: Vec<serde_json::Value> = serde_json::from_str(text).unwrap();
+    // The fixture is the old bare list of rows; summary.json is now `{settings, rows}`.
+    let doc: serde_json::Value = serde_json::from_str(text).unwrap();
+    let rows = doc.get("rows").unwrap_or(&doc).as_array().unwrap();
     rows.iter()
         .map(|r| (r["id"].as_str().unwrap().to_string(), r["ours"].as_f64()))
         .collect()

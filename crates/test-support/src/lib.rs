@@ -35,31 +35,35 @@ pub fn project_file(rel: &str) -> PathBuf {
 /// `HYBRID_EMS_REQUIRE_SHARED=1`.
 pub fn shared(rel: &str) -> Option<PathBuf> {
     let require = std::env::var(REQUIRE_VAR).is_ok_and(|v| v.trim() == "1");
-    shared_in(&workspace_root().join("..").join("shared"), rel, require)
-}
-
-/// [`shared`] with the folder and the requirement given, so both branches can be tested.
-pub fn shared_in(dir: &Path, rel: &str, require: bool) -> Option<PathBuf> {
-    let path = dir.join(rel);
-    if path.exists() {
-        return Some(path);
-    }
     let test = std::thread::current()
         .name()
         .unwrap_or("this test")
         .to_owned();
+    match locate(&workspace_root().join("..").join("shared"), rel, require) {
+        Ok(path) => Some(path),
+        Err(why) => {
+            // Straight to the stderr handle, not `eprintln!`: the test harness captures the
+            // macros' output of a passing test, and a skip must be seen.
+            let _ = writeln!(std::io::stderr(), "SKIP: {test}: {why}");
+            None
+        }
+    }
+}
+
+/// The path of `rel` in `dir` if it exists; else why not (`Err`), or a panic if `require`.
+pub fn locate(dir: &Path, rel: &str, require: bool) -> Result<PathBuf, String> {
+    let path = dir.join(rel);
+    if path.exists() {
+        return Ok(path);
+    }
     assert!(
         !require,
-        "{test}: needs ../shared/{rel} ({} is missing) and {REQUIRE_VAR}=1 is set",
+        "needs ../shared/{rel} ({} is missing) and {REQUIRE_VAR}=1 is set",
         path.display()
     );
-    // Straight to the stderr handle, not `eprintln!`: the test harness captures the macros'
-    // output of a passing test, and a skip must be seen.
-    let _ = writeln!(
-        std::io::stderr(),
-        "SKIP: {test}: needs ../shared/{rel} (not found beside the repository)"
-    );
-    None
+    Err(format!(
+        "needs ../shared/{rel} (not found beside the repository)"
+    ))
 }
 
 #[cfg(test)]
@@ -69,23 +73,18 @@ mod tests {
     #[test]
     fn present_file_is_returned() {
         let dir = workspace_root();
-        assert_eq!(
-            shared_in(&dir, "Cargo.toml", true),
-            Some(dir.join("Cargo.toml"))
-        );
+        assert_eq!(locate(&dir, "Cargo.toml", true), Ok(dir.join("Cargo.toml")));
     }
 
     #[test]
     fn missing_file_skips_without_the_requirement() {
-        assert_eq!(
-            shared_in(&workspace_root(), "no/such/file.json", false),
-            None
-        );
+        let why = locate(&workspace_root(), "no/such/file.json", false).unwrap_err();
+        assert!(why.contains("needs ../shared/no/such/file.json"), "{why}");
     }
 
     #[test]
     #[should_panic(expected = "needs ../shared/no/such/file.json")]
     fn missing_file_fails_with_the_requirement() {
-        let _ = shared_in(&workspace_root(), "no/such/file.json", true);
+        let _ = locate(&workspace_root(), "no/such/file.json", true);
     }
 }

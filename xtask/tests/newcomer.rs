@@ -184,6 +184,7 @@ fn plausibility_warnings_on_validate_and_on_every_load() {
     assert!(ok && err.contains("fuel_density_kg_l: 749"), "{err}");
     let (ok, _, err) = xtask(&["validate", file]);
     assert!(ok && !err.contains("warning"), "{err}");
+    let _ = std::fs::remove_dir_all(engine.parent().unwrap());
 }
 
 /// `optimize --gear optimal --engine-off --set auxiliaries=off` says so in text and in JSON.

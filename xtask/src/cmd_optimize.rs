@@ -223,7 +223,16 @@ pub fn optimize(a: &OptimizeArgs) -> Result<(), String> {
         let model = crate::settings::effective_model(&a.model, &spec.toggles, optimal);
         say!(
             "{} on {}, {}: {:.1} g, {} over {:.3} km; SOC {:.3} -> {:.3} (min {:.3}, max {:.3})",
-            r.vehicle, r.cycle, model, r.fuel_g, crate::checks::per_100km(r.fuel_l_per_100km, r.distance_km, 3), r.distance_km, r.soc_start, r.soc_end, r.soc_min_reached, r.soc_max_reached
+            r.vehicle,
+            r.cycle,
+            model,
+            r.fuel_g,
+            crate::checks::per_100km(r.fuel_l_per_100km, r.distance_km, 3),
+            r.distance_km,
+            r.soc_start,
+            r.soc_end,
+            r.soc_min_reached,
+            r.soc_max_reached
         );
         say!(
             "  grid {} states x {} controls x {} steps ({} J); cost matrix {:.3} s, solve {:.3} s; mean efficiency battery {:.3}, motor {:.3}",

@@ -144,8 +144,9 @@ fn tmp(name: &str) -> std::path::PathBuf {
     dir.join(name)
 }
 
-/// The example vehicle with ADVISOR's g/l density and a transposed fuel map: still valid,
-/// but `validate` and every command that loads it warn, naming the field and the mistake.
+/// The example vehicle with a density no fuel has and a transposed fuel map: still valid, but
+/// `validate` and every command that loads it warn, naming the field and the mistake.
+/// ADVISOR's 749 g/l itself is a range error naming the unit.
 #[test]
 fn plausibility_warnings_on_validate_and_on_every_load() {
     let file = concat!(
@@ -154,7 +155,7 @@ fn plausibility_warnings_on_validate_and_on_every_load() {
     );
     let mut v: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(file).unwrap()).unwrap();
-    v["engine"]["fuel_density_kg_l"] = serde_json::json!(749.0);
+    v["engine"]["fuel_density_kg_l"] = serde_json::json!(1.5);
     let z: Vec<Vec<f64>> = serde_json::from_value(v["engine"]["fuel_map_g_s"].clone()).unwrap();
     let t: Vec<Vec<f64>> = (0..z.len())
         .map(|i| z.iter().map(|r| r[i]).collect())
@@ -167,8 +168,7 @@ fn plausibility_warnings_on_validate_and_on_every_load() {
     assert!(ok && out.trim() == "ok", "warnings are not errors: {err}");
     for must in [
         "warning: ",
-        "engine.fuel_density_kg_l: 749 kg/l",
-        "g/l",
+        "engine.fuel_density_kg_l: 1.5 kg/l",
         "engine.fuel_map_g_s: looks transposed",
     ] {
         assert!(err.contains(must), "validate: {must:?} in {err}");
@@ -181,7 +181,15 @@ fn plausibility_warnings_on_validate_and_on_every_load() {
     let engine = tmp("engine.json");
     std::fs::write(&engine, v["engine"].to_string()).unwrap();
     let (ok, _, err) = xtask(&["validate", engine.to_str().unwrap()]);
-    assert!(ok && err.contains("fuel_density_kg_l: 749"), "{err}");
+    assert!(ok && err.contains("fuel_density_kg_l: 1.5"), "{err}");
+    let mut g_per_l = v["engine"].clone();
+    g_per_l["fuel_density_kg_l"] = serde_json::json!(749.0);
+    std::fs::write(&engine, g_per_l.to_string()).unwrap();
+    let (ok, _, err) = xtask(&["validate", engine.to_str().unwrap()]);
+    assert!(
+        !ok && err.contains("fuel_density_kg_l") && err.contains("kg/l"),
+        "{err}"
+    );
     let (ok, _, err) = xtask(&["validate", file]);
     assert!(ok && !err.contains("warning"), "{err}");
     let _ = std::fs::remove_dir_all(engine.parent().unwrap());

@@ -143,9 +143,12 @@ fn only_updates_its_own_sections_and_keeps_the_others() {
     assert!(report.contains("from an earlier run: `cargo xtask study --quick --only 5.5`"));
     assert!(dir.join("out/figures/power_split_V.svg").is_file());
     assert!(dir.join("out/csv/dp_nedc_model_V.csv").is_file());
-    let summary: Vec<serde_json::Value> =
+    let doc: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(dir.join("out/summary.json")).unwrap())
             .unwrap();
+    let summary = doc["rows"]
+        .as_array()
+        .expect("summary.json: {settings, rows}");
     let ids: Vec<&str> = summary.iter().map(|r| r["id"].as_str().unwrap()).collect();
     assert!(
         ids.contains(&"5.5/V") && ids.contains(&"3.1/jazz_mt/city"),

@@ -48,35 +48,23 @@ const ENGINE_ETA: (f64, f64) = (0.15, 0.5);
 pub fn engine(m: &EngineMap) -> Vec<Warning> {
     let mut out = Vec::new();
     let d = m.fuel_density_kg_l;
+    // Values off by 1000 (ADVISOR's g/l, kJ/g) are already range errors of the kinds; what
+    // passes them but no fuel has gets a warning.
     if !(DENSITY_KG_L.0..=DENSITY_KG_L.1).contains(&d) {
-        let hint = if (450.0..=1100.0).contains(&d) {
-            format!(
-                "looks like g/l (ADVISOR's unit); the field is kg/l: {}",
-                d / 1000.0
-            )
-        } else {
-            "liquid fuels have 0.5-1.0 kg/l (gasoline about 0.745)".to_owned()
-        };
         out.push(Warning::new(
             "fuel_density_kg_l",
-            format!("{d} kg/l is implausible: {hint}"),
+            format!(
+                "{d} kg/l is outside what liquid fuels have (0.5-1.0 kg/l, gasoline about 0.745)"
+            ),
         ));
     }
     let lhv = m.lhv_j_g;
     if !(LHV_J_G.0..=LHV_J_G.1).contains(&lhv) {
-        let hint = if (15.0..=125.0).contains(&lhv) {
-            format!(
-                "looks like kJ/g (MJ/kg); the field is J/g: {}",
-                lhv * 1000.0
-            )
-        } else if (1.5e7..=1.25e8).contains(&lhv) {
-            format!("looks like J/kg; the field is J/g: {}", lhv / 1000.0)
-        } else {
-            "fuels have 20 000-120 000 J/g (gasoline about 43 000)".to_owned()
-        };
         out.push(Warning::new(
             "lhv_j_g",
-            format!("{lhv} J/g is implausible: {hint}"),
+            format!(
+                "{lhv} J/g is outside what fuels have (20 000-120 000 J/g, gasoline about 43 000)"
+            ),
         ));
     }
     if let Some((eta, w, t)) = best_efficiency(m) {

@@ -56,24 +56,24 @@ fn shipped_presets_and_advisor_copies_warn_nothing() {
     assert!(engine_warnings(&common::small_engine()).is_empty());
 }
 
+/// ADVISOR's 749 g/l is a range error of the kind (with the unit); a value inside the kind's
+/// range that no fuel has is a warning.
 #[test]
-fn density_in_grams_per_litre_is_named() {
+fn density_and_heating_value_no_fuel_has_are_named() {
     let mut e = advisor::insight_engine(true);
     e["fuel_density_kg_l"] = json!(749.0);
+    let parsed: Box<dyn Engine> = serde_json::from_value(e.clone()).unwrap();
+    let err = parsed.map().expect_err("g/l is a range error");
+    assert_eq!(err.path, "fuel_density_kg_l");
+    e["fuel_density_kg_l"] = json!(1.5);
     let w = engine_warnings(&e);
     assert_eq!(w.len(), 1, "{w:?}");
-    assert!(w[0].starts_with("fuel_density_kg_l: 749 kg/l"), "{w:?}");
-    assert!(w[0].contains("g/l") && w[0].contains("0.749"), "{w:?}");
-}
-
-#[test]
-fn heating_value_in_kj_per_g_is_named() {
+    assert!(w[0].starts_with("fuel_density_kg_l: 1.5 kg/l"), "{w:?}");
     let mut e = advisor::insight_engine(true);
-    e["lhv_j_g"] = json!(42.6);
+    e["lhv_j_g"] = json!(4260.0);
     let w = engine_warnings(&e);
     assert!(
-        w.iter()
-            .any(|m| m.starts_with("lhv_j_g") && m.contains("kJ/g")),
+        w.iter().any(|m| m.starts_with("lhv_j_g: 4260 J/g")),
         "{w:?}"
     );
 }
@@ -104,8 +104,8 @@ fn bsfc_outside_what_engines_do_is_named() {
         e["idle_fuel_g_s"] = json!(0.1 * k);
         engine_warnings(&e)
     };
-    // Fuel in mg/s: a thousand times too thirsty.
-    let w = scaled(1000.0);
+    // Forty times too thirsty (within the kind's range of fuel rates).
+    let w = scaled(40.0);
     assert!(
         w.iter().any(|m| m.contains("far below what engines do")),
         "{w:?}"
@@ -138,7 +138,7 @@ fn motor_and_battery_unit_slips_are_named() {
     assert!(w.iter().any(|s| s.starts_with("max_power_w")), "{w:?}");
 
     let mut b = common::preset("civic_ima_mt")["battery"].clone();
-    b["energy_capacity_j"] = json!(3.1);
+    b["energy_capacity_j"] = json!(3100.0);
     let w = battery_warnings(&b);
     assert!(
         w.iter().any(|s| s.starts_with("energy_capacity_j")),

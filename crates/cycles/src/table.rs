@@ -107,7 +107,11 @@ pub(crate) fn read_csv(text: &str, origin: &str) -> Result<Table, CycleError> {
         let line = record.position().map_or(0, |p| p.line() as usize);
         // A short row is caught per column (missing value); a cell beyond the header would
         // be silently dropped, so it is an error (trailing empty cells are only separators).
-        if let Some(extra) = record.iter().skip(all_headers.len()).find(|c| !c.is_empty()) {
+        if let Some(extra) = record
+            .iter()
+            .skip(all_headers.len())
+            .find(|c| !c.is_empty())
+        {
             return Err(CycleError::Syntax {
                 place: Place::new(origin, Location::Line(line.max(1))),
                 detail: format!(

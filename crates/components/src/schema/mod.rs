@@ -95,6 +95,10 @@ pub struct Schema {
 
 inventory::collect!(Schema);
 
+/// The ranges above are the kind of value a field takes; loading also checks each number
+/// against a wider plausible range (a unit off by 1000 is an error that names it).
+const PLAUSIBLE: &str = "Ranges here are the rule of each field; loading also rejects a number outside its plausible range (the error names the range and unit), and warns about values that are inside it but unusual.";
+
 /// Every registered field table, sorted by role then tag.
 pub fn schemas() -> Vec<&'static Schema> {
     let mut all: Vec<&'static Schema> = inventory::iter::<Schema>.into_iter().collect();
@@ -223,7 +227,7 @@ impl Schema {
         json!({
             "$schema": "https://json-schema.org/draft/2020-12/schema",
             "title": format!("{} {}", self.role, self.tag),
-            "description": self.notes.join(" "),
+            "description": format!("{} {PLAUSIBLE}", self.notes.join(" ")).trim().to_owned(),
             "type": "object",
             "properties": props,
             "required": required,
@@ -255,6 +259,7 @@ impl Schema {
         for n in self.notes {
             let _ = writeln!(out, "  note: {n}");
         }
+        let _ = writeln!(out, "  note: {PLAUSIBLE}");
         out
     }
 }

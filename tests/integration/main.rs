@@ -2,5 +2,6 @@
 
 mod best_effort;
 mod dp_problem;
+mod gearboxes;
 mod kinds;
 mod trends;

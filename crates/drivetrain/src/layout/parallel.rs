@@ -137,13 +137,26 @@ impl<'a, E: ElectricPath> ParallelLayout<'a, E> {
 }
 
 impl<E: ElectricPath> Layout for ParallelLayout<'_, E> {
+    /// The cycle's own gears where it prescribes them for a gearbox with as many gears as
+    /// this one; otherwise the default schedule, its gears capped at this gearbox's top gear
+    /// (a single fixed ratio drives every step in it).
     fn prepare_cycle(&self, cycle: &Cycle) -> Result<Cycle, CycleError> {
-        let c = if cycle.gear.is_some() {
+        let n = self.n_gears();
+        let own = cycle
+            .gear
+            .as_ref()
+            .is_some_and(|g| g.iter().copied().max() == Some(n));
+        let mut c = if own {
             cycle.clone()
         } else {
             cycle.with_gears(&GearSchedule::default())
         };
-        c.validate_gears(self.n_gears())?;
+        if let Some(gears) = c.gear.as_mut() {
+            for g in gears.iter_mut() {
+                *g = (*g).min(n);
+            }
+        }
+        c.validate_gears(n)?;
         Ok(c)
     }
 

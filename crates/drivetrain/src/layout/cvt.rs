@@ -222,16 +222,11 @@ impl<E: ElectricPath> StepModel for CvtStep<'_, '_, E> {
         self.layout.shaft.evaluate(d, internal_w, engine_on, soc)
     }
 
-    fn internal_for_machine(
-        &self,
-        machine_w: f64,
-        engine_on: bool,
-        soc: f64,
-    ) -> Result<f64, Infeasible> {
+    fn internal_for_machine(&self, machine_w: f64, on: bool, soc: f64) -> Result<f64, Infeasible> {
         let d = self.natural.as_ref().map_err(|e| *e)?;
         self.layout
             .shaft
-            .internal_for_machine(d, machine_w, engine_on, soc)
+            .internal_for_machine(d, machine_w, on, soc)
     }
 
     fn downshifts(&self) -> Vec<Box<dyn StepModel + '_>> {

@@ -180,10 +180,10 @@ impl Machine for MapMachine<'_> {
         match at {
             // The table's nodes span exactly the torque limits at this speed, so an inverted
             // torque is inside them: no second check on the hot path.
-            Some(at) => at.torque_for_electrical(el),
-            None => self.0.check_torque(w, el / w),
+            Some(at) => at.torque_for_electrical(el).map_err(|e| motor_err(k, e)),
+            // No table at this speed (the speed is off the map): the limits decide.
+            None => IdealMachine(self.0).torque_for_electrical(k, None, w, el),
         }
-        .map_err(|e| motor_err(k, e))
     }
     fn electrical_for_mech(&self, k: usize, w: f64, mech_w: f64) -> Result<f64, Infeasible> {
         self.0
@@ -197,26 +197,21 @@ impl Machine for MapMachine<'_> {
         el_min: f64,
         el_max: f64,
     ) -> Option<(f64, f64)> {
+        let Some(at) = at else {
+            return IdealMachine(self.0).torque_range_within(None, w, el_min, el_max);
+        };
         let (mut lo, mut hi) = self.0.torque_range_nm(w).ok()?;
-        match at {
-            Some(at) => {
-                if at.electrical_w(hi) > el_max {
-                    hi = at
-                        .torque_for_electrical(el_max)
-                        .unwrap_or(0.0)
-                        .clamp(0.0, hi);
-                }
-                if at.electrical_w(lo) < el_min {
-                    lo = at
-                        .torque_for_electrical(el_min)
-                        .unwrap_or(0.0)
-                        .clamp(lo, 0.0);
-                }
-            }
-            None => {
-                hi = hi.min(el_max.max(0.0) / w);
-                lo = lo.max(el_min.min(0.0) / w);
-            }
+        if at.electrical_w(hi) > el_max {
+            hi = at
+                .torque_for_electrical(el_max)
+                .unwrap_or(0.0)
+                .clamp(0.0, hi);
+        }
+        if at.electrical_w(lo) < el_min {
+            lo = at
+                .torque_for_electrical(el_min)
+                .unwrap_or(0.0)
+                .clamp(lo, 0.0);
         }
         Some((lo, hi))
     }

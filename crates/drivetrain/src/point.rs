@@ -144,15 +144,6 @@ impl Machines {
     pub fn get(&self, slot: &str) -> Option<&MachinePoint> {
         self.as_slice().iter().find(|m| m.slot == slot)
     }
-    /// Builds a list from up to [`MAX_MACHINES`] points (more are a layout's bug).
-    pub fn from_slice(points: &[MachinePoint]) -> Self {
-        let mut m = MachinePoint::list(None);
-        for p in points.iter().take(MAX_MACHINES) {
-            m.items[usize::from(m.n)] = *p;
-            m.n += 1;
-        }
-        m
-    }
 }
 
 impl Serialize for Machines {

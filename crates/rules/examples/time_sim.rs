@@ -76,7 +76,6 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
 }
 
 /// The parts of a one-shot simulation, timed apart.
-#[allow(dead_code)]
 fn parts() -> Result<(), Box<dyn std::error::Error>> {
     let car = Powertrain::assemble(VehicleFile::resolve("civic_ima_mt")?)?;
     let nedc = cycles::by_name("nedc")?;

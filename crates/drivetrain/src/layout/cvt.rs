@@ -205,10 +205,9 @@ impl<E: ElectricPath> StepModel for CvtStep<'_, '_, E> {
         let standstill = self.step.is_standstill();
         let mut cheapest = Cheapest::default();
         for on in engine_states(q, shaft.engine_off_allowed(standstill)) {
+            // At standstill the controller's demand is the step's only one (clutch open).
             let res = if standstill {
-                shaft
-                    .demand(&self.step, None)
-                    .and_then(|d| shaft.evaluate(&d, internal_w, on, q.soc))
+                self.at(internal_w, on, q.soc)
             } else {
                 self.layout.point(&self.step, internal_w, on, q.soc)
             };

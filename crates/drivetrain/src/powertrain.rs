@@ -18,6 +18,8 @@ pub struct Parts {
     pub ool: Ool,
     /// The machine in the `motor` slot, if any.
     pub motor: Option<MotorMap>,
+    /// The machine in the `generator` slot, if any (a power split's EM1).
+    pub generator: Option<MotorMap>,
     /// Battery, if any.
     pub battery: Option<BatteryModel>,
     /// Gearbox and final drive.
@@ -32,8 +34,16 @@ impl Parts {
         w / (ratio * self.transmission.final_drive_ratio()) * self.body.wheel_radius_m * 3.6
     }
 
-    /// A single-machine layout's check: the battery can feed the whole machine.
+    /// A single-machine layout's check: no second machine, and the battery can feed the
+    /// whole machine.
     pub fn check_single_machine(&self) -> Result<(), FieldError> {
+        if self.generator.is_some() {
+            return Err(FieldError::new(
+                "drivetrain.generator",
+                "this layout has one machine (a generator needs the power_split layout)",
+                "a generator",
+            ));
+        }
         let (Some(mm), Some(b)) = (&self.motor, &self.battery) else {
             return Ok(());
         };
@@ -76,6 +86,11 @@ impl Powertrain {
             .as_ref()
             .map(|m| m.map().map_err(|e| e.within("motor")))
             .transpose()?;
+        let generator = v
+            .generator
+            .as_ref()
+            .map(|m| m.map().map_err(|e| e.within("generator")))
+            .transpose()?;
         let battery = v
             .battery
             .as_ref()
@@ -114,6 +129,7 @@ impl Powertrain {
             engine,
             ool,
             motor,
+            generator,
             battery,
             transmission: v.transmission,
             clutch: v.clutch,
@@ -170,6 +186,11 @@ impl Powertrain {
     /// The machine in the `motor` slot.
     pub fn motor(&self) -> Option<&MotorMap> {
         self.parts.motor.as_ref()
+    }
+
+    /// The machine in the `generator` slot.
+    pub fn generator(&self) -> Option<&MotorMap> {
+        self.parts.generator.as_ref()
     }
 
     /// The battery.

@@ -21,9 +21,12 @@ pub struct VehicleFile {
     pub architecture: Box<dyn Architecture>,
     /// Engine.
     pub engine: Box<dyn Engine>,
-    /// Motor; none for a conventional car.
+    /// Motor (the power split's EM2 on the ring); none for a conventional car.
     #[serde(default)]
     pub motor: Option<Box<dyn Motor>>,
+    /// Second machine (the power split's EM1 on the sun); only layouts with two machines.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub generator: Option<Box<dyn Motor>>,
     /// Battery; none for a conventional car.
     #[serde(default)]
     pub battery: Option<Box<dyn Battery>>,
@@ -197,6 +200,9 @@ impl VehicleFile {
         self.engine.validate().map_err(|e| e.within("engine"))?;
         if let Some(m) = &self.motor {
             m.validate().map_err(|e| e.within("motor"))?;
+        }
+        if let Some(g) = &self.generator {
+            g.validate().map_err(|e| e.within("generator"))?;
         }
         if let Some(b) = &self.battery {
             b.validate().map_err(|e| e.within("battery"))?;

@@ -38,7 +38,7 @@ pub use error::{check, FieldError};
 pub use motor::{LossModelMotor, Motor, MotorAtSpeed, MotorLimit, MotorMap, TabulatedMotor};
 pub use registry::{kinds, Kind};
 pub use table::{cell, Curve, Map2};
-pub use transmission::{Cvt, ManualTransmission, Ratios, Transmission};
+pub use transmission::{Cvt, ManualTransmission, PlanetaryGear, Ratios, Transmission};
 
 #[doc(hidden)]
 pub use inventory;

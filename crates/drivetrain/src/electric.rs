@@ -80,7 +80,8 @@ pub(crate) trait ElectricPath: Send + Sync + std::fmt::Debug {
 
 /// The battery as a model sees it.
 pub(crate) trait Storage: Send + Sync + std::fmt::Debug {
-    fn model(&self) -> &BatteryModel;
+    /// Most terminal power out and in (W, both ≥ 0).
+    fn power_limits_w(&self) -> (f64, f64);
     fn terminal_from_internal(&self, internal_w: f64, soc: f64) -> Result<f64, BatteryLimit>;
     fn internal_from_terminal(&self, terminal_w: f64, soc: f64) -> Result<f64, BatteryLimit>;
     fn internal_range_w(&self, soc: f64) -> Result<(f64, f64), BatteryLimit>;
@@ -95,8 +96,8 @@ pub(crate) struct Cells<'a>(pub &'a BatteryModel);
 pub(crate) struct LosslessCells<'a>(pub &'a BatteryModel);
 
 impl Storage for Cells<'_> {
-    fn model(&self) -> &BatteryModel {
-        self.0
+    fn power_limits_w(&self) -> (f64, f64) {
+        (self.0.max_discharge_power_w, self.0.max_charge_power_w)
     }
     fn terminal_from_internal(&self, internal_w: f64, soc: f64) -> Result<f64, BatteryLimit> {
         self.0.terminal_from_internal(internal_w, soc)
@@ -110,8 +111,8 @@ impl Storage for Cells<'_> {
 }
 
 impl Storage for LosslessCells<'_> {
-    fn model(&self) -> &BatteryModel {
-        self.0
+    fn power_limits_w(&self) -> (f64, f64) {
+        (self.0.max_discharge_power_w, self.0.max_charge_power_w)
     }
     fn terminal_from_internal(&self, internal_w: f64, _soc: f64) -> Result<f64, BatteryLimit> {
         Ok(internal_w)
@@ -121,6 +122,64 @@ impl Storage for LosslessCells<'_> {
     }
     fn internal_range_w(&self, _soc: f64) -> Result<(f64, f64), BatteryLimit> {
         Ok((-self.0.max_discharge_power_w, self.0.max_charge_power_w))
+    }
+}
+
+/// No battery (a power split without storage, the paper's S*): the bus must balance.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct NoCells;
+
+impl Storage for NoCells {
+    fn power_limits_w(&self) -> (f64, f64) {
+        (0.0, 0.0)
+    }
+    fn terminal_from_internal(&self, internal_w: f64, _soc: f64) -> Result<f64, BatteryLimit> {
+        Ok(internal_w)
+    }
+    fn internal_from_terminal(&self, terminal_w: f64, _soc: f64) -> Result<f64, BatteryLimit> {
+        Ok(terminal_w)
+    }
+    fn internal_range_w(&self, _soc: f64) -> Result<(f64, f64), BatteryLimit> {
+        Ok((0.0, 0.0))
+    }
+}
+
+/// What a model makes of the battery (read from its toggles here and nowhere else).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) enum StorageChoice {
+    /// With its internal resistance.
+    Cells,
+    /// Lossless, same limits.
+    Lossless,
+}
+
+/// What a model makes of each electric machine.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) enum MachineChoice {
+    /// Its loss map.
+    Map,
+    /// Lossless, same limits.
+    Ideal,
+    /// Model VI: constant η_s for battery and machine together.
+    ConstantEta(f64),
+}
+
+/// The battery and machine models a model's toggles ask for.
+pub(crate) fn choices(t: &crate::Toggles) -> (StorageChoice, MachineChoice) {
+    match (t.constant_eta_s, t.battery_efficiency, t.motor_efficiency) {
+        (Some(eta), _, _) => (StorageChoice::Lossless, MachineChoice::ConstantEta(eta)),
+        (None, b, m) => (
+            if b {
+                StorageChoice::Cells
+            } else {
+                StorageChoice::Lossless
+            },
+            if m {
+                MachineChoice::Map
+            } else {
+                MachineChoice::Ideal
+            },
+        ),
     }
 }
 
@@ -140,6 +199,21 @@ pub(crate) trait Machine: Send + Sync + std::fmt::Debug {
     ) -> Result<f64, Infeasible>;
     /// Electrical power for mechanical power `mech_w` at `w`.
     fn electrical_for_mech(&self, k: usize, w: f64, mech_w: f64) -> Result<f64, Infeasible>;
+    /// Electrical power at torque `torque_nm` and speed `w` > 0, the machine prepared at
+    /// `w` in `at` where the model prepares one; the torque limits checked.
+    fn electrical_at(
+        &self,
+        k: usize,
+        at: Option<&Self::AtSpeed>,
+        w: f64,
+        torque_nm: f64,
+    ) -> Result<f64, Infeasible> {
+        let _ = at;
+        self.map()
+            .check_torque(w, torque_nm)
+            .map_err(|e| motor_err(k, e))?;
+        self.electrical_for_mech(k, w, torque_nm * w)
+    }
     /// Torque range at `w` with electrical power in `[el_min, el_max]`; `None`: nothing.
     fn torque_range_within(
         &self,
@@ -189,6 +263,41 @@ impl Machine for MapMachine<'_> {
         self.0
             .electrical_power_w(w, mech_w / w)
             .map_err(|e| motor_err(k, e))
+    }
+    fn electrical_at(
+        &self,
+        k: usize,
+        at: Option<&MotorAtSpeed>,
+        w: f64,
+        torque_nm: f64,
+    ) -> Result<f64, Infeasible> {
+        match at {
+            Some(at) => {
+                let (lo, hi) = at.torque_range_nm();
+                if torque_nm > hi + 1e-9 {
+                    return Err(motor_err(
+                        k,
+                        components::MotorLimit::TorqueAbove {
+                            torque_nm,
+                            max_nm: hi,
+                            speed_rad_s: w,
+                        },
+                    ));
+                }
+                if torque_nm < lo - 1e-9 {
+                    return Err(motor_err(
+                        k,
+                        components::MotorLimit::TorqueBelow {
+                            torque_nm,
+                            min_nm: lo,
+                            speed_rad_s: w,
+                        },
+                    ));
+                }
+                Ok(at.electrical_w(torque_nm.clamp(lo, hi)))
+            }
+            None => self.electrical_for_mech(k, w, torque_nm * w),
+        }
     }
     fn torque_range_within(
         &self,
@@ -364,22 +473,7 @@ impl<S: Storage, M: Machine> ElectricPath for Bus<S, M> {
         aux_w: f64,
         soc: f64,
     ) -> Result<Electric, Infeasible> {
-        let batt = self.storage.model();
-        let terminal_w = self
-            .storage
-            .terminal_from_internal(internal_w, soc)
-            .map_err(|limit| Infeasible::Battery { k, limit })?;
-        let tol = 1e-6;
-        if terminal_w < -batt.max_discharge_power_w - tol
-            || terminal_w > batt.max_charge_power_w + tol
-        {
-            return Err(Infeasible::BatteryPower {
-                k,
-                terminal_w,
-                max_discharge_w: batt.max_discharge_power_w,
-                max_charge_w: batt.max_charge_power_w,
-            });
-        }
+        let terminal_w = terminal(&self.storage, k, internal_w, soc)?;
         let el = -terminal_w - aux_w;
         if w <= 0.0 {
             if el < -1e-9 {
@@ -441,10 +535,10 @@ impl<S: Storage, M: Machine> ElectricPath for Bus<S, M> {
         if w <= 0.0 {
             return (0.0, 0.0);
         }
-        let batt = self.storage.model();
+        let (out_w, in_w) = self.storage.power_limits_w();
         // Electrical power the battery terminals allow the machine: terminal = −el − aux.
-        let el_max = batt.max_discharge_power_w - aux_w;
-        let el_min = -batt.max_charge_power_w - aux_w;
+        let el_max = out_w - aux_w;
+        let el_min = -in_w - aux_w;
         let Some((lo, hi)) = self.machine.torque_range_within(at, w, el_min, el_max) else {
             return (0.0, 0.0);
         };
@@ -460,11 +554,34 @@ impl<S: Storage, M: Machine> ElectricPath for Bus<S, M> {
     fn stored_from_shaft(&self, w: f64, engine_w: f64, soc: f64) -> Option<f64> {
         let el = self.machine.electrical_for_mech(0, w, -engine_w).ok()?;
         let terminal = -el;
-        if terminal <= 0.0 || terminal > self.storage.model().max_charge_power_w {
+        if terminal <= 0.0 || terminal > self.storage.power_limits_w().1 {
             return None;
         }
         self.storage.internal_from_terminal(terminal, soc).ok()
     }
+}
+
+/// The battery's terminal power for internal power `internal_w`, within its power limits.
+pub(crate) fn terminal<S: Storage>(
+    storage: &S,
+    k: usize,
+    internal_w: f64,
+    soc: f64,
+) -> Result<f64, Infeasible> {
+    let terminal_w = storage
+        .terminal_from_internal(internal_w, soc)
+        .map_err(|limit| Infeasible::Battery { k, limit })?;
+    let (out_w, in_w) = storage.power_limits_w();
+    let tol = 1e-6;
+    if terminal_w < -out_w - tol || terminal_w > in_w + tol {
+        return Err(Infeasible::BatteryPower {
+            k,
+            terminal_w,
+            max_discharge_w: out_w,
+            max_charge_w: in_w,
+        });
+    }
+    Ok(terminal_w)
 }
 
 /// A conventional car: no battery, no machine.

@@ -147,6 +147,17 @@ pub enum Infeasible {
         /// Missing power.
         short_w: f64,
     },
+    /// A power split's engine at the most its line allows here, with the battery power
+    /// given, still leaves the machines short of electrical power.
+    #[error("the engine at {engine_max_w:.0} W on its line and the battery leave the machines {short_w:.0} W short")]
+    SplitShort {
+        /// Step.
+        k: usize,
+        /// The most engine power the line allows at this step.
+        engine_max_w: f64,
+        /// Electrical power missing at that engine power.
+        short_w: f64,
+    },
 }
 
 impl Infeasible {
@@ -164,7 +175,8 @@ impl Infeasible {
             | Infeasible::NoBattery { k, .. }
             | Infeasible::ChargingDisabled { k, .. }
             | Infeasible::EngineOffNotAllowed { k }
-            | Infeasible::EngineOffShort { k, .. } => *k,
+            | Infeasible::EngineOffShort { k, .. }
+            | Infeasible::SplitShort { k, .. } => *k,
         }
     }
 
@@ -182,7 +194,8 @@ impl Infeasible {
             | Infeasible::NoBattery { .. }
             | Infeasible::ChargingDisabled { .. }
             | Infeasible::EngineOffNotAllowed { .. }
-            | Infeasible::EngineOffShort { .. } => false,
+            | Infeasible::EngineOffShort { .. }
+            | Infeasible::SplitShort { .. } => false,
         }
     }
 

@@ -38,10 +38,10 @@ pub use body::Body;
 pub use csv::{trajectory_header, trajectory_row};
 pub use error::{Infeasible, StepError};
 pub use layout::{
-    no_control, Architecture, ChargeRange, CvtOol, Layout, Parallel, Query, StepModel, StepView,
-    Steps,
+    no_control, Architecture, ChargeRange, CvtOol, Freedoms, Layout, Parallel, PowerSplit, Query,
+    StepModel, StepView, Steps,
 };
-pub use model::{GearMode, Toggles, UnloadedEngine};
+pub use model::{EngineSpeed, GearMode, Toggles, UnloadedEngine};
 pub use point::{
     ClutchState, MachinePoint, Machines, Mode, OperatingPoint, MAX_MACHINES, MODE_ZERO_W,
 };

@@ -23,6 +23,18 @@ pub enum GearMode {
     Optimal,
 }
 
+/// How a layout that decouples engine speed from road speed (a power split) picks it.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum EngineSpeed {
+    /// On Ω, a smooth monotone fit of the engine's optimal operating line (the paper's
+    /// control).
+    #[default]
+    Ool,
+    /// For each step and control, the cheapest feasible speed for the engine power it needs.
+    Optimal,
+}
+
 /// The switches of one model. Every thesis model I–XI is one value of this struct.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -51,6 +63,9 @@ pub struct Toggles {
     pub transmission_losses: bool,
     /// Clutch slip losses at launch.
     pub clutch_slip: bool,
+    /// Engine speed choice where the layout leaves it free (ignored by the others).
+    #[serde(default)]
+    pub engine_speed: EngineSpeed,
 }
 
 impl Default for Toggles {
@@ -83,6 +98,7 @@ impl Toggles {
         unloaded_engine: UnloadedEngine::IdleRate,
         transmission_losses: true,
         clutch_slip: true,
+        engine_speed: EngineSpeed::Ool,
     };
 
     /// Names accepted by [`Toggles::model`].

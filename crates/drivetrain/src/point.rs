@@ -121,6 +121,14 @@ impl MachinePoint {
         m
     }
 
+    /// The machines of a two-machine layout, in slot order.
+    pub(crate) fn pair(a: MachinePoint, b: MachinePoint) -> Machines {
+        Machines {
+            n: 2,
+            items: [a, b],
+        }
+    }
+
     /// Losses incl. electronics.
     pub fn loss_w(&self) -> f64 {
         self.electrical_w - self.mech_w

@@ -18,6 +18,8 @@ pub struct Parts {
     pub ool: Ool,
     /// The machine in the `motor` slot, if any.
     pub motor: Option<MotorMap>,
+    /// The motor's rated DC voltage, as its file gives it.
+    pub motor_voltage_v: Option<f64>,
     /// The machine in the `generator` slot, if any (a power split's EM1).
     pub generator: Option<MotorMap>,
     /// Battery, if any.
@@ -44,9 +46,27 @@ impl Parts {
                 "a generator",
             ));
         }
-        let (Some(mm), Some(b)) = (&self.motor, &self.battery) else {
-            return Ok(());
+        let (mm, b) = match (&self.motor, &self.battery) {
+            (Some(m), Some(b)) => (m, b),
+            (Some(_), None) => {
+                return Err(FieldError::new(
+                    "drivetrain.battery",
+                    "a motor needs a battery",
+                    "none",
+                ))
+            }
+            (None, _) => return Ok(()),
         };
+        if let Some(vm) = self.motor_voltage_v {
+            let vb = b.nominal_voltage_v;
+            if (vm - vb).abs() > 0.2 * vb {
+                return Err(FieldError::new(
+                    "drivetrain.motor",
+                    format!("rated {vm} V does not match the battery's nominal {vb} V (±20 %)"),
+                    vm,
+                ));
+            }
+        }
         let p_motor = mm.max_power_w;
         let v_lo = b.voc_v.eval(b.soc_min);
         let r_lo = b.r_discharge_ohm.eval(b.soc_min);
@@ -96,39 +116,21 @@ impl Powertrain {
             .as_ref()
             .map(|b| b.model().map_err(|e| e.within("battery")))
             .transpose()?;
-        match (&v.motor, &battery) {
-            (Some(_), None) => {
-                return Err(FieldError::new(
-                    "drivetrain.battery",
-                    "a motor needs a battery",
-                    "none",
-                ))
-            }
-            (None, Some(_)) => {
-                return Err(FieldError::new(
-                    "drivetrain.motor",
-                    "a battery needs a motor to reach the shaft",
-                    "none",
-                ))
-            }
-            _ => {}
+        if v.motor.is_none() && battery.is_some() {
+            return Err(FieldError::new(
+                "drivetrain.motor",
+                "a battery needs a motor to reach the shaft",
+                "none",
+            ));
         }
-        if let (Some(m), Some(b)) = (&v.motor, &battery) {
-            let (vm, vb) = (m.rated_voltage_v(), b.nominal_voltage_v);
-            if (vm - vb).abs() > 0.2 * vb {
-                return Err(FieldError::new(
-                    "drivetrain.motor",
-                    format!("rated {vm} V does not match the battery's nominal {vb} V (±20 %)"),
-                    vm,
-                ));
-            }
-        }
+        let motor_voltage_v = v.motor.as_ref().map(|m| m.rated_voltage_v());
         let ool = engine.ool(400, 300);
         let parts = Parts {
             body: v.body,
             engine,
             ool,
             motor,
+            motor_voltage_v,
             generator,
             battery,
             transmission: v.transmission,

@@ -77,7 +77,7 @@ pub enum LoadError {
 }
 
 /// The built-in vehicles, by name, as the JSON shipped in `vehicles/`.
-pub const PRESETS: [(&str, &str); 8] = [
+pub const PRESETS: [(&str, &str); 9] = [
     (
         "civic_ima_mt",
         include_str!("../../../vehicles/civic_ima_mt.json"),
@@ -109,6 +109,10 @@ pub const PRESETS: [(&str, &str); 8] = [
     (
         "civic_ima_insight_maps",
         include_str!("../../../vehicles/civic_ima_insight_maps.json"),
+    ),
+    (
+        "prius_ths",
+        include_str!("../../../vehicles/prius_ths.json"),
     ),
 ];
 

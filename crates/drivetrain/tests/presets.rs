@@ -46,7 +46,9 @@ fn every_preset_loads_validates_and_assembles() {
         let label = validate_json(name, text).unwrap();
         assert_eq!(label, format!("vehicle {}", v.name));
         let car = Powertrain::assemble(v).unwrap_or_else(|e| panic!("{name}: {e}"));
-        let hybrid = common::HYBRID.contains(&name) || common::HYBRID_MEASURED_MAPS.contains(&name);
+        let hybrid = common::HYBRID.contains(&name)
+            || common::HYBRID_MEASURED_MAPS.contains(&name)
+            || common::POWER_SPLIT.contains(&name);
         assert_eq!(car.is_hybrid(), hybrid, "{name}");
         assert!(
             hybrid || common::CONVENTIONAL.contains(&name),

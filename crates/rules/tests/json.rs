@@ -69,8 +69,11 @@ fn charge_sustaining_wraps_any_controller() {
 fn kinds_are_registered_as_controllers() {
     let kinds = components::kinds();
     for tag in ["power_split", "torque_split", "charge_sustaining"] {
-        let k = kinds.iter().find(|k| k.tag == tag).expect(tag);
-        assert_eq!(k.role, "controller");
+        // Tags are unique per role: `power_split` is also a layout.
+        assert!(
+            kinds.iter().any(|k| k.tag == tag && k.role == "controller"),
+            "{tag}"
+        );
     }
 }
 

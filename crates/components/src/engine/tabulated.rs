@@ -42,6 +42,58 @@ pub struct TabulatedEngine {
     /// Fuel flow when idling; default: the map at zero torque and idle speed.
     #[serde(default)]
     pub idle_fuel_g_s: Option<f64>,
+    /// What the map's cells above the full-load curve mean: measured values, or
+    /// placeholders (some ADVISOR maps repeat the full-load fuel rate there, so
+    /// interpolating towards them understates the fuel near full load).
+    #[serde(default, skip_serializing_if = "AboveWot::is_as_given")]
+    pub fuel_above_wot: AboveWot,
+}
+
+/// How a fuel map's cells above the full-load torque are read.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum AboveWot {
+    /// As the map gives them.
+    #[default]
+    AsGiven,
+    /// Placeholders: replaced by the linear continuation, along torque, of the two
+    /// highest cells of the row at or below full load.
+    Extrapolated,
+}
+
+impl AboveWot {
+    fn is_as_given(&self) -> bool {
+        *self == AboveWot::AsGiven
+    }
+}
+
+impl TabulatedEngine {
+    /// The fuel map as the power flow reads it (see [`AboveWot`]); the file's own values
+    /// where the shapes do not fit (the checks name those).
+    fn fuel_rows(&self) -> std::borrow::Cow<'_, [Vec<f64>]> {
+        let (ts, wot) = (&self.torque_breakpoints_nm, &self.wot_torque_nm);
+        let fits = wot.len() == self.fuel_map_g_s.len()
+            && self.fuel_map_g_s.iter().all(|r| r.len() == ts.len());
+        match self.fuel_above_wot {
+            AboveWot::Extrapolated if fits => {}
+            AboveWot::Extrapolated | AboveWot::AsGiven => {
+                return std::borrow::Cow::Borrowed(&self.fuel_map_g_s[..])
+            }
+        }
+        let mut rows = self.fuel_map_g_s.clone();
+        for (row, w) in rows.iter_mut().zip(wot) {
+            let a = ts.partition_point(|t| t <= w);
+            if a < 2 {
+                continue;
+            }
+            let (t1, t0) = (ts[a - 1], ts[a - 2]);
+            let slope = (row[a - 1] - row[a - 2]) / (t1 - t0);
+            for j in a..ts.len() {
+                row[j] = (row[a - 1] + slope * (ts[j] - t1)).max(0.0);
+            }
+        }
+        std::borrow::Cow::Owned(rows)
+    }
 }
 
 /// Plausible limits shared by the engine kinds: beyond them a value is a typo or a unit
@@ -82,7 +134,7 @@ impl Engine for TabulatedEngine {
             self.speed_breakpoints_rad_s.clone(),
             "torque_breakpoints_nm",
             self.torque_breakpoints_nm.clone(),
-            &self.fuel_map_g_s,
+            &self.fuel_rows(),
             |p, v| {
                 if !(v.is_finite() && v >= 0.0) {
                     Err(FieldError::new(p, "fuel rate must be finite and >= 0", v))

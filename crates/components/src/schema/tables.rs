@@ -42,6 +42,8 @@ inventory::submit! { Schema { role: "engine", tag: "tabulated_engine", notes: &[
     F::new("idle_fuel_g_s", S::Number, "g/s", B::NonNegative,
         P::Computed("the map at zero torque and idle speed; required if the map has no zero-torque point there"),
         "Fuel flow while idling (clutch open, no load)."),
+    F::new("fuel_above_wot", S::Text, "-", B::None, P::Value("\"as_given\""),
+        "\"as_given\" or \"extrapolated\": cells above the full-load torque are placeholders (some ADVISOR maps repeat the full-load fuel rate there), replaced by the row's linear trend from its two highest cells at or below full load."),
 ]}}
 
 inventory::submit! { Schema { role: "engine", tag: "willans_engine", notes: &[
@@ -149,4 +151,16 @@ inventory::submit! { Schema { role: "transmission", tag: "cvt", notes: &[
 
 inventory::submit! { Schema { role: "clutch", tag: "friction_clutch", notes: &[], fields: &[
     F::new("engage_wheel_speed_rad_s", S::Number, "rad/s", B::NonNegative, P::Required, "Wheel speed at which the clutch closes (thesis: 6.02 rad/s)."),
+]}}
+
+inventory::submit! { Schema { role: "transmission", tag: "planetary_gear", notes: &[
+    "z = ring_teeth / sun_teeth; the power_split layout puts the engine on the carrier, the generator on the sun and the motor and final drive on the ring: ω_carrier·(1+z) = ω_sun + z·ω_ring.",
+    "The engine's torque splits T_sun = T_e/(1+z), T_ring = T_e·z/(1+z); planetary_efficiency applies to the ring share in the direction of the power flow.",
+], fields: &[
+    F::new("ring_teeth", S::Integer, "teeth", B::Closed(8.0, 400.0), P::Required, "Teeth of the ring gear.").rule("> sun_teeth"),
+    F::new("sun_teeth", S::Integer, "teeth", B::Closed(8.0, 400.0), P::Required, "Teeth of the sun gear."),
+    F::new("planetary_efficiency", S::Number, "-", B::Closed(0.5, 1.0), P::Required, "Carrier-to-ring efficiency in the direction of the power flow (the paper: 0.95)."),
+    F::new("final_drive_ratio", S::Number, "-", B::Closed(0.1, 50.0), P::Required, "Ring-gear to wheel speed ratio."),
+    F::new("final_drive_efficiency", S::Number, "-", B::Closed(0.5, 1.0), P::Required, "Final drive and differential efficiency."),
+    F::new("ring_inertia_kg_m2", S::Number, "kg·m²", B::Closed(0.0, 10.0), P::Required, "Inertia of the ring gear (the motor's own is the motor's)."),
 ]}}

@@ -5,9 +5,11 @@
 
 mod cvt;
 mod manual;
+mod planetary;
 
 pub use cvt::Cvt;
 pub use manual::ManualTransmission;
+pub use planetary::PlanetaryGear;
 
 use crate::error::FieldError;
 
@@ -22,6 +24,15 @@ pub enum Ratios {
         min: f64,
         /// Underdrive end.
         max: f64,
+    },
+    /// A planetary set whose ratio the machines set (an E-CVT): z = ring / sun teeth.
+    Planetary {
+        /// Ring-gear teeth.
+        ring_teeth: u32,
+        /// Sun-gear teeth.
+        sun_teeth: u32,
+        /// Carrier-to-ring efficiency in the direction of the power flow.
+        efficiency: f64,
     },
 }
 

@@ -64,7 +64,7 @@ impl<'a> LayoutFactory<'a> for Factory<'a> {
     fn make<E: ElectricPath + 'a>(self, bus: E) -> Box<dyn Layout + 'a> {
         let (min, max) = match self.parts.transmission.ratios() {
             Ratios::Continuous { min, max } => (min, max),
-            Ratios::Discrete(_) => (1.0, 1.0),
+            Ratios::Discrete(_) | Ratios::Planetary { .. } => (1.0, 1.0),
         };
         Box::new(CvtLayout {
             shaft: Shaft::new(self.parts, bus, &self.t),

@@ -9,12 +9,14 @@
 
 mod cvt;
 mod parallel;
+pub mod power_split;
 
 pub use cvt::CvtOol;
 pub use parallel::Parallel;
+pub use power_split::PowerSplit;
 
+use crate::electric::{choices, MachineChoice, MapMachine, NoBus, StorageChoice};
 use crate::electric::{Bus, Cells, ConstantEta, ElectricPath, IdealMachine, LosslessCells};
-use crate::electric::{MapMachine, NoBus};
 use crate::model::{GearMode, Toggles};
 use crate::point::{ClutchState, OperatingPoint};
 use crate::powertrain::Parts;
@@ -135,6 +137,20 @@ pub trait Layout: Send + Sync + std::fmt::Debug {
     /// The speed range a standstill charging point may use, and the most engine power it
     /// can put into the battery.
     fn charge_range(&self) -> ChargeRange;
+    /// What this layout leaves the optimiser to choose beyond the battery power.
+    fn freedoms(&self) -> Freedoms {
+        Freedoms::default()
+    }
+}
+
+/// The choices a layout offers beyond the battery power, so a command can refuse an option
+/// that means nothing for it (`--gear optimal` on a gearless layout).
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct Freedoms {
+    /// A stepped gearbox whose gear may be chosen.
+    pub gears: bool,
+    /// An engine speed decoupled from the road speed.
+    pub engine_speed: bool,
 }
 
 /// Where a standstill charging point can be: engine speeds and the power limit.
@@ -247,24 +263,24 @@ pub(crate) fn with_electric<'a, F: LayoutFactory<'a>>(
     let (Some(motor), Some(batt)) = (&parts.motor, &parts.battery) else {
         return f.make(NoBus);
     };
-    match (t.constant_eta_s, t.battery_efficiency, t.motor_efficiency) {
-        (Some(eta), _, _) => f.make(Bus {
+    match choices(t) {
+        (_, MachineChoice::ConstantEta(eta)) => f.make(Bus {
             storage: LosslessCells(batt),
             machine: ConstantEta { map: motor, eta },
         }),
-        (None, true, true) => f.make(Bus {
+        (StorageChoice::Cells, MachineChoice::Map) => f.make(Bus {
             storage: Cells(batt),
             machine: MapMachine(motor),
         }),
-        (None, true, false) => f.make(Bus {
+        (StorageChoice::Cells, MachineChoice::Ideal) => f.make(Bus {
             storage: Cells(batt),
             machine: IdealMachine(motor),
         }),
-        (None, false, true) => f.make(Bus {
+        (StorageChoice::Lossless, MachineChoice::Map) => f.make(Bus {
             storage: LosslessCells(batt),
             machine: MapMachine(motor),
         }),
-        (None, false, false) => f.make(Bus {
+        (StorageChoice::Lossless, MachineChoice::Ideal) => f.make(Bus {
             storage: LosslessCells(batt),
             machine: IdealMachine(motor),
         }),

@@ -77,7 +77,7 @@ impl<'a> LayoutFactory<'a> for Factory<'a> {
     fn make<E: ElectricPath + 'a>(self, bus: E) -> Box<dyn Layout + 'a> {
         let ratios = match self.parts.transmission.ratios() {
             Ratios::Discrete(g) => g,
-            Ratios::Continuous { .. } => Vec::new(),
+            Ratios::Continuous { .. } | Ratios::Planetary { .. } => Vec::new(),
         };
         Box::new(ParallelLayout {
             shaft: Shaft::new(self.parts, bus, &self.t),
@@ -178,6 +178,13 @@ impl<E: ElectricPath> Layout for ParallelLayout<'_, E> {
 
     fn standstill_charge(&self, engine_w: f64, speed_rad_s: f64, soc: f64) -> Option<(f64, f64)> {
         self.shaft.standstill_charge(engine_w, speed_rad_s, soc)
+    }
+
+    fn freedoms(&self) -> super::Freedoms {
+        super::Freedoms {
+            gears: true,
+            engine_speed: false,
+        }
     }
 
     fn charge_range(&self) -> ChargeRange {

@@ -17,7 +17,9 @@ pub fn car(name: &str) -> Powertrain {
 pub fn gear_ratio(car: &Powertrain, g: u8) -> f64 {
     match car.transmission().ratios() {
         components::Ratios::Discrete(r) => r[usize::from(g) - 1],
-        components::Ratios::Continuous { .. } => panic!("not a stepped gearbox"),
+        components::Ratios::Continuous { .. } | components::Ratios::Planetary { .. } => {
+            panic!("not a stepped gearbox")
+        }
     }
 }
 
@@ -54,6 +56,8 @@ pub const HYBRID: [&str; 2] = ["civic_ima_mt", "civic_ima_cvt"];
 /// The hybrid with ADVISOR's measured Insight maps: its fuel map starts at 7.6 N·m, so low
 /// engine torques are outside it and fewer steps are feasible at a given battery power.
 pub const HYBRID_MEASURED_MAPS: [&str; 1] = ["civic_ima_insight_maps"];
+/// The power-split hybrids (engine, generator and motor on a planetary set).
+pub const POWER_SPLIT: [&str; 1] = ["prius_ths"];
 
 /// Demand runs under toggles.
 pub mod toggled;

@@ -1,0 +1,541 @@
+//! The power split's power flow at one step: the ring's demand, the planetary set's
+//! kinematics and torques, both machines and the electrical balance, and the engine power
+//! that closes that balance for a given battery power (paper §2.1, eq. 2.6).
+//!
+//! Engine on the carrier, generator (EM1) on the sun, motor (EM2) and final drive on the
+//! ring: ω_c·(1+z) = ω_s + z·ω_r; the engine's torque T_e splits into T_s = T_e/(1+z) on the
+//! sun, which EM1 holds, and η·T_e·z/(1+z) on the ring (η in the direction of the flow);
+//! EM2 adds what the ring still needs. The machines' electrical powers and the auxiliaries
+//! balance the battery's terminal power: P_batt + P_EM1,el + P_EM2,el + P_aux = 0 (powers
+//! drawn positive, the battery's charging positive).
+
+use super::omega::Omega;
+use crate::body::Body;
+use crate::electric::{terminal, Machine, Storage};
+use crate::model::EngineSpeed;
+use crate::point::{classify, ClutchState, MachinePoint, OperatingPoint};
+use crate::shaft::Gearing;
+use crate::Infeasible;
+use components::EngineMap;
+use cycles::Step;
+
+/// Nodes of the per-step table along the engine's line (Ω).
+const LINE_NODES: usize = 32;
+/// Engine speeds tried per step under [`EngineSpeed::Optimal`].
+const OPTIMAL_SPEEDS: usize = 12;
+/// Torque nodes per speed under [`EngineSpeed::Optimal`].
+const TORQUE_NODES: usize = 20;
+/// Electrical balance the engine-power search closes to (W).
+const BALANCE_TOL_W: f64 = 1e-7;
+
+/// The parts of a power split under one model, toggles applied.
+#[derive(Debug)]
+pub(super) struct Split<'a, S, M> {
+    pub body: &'a Body,
+    pub engine: &'a EngineMap,
+    pub omega: Omega,
+    pub gearing: Box<dyn Gearing + 'a>,
+    pub fd: f64,
+    /// Ring over sun teeth.
+    pub z: f64,
+    /// Carrier-to-ring efficiency (1 without transmission losses).
+    pub eta_pg: f64,
+    /// Ring gear and motor rotor, turning with the wheels.
+    pub ring_inertia_kg_m2: f64,
+    pub motor: M,
+    pub generator: M,
+    pub storage: S,
+    pub aux_w: f64,
+    pub ber_fraction: f64,
+    pub idle_stop: bool,
+    pub charging: bool,
+    pub engine_speed: EngineSpeed,
+}
+
+/// What one step asks of the ring gear; independent of the control.
+#[derive(Debug, Clone)]
+pub(super) struct Ring<A> {
+    pub k: usize,
+    pub speed_m_s: f64,
+    pub standstill: bool,
+    pub braking: bool,
+    pub w_ring: f64,
+    /// Power at the wheels incl. the inertia of wheels, ring and motor.
+    pub wheel_w: f64,
+    /// Power the ring must receive (< 0: braking power it passes back).
+    pub ring_w: f64,
+    pub t_ring: f64,
+    pub wheel_brake_w: f64,
+    pub fd_loss_w: f64,
+    pub motor_at: Option<A>,
+}
+
+/// Everything about the machines for one engine point.
+#[derive(Debug, Clone, Copy)]
+pub(super) struct Flow {
+    pub w_e: f64,
+    pub t_e: f64,
+    pub w_g: f64,
+    pub t_g: f64,
+    pub e_g: f64,
+    pub t_m: f64,
+    pub e_m: f64,
+    pub pg_loss_w: f64,
+    /// Torque the ring gets beyond its demand, braked (engine off or idling only).
+    pub surplus_w: f64,
+}
+
+/// A line the engine may run on at one step: Ω (parameter: power) or one speed
+/// (parameter: torque), tabulated as the machines' total electrical draw.
+#[derive(Debug, Clone)]
+pub(super) struct Line {
+    speed: Option<f64>,
+    s: Vec<f64>,
+    /// Electrical draw of both machines at each node; NaN where a limit is broken.
+    h: Vec<f64>,
+    /// Why the top node fails, if it does.
+    top_err: Option<Infeasible>,
+}
+
+/// A solved engine-on point: its flow, fuel and the electrical power left unused.
+#[derive(Debug, Clone, Copy)]
+pub(super) struct Solved {
+    pub flow: Flow,
+    pub fuel_g_s: f64,
+    pub unused_w: f64,
+}
+
+fn as_generator(e: Infeasible) -> Infeasible {
+    match e {
+        Infeasible::Motor { k, limit, .. } => Infeasible::Motor {
+            k,
+            slot: "generator",
+            limit,
+        },
+        other => other,
+    }
+}
+
+impl<S: Storage, M: Machine> Split<'_, S, M> {
+    /// The ring's demand at `step`.
+    pub fn ring(&self, step: &Step) -> Ring<M::AtSpeed> {
+        let b = self.body;
+        let r = b.wheel_radius_m;
+        let v = step.speed_m_s;
+        let w_ring = v / r * self.fd;
+        let standstill = step.is_standstill();
+        let m_rot = (b.wheel_inertia_kg_m2 + self.ring_inertia_kg_m2 * self.fd * self.fd) / (r * r);
+        let wheel_w = if standstill {
+            0.0
+        } else {
+            ((b.mass_kg + m_rot) * step.accel_m_s2 + b.road_load_n(v, step.grade)) * v
+        };
+        let braking = wheel_w < 0.0;
+        // Braking, only `ber_fraction` may go back through the drivetrain (axle stability).
+        let through = if braking {
+            self.ber_fraction * wheel_w
+        } else {
+            wheel_w
+        };
+        let ring_w = self.gearing.input_power_w(through, w_ring, 1.0);
+        Ring {
+            k: step.k,
+            speed_m_s: v,
+            standstill,
+            braking,
+            w_ring,
+            wheel_w,
+            ring_w,
+            t_ring: if w_ring > 0.0 { ring_w / w_ring } else { 0.0 },
+            wheel_brake_w: through - wheel_w,
+            fd_loss_w: ring_w - through,
+            motor_at: if w_ring > 0.0 {
+                self.motor.at_speed(w_ring)
+            } else {
+                None
+            },
+        }
+    }
+
+    /// Sun (EM1) speed for engine speed `w_e`.
+    pub fn sun_speed(&self, w_e: f64, w_ring: f64) -> f64 {
+        (1.0 + self.z) * w_e - self.z * w_ring
+    }
+
+    /// EM1's electrical draw at signed speed `w` and torque `t` (a machine map covers
+    /// ω ≥ 0; at ω < 0 it is the map at |ω| with the torque reversed, same power).
+    pub fn generator_el(&self, k: usize, w: f64, t: f64) -> Result<f64, Infeasible> {
+        let r = if w > 0.0 {
+            self.generator.electrical_at(k, None, w, t)
+        } else if w < 0.0 {
+            self.generator.electrical_at(k, None, -w, -t)
+        } else {
+            self.generator
+                .map()
+                .check_torque(0.0, t)
+                .map(|_| 0.0)
+                .map_err(|limit| Infeasible::Motor {
+                    k,
+                    slot: "motor",
+                    limit,
+                })
+        };
+        r.map_err(as_generator)
+    }
+
+    /// EM2's electrical draw at torque `t` on the ring.
+    fn motor_el(&self, d: &Ring<M::AtSpeed>, t: f64) -> Result<f64, Infeasible> {
+        if d.w_ring > 0.0 {
+            return self
+                .motor
+                .electrical_at(d.k, d.motor_at.as_ref(), d.w_ring, t);
+        }
+        self.motor
+            .map()
+            .check_torque(0.0, t)
+            .map(|_| 0.0)
+            .map_err(|limit| Infeasible::Motor {
+                k: d.k,
+                slot: "motor",
+                limit,
+            })
+    }
+
+    /// The engine at (`w_e`, `t_e`) delivering: EM1 holds the sun, EM2 tops up the ring.
+    pub fn flow(&self, d: &Ring<M::AtSpeed>, w_e: f64, t_e: f64) -> Result<Flow, Infeasible> {
+        let z = self.z;
+        let w_g = self.sun_speed(w_e, d.w_ring);
+        let t_g = -t_e / (1.0 + z);
+        let e_g = self.generator_el(d.k, w_g, t_g)?;
+        let share = z / (1.0 + z) * t_e;
+        let t_m = d.t_ring - self.eta_pg * share;
+        let e_m = self.motor_el(d, t_m)?;
+        Ok(Flow {
+            w_e,
+            t_e,
+            w_g,
+            t_g,
+            e_g,
+            t_m,
+            e_m,
+            pg_loss_w: (1.0 - self.eta_pg) * share * d.w_ring,
+            surplus_w: 0.0,
+        })
+    }
+
+    /// The engine delivering nothing at `w_e` (0: stopped, or idling): EM1 turns freely,
+    /// EM2 converts the electrical power `el_w` the bus gives it; the ring gets at least its
+    /// demand, a surplus is braked.
+    pub fn electric(&self, d: &Ring<M::AtSpeed>, w_e: f64, el_w: f64) -> Result<Flow, Infeasible> {
+        let k = d.k;
+        let w_g = self.sun_speed(w_e, d.w_ring);
+        let e_g = self.generator_el(k, w_g, 0.0)?;
+        let e_m = el_w - e_g;
+        let t_m = if d.w_ring > 0.0 {
+            self.motor
+                .torque_for_electrical(k, d.motor_at.as_ref(), d.w_ring, e_m)?
+        } else {
+            if e_m < -1e-9 {
+                return Err(Infeasible::MotorStopped {
+                    k,
+                    electrical_w: e_m,
+                });
+            }
+            0.0
+        };
+        let surplus_w = (t_m - d.t_ring) * d.w_ring;
+        if surplus_w < -1e-6 {
+            return Err(Infeasible::EngineOffShort {
+                k,
+                short_w: -surplus_w,
+            });
+        }
+        Ok(Flow {
+            w_e,
+            t_e: 0.0,
+            w_g,
+            t_g: 0.0,
+            e_g,
+            t_m,
+            e_m: if d.w_ring > 0.0 { e_m } else { 0.0 },
+            pg_loss_w: 0.0,
+            surplus_w: surplus_w.max(0.0),
+        })
+    }
+
+    /// The engine speeds EM1's speed limit allows at this ring speed, within the engine's.
+    fn speed_window(&self, w_ring: f64) -> (f64, f64) {
+        let g_max = self.generator.map().max_speed_rad_s();
+        let z = self.z;
+        let lo = ((z * w_ring - g_max) / (1.0 + z)).max(self.engine.min_speed_rad_s());
+        let hi = ((z * w_ring + g_max) / (1.0 + z)).min(self.engine.max_speed_rad_s());
+        (lo, hi)
+    }
+
+    /// The engine's lines at this step, tabulated.
+    pub fn lines(&self, d: &Ring<M::AtSpeed>) -> Vec<Line> {
+        let (w_lo, w_hi) = self.speed_window(d.w_ring);
+        match self.engine_speed {
+            EngineSpeed::Ool => self
+                .omega
+                .powers_within(w_lo, w_hi)
+                .map(|(a, b)| self.table(d, None, a, b, LINE_NODES))
+                .into_iter()
+                .collect(),
+            EngineSpeed::Optimal => {
+                if w_lo > w_hi {
+                    return Vec::new();
+                }
+                let t_lo = self.engine.fuel_g_s.ys()[0].max(0.0);
+                (0..OPTIMAL_SPEEDS)
+                    .filter_map(|i| {
+                        let w = w_lo + (w_hi - w_lo) * i as f64 / (OPTIMAL_SPEEDS - 1) as f64;
+                        let t_hi = self.engine.max_torque_nm(w).ok()?;
+                        (t_hi > t_lo).then(|| self.table(d, Some(w), t_lo, t_hi, TORQUE_NODES))
+                    })
+                    .collect()
+            }
+        }
+    }
+
+    fn table(&self, d: &Ring<M::AtSpeed>, speed: Option<f64>, a: f64, b: f64, n: usize) -> Line {
+        let s: Vec<f64> = (0..n)
+            .map(|i| a + (b - a) * i as f64 / (n - 1) as f64)
+            .collect();
+        let mut line = Line {
+            speed,
+            s,
+            h: Vec::with_capacity(n),
+            top_err: None,
+        };
+        for i in 0..n {
+            match self.on_line(d, &line, line.s[i]) {
+                Ok((f, _)) => line.h.push(f.e_g + f.e_m),
+                Err(e) => {
+                    line.h.push(f64::NAN);
+                    if i == n - 1 {
+                        line.top_err = Some(e);
+                    }
+                }
+            }
+        }
+        line
+    }
+
+    /// The engine point at parameter `s` of a line, its flow and fuel.
+    fn on_line(
+        &self,
+        d: &Ring<M::AtSpeed>,
+        line: &Line,
+        s: f64,
+    ) -> Result<(Flow, f64), Infeasible> {
+        let (w, t) = match line.speed {
+            None => {
+                let w = self.omega.speed_rad_s(s);
+                (w, s / w)
+            }
+            Some(w) => (w, s),
+        };
+        let fuel = self
+            .engine
+            .fuel_rate_g_s(w, t)
+            .map_err(|limit| Infeasible::Engine { k: d.k, limit })?;
+        Ok((self.flow(d, w, t)?, fuel))
+    }
+
+    /// The cheapest point on `line` whose machines draw at most `target_w`: the lowest
+    /// engine power (fuel rises along a line) where the draw falls to the target, the
+    /// balance closed by a bracketed search between two table nodes.
+    pub fn solve(
+        &self,
+        d: &Ring<M::AtSpeed>,
+        line: &Line,
+        target_w: f64,
+    ) -> Result<Solved, Infeasible> {
+        let Some(j) = (0..line.s.len()).find(|&j| line.h[j] <= target_w) else {
+            return Err(self.short(d, line, target_w));
+        };
+        let eval = |s: f64| {
+            self.on_line(d, line, s)
+                .map(|(f, fuel)| (f, fuel, f.e_g + f.e_m - target_w))
+        };
+        let done = |(f, fuel, g): (Flow, f64, f64)| Solved {
+            flow: f,
+            fuel_g_s: fuel,
+            unused_w: -g,
+        };
+        let hi = eval(line.s[j])?;
+        if j == 0 {
+            return Ok(done(hi));
+        }
+        let mut a = line.s[j - 1];
+        if line.h[j - 1].is_nan() {
+            // The lower node breaks a limit: find where the line becomes feasible first.
+            let mut b = line.s[j];
+            for _ in 0..40 {
+                let m = 0.5 * (a + b);
+                if eval(m).is_ok() {
+                    b = m;
+                } else {
+                    a = m;
+                }
+            }
+            let first = eval(b)?;
+            if first.2 <= 0.0 {
+                return Ok(done(first));
+            }
+            a = b;
+        }
+        Ok(done(self.illinois(&eval, a, line.s[j], hi)))
+    }
+
+    /// Regula falsi (Illinois) on g = draw − target between `a` (g > 0) and `b` (g ≤ 0),
+    /// returning a point with g in (−tol, 0]: the machines never draw more than the bus has.
+    fn illinois(
+        &self,
+        eval: &dyn Fn(f64) -> Result<(Flow, f64, f64), Infeasible>,
+        mut a: f64,
+        mut b: f64,
+        mut hi: (Flow, f64, f64),
+    ) -> (Flow, f64, f64) {
+        let Ok((_, _, mut ga)) = eval(a) else {
+            return hi;
+        };
+        let mut gb = hi.2;
+        let mut side = 0i8;
+        for _ in 0..60 {
+            if gb > -BALANCE_TOL_W || (b - a).abs() <= 1e-12 * b.abs().max(1.0) {
+                break;
+            }
+            let x = if ga - gb > 0.0 {
+                b - gb * (b - a) / (gb - ga)
+            } else {
+                0.5 * (a + b)
+            };
+            let x = if x > a.min(b) && x < a.max(b) {
+                x
+            } else {
+                0.5 * (a + b)
+            };
+            match eval(x) {
+                Ok(p) if p.2 <= 0.0 => {
+                    b = x;
+                    gb = p.2;
+                    hi = p;
+                    if side == -1 {
+                        ga *= 0.5;
+                    }
+                    side = -1;
+                }
+                Ok(p) => {
+                    a = x;
+                    ga = p.2;
+                    if side == 1 {
+                        gb *= 0.5;
+                    }
+                    side = 1;
+                }
+                Err(_) => a = x,
+            }
+        }
+        hi
+    }
+
+    /// Why no point of a line meets the target.
+    fn short(&self, d: &Ring<M::AtSpeed>, line: &Line, target_w: f64) -> Infeasible {
+        if let Some(e) = line.top_err {
+            return e;
+        }
+        let n = line.s.len();
+        let top = line.s[n - 1];
+        Infeasible::SplitShort {
+            k: d.k,
+            engine_max_w: line.speed.map_or(top, |w| w * top),
+            short_w: line.h[n - 1] - target_w,
+        }
+    }
+
+    /// The electrical power the battery gives the machines for internal power `internal_w`.
+    pub fn bus_target(
+        &self,
+        k: usize,
+        internal_w: f64,
+        soc: f64,
+    ) -> Result<(f64, f64), Infeasible> {
+        let terminal_w = terminal(&self.storage, k, internal_w, soc)?;
+        Ok((terminal_w, -terminal_w - self.aux_w))
+    }
+
+    /// The operating point of a flow.
+    #[allow(clippy::too_many_arguments)]
+    pub fn point(
+        &self,
+        d: &Ring<M::AtSpeed>,
+        f: &Flow,
+        engine_on: bool,
+        fuel_g_s: f64,
+        internal_w: f64,
+        terminal_w: f64,
+        unused_w: f64,
+    ) -> OperatingPoint {
+        let machine = |slot, w: f64, t: f64, el: f64| {
+            let mech = w * t;
+            MachinePoint {
+                slot,
+                speed_rad_s: w,
+                torque_nm: t,
+                mech_w: mech,
+                electrical_w: el,
+                efficiency: if mech > 0.0 && el > 0.0 {
+                    mech / el
+                } else if mech < 0.0 && el < 0.0 {
+                    el / mech
+                } else {
+                    1.0
+                },
+            }
+        };
+        let mut p = OperatingPoint {
+            k: d.k,
+            mode: crate::Mode::E,
+            gear: 0,
+            ratio: if d.w_ring > 0.0 && engine_on {
+                f.w_e / d.w_ring
+            } else {
+                0.0
+            },
+            clutch: if d.standstill {
+                ClutchState::Open
+            } else {
+                ClutchState::Closed
+            },
+            engine_on,
+            engine_speed_rad_s: if engine_on { f.w_e } else { 0.0 },
+            engine_torque_nm: f.t_e,
+            engine_w: f.t_e * f.w_e,
+            fuel_g_s,
+            machines: MachinePoint::pair(
+                machine("motor", d.w_ring, f.t_m, f.e_m),
+                machine("generator", f.w_g, f.t_g, f.e_g),
+            ),
+            battery_terminal_w: terminal_w,
+            battery_internal_w: internal_w,
+            aux_w: self.aux_w,
+            wheel_w: d.wheel_w,
+            shaft_demand_w: d.ring_w,
+            friction_brake_w: d.wheel_brake_w + f.surplus_w,
+            transmission_loss_w: d.fd_loss_w + f.pg_loss_w,
+            clutch_loss_w: 0.0,
+            drag_w: 0.0,
+            unused_electrical_w: unused_w,
+        };
+        p.mode = classify(&p, d.standstill, d.braking);
+        p
+    }
+
+    /// The most engine power the line allows at this step.
+    pub fn line_top_w(&self, d: &Ring<M::AtSpeed>) -> f64 {
+        let (w_lo, w_hi) = self.speed_window(d.w_ring);
+        self.omega.powers_within(w_lo, w_hi).map_or(0.0, |(_, b)| b)
+    }
+}

@@ -4,4 +4,5 @@ mod best_effort;
 mod dp_problem;
 mod gearboxes;
 mod kinds;
+mod power_split;
 mod trends;

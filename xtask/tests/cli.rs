@@ -22,18 +22,27 @@ fn tmp(name: &str) -> std::path::PathBuf {
 
 #[test]
 fn optimize_json_has_the_documented_fields_and_the_cost_matrix_reproduces_it() {
-    let cost = tmp("cost.json");
-    let traj = tmp("traj.csv");
+    json_and_cost_matrix("civic_ima_mt", "1000");
+}
+
+#[test]
+fn the_power_split_optimum_is_reproduced_by_its_cost_matrix() {
+    json_and_cost_matrix("prius_ths", "100");
+}
+
+fn json_and_cost_matrix(vehicle: &str, grid_j: &str) {
+    let cost = tmp(&format!("cost-{vehicle}.json"));
+    let traj = tmp(&format!("traj-{vehicle}.csv"));
     let (ok, out, err) = xtask(&[
         "optimize",
         "--vehicle",
-        "civic_ima_mt",
+        vehicle,
         "--cycle",
         "nedc",
         "--model",
         "V",
         "--grid-j",
-        "1000",
+        grid_j,
         "--json",
         "--export-cost-matrix",
         cost.to_str().unwrap(),

@@ -237,6 +237,18 @@ impl<S: Storage, M: Machine> SplitStep<'_, '_, S, M> {
     ) -> Result<OperatingPoint, Infeasible> {
         let s = self.split;
         let d = &self.ring;
+        let motor_max = s.motor.map().max_speed_rad_s();
+        if d.w_ring > motor_max {
+            // EM2 turns with the wheels: no control helps.
+            return Err(Infeasible::Motor {
+                k: d.k,
+                slot: "motor",
+                limit: components::MotorLimit::SpeedAbove {
+                    speed_rad_s: d.w_ring,
+                    max_rad_s: motor_max,
+                },
+            });
+        }
         let (terminal_w, target_w) = s.bus_target(d.k, internal_w, soc)?;
         let electric = |w_e: f64, fuel: f64| {
             s.electric(d, w_e, target_w).map(|f| {
@@ -249,7 +261,8 @@ impl<S: Storage, M: Machine> SplitStep<'_, '_, S, M> {
             })
         };
         if !on {
-            if !self.engine_off_allowed() {
+            // Moving, EM1's speed limit is what forbids a stopped engine: its error says so.
+            if d.standstill && !s.idle_stop {
                 return Err(Infeasible::EngineOffNotAllowed { k: d.k });
             }
             return electric(0.0, 0.0);
@@ -257,11 +270,9 @@ impl<S: Storage, M: Machine> SplitStep<'_, '_, S, M> {
         if !s.charging && terminal_w > 1e-6 {
             return Err(Infeasible::ChargingDisabled { k: d.k, terminal_w });
         }
+        // The engine's lines first: where nothing drives the step, their reason is the one
+        // to report.
         let mut cheapest = Cheapest::default();
-        cheapest.consider(
-            electric(s.engine.idle_speed_rad_s, s.engine.idle_fuel_g_s),
-            max_waste_w,
-        );
         for line in &self.lines {
             let res = s.solve(d, line, target_w).map(|x| {
                 s.point(
@@ -270,6 +281,10 @@ impl<S: Storage, M: Machine> SplitStep<'_, '_, S, M> {
             });
             cheapest.consider(res, max_waste_w);
         }
+        cheapest.consider(
+            electric(s.engine.idle_speed_rad_s, s.engine.idle_fuel_g_s),
+            max_waste_w,
+        );
         cheapest.finish(Infeasible::SplitShort {
             k: d.k,
             engine_max_w: 0.0,

@@ -1,0 +1,241 @@
+//! The power split (Toyota THS, `prius_ths`): the planetary kinematics, the torque split and
+//! the bus balance at every step of the DP optimum; each limit named; electric driving
+//! bounded by EM1's speed; without a battery the surplus EM2 cannot take is thrown away.
+
+use approx::assert_abs_diff_eq;
+use drivetrain::{GearMode, Infeasible, OperatingPoint, Powertrain, Toggles, VehicleFile};
+use integration::{car, cycle, spec};
+
+/// Ring over sun teeth and planetary efficiency of the preset.
+const Z: f64 = 78.0 / 30.0;
+const ETA: f64 = 0.95;
+
+fn variant(edit: impl Fn(&mut serde_json::Value)) -> Powertrain {
+    let (_, text) = drivetrain::PRESETS
+        .iter()
+        .find(|(n, _)| *n == "prius_ths")
+        .unwrap();
+    let mut v: serde_json::Value = serde_json::from_str(text).unwrap();
+    edit(&mut v);
+    let file = drivetrain::parse_json::<VehicleFile>("test.json", &v.to_string()).unwrap();
+    Powertrain::assemble(file).unwrap()
+}
+
+fn step(k: usize, v: f64, a: f64) -> cycles::Step {
+    cycles::Step {
+        k,
+        speed_m_s: v,
+        accel_m_s2: a,
+        v_start_m_s: v - a / 2.0,
+        v_end_m_s: v + a / 2.0,
+        grade: 0.0,
+        gear: None,
+        distance_m: v,
+    }
+}
+
+/// Kinematics, torques and the electrical balance of one point, to 1e-9 of its scale.
+fn check(p: &OperatingPoint) {
+    let m = p.machine("motor").expect("EM2");
+    let g = p.machine("generator").expect("EM1");
+    let w_r = m.speed_rad_s;
+    let scale = 1.0 + w_r.abs() + p.engine_speed_rad_s;
+    assert_abs_diff_eq!(
+        p.engine_speed_rad_s * (1.0 + Z),
+        g.speed_rad_s + Z * w_r,
+        epsilon = 1e-9 * scale
+    );
+    assert_abs_diff_eq!(
+        g.torque_nm,
+        -p.engine_torque_nm / (1.0 + Z),
+        epsilon = 1e-9 * (1.0 + p.engine_torque_nm.abs())
+    );
+    // The ring gets at least its demand; what it gets beyond is braked.
+    let ring_w = (m.torque_nm + ETA * Z / (1.0 + Z) * p.engine_torque_nm) * w_r;
+    let tol = 1e-9 * (1.0 + p.shaft_demand_w.abs());
+    assert!(
+        ring_w >= p.shaft_demand_w - tol,
+        "t = {}: {ring_w} < {}",
+        p.k,
+        p.shaft_demand_w
+    );
+    assert!(
+        ring_w <= p.shaft_demand_w + p.friction_brake_w + tol,
+        "t = {}",
+        p.k
+    );
+    let bus =
+        p.battery_terminal_w + m.electrical_w + g.electrical_w + p.aux_w + p.unused_electrical_w;
+    assert_abs_diff_eq!(
+        bus,
+        0.0,
+        epsilon = 1e-9 * (1.0 + p.battery_terminal_w.abs())
+    );
+    // Engine power = what the sun takes + the ring's share before the planetary loss.
+    let split = -g.mech_w + Z / (1.0 + Z) * p.engine_torque_nm * w_r;
+    assert_abs_diff_eq!(p.engine_w, split, epsilon = 1e-9 * (1.0 + p.engine_w.abs()));
+    assert!(p.unused_electrical_w >= 0.0);
+}
+
+#[test]
+fn kinematics_torques_and_balance_hold_at_every_step_of_the_dp_optimum() {
+    let prius = car("prius_ths");
+    for name in ["nedc", "ftp75"] {
+        let run = problem::optimize(&prius, &cycle(name), &spec("V", 100.0)).unwrap();
+        assert_eq!(run.points.len(), cycle(name).n_steps());
+        run.points.iter().for_each(check);
+        // Rounding to the grid throws away less than one grid step.
+        assert!(run
+            .points
+            .iter()
+            .all(|p| p.unused_electrical_w <= 100.0 + 1e-6));
+        let soc = (run.result.soc_start, run.result.soc_end);
+        assert_abs_diff_eq!(soc.0, soc.1, epsilon = 1e-3);
+        // Power recirculates somewhere: EM1 motoring with the engine on (the reversed mode).
+        if name == "nedc" {
+            assert!(run
+                .points
+                .iter()
+                .any(|p| p.engine_on && p.machine("generator").unwrap().mech_w > 50.0));
+        }
+    }
+}
+
+#[test]
+fn the_prius_optimum_is_below_the_civic_imas() {
+    let nedc = cycle("nedc");
+    let prius = problem::optimize(&car("prius_ths"), &nedc, &spec("V", 100.0)).unwrap();
+    let civic = problem::optimize(&car("civic_ima_mt"), &nedc, &spec("V", 100.0)).unwrap();
+    assert!(
+        prius.result.fuel_l_per_100km < civic.result.fuel_l_per_100km,
+        "{} against {}",
+        prius.result.fuel_l_per_100km,
+        civic.result.fuel_l_per_100km
+    );
+}
+
+#[test]
+fn electric_driving_stops_where_em1_would_overspeed() {
+    let prius = car("prius_ths");
+    let layout = prius.layout(&Toggles::default(), GearMode::Cycle);
+    let g_max = prius.generator().unwrap().max_speed_rad_s();
+    let r = prius.body().wheel_radius_m;
+    // Road speed at which EM1, held at −z·ω_ring by the stopped engine, reaches its limit.
+    let v_limit = g_max / Z / 3.93 * r;
+    let soc = 0.6;
+    let below = layout.step_of(step(1, 0.98 * v_limit, 0.0), None);
+    let p = below
+        .at(-5000.0, false, soc)
+        .expect("electric below the limit");
+    assert!(!p.engine_on);
+    check(&p);
+    let above = layout.step_of(step(2, 1.02 * v_limit, 0.0), None);
+    match above.at(-5000.0, false, soc) {
+        Err(
+            e @ Infeasible::Motor {
+                slot: "generator", ..
+            },
+        ) => {
+            let msg = e.to_string();
+            assert!(msg.contains("above its"), "{msg}");
+        }
+        other => panic!("expected EM1 overspeed, got {other:?}"),
+    }
+    assert!(!above.view().unwrap().engine_off_allowed);
+    // With the engine on it drives there.
+    check(&above.best(0.0, &drivetrain::Query::at_soc(soc)).unwrap());
+}
+
+#[test]
+fn each_limit_is_named() {
+    let prius = car("prius_ths");
+    let layout = prius.layout(&Toggles::default(), GearMode::Cycle);
+    let soc = 0.6;
+    // EM2 on the ring past its top speed (6000 rpm: 178 km/h).
+    let fast = layout.step_of(step(3, 52.0, 0.0), None);
+    match fast.at(0.0, true, soc) {
+        Err(Infeasible::Motor { slot: "motor", .. }) => {}
+        other => panic!("expected EM2 overspeed, got {other:?}"),
+    }
+    // Battery power beyond its limit.
+    let cruise = layout.step_of(step(4, 15.0, 0.0), None);
+    match cruise.at(-40_000.0, true, soc) {
+        Err(e @ (Infeasible::BatteryPower { .. } | Infeasible::Battery { .. })) => {
+            assert!(e.to_string().contains("W"), "{e}");
+        }
+        other => panic!("expected the battery's limit, got {other:?}"),
+    }
+    // More than engine and battery give together.
+    let hard = layout.step_of(step(5, 20.0, 3.0), None);
+    match hard.at(0.0, true, soc) {
+        Err(e @ (Infeasible::SplitShort { .. } | Infeasible::Motor { .. })) => {
+            assert!(!e.to_string().is_empty());
+        }
+        other => panic!("expected a shortfall, got {other:?}"),
+    }
+    // EM2's torque at launch: the ring needs more than the motor's torque with the
+    // engine off.
+    let launch = layout.step_of(step(6, 1.0, 6.0), None);
+    match launch.at(-15_000.0, false, soc) {
+        Err(Infeasible::Motor { slot: "motor", .. } | Infeasible::EngineOffShort { .. }) => {}
+        other => panic!("expected EM2's torque limit, got {other:?}"),
+    }
+    // A weak generator cannot hold the engine's torque on the sun.
+    let weak = variant(|v| {
+        let g = &mut v["generator"];
+        let n = g["max_torque_nm"].as_array().unwrap().len();
+        g["max_torque_nm"] = serde_json::json!(vec![5.0; n]);
+        g["max_generating_torque_nm"] = serde_json::json!(vec![5.0; n]);
+    });
+    let l = weak.layout(&Toggles::default(), GearMode::Cycle);
+    let s = l.step_of(step(7, 15.0, 0.5), None);
+    match s.at(0.0, true, soc) {
+        Err(
+            e @ Infeasible::Motor {
+                slot: "generator", ..
+            },
+        ) => {
+            assert!(e.to_string().contains("torque"), "{e}");
+        }
+        other => panic!("expected EM1's torque limit, got {other:?}"),
+    }
+}
+
+#[test]
+fn without_a_battery_the_power_em2_cannot_take_is_thrown_away() {
+    let s_star = variant(|v| {
+        v.as_object_mut().unwrap().remove("battery");
+    });
+    assert!(!s_star.is_hybrid());
+    let layout = s_star.layout(&Toggles::default(), GearMode::Cycle);
+    let q = drivetrain::Query {
+        engine_on: Some(true),
+        ..drivetrain::Query::at_soc(0.5)
+    };
+    let mut dumped = 0;
+    for (k, v) in [2.0, 5.0, 8.0, 12.0, 20.0, 30.0].into_iter().enumerate() {
+        let s = layout.step_of(step(k, v, 0.0), None);
+        let p = s.best(0.0, &q).unwrap();
+        check(&p);
+        assert_eq!(p.battery_terminal_w, 0.0);
+        // Whatever the machines do not draw of what EM1 gives is lost, exactly.
+        let m = p.machine("motor").unwrap();
+        let g = p.machine("generator").unwrap();
+        assert_abs_diff_eq!(
+            p.unused_electrical_w,
+            -(m.electrical_w + g.electrical_w + p.aux_w),
+            epsilon = 1e-9
+        );
+        if p.unused_electrical_w > 1.0 {
+            dumped += 1;
+        }
+    }
+    assert!(
+        dumped > 0,
+        "at low load the engine's lowest power on Ω gives EM2 too much"
+    );
+    assert!(matches!(
+        layout.step_of(step(9, 10.0, 0.0), None).at(0.0, false, 0.5),
+        Err(Infeasible::EngineOffShort { .. })
+    ));
+}

@@ -239,3 +239,39 @@ fn without_a_battery_the_power_em2_cannot_take_is_thrown_away() {
         Err(Infeasible::EngineOffShort { .. })
     ));
 }
+
+#[test]
+fn a_free_engine_speed_is_never_worse_than_omega() {
+    let nedc = cycle("nedc");
+    let prius = car("prius_ths");
+    let ool = problem::optimize(&prius, &nedc, &spec("V", 500.0)).unwrap();
+    let mut free = spec("V", 500.0);
+    free.toggles.engine_speed = drivetrain::EngineSpeed::Optimal;
+    let opt = problem::optimize(&prius, &nedc, &free).unwrap();
+    assert!(
+        opt.result.fuel_g <= ool.result.fuel_g + 1e-9,
+        "{} > {}",
+        opt.result.fuel_g,
+        ool.result.fuel_g
+    );
+    opt.points.iter().for_each(check);
+}
+
+#[test]
+fn the_ths_baseline_drives_the_prius_within_its_window_and_above_the_optimum() {
+    let prius = car("prius_ths");
+    let nedc = cycle("nedc");
+    let t = Toggles::model("V").unwrap();
+    let mut ths = rules::controller_by_name_or_path("ths").unwrap();
+    let r = rules::simulate(&prius, &nedc, ths.as_mut(), &t, &Default::default()).unwrap();
+    let b = prius.battery().unwrap();
+    assert!(r.soc_min_reached >= b.soc_min - 1e-9 && r.soc_max_reached <= b.soc_max + 1e-9);
+    let dp = problem::optimize(&prius, &nedc, &spec("V", 100.0)).unwrap();
+    assert!(
+        r.fuel_corrected_g > dp.result.fuel_g,
+        "{} against the optimum {}",
+        r.fuel_corrected_g,
+        dp.result.fuel_g
+    );
+    r.points.iter().for_each(check);
+}

@@ -33,6 +33,11 @@ pub struct OptimizeArgs {
     /// Gear choice: `cycle` (prescribed) or `optimal` (lowest fuel per step and control).
     #[arg(long, default_value = "cycle")]
     pub gear: String,
+    /// Engine speed where the layout leaves it free (a power split): `ool` (on Ω, the fit
+    /// of the optimal operating line, the paper's control) or `optimal` (the cheapest
+    /// feasible speed per step and control).
+    #[arg(long, default_value = "ool")]
+    pub engine_speed: String,
     /// Switch the engine off (not idling) in motor-only and braking modes (thesis §6.3).
     #[arg(long)]
     pub engine_off: bool,
@@ -128,6 +133,15 @@ pub fn spec_from(a: &OptimizeArgs) -> Result<Spec, String> {
         "optimal" => GearMode::Optimal,
         g => return Err(format!("--gear: must be `cycle` or `optimal`, got `{g}`")),
     };
+    t.engine_speed = match a.engine_speed.as_str() {
+        "ool" => drivetrain::EngineSpeed::Ool,
+        "optimal" => drivetrain::EngineSpeed::Optimal,
+        e => {
+            return Err(format!(
+                "--engine-speed: must be `ool` or `optimal`, got `{e}`"
+            ))
+        }
+    };
     Ok(Spec {
         toggles: t,
         grid_j: a.grid_j,
@@ -136,9 +150,28 @@ pub fn spec_from(a: &OptimizeArgs) -> Result<Spec, String> {
     })
 }
 
+/// Refuses the options that mean nothing for the vehicle's layout.
+pub fn check_freedoms(car: &drivetrain::Powertrain, spec: &Spec) -> Result<(), String> {
+    let free = car.layout(&spec.toggles, spec.gear).freedoms();
+    if spec.gear == GearMode::Optimal && !free.gears {
+        return Err(format!(
+            "--gear optimal: {} has no stepped gearbox to choose gears in",
+            car.name()
+        ));
+    }
+    if spec.toggles.engine_speed == drivetrain::EngineSpeed::Optimal && !free.engine_speed {
+        return Err(format!(
+            "--engine-speed optimal: {}'s engine speed follows the road speed (only a power split leaves it free)",
+            car.name()
+        ));
+    }
+    Ok(())
+}
+
 pub fn optimize(a: &OptimizeArgs) -> Result<(), String> {
     let spec = spec_from(a)?;
     let car = load(&a.vehicle)?;
+    check_freedoms(&car, &spec)?;
     let cycle = cycles::resolve(&a.cycle).map_err(|e| e.to_string())?;
     let label = match spec.toggles.constant_eta_s {
         Some(e) => format!("VI (eta_s = {e})"),

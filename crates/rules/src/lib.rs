@@ -47,6 +47,7 @@ mod resolve;
 mod segment;
 mod simulate;
 mod sustain;
+mod ths;
 mod torque_split;
 
 pub use compare::{dp_energy_price, dp_fuel_at_end_soc};
@@ -67,4 +68,5 @@ pub use resolve::{controller_by_name_or_path, controller_from_json, CONTROLLER_N
 pub use segment::{Bin, THESIS_STRUCTURE};
 pub use simulate::{simulate, Prepared, RuleRun, SimOptions, StepNote};
 pub use sustain::ChargeSustaining;
+pub use ths::Ths;
 pub use torque_split::TorqueSplit;

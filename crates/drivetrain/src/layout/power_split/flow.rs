@@ -272,30 +272,30 @@ impl<S: Storage, M: Machine> Split<'_, S, M> {
         (lo, hi)
     }
 
-    /// The engine's lines at this step, tabulated.
+    /// The engine's lines at this step, tabulated: Ω, and under [`EngineSpeed::Optimal`]
+    /// also a set of fixed speeds across the window EM1 allows (so the free choice is never
+    /// worse than Ω).
     pub fn lines(&self, d: &Ring<M::AtSpeed>) -> Vec<Line> {
         let (w_lo, w_hi) = self.speed_window(d.w_ring);
+        let mut lines: Vec<Line> = self
+            .omega
+            .powers_within(w_lo, w_hi)
+            .map(|(a, b)| self.table(d, None, a, b, LINE_NODES))
+            .into_iter()
+            .collect();
         match self.engine_speed {
-            EngineSpeed::Ool => self
-                .omega
-                .powers_within(w_lo, w_hi)
-                .map(|(a, b)| self.table(d, None, a, b, LINE_NODES))
-                .into_iter()
-                .collect(),
+            EngineSpeed::Ool => {}
+            EngineSpeed::Optimal if w_lo > w_hi => {}
             EngineSpeed::Optimal => {
-                if w_lo > w_hi {
-                    return Vec::new();
-                }
                 let t_lo = self.engine.fuel_g_s.ys()[0].max(0.0);
-                (0..OPTIMAL_SPEEDS)
-                    .filter_map(|i| {
-                        let w = w_lo + (w_hi - w_lo) * i as f64 / (OPTIMAL_SPEEDS - 1) as f64;
-                        let t_hi = self.engine.max_torque_nm(w).ok()?;
-                        (t_hi > t_lo).then(|| self.table(d, Some(w), t_lo, t_hi, TORQUE_NODES))
-                    })
-                    .collect()
+                lines.extend((0..OPTIMAL_SPEEDS).filter_map(|i| {
+                    let w = w_lo + (w_hi - w_lo) * i as f64 / (OPTIMAL_SPEEDS - 1) as f64;
+                    let t_hi = self.engine.max_torque_nm(w).ok()?;
+                    (t_hi > t_lo).then(|| self.table(d, Some(w), t_lo, t_hi, TORQUE_NODES))
+                }));
             }
         }
+        lines
     }
 
     fn table(&self, d: &Ring<M::AtSpeed>, speed: Option<f64>, a: f64, b: f64, n: usize) -> Line {

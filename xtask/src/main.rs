@@ -12,6 +12,7 @@ mod cmd_basic;
 mod cmd_bench;
 mod cmd_optimize;
 mod cmd_rules;
+mod ecvt;
 mod fuzz;
 mod kinds;
 mod output;
@@ -76,6 +77,19 @@ enum Command {
         #[arg(long)]
         json: bool,
     },
+    /// A transmission's efficiency at steady speed (paper fig. 10): the power split's E-CVT
+    /// against another car, engine on its line, battery idle, auxiliaries off.
+    Ecvt {
+        /// Preset name or vehicle JSON file.
+        #[arg(long, default_value = "prius_ths")]
+        vehicle: String,
+        /// The car to compare with.
+        #[arg(long, default_value = "civic_ima_cvt")]
+        against: String,
+        /// Print JSON.
+        #[arg(long)]
+        json: bool,
+    },
     /// The DP optimum of a hybrid on a cycle.
     Optimize(cmd_optimize::OptimizeArgs),
     /// Drive a cycle forward: a conventional car, or a hybrid under a rule-based controller
@@ -118,6 +132,11 @@ fn main() -> ExitCode {
         Command::Validate { file } => cmd_basic::validate(&file),
         Command::Optimize(a) => cmd_optimize::optimize(&a),
         Command::Engine { vehicle, json } => cmd_basic::engine(&vehicle, json),
+        Command::Ecvt {
+            vehicle,
+            against,
+            json,
+        } => ecvt::ecvt(&vehicle, &against, json),
         Command::Simulate(a) => cmd_rules::simulate(&a),
         Command::Derive(a) => cmd_rules::derive(&a),
         Command::Fuzz {

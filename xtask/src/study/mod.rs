@@ -203,6 +203,11 @@ pub const EXPERIMENTS: &[(&str, &str, Run)] = &[
         "Torque-split rules derived from DP (§6.2) and their robustness",
         experiments::torque_split_62,
     ),
+    (
+        "F.ths",
+        "The Toyota Prius power split (Appendix F): DP, THS baseline, E-CVT efficiency",
+        experiments::prius,
+    ),
 ];
 
 /// The experiments `--only` names (all without it); an empty or unknown selection is an error.

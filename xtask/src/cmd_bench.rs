@@ -27,7 +27,11 @@ pub fn peak_rss_mb() -> Option<f64> {
 }
 
 fn one(grid_j: f64, runs: usize) -> Result<(), String> {
-    let car = load("civic_ima_mt")?;
+    one_of("civic_ima_mt", grid_j, runs)
+}
+
+fn one_of(vehicle: &str, grid_j: f64, runs: usize) -> Result<(), String> {
+    let car = load(vehicle)?;
     let nedc = cycles::by_name("nedc").map_err(|e| e.to_string())?;
     let spec = Spec {
         toggles: Toggles::model("V").unwrap_or_default(),
@@ -54,7 +58,7 @@ fn one(grid_j: f64, runs: usize) -> Result<(), String> {
     let ms = median(solve.clone());
     let ops = nx as f64 * nu as f64 * nt as f64;
     say!(
-        "NEDC model V, {grid_j} J: {nx} states x {nu} controls x {nt} steps; cost matrix median {:.4} s, solve (incl. backtracking) median {:.4} s, min {:.4} s over {runs} runs; {:.2e} state-control-steps/s; fuel {:.3} g",
+        "{vehicle}, NEDC model V, {grid_j} J: {nx} states x {nu} controls x {nt} steps; cost matrix median {:.4} s, solve (incl. backtracking) median {:.4} s, min {:.4} s over {runs} runs; {:.2e} state-control-steps/s; fuel {:.3} g",
         median(build),
         ms,
         solve.iter().copied().fold(f64::INFINITY, f64::min),
@@ -102,6 +106,7 @@ pub fn bench(fine: bool, runs: usize) -> Result<(), String> {
     if let Some(mb) = peak_rss_mb() {
         say!("peak resident memory after the 100 J runs: {mb:.0} MB");
     }
+    one_of("prius_ths", 100.0, runs)?;
     if fine {
         one(10.0, 1.max(runs / 5))?;
         if let Some(mb) = peak_rss_mb() {

@@ -8,6 +8,7 @@
 
 use crate::error::{check, FieldError};
 use crate::registry::Kind;
+use crate::scale::{times, Scale, Scaled};
 use crate::table::Curve;
 use serde::{Deserialize, Serialize};
 
@@ -37,6 +38,10 @@ pub trait Battery: Send + Sync + std::fmt::Debug {
     fn validate(&self) -> Result<(), FieldError>;
     /// The tabulated model, after validation.
     fn model(&self) -> Result<BatteryModel, FieldError>;
+    /// The same battery scaled (`modules` in series); kinds that cannot be scaled refuse.
+    fn scaled(&self, scale: &Scale) -> Result<Scaled<Box<dyn Battery>>, FieldError> {
+        Err(scale.refused(self.typetag_name()))
+    }
 }
 
 /// `internal_resistance_battery`: V_oc(SOC) and R_i(SOC) tables, separate charge and
@@ -44,6 +49,9 @@ pub trait Battery: Send + Sync + std::fmt::Debug {
 #[derive(Debug, Clone, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct InternalResistanceBattery {
+    /// Where the data come from (free text, e.g. the ADVISOR file and its licence); not used.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub source: Option<String>,
     /// SOC breakpoints in [0, 1], strictly increasing.
     pub soc_breakpoints: Vec<f64>,
     /// Open-circuit voltage of the pack at each SOC breakpoint.
@@ -194,10 +202,50 @@ impl InternalResistanceBattery {
 /// Largest terminal power (W) a battery may declare: beyond any car's (5 MW).
 pub const MAX_POWER_W: f64 = 5e6;
 
+impl InternalResistanceBattery {
+    /// `n` of this battery in series (a pack of `n` of the module a part describes): open-
+    /// circuit and nominal voltage, both resistances, stored energy and power limits × n;
+    /// capacity (A·h) and the SOC window unchanged.
+    pub fn in_series(&self, n: u32) -> Scaled<Self> {
+        let s = f64::from(n);
+        Scaled {
+            part: Self {
+                open_circuit_voltage_v: times(&self.open_circuit_voltage_v, s),
+                discharge_resistance_ohm: times(&self.discharge_resistance_ohm, s),
+                charge_resistance_ohm: times(&self.charge_resistance_ohm, s),
+                nominal_voltage_v: self.nominal_voltage_v * s,
+                energy_capacity_j: self.energy_capacity_j.map(|e| e * s),
+                max_discharge_power_w: self.max_discharge_power_w * s,
+                max_charge_power_w: self.max_charge_power_w * s,
+                ..self.clone()
+            },
+            factor: s,
+            what:
+                "voltages, resistances, energy and power limits x n (A·h and SOC window unchanged)",
+        }
+    }
+}
+
 #[typetag::serde(name = "internal_resistance_battery")]
 impl Battery for InternalResistanceBattery {
     fn validate(&self) -> Result<(), FieldError> {
         self.model().map(|_| ())
+    }
+
+    fn scaled(&self, scale: &Scale) -> Result<Scaled<Box<dyn Battery>>, FieldError> {
+        match *scale {
+            Scale::Modules(n) => {
+                let s = self.in_series(n);
+                Ok(Scaled {
+                    part: Box::new(s.part),
+                    factor: s.factor,
+                    what: s.what,
+                })
+            }
+            Scale::DisplacementL(_) | Scale::RatedPowerW(_) => {
+                Err(scale.refused("internal_resistance_battery"))
+            }
+        }
     }
 
     fn model(&self) -> Result<BatteryModel, FieldError> {

@@ -2,6 +2,7 @@
 
 use crate::error::{check, FieldError};
 use crate::registry::Kind;
+use crate::scale::{Scale, Scaled};
 use serde::{Deserialize, Serialize};
 
 /// A launch clutch between the gearbox and the wheels.
@@ -11,6 +12,10 @@ pub trait Clutch: Send + Sync + std::fmt::Debug {
     fn validate(&self) -> Result<(), FieldError>;
     /// Wheel speed from which the clutch can be closed.
     fn engage_wheel_speed_rad_s(&self) -> f64;
+    /// The same clutch scaled; no kind scales yet, so each refuses.
+    fn scaled(&self, scale: &Scale) -> Result<Scaled<Box<dyn Clutch>>, FieldError> {
+        Err(scale.refused(self.typetag_name()))
+    }
     /// Power lost slipping: `(ω_in − ω_out)·T`, with `ω_in` the speed the input is held at.
     fn slip_loss_w(&self, input_speed_rad_s: f64, output_speed_rad_s: f64, torque_nm: f64) -> f64 {
         ((input_speed_rad_s - output_speed_rad_s) * torque_nm).max(0.0)

@@ -27,6 +27,7 @@ mod error;
 mod motor;
 pub mod plausible;
 mod registry;
+pub mod scale;
 pub mod schema;
 mod table;
 mod transmission;
@@ -37,6 +38,7 @@ pub use engine::{Engine, EngineLimit, EngineMap, Ool, OolPoint, TabulatedEngine,
 pub use error::{check, FieldError};
 pub use motor::{LossModelMotor, Motor, MotorAtSpeed, MotorLimit, MotorMap, TabulatedMotor};
 pub use registry::{kinds, Kind};
+pub use scale::{Scale, Scaled};
 pub use table::{cell, Curve, Map2};
 pub use transmission::{Cvt, ManualTransmission, PlanetaryGear, Ratios, Transmission};
 

@@ -21,8 +21,18 @@ fn without_source(mut v: Value) -> Value {
 }
 
 /// Equal structure and equal numbers (`42600` and `42600.0` are the same value), at `path`.
+/// Values the conversion computes (`derived`, a JSON path part such as `resistance`) may
+/// differ in the last bit: the copy was computed from the original's decimal text, and
+/// serde_json's float parsing is not always correctly rounded.
 fn assert_same(a: &Value, b: &Value, path: &str) {
     match (a, b) {
+        (Value::Number(x), Value::Number(y)) if path.contains("resistance") => {
+            let (x, y) = (
+                x.as_f64().unwrap_or(f64::NAN),
+                y.as_f64().unwrap_or(f64::NAN),
+            );
+            approx::assert_relative_eq!(x, y, max_relative = 1e-14);
+        }
         (Value::Number(x), Value::Number(y)) => {
             assert_eq!(x.as_f64(), y.as_f64(), "{path}");
         }
@@ -43,22 +53,131 @@ fn assert_same(a: &Value, b: &Value, path: &str) {
     }
 }
 
-#[test]
-fn shipped_insight_engine_is_fc_insight_converted() {
-    let Some(fc) = advisor::shared("FC_INSIGHT") else {
+/// Each shipped copy against the conversion of its original, and loadable as its kind.
+fn check(name: &str, convert: impl Fn(&Value) -> Value) {
+    let Some(original) = advisor::shared(name) else {
         return;
     };
-    let ours = without_source(advisor::shipped("FC_INSIGHT"));
-    assert_same(&ours, &advisor::engine(&fc, false), "FC_INSIGHT");
+    let shipped = advisor::shipped(name);
+    let ours = without_source(shipped.clone());
+    assert_same(&ours, &convert(&original), name);
+}
+
+/// Every shipped copy parses as its kind and validates on its own (no `../shared` needed).
+#[test]
+fn every_shipped_copy_loads_and_validates() {
+    use components::{Battery, Engine, Motor};
+    let dir = test_support::project_file("data/advisor");
+    let mut n = 0;
+    for entry in std::fs::read_dir(&dir).expect("data/advisor") {
+        let path = entry.expect("entry").path();
+        if path.extension().is_none_or(|e| e != "json") {
+            continue;
+        }
+        let text = std::fs::read_to_string(&path).expect("readable");
+        let v: Value = serde_json::from_str(&text).expect("JSON");
+        let checked = match v["type"].as_str() {
+            Some("tabulated_engine") => {
+                serde_json::from_value::<Box<dyn Engine>>(v).map(|e| e.validate())
+            }
+            Some("tabulated_motor") => {
+                serde_json::from_value::<Box<dyn Motor>>(v).map(|m| m.validate())
+            }
+            Some("internal_resistance_battery") => {
+                serde_json::from_value::<Box<dyn Battery>>(v).map(|b| b.validate())
+            }
+            other => panic!("{path:?}: unexpected kind {other:?}"),
+        };
+        checked
+            .unwrap_or_else(|e| panic!("{path:?}: {e}"))
+            .unwrap_or_else(|e| panic!("{path:?}: {e}"));
+        n += 1;
+    }
+    assert_eq!(n, 13, "the shipped library");
 }
 
 #[test]
-fn shipped_insight_motor_is_mc_insight_draft_converted() {
-    let Some(mc) = advisor::shared("MC_INSIGHT_draft") else {
+fn shipped_engines_are_the_advisor_files_converted() {
+    for name in [
+        "FC_INSIGHT",
+        "FC_PRIUS_JPN",
+        "FC_CI37",
+        "FC_CI67",
+        "FC_SI41_emis",
+        "FC_SI63_emis",
+        "FC_SI95",
+    ] {
+        check(name, advisor::engine);
+    }
+}
+
+#[test]
+fn diesel_copies_carry_the_files_diesel_fuel() {
+    for (name, density, lhv) in [
+        ("FC_CI37", 0.85, 43_000.0),
+        ("FC_CI67", 0.835, 42_425.813_750_677_63),
+    ] {
+        let e = advisor::shipped(name);
+        assert_eq!(e["fuel_density_kg_l"].as_f64(), Some(density), "{name}");
+        assert_eq!(e["lhv_j_g"].as_f64(), Some(lhv), "{name}");
+    }
+}
+
+#[test]
+fn shipped_motors_are_the_advisor_files_converted() {
+    check("MC_INSIGHT_draft", |mc| advisor::motor(mc, 144.0));
+    check("MC_PRIUS_JPN", |mc| advisor::motor(mc, 288.0));
+    check("MC_PM49", |mc| advisor::motor(mc, 288.0));
+}
+
+#[test]
+fn shipped_generator_is_the_speed_positive_half_of_gc_prius_jpn() {
+    check("GC_PRIUS_JPN", |gc| {
+        // The half left out mirrors the half kept, so nothing is lost.
+        let w = advisor::values(gc, "speed_breakpoints");
+        let eff = advisor::rows(gc, "efficiency_map");
+        for i in 0..w.len() {
+            let j = w.len() - 1 - i;
+            assert_eq!(w[i], -w[j]);
+            assert_eq!(eff[i], eff[j]);
+        }
+        advisor::generator(gc, 288.0)
+    });
+    let source = advisor::shipped("GC_PRIUS_JPN")["source"]
+        .as_str()
+        .unwrap_or_default()
+        .to_owned();
+    for says in ["a guess", "speed >= 0 half", "efficiency map", "lossless"] {
+        assert!(source.contains(says), "{says}: {source}");
+    }
+}
+
+#[test]
+fn shipped_batteries_are_one_module_of_the_advisor_files() {
+    // ESS_NIMH6's resistances are copied, so the tolerance above never comes into play:
+    // they must be the same bits.
+    let Some(es) = advisor::shared("ESS_NIMH6") else {
         return;
     };
-    let ours = without_source(advisor::shipped("MC_INSIGHT_draft"));
-    assert_same(&ours, &advisor::motor(&mc, 144.0), "MC_INSIGHT_draft");
+    let ours = advisor::shipped("ESS_NIMH6");
+    assert_eq!(
+        ours["discharge_resistance_ohm"],
+        advisor::nimh6_module(&es)["discharge_resistance_ohm"]
+    );
+    check("ESS_NIMH6", advisor::nimh6_module);
+    check("ESS_NiMH7_rc_temp", advisor::nimh7_rc_module);
+}
+
+#[test]
+fn prius_engine_source_names_the_wot_artefact() {
+    let source = advisor::shipped("FC_PRIUS_JPN")["source"]
+        .as_str()
+        .unwrap_or_default()
+        .to_owned();
+    assert!(
+        source.contains("repeat the full-throttle fuel rate"),
+        "{source}"
+    );
 }
 
 #[test]

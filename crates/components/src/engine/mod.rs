@@ -9,6 +9,7 @@ pub use tabulated::TabulatedEngine;
 pub use willans::WillansEngine;
 
 use crate::error::FieldError;
+use crate::scale::{Scale, Scaled};
 
 /// An internal-combustion engine, as written in a vehicle file.
 ///
@@ -21,4 +22,9 @@ pub trait Engine: Send + Sync + std::fmt::Debug {
     fn validate(&self) -> Result<(), FieldError>;
     /// The tabulated form (fuel map, WOT and drag curves), after validation.
     fn map(&self) -> Result<EngineMap, FieldError>;
+    /// The same engine scaled (`displacement_l` at equal BMEP); kinds that cannot be scaled
+    /// refuse. Paths in the error are relative to the component.
+    fn scaled(&self, scale: &Scale) -> Result<Scaled<Box<dyn Engine>>, FieldError> {
+        Err(scale.refused(self.typetag_name()))
+    }
 }

@@ -3,6 +3,7 @@
 use super::{Engine, EngineMap};
 use crate::error::{check, FieldError};
 use crate::registry::Kind;
+use crate::scale::{check_factor, times, times2, Scale, Scaled};
 use crate::table::{Curve, Map2};
 use serde::{Deserialize, Serialize};
 
@@ -47,6 +48,10 @@ pub struct TabulatedEngine {
     /// interpolating towards them understates the fuel near full load).
     #[serde(default, skip_serializing_if = "AboveWot::is_as_given")]
     pub fuel_above_wot: AboveWot,
+    /// Swept volume the tables were measured at; needed to scale the engine to another
+    /// displacement. Not used in computing.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub displacement_l: Option<f64>,
 }
 
 /// How a fuel map's cells above the full-load torque are read.
@@ -121,10 +126,57 @@ pub(crate) fn gasoline_density() -> f64 {
     0.745
 }
 
+/// What [`TabulatedEngine`]'s displacement scaling multiplies.
+const SCALED: &str = "torque breakpoints, fuel map, WOT and drag torque, idle fuel and inertia x s (equal BMEP, equal speeds)";
+
+impl TabulatedEngine {
+    /// The engine at `displacement_l` at equal BMEP, as ADVISOR's `fc_trq_scale`: every
+    /// torque and fuel flow × s = new / measured displacement, the speeds unchanged, so the
+    /// efficiency map over (speed, BMEP) is the same. Inertia × s as well (ADVISOR's own
+    /// convention where it scales one, `fc_inertia = 0.1·fc_pwr_scale`, e.g. `FC_CI37`).
+    pub fn with_displacement(&self, displacement_l: f64) -> Result<Scaled<Self>, FieldError> {
+        let base = self.displacement_l.ok_or_else(|| {
+            FieldError::new(
+                "displacement_l",
+                "is needed to scale the engine by displacement (the part does not give it)",
+                "none",
+            )
+        })?;
+        check::positive("displacement_l", base)?;
+        let s = check_factor("displacement_l", displacement_l / base)?;
+        let part = Self {
+            torque_breakpoints_nm: times(&self.torque_breakpoints_nm, s),
+            fuel_map_g_s: times2(&self.fuel_map_g_s, s),
+            wot_torque_nm: times(&self.wot_torque_nm, s),
+            drag_torque_nm: times(&self.drag_torque_nm, s),
+            inertia_kg_m2: self.inertia_kg_m2 * s,
+            idle_fuel_g_s: self.idle_fuel_g_s.map(|f| f * s),
+            displacement_l: Some(displacement_l),
+            ..self.clone()
+        };
+        Ok(Scaled {
+            part,
+            factor: s,
+            what: SCALED,
+        })
+    }
+}
+
 #[typetag::serde(name = "tabulated_engine")]
 impl Engine for TabulatedEngine {
     fn validate(&self) -> Result<(), FieldError> {
         self.map().map(|_| ())
+    }
+
+    fn scaled(&self, scale: &Scale) -> Result<Scaled<Box<dyn Engine>>, FieldError> {
+        match *scale {
+            Scale::DisplacementL(d) => self.with_displacement(d).map(|s| Scaled {
+                part: Box::new(s.part) as Box<dyn Engine>,
+                factor: s.factor,
+                what: s.what,
+            }),
+            Scale::RatedPowerW(_) | Scale::Modules(_) => Err(scale.refused("tabulated_engine")),
+        }
     }
 
     fn map(&self) -> Result<EngineMap, FieldError> {
@@ -203,6 +255,9 @@ impl Engine for TabulatedEngine {
         )?;
         check::positive_up_to("inertia_kg_m2", self.inertia_kg_m2, 100.0, "kg·m²")?;
         check_fuel(self.lhv_j_g, self.fuel_density_kg_l)?;
+        if let Some(d) = self.displacement_l {
+            check::positive_up_to("displacement_l", d, 50.0, "l")?;
+        }
         check::efficiency(
             "cylinder_idling_drag_factor",
             self.cylinder_idling_drag_factor,

@@ -24,6 +24,7 @@ use super::tabulated::{
 use super::{Engine, EngineMap};
 use crate::error::{check, FieldError};
 use crate::registry::Kind;
+use crate::scale::{check_factor, Scale, Scaled};
 use crate::table::{Curve, Map2};
 use serde::{Deserialize, Serialize};
 use std::f64::consts::PI;
@@ -281,6 +282,31 @@ impl WillansEngine {
 impl Engine for WillansEngine {
     fn validate(&self) -> Result<(), FieldError> {
         self.check()
+    }
+
+    /// Another displacement of the same design: the model's own scaling (torques at equal
+    /// mean effective pressures, the WOT figures stay those of the reference displacement);
+    /// inertia × s as for a tabulated engine.
+    fn scaled(&self, scale: &Scale) -> Result<Scaled<Box<dyn Engine>>, FieldError> {
+        match *scale {
+            Scale::DisplacementL(d) => {
+                let s = check_factor("displacement_l", d / self.displacement_l)?;
+                let part = Self {
+                    displacement_l: d,
+                    reference_displacement_l: Some(
+                        self.reference_displacement_l.unwrap_or(self.displacement_l),
+                    ),
+                    inertia_kg_m2: self.inertia_kg_m2 * s,
+                    ..self.clone()
+                };
+                Ok(Scaled {
+                    part: Box::new(part),
+                    factor: s,
+                    what: "displacement_l (the model scales its torques and fuel at equal mean effective pressures) and inertia x s",
+                })
+            }
+            Scale::RatedPowerW(_) | Scale::Modules(_) => Err(scale.refused("willans_engine")),
+        }
     }
 
     fn map(&self) -> Result<EngineMap, FieldError> {

@@ -10,6 +10,7 @@ pub use map::{MotorAtSpeed, MotorLimit, MotorMap};
 pub use tabulated::TabulatedMotor;
 
 use crate::error::FieldError;
+use crate::scale::{Scale, Scaled};
 
 /// An electric machine incl. its power electronics, as written in a vehicle file.
 ///
@@ -24,4 +25,9 @@ pub trait Motor: Send + Sync + std::fmt::Debug {
     fn map(&self) -> Result<MotorMap, FieldError>;
     /// DC voltage the machine is rated for (to match against the battery).
     fn rated_voltage_v(&self) -> f64;
+    /// The same machine scaled (`rated_power_w` by torque scaling); kinds that cannot be
+    /// scaled refuse. Paths in the error are relative to the component.
+    fn scaled(&self, scale: &Scale) -> Result<Scaled<Box<dyn Motor>>, FieldError> {
+        Err(scale.refused(self.typetag_name()))
+    }
 }

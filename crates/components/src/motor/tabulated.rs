@@ -4,6 +4,7 @@ use super::limits::{check_inertia_voltage, check_ranges, MAX_POWER_W, MAX_TORQUE
 use super::{Motor, MotorMap};
 use crate::error::{check, FieldError};
 use crate::registry::Kind;
+use crate::scale::{check_factor, times, Scale, Scaled};
 use crate::table::{Curve, Map2};
 use serde::{Deserialize, Serialize};
 
@@ -38,10 +39,59 @@ pub struct TabulatedMotor {
     pub rated_voltage_v: f64,
 }
 
+impl TabulatedMotor {
+    /// Peak mechanical power of the map: the most of `max_torque_nm · ω` over the speed
+    /// breakpoints, capped by `max_power_w`.
+    pub fn peak_power_w(&self) -> f64 {
+        let p = self
+            .speed_breakpoints_rad_s
+            .iter()
+            .zip(&self.max_torque_nm)
+            .map(|(w, t)| w * t)
+            .fold(0.0, f64::max);
+        self.max_power_w.map_or(p, |m| p.min(m))
+    }
+
+    /// The machine torque-scaled to a peak mechanical power, as ADVISOR's `mc_trq_scale`:
+    /// torque breakpoints, torque limits and the power limit × s = `rated_power_w` / the
+    /// map's peak power, speeds and the efficiency map unchanged (so the efficiency at
+    /// s·T equals the measured one at T). Inertia × s too: a longer rotor of the same
+    /// section, whose torque and inertia both grow with its length.
+    pub fn with_rated_power(&self, rated_power_w: f64) -> Result<Scaled<Self>, FieldError> {
+        let base = self.peak_power_w();
+        check::positive("max_torque_nm (peak power of the map)", base)?;
+        let s = check_factor("rated_power_w", rated_power_w / base)?;
+        let part = Self {
+            torque_breakpoints_nm: times(&self.torque_breakpoints_nm, s),
+            max_torque_nm: times(&self.max_torque_nm, s),
+            max_generating_torque_nm: self.max_generating_torque_nm.as_ref().map(|g| times(g, s)),
+            max_power_w: self.max_power_w.map(|p| p * s),
+            inertia_kg_m2: self.inertia_kg_m2 * s,
+            ..self.clone()
+        };
+        Ok(Scaled {
+            part,
+            factor: s,
+            what: "torque breakpoints, torque limits, power limit and inertia x s (efficiency map and speeds unchanged)",
+        })
+    }
+}
+
 #[typetag::serde(name = "tabulated_motor")]
 impl Motor for TabulatedMotor {
     fn validate(&self) -> Result<(), FieldError> {
         self.map().map(|_| ())
+    }
+
+    fn scaled(&self, scale: &Scale) -> Result<Scaled<Box<dyn Motor>>, FieldError> {
+        match *scale {
+            Scale::RatedPowerW(p) => self.with_rated_power(p).map(|s| Scaled {
+                part: Box::new(s.part) as Box<dyn Motor>,
+                factor: s.factor,
+                what: s.what,
+            }),
+            Scale::DisplacementL(_) | Scale::Modules(_) => Err(scale.refused("tabulated_motor")),
+        }
     }
 
     fn rated_voltage_v(&self) -> f64 {

@@ -44,6 +44,8 @@ inventory::submit! { Schema { role: "engine", tag: "tabulated_engine", notes: &[
         "Fuel flow while idling (clutch open, no load)."),
     F::new("fuel_above_wot", S::Text, "-", B::None, P::Value("\"as_given\""),
         "\"as_given\" or \"extrapolated\": cells above the full-load torque are placeholders (some ADVISOR maps repeat the full-load fuel rate there), replaced by the row's linear trend from its two highest cells at or below full load."),
+    F::new("displacement_l", S::Number, "l", B::Positive, P::Computed("none"),
+        "Swept volume the tables were measured at; needed to scale the engine by displacement (a vehicle's part reference with \"scale\": {\"displacement_l\": x}). Not used in computing."),
 ]}}
 
 inventory::submit! { Schema { role: "engine", tag: "willans_engine", notes: &[
@@ -112,6 +114,7 @@ inventory::submit! { Schema { role: "motor", tag: "loss_model_motor", notes: &[
 inventory::submit! { Schema { role: "battery", tag: "internal_resistance_battery", notes: &[
     "Open-circuit voltage behind a resistance (different for charging and discharging), each a curve over SOC; power limits at the terminals.",
 ], fields: &[
+    SOURCE,
     F::new("soc_breakpoints", S::Numbers, "-", B::Closed(0.0, 1.0), P::Required, "SOC points of the curves below.").rule("at least 2, strictly increasing"),
     F::new("open_circuit_voltage_v", S::Numbers, "V", B::Positive, P::Required, "Pack open-circuit voltage at each SOC point.").rule("one per SOC point"),
     F::new("discharge_resistance_ohm", S::Numbers, "Ω", B::Positive, P::Required, "Pack internal resistance while discharging.").rule("one per SOC point"),

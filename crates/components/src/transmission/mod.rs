@@ -12,6 +12,7 @@ pub use manual::ManualTransmission;
 pub use planetary::PlanetaryGear;
 
 use crate::error::FieldError;
+use crate::scale::{Scale, Scaled};
 
 /// The ratios a transmission offers (gearbox only; the final drive is separate).
 #[derive(Debug, Clone, PartialEq)]
@@ -53,4 +54,8 @@ pub trait Transmission: Send + Sync + std::fmt::Debug {
     fn input_power_w(&self, wheel_w: f64, input_speed_rad_s: f64, ratio: f64) -> f64;
     /// Inertia of the transmission's own rotating parts reflected to the input shaft.
     fn input_inertia_kg_m2(&self, ratio: f64) -> f64;
+    /// The same transmission scaled; no kind scales yet, so each refuses.
+    fn scaled(&self, scale: &Scale) -> Result<Scaled<Box<dyn Transmission>>, FieldError> {
+        Err(scale.refused(self.typetag_name()))
+    }
 }

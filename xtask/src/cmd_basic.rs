@@ -34,10 +34,12 @@ pub fn validate(file: &Path) -> Result<(), String> {
             rules::controller_from_json(&text).map_err(|e| format!("{name}: {e}"))?;
             format!("controller {t}")
         }
-        None => drivetrain::validate_json(&name, &text).map_err(|e| e.to_string())?,
+        None => drivetrain::validate_json_in(&name, &text, Some(drivetrain::dir_of(file)))
+            .map_err(|e| e.to_string())?,
     };
     eprintln!("{what}");
-    crate::warnings::print(&name, &crate::warnings::of_file(&name, &text));
+    let warnings = crate::warnings::of_file(&name, &text, drivetrain::dir_of(file));
+    crate::warnings::print(&name, &warnings);
     say!("ok");
     Ok(())
 }
@@ -46,7 +48,9 @@ pub fn validate(file: &Path) -> Result<(), String> {
 pub fn load(vehicle: &str) -> Result<Powertrain, String> {
     let v = VehicleFile::resolve(vehicle).map_err(|e| e.to_string())?;
     let (ah, volts) = crate::warnings::facts(&v);
+    let parts = crate::warnings::parts(&v);
     let car = Powertrain::assemble(v).map_err(|e| format!("{vehicle}: {e}"))?;
+    crate::warnings::print(vehicle, &parts);
     crate::warnings::print(vehicle, &crate::warnings::car(&car, ah, volts));
     Ok(car)
 }

@@ -16,6 +16,7 @@ mod ecvt;
 mod fuzz;
 mod kinds;
 mod output;
+mod parts;
 mod settings;
 mod study;
 mod temps;
@@ -56,6 +57,9 @@ enum Command {
         /// The fields of one kind (its tag, or `vehicle`, `body`): unit, range, default, meaning.
         #[arg(long, value_name = "KIND")]
         schema: Option<String>,
+        /// The component library instead: every part a vehicle file can name (`advisor/NAME`).
+        #[arg(long, conflicts_with = "schema")]
+        parts: bool,
     },
     /// List the built-in drive cycles.
     Cycles {
@@ -124,8 +128,13 @@ fn main() -> ExitCode {
     let result = match cli.command {
         Command::Study(a) => study::study(&a),
         Command::Bench { fine, runs } => cmd_bench::bench(fine, runs),
-        Command::Kinds { json, schema } => match schema {
+        Command::Kinds {
+            json,
+            schema,
+            parts,
+        } => match schema {
             Some(tag) => kinds::schema(&tag, json),
+            None if parts => parts::parts(json),
             None => kinds::kinds(json),
         },
         Command::Cycles { json } => cmd_basic::cycles(json),

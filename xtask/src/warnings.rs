@@ -87,6 +87,19 @@ pub fn facts(v: &VehicleFile) -> (Option<f64>, Option<f64>) {
     (ah, v.motor.as_ref().map(|m| m.rated_voltage_v()))
 }
 
+/// The scale factors of the vehicle's part references that are plausible but odd.
+pub fn parts(v: &VehicleFile) -> Vec<Warning> {
+    v.parts
+        .iter()
+        .flat_map(|p| {
+            p.warnings.iter().map(|w| Warning {
+                path: format!("{}.scale", p.slot),
+                message: format!("part {}: {w}", p.part),
+            })
+        })
+        .collect()
+}
+
 /// Prints each warning on stderr, naming the file.
 pub fn print(file: &str, warnings: &[Warning]) {
     for w in warnings {
@@ -95,16 +108,18 @@ pub fn print(file: &str, warnings: &[Warning]) {
 }
 
 /// Warnings on a file `validate` accepted: a vehicle (assembled) or one engine, motor or battery.
-pub fn of_file(file: &str, text: &str) -> Vec<Warning> {
+pub fn of_file(file: &str, text: &str, dir: &std::path::Path) -> Vec<Warning> {
     let Ok(value) = serde_json::from_str::<serde_json::Value>(text) else {
         return Vec::new();
     };
     if value.get("body").is_some() {
-        let Ok(v) = VehicleFile::from_json(file, text) else {
+        let Ok(v) = VehicleFile::from_json_in(file, text, Some(dir)) else {
             return Vec::new();
         };
         let (ah, volts) = facts(&v);
-        return Powertrain::assemble(v).map_or_else(|_| Vec::new(), |c| car(&c, ah, volts));
+        let mut out = parts(&v);
+        out.extend(Powertrain::assemble(v).map_or_else(|_| Vec::new(), |c| car(&c, ah, volts)));
+        return out;
     }
     let tag = value
         .get("type")

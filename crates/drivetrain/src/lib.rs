@@ -27,6 +27,7 @@ mod electric;
 mod error;
 mod layout;
 mod model;
+mod parts_ref;
 mod point;
 mod powertrain;
 mod shaft;
@@ -42,6 +43,7 @@ pub use layout::{
     StepModel, StepView, Steps,
 };
 pub use model::{EngineSpeed, GearMode, Toggles, UnloadedEngine};
+pub use parts_ref::{PartUse, LIBRARY, SLOTS};
 pub use point::{
     ClutchState, MachinePoint, Machines, Mode, OperatingPoint, MAX_MACHINES, MODE_ZERO_W,
 };
@@ -49,5 +51,5 @@ pub use powertrain::{Parts, Powertrain};
 pub use simulate::{
     simulate_conventional, summarize, PhaseResult, SimError, SimResult, TractionEnergy,
 };
-pub use validate::validate_json;
-pub use vehicle::{parse_json, read_text, LoadError, VehicleFile, PRESETS};
+pub use validate::{validate_json, validate_json_in};
+pub use vehicle::{dir_of, parse_json, read_text, LoadError, VehicleFile, PRESETS};

@@ -4,10 +4,17 @@
 use crate::layout::Architecture;
 use crate::vehicle::{parse_json, LoadError, VehicleFile};
 use components::{Battery, Clutch, Engine, Motor, Transmission};
+use std::path::Path;
 
 /// Validates JSON text: a vehicle (has `body`), or one component (has a `type` tag, whose
 /// role decides the trait). Returns what was checked, e.g. `vehicle Civic IMA` or `engine willans_engine`.
 pub fn validate_json(file: &str, text: &str) -> Result<String, LoadError> {
+    validate_json_in(file, text, None)
+}
+
+/// As [`validate_json`], a vehicle's part file paths resolved against `dir` (its directory);
+/// for a vehicle, each part reference follows on a line of its own with its scale factor.
+pub fn validate_json_in(file: &str, text: &str, dir: Option<&Path>) -> Result<String, LoadError> {
     let value: serde_json::Value = parse_json(file, text)?;
     let invalid = |source| LoadError::Invalid {
         file: file.to_string(),
@@ -16,10 +23,13 @@ pub fn validate_json(file: &str, text: &str) -> Result<String, LoadError> {
     if value.get("body").is_some() {
         // The whole assembly, as every command does it: a file that `validate` calls ok
         // is one the commands accept.
-        let v = VehicleFile::from_json(file, text)?;
-        let name = v.name.clone();
+        let v = VehicleFile::from_json_in(file, text, dir)?;
+        let mut what = format!("vehicle {}", v.name);
+        for p in &v.parts {
+            what.push_str(&format!("\n  {p}"));
+        }
         crate::Powertrain::assemble(v).map_err(invalid)?;
-        return Ok(format!("vehicle {name}"));
+        return Ok(what);
     }
     let tag = value
         .get("type")

@@ -2,6 +2,7 @@
 
 use crate::body::Body;
 use crate::layout::Architecture;
+use crate::parts_ref::{self, PartUse};
 use components::{Battery, Clutch, Engine, FieldError, Motor, Transmission};
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
@@ -35,6 +36,9 @@ pub struct VehicleFile {
     /// Launch clutch.
     #[serde(default)]
     pub clutch: Option<Box<dyn Clutch>>,
+    /// The part references the file's slots named, as resolved (not part of the JSON).
+    #[serde(skip)]
+    pub parts: Vec<PartUse>,
 }
 
 /// Why a vehicle or component file could not be used.
@@ -65,6 +69,18 @@ pub enum LoadError {
         file: String,
         /// The rule broken.
         source: FieldError,
+    },
+    /// A slot's part reference could not be used: the part, its scale or its `set`.
+    #[error("{file}: {slot}: part {part}: {message}")]
+    Part {
+        /// The vehicle file.
+        file: String,
+        /// The slot (`engine`).
+        slot: String,
+        /// The part as named, or its file.
+        part: String,
+        /// What is wrong, with the field's path.
+        message: String,
     },
     /// Neither a preset name nor an existing file.
     #[error("no vehicle preset or file named `{name}` (presets: {presets})")]
@@ -162,10 +178,46 @@ pub fn read_text(path: &Path) -> Result<String, LoadError> {
         .map_err(|e| io(std::io::Error::new(std::io::ErrorKind::InvalidData, e)))
 }
 
+/// The directory a file's relative references resolve against (`.` for a bare file name).
+pub fn dir_of(path: &Path) -> &Path {
+    match path.parent() {
+        Some(d) if !d.as_os_str().is_empty() => d,
+        _ => Path::new("."),
+    }
+}
+
 impl VehicleFile {
-    /// Parses and validates a vehicle from JSON text; `file` names it in errors.
+    /// Parses and validates a vehicle from JSON text; `file` names it in errors. Part
+    /// references may name library parts only (there is no directory to resolve a path
+    /// against): see [`VehicleFile::from_json_in`].
     pub fn from_json(file: &str, text: &str) -> Result<Self, LoadError> {
-        let v: VehicleFile = parse_json(file, text)?;
+        Self::from_json_in(file, text, None)
+    }
+
+    /// As [`VehicleFile::from_json`], with part file paths resolved against `dir`, the
+    /// directory of the vehicle file (see `parts_ref`).
+    pub fn from_json_in(file: &str, text: &str, dir: Option<&Path>) -> Result<Self, LoadError> {
+        // Files without references take the direct path, whose errors are those of the text.
+        let refs = serde_json::from_str::<serde_json::Value>(text)
+            .ok()
+            .filter(parts_ref::has_refs);
+        let v: VehicleFile = match refs {
+            None => parse_json(file, text)?,
+            Some(mut value) => {
+                let parts = parts_ref::resolve(file, &mut value, dir)?;
+                let mut v: VehicleFile =
+                    serde_path_to_error::deserialize(value).map_err(|e| LoadError::Json {
+                        file: file.to_string(),
+                        path: match e.path().to_string() {
+                            p if p == "." => "(top level)".to_string(),
+                            p => p,
+                        },
+                        message: e.into_inner().to_string(),
+                    })?;
+                v.parts = parts;
+                v
+            }
+        };
         v.validate().map_err(|source| LoadError::Invalid {
             file: file.to_string(),
             source,
@@ -192,10 +244,10 @@ impl VehicleFile {
         })
     }
 
-    /// Reads a vehicle file.
+    /// Reads a vehicle file; part files it names resolve against its directory.
     pub fn load(path: &Path) -> Result<Self, LoadError> {
         let text = read_text(path)?;
-        Self::from_json(&path.display().to_string(), &text)
+        Self::from_json_in(&path.display().to_string(), &text, Some(dir_of(path)))
     }
 
     /// Checks every part's own data, each error prefixed with its slot.

@@ -147,6 +147,44 @@ fn kinds_and_cycles_list_as_json() {
 }
 
 #[test]
+fn kinds_parts_lists_the_library_and_validate_shows_each_part_and_its_factor() {
+    let (ok, out, _) = xtask(&["kinds", "--parts", "--json"]);
+    assert!(ok);
+    let parts: Vec<serde_json::Value> = serde_json::from_str(&out).unwrap();
+    assert_eq!(parts.len(), drivetrain::LIBRARY.len());
+    assert!(parts
+        .iter()
+        .any(|p| p["part"] == "advisor/FC_PRIUS_JPN" && p["role"] == "engine"));
+    let (ok, out, _) = xtask(&["kinds", "--parts"]);
+    assert!(
+        ok && out.contains("advisor/ESS_NIMH6") && out.contains("one module"),
+        "{out}"
+    );
+    // A vehicle naming scaled parts: validate prints each with its factor, and warns of a
+    // stretched one.
+    let mut v: serde_json::Value =
+        serde_json::from_str(include_str!("../../vehicles/civic_ima_insight_maps.json")).unwrap();
+    v["engine"] =
+        serde_json::json!({"part": "advisor/FC_INSIGHT", "scale": {"displacement_l": 1.5}});
+    v["motor"] =
+        serde_json::json!({"part": "advisor/MC_INSIGHT_draft", "scale": {"rated_power_w": 35000}});
+    let file = tmp("parts.json");
+    std::fs::write(&file, v.to_string()).unwrap();
+    let (ok, out, err) = xtask(&["validate", file.to_str().unwrap()]);
+    assert!(ok && out.trim() == "ok", "{out}{err}");
+    assert!(
+        err.contains("engine: part advisor/FC_INSIGHT (library), scaled to 1.5 l: factor 1.5000"),
+        "{err}"
+    );
+    assert!(
+        err.contains("warning:")
+            && err.contains("motor.scale")
+            && err.contains("outside [0.33, 3]"),
+        "{err}"
+    );
+}
+
+#[test]
 fn validate_says_ok_or_names_the_problem() {
     let good = tmp("good.json");
     std::fs::write(&good, include_str!("../../vehicles/civic_ima_mt.json")).unwrap();

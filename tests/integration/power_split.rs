@@ -17,7 +17,7 @@ fn variant(edit: impl Fn(&mut serde_json::Value)) -> Powertrain {
         .unwrap();
     let mut v: serde_json::Value = serde_json::from_str(text).unwrap();
     edit(&mut v);
-    let file = drivetrain::parse_json::<VehicleFile>("test.json", &v.to_string()).unwrap();
+    let file = VehicleFile::from_json("test.json", &v.to_string()).unwrap();
     Powertrain::assemble(file).unwrap()
 }
 
@@ -51,7 +51,13 @@ fn check(p: &OperatingPoint) {
         epsilon = 1e-9 * (1.0 + p.engine_torque_nm.abs())
     );
     // The ring gets at least its demand; what it gets beyond is braked.
-    let ring_w = (m.torque_nm + ETA * Z / (1.0 + Z) * p.engine_torque_nm) * w_r;
+    let share = Z / (1.0 + Z) * p.engine_torque_nm;
+    let to_ring = if share >= 0.0 {
+        ETA * share
+    } else {
+        share / ETA
+    };
+    let ring_w = (m.torque_nm + to_ring) * w_r;
     let tol = 1e-9 * (1.0 + p.shaft_demand_w.abs());
     assert!(
         ring_w >= p.shaft_demand_w - tol,
@@ -142,6 +148,13 @@ fn electric_driving_stops_where_em1_would_overspeed() {
         other => panic!("expected EM1 overspeed, got {other:?}"),
     }
     assert!(!above.view().unwrap().engine_off_allowed);
+    // Braking there, the engine turns unfuelled against its drag instead of stopping.
+    let braking = layout.step_of(step(8, 1.5 * v_limit, -1.0), None);
+    let p = braking.at(5000.0, false, soc).expect("fuel-cut braking");
+    assert!(!p.engine_on && p.fuel_g_s == 0.0 && p.engine_speed_rad_s > 0.0);
+    assert!(p.machine("generator").unwrap().speed_rad_s >= -g_max - 1e-6);
+    assert!(p.drag_w > 0.0);
+    check(&p);
     // With the engine on it drives there.
     check(&above.best(0.0, &drivetrain::Query::at_soc(soc)).unwrap());
 }
@@ -182,10 +195,7 @@ fn each_limit_is_named() {
     }
     // A weak generator cannot hold the engine's torque on the sun.
     let weak = variant(|v| {
-        let g = &mut v["generator"];
-        let n = g["max_torque_nm"].as_array().unwrap().len();
-        g["max_torque_nm"] = serde_json::json!(vec![5.0; n]);
-        g["max_generating_torque_nm"] = serde_json::json!(vec![5.0; n]);
+        v["generator"]["scale"] = serde_json::json!({"rated_power_w": 2000.0});
     });
     let l = weak.layout(&Toggles::default(), GearMode::Cycle);
     let s = l.step_of(step(7, 15.0, 0.5), None);

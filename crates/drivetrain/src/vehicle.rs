@@ -93,7 +93,7 @@ pub enum LoadError {
 }
 
 /// The built-in vehicles, by name, as the JSON shipped in `vehicles/`.
-pub const PRESETS: [(&str, &str); 9] = [
+pub const PRESETS: [(&str, &str); 10] = [
     (
         "civic_ima_mt",
         include_str!("../../../vehicles/civic_ima_mt.json"),
@@ -129,6 +129,10 @@ pub const PRESETS: [(&str, &str); 9] = [
     (
         "prius_ths",
         include_str!("../../../vehicles/prius_ths.json"),
+    ),
+    (
+        "prius_jpn",
+        include_str!("../../../vehicles/prius_jpn.json"),
     ),
 ];
 

@@ -64,6 +64,13 @@ pub fn prius(ctx: &Ctx) -> Result<Section, String> {
             ));
         }
     }
+    // The 1997 car exactly as ADVISOR assembles it: a check on the data path.
+    let jpn = dp(&car("prius_jpn")?, &cycle("nedc")?, v, ctx.grid_j, "V")?;
+    s.rows.push(Row::fuel(
+        "F.ths/prius_jpn/nedc/dp",
+        jpn.result.fuel_l_per_100km,
+        None,
+    ));
     ecvt_rows(ctx, &mut s)?;
     s.notes.push("The catalogue gives the (second-generation) Prius 4.3 l/100 km combined. Our DP optimum is lower for reasons the model states: it knows the whole cycle, the engine is warm from the start (type approval starts cold), engine and generator inertias are left out (their speeds are controls here), the 1997 engine map (43 kW, ADVISOR FC_PRIUS_JPN) replaces the 57 kW second-generation engine, and the battery is held SOC-neutral exactly; the THS baseline, a causal controller on the same model, shows how much of the gap is the optimum's foresight.".into());
     s.notes.push("The E-CVT's efficiency is wheel power over engine power with the battery idle and the engine on Ω: below the speed where EM1 stops, part of the engine's power goes through EM1 and EM2; above it EM1 motors and power recirculates. Ω runs the engine at its lowest-consumption speed for the power, which at high road speed and low load means a slow engine and a fast, backwards-turning EM1: our dip is deeper than the paper's, and a free engine speed (`--engine-speed optimal`) avoids most of it.".into());

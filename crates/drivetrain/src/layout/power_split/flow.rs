@@ -49,6 +49,8 @@ pub(super) struct Split<'a, S, M> {
     pub ber_fraction: f64,
     pub idle_stop: bool,
     pub charging: bool,
+    /// Whether a motored engine drags (the model's engine drag toggle).
+    pub engine_drag: bool,
     pub engine_speed: EngineSpeed,
 }
 
@@ -207,8 +209,8 @@ impl<S: Storage, M: Machine> Split<'_, S, M> {
         let w_g = self.sun_speed(w_e, d.w_ring);
         let t_g = -t_e / (1.0 + z);
         let e_g = self.generator_el(d.k, w_g, t_g)?;
-        let share = z / (1.0 + z) * t_e;
-        let t_m = d.t_ring - self.eta_pg * share;
+        let (to_ring, pg_loss_w) = self.ring_share(t_e, d.w_ring);
+        let t_m = d.t_ring - to_ring;
         let e_m = self.motor_el(d, t_m)?;
         Ok(Flow {
             w_e,
@@ -218,18 +220,39 @@ impl<S: Storage, M: Machine> Split<'_, S, M> {
             e_g,
             t_m,
             e_m,
-            pg_loss_w: (1.0 - self.eta_pg) * share * d.w_ring,
+            pg_loss_w,
             surplus_w: 0.0,
         })
     }
 
-    /// The engine delivering nothing at `w_e` (0: stopped, or idling): EM1 turns freely,
-    /// EM2 converts the electrical power `el_w` the bus gives it; the ring gets at least its
+    /// The ring torque the engine's torque `t_e` gives, the planetary efficiency taken in
+    /// the direction of the flow (carrier to ring while the engine drives, back while a
+    /// motored engine brakes), and the planetary loss.
+    pub fn ring_share(&self, t_e: f64, w_ring: f64) -> (f64, f64) {
+        let share = self.z / (1.0 + self.z) * t_e;
+        let to_ring = if t_e >= 0.0 {
+            self.eta_pg * share
+        } else {
+            share / self.eta_pg
+        };
+        (to_ring, ((share - to_ring) * w_ring).abs())
+    }
+
+    /// The engine unfuelled at `w_e` (0: stopped; idling; or motored, turned by the
+    /// planetary set against its drag `-t_e`): EM1 holds the sun, EM2 converts the rest of
+    /// the electrical power `el_w` the bus gives the machines; the ring gets at least its
     /// demand, a surplus is braked.
-    pub fn electric(&self, d: &Ring<M::AtSpeed>, w_e: f64, el_w: f64) -> Result<Flow, Infeasible> {
+    pub fn electric(
+        &self,
+        d: &Ring<M::AtSpeed>,
+        w_e: f64,
+        t_e: f64,
+        el_w: f64,
+    ) -> Result<Flow, Infeasible> {
         let k = d.k;
         let w_g = self.sun_speed(w_e, d.w_ring);
-        let e_g = self.generator_el(k, w_g, 0.0)?;
+        let t_g = -t_e / (1.0 + self.z);
+        let e_g = self.generator_el(k, w_g, t_g)?;
         let e_m = el_w - e_g;
         let t_m = if d.w_ring > 0.0 {
             self.motor
@@ -243,7 +266,8 @@ impl<S: Storage, M: Machine> Split<'_, S, M> {
             }
             0.0
         };
-        let surplus_w = (t_m - d.t_ring) * d.w_ring;
+        let (to_ring, pg_loss_w) = self.ring_share(t_e, d.w_ring);
+        let surplus_w = (t_m + to_ring - d.t_ring) * d.w_ring;
         if surplus_w < -1e-6 {
             return Err(Infeasible::EngineOffShort {
                 k,
@@ -252,14 +276,29 @@ impl<S: Storage, M: Machine> Split<'_, S, M> {
         }
         Ok(Flow {
             w_e,
-            t_e: 0.0,
+            t_e,
             w_g,
-            t_g: 0.0,
+            t_g,
             e_g,
             t_m,
             e_m: if d.w_ring > 0.0 { e_m } else { 0.0 },
-            pg_loss_w: 0.0,
+            pg_loss_w,
             surplus_w: surplus_w.max(0.0),
+        })
+    }
+
+    /// Where a stopped engine would spin EM1 past its limit, the slowest speed the engine
+    /// may be motored at instead, and its drag there (braking with the fuel cut).
+    pub fn motored(&self, w_ring: f64) -> Option<(f64, f64)> {
+        let g_max = self.generator.map().max_speed_rad_s();
+        (self.z * w_ring > g_max).then(|| {
+            let w = (self.z * w_ring - g_max) / (1.0 + self.z) * (1.0 + 1e-9);
+            let drag = if self.engine_drag {
+                self.engine.drag_torque_nm(w, false)
+            } else {
+                0.0
+            };
+            (w, -drag)
         })
     }
 
@@ -510,7 +549,7 @@ impl<S: Storage, M: Machine> Split<'_, S, M> {
                 ClutchState::Closed
             },
             engine_on,
-            engine_speed_rad_s: if engine_on { f.w_e } else { 0.0 },
+            engine_speed_rad_s: f.w_e,
             engine_torque_nm: f.t_e,
             engine_w: f.t_e * f.w_e,
             fuel_g_s,
@@ -526,7 +565,7 @@ impl<S: Storage, M: Machine> Split<'_, S, M> {
             friction_brake_w: d.wheel_brake_w + f.surplus_w,
             transmission_loss_w: d.fd_loss_w + f.pg_loss_w,
             clutch_loss_w: 0.0,
-            drag_w: 0.0,
+            drag_w: (-f.t_e * f.w_e).max(0.0),
             unused_electrical_w: unused_w,
         };
         p.mode = classify(&p, d.standstill, d.braking);

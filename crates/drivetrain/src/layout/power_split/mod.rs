@@ -137,6 +137,7 @@ fn build<'a, S: Storage + 'a, M: Machine + 'a>(
         ber_fraction: if t.ber { parts.body.ber_fraction } else { 0.0 },
         idle_stop: t.idle_stop,
         charging: t.charging,
+        engine_drag: t.engine_drag,
         engine_speed: t.engine_speed,
     }))
 }
@@ -222,8 +223,10 @@ impl<S: Storage, M: Machine> SplitStep<'_, '_, S, M> {
         if self.ring.standstill {
             self.split.idle_stop
         } else {
-            // No clutch and no drag: the engine stops whenever EM1 can spin at −z·ω_r.
-            self.split.z * self.ring.w_ring <= self.split.generator.map().max_speed_rad_s()
+            // No clutch: the engine stops whenever EM1 can spin at −z·ω_r, and braking
+            // faster it turns with its fuel cut.
+            self.ring.braking
+                || self.split.z * self.ring.w_ring <= self.split.generator.map().max_speed_rad_s()
         }
     }
 
@@ -250,8 +253,8 @@ impl<S: Storage, M: Machine> SplitStep<'_, '_, S, M> {
             });
         }
         let (terminal_w, target_w) = s.bus_target(d.k, internal_w, soc)?;
-        let electric = |w_e: f64, fuel: f64| {
-            s.electric(d, w_e, target_w).map(|f| {
+        let electric = |w_e: f64, t_e: f64, fuel: f64| {
+            s.electric(d, w_e, t_e, target_w).map(|f| {
                 let unused = if d.w_ring > 0.0 {
                     0.0
                 } else {
@@ -265,7 +268,11 @@ impl<S: Storage, M: Machine> SplitStep<'_, '_, S, M> {
             if d.standstill && !s.idle_stop {
                 return Err(Infeasible::EngineOffNotAllowed { k: d.k });
             }
-            return electric(0.0, 0.0);
+            // Braking too fast for a stopped engine, the fuel is cut and the engine turned.
+            if let Some((w, t)) = s.motored(d.w_ring).filter(|_| d.braking) {
+                return electric(w, t, 0.0);
+            }
+            return electric(0.0, 0.0, 0.0);
         }
         if !s.charging && terminal_w > 1e-6 {
             return Err(Infeasible::ChargingDisabled { k: d.k, terminal_w });
@@ -282,7 +289,7 @@ impl<S: Storage, M: Machine> SplitStep<'_, '_, S, M> {
             cheapest.consider(res, max_waste_w);
         }
         cheapest.consider(
-            electric(s.engine.idle_speed_rad_s, s.engine.idle_fuel_g_s),
+            electric(s.engine.idle_speed_rad_s, 0.0, s.engine.idle_fuel_g_s),
             max_waste_w,
         );
         cheapest.finish(Infeasible::SplitShort {
@@ -368,11 +375,18 @@ impl<S: Storage, M: Machine> StepModel for SplitStep<'_, '_, S, M> {
             let w = s.omega.speed_rad_s(p);
             s.flow(d, w, p / w)?
         } else {
-            let w_e = if on { s.engine.idle_speed_rad_s } else { 0.0 };
+            let (w_e, t_e) = match (on, s.motored(d.w_ring).filter(|_| d.braking)) {
+                (true, _) => (s.engine.idle_speed_rad_s, 0.0),
+                (false, Some(m)) => m,
+                (false, None) => (0.0, 0.0),
+            };
+            // The machines together put `machine_w` on the ring: EM2 gives what the
+            // engine's share does not.
+            let (to_ring, _) = s.ring_share(t_e, d.w_ring);
             let w_g = s.sun_speed(w_e, d.w_ring);
-            let e_g = s.generator_el(d.k, w_g, 0.0)?;
+            let e_g = s.generator_el(d.k, w_g, -t_e / (1.0 + s.z))?;
             let t_m = if d.w_ring > 0.0 {
-                machine_w / d.w_ring
+                machine_w / d.w_ring - to_ring
             } else {
                 0.0
             };
@@ -384,7 +398,7 @@ impl<S: Storage, M: Machine> StepModel for SplitStep<'_, '_, S, M> {
             };
             flow::Flow {
                 w_e,
-                t_e: 0.0,
+                t_e,
                 w_g,
                 t_g: 0.0,
                 e_g,

@@ -3,6 +3,7 @@
 
 use crate::cost::CostMatrix;
 use crate::grid::{End, Grid};
+use crate::modes::{ModeCost, ModeGraph, Transition};
 
 /// splitmix64: tiny, fixed-seed, good enough to shape benchmark data.
 #[derive(Debug, Clone)]
@@ -154,4 +155,122 @@ pub fn synthetic_linear(n_states: usize, n_controls: usize, n_steps: usize) -> (
 /// controls (213 at 100 J).
 pub fn nedc_like_for_grid_step(grid_step_j: usize, seed: u64) -> (Grid, CostMatrix) {
     synthetic_nedc_like(1_550_000 / grid_step_j, 21_300 / grid_step_j, 1180, seed)
+}
+
+/// A small random multi-mode problem (1–3 modes over 1–2 cost classes, random transitions
+/// and start modes, costs in quarter units with ties and `+∞`), for tests against
+/// [`brute_force_modes`](crate::brute_force_modes); always a valid problem, small enough
+/// for the brute force.
+pub fn random_mode_problem(seed: u64) -> (Grid, ModeGraph, ModeCost) {
+    let mut r = SplitMix64::new(seed);
+    let n = r.range(1, 12);
+    let u_max = r.range(0, 2.min(n - 1)) as i64;
+    let u_steps: Vec<i64> = (-u_max..=u_max).filter(|_| r.next_f64() < 0.8).collect();
+    let u_steps = if u_steps.is_empty() { vec![0] } else { u_steps };
+    let n_modes = r.range(1, 3);
+    let n_classes = r.range(1, n_modes.min(2));
+    let class = (0..n_modes).map(|_| r.range(0, n_classes - 1)).collect();
+    let mut transitions = Vec::new();
+    for from in 0..n_modes {
+        for to in 0..n_modes {
+            if from == to || r.next_f64() < 0.6 {
+                let cost = [0.0, 0.25, 1.0][r.range(0, 2)];
+                transitions.push(Transition { from, to, cost });
+            }
+        }
+    }
+    let mut start: Vec<usize> = (0..n_modes).filter(|_| r.next_f64() < 0.6).collect();
+    if start.is_empty() {
+        start.push(r.range(0, n_modes - 1));
+    }
+    let m = u_steps.len();
+    let width = (n_modes * m) as f64;
+    let mut n_steps = r.range(0, 6);
+    while n_steps > 0 && width.powi(n_steps as i32) > 2e4 {
+        n_steps -= 1;
+    }
+    let x0 = r.range(0, n - 1);
+    let lo = r.range(0, n - 1);
+    let end = End::Window(lo, r.range(lo, n - 1));
+    let data = (0..n_steps * n_classes * m)
+        .map(|_| {
+            if r.next_f64() < 0.3 {
+                f64::INFINITY
+            } else {
+                (r.range(0, 4) as f64) * 0.25
+            }
+        })
+        .collect();
+    let cost = ModeCost::new(n_steps, n_classes, m, data).expect("valid costs");
+    let graph = ModeGraph {
+        class,
+        transitions,
+        start,
+    };
+    (Grid::new(n, x0, end, u_steps), graph, cost)
+}
+
+/// The synthetic NEDC-shaped problem with `n_gears` gears times engine off/on as modes
+/// (`2 · n_gears` modes, one cost class each): gear `g` costs the base matrix's cost plus
+/// `0.05 g · |g − g*_k|` with a preferred gear `g*_k` drifting along the cycle, engine off
+/// is feasible only at zero cost controls of standstill steps and at every control below
+/// the band centre while driving (electric driving) at 0 fuel. Shifts of at most ±1
+/// (`adjacent_shifts`) or any, at `shift_cost`; starts at `start_cost`. The shape of the
+/// real problem's modes for benchmarks, deterministic for a given `seed`.
+pub fn synthetic_modes(
+    grid_step_j: usize,
+    n_gears: usize,
+    start_cost: f64,
+    shift_cost: f64,
+    adjacent_shifts: bool,
+    seed: u64,
+) -> (Grid, ModeGraph, ModeCost) {
+    let (grid, base) = nedc_like_for_grid_step(grid_step_j, seed);
+    let (n_t, m) = (base.n_steps(), base.n_controls());
+    let n_classes = 2 * n_gears;
+    let mut rng = SplitMix64::new(seed ^ 0x6EA5);
+    let mut data = Vec::with_capacity(n_t * n_classes * m);
+    let mut pref = 1usize;
+    for k in 0..n_t {
+        if rng.next_f64() < 0.05 {
+            pref = rng.range(1, n_gears);
+        }
+        let row = base.row(k);
+        let moving = row.iter().filter(|c| c.is_finite()).count() > 2 * (m / 100).max(1) + 1;
+        for on in [false, true] {
+            for g in 1..=n_gears {
+                data.extend(row.iter().enumerate().map(|(j, &c)| match (on, moving) {
+                    (true, _) => c + 0.05 * g as f64 * (g as f64 - pref as f64).abs(),
+                    (false, false) => c,
+                    (false, true) if j < m / 2 && c.is_finite() => 0.0,
+                    (false, true) => f64::INFINITY,
+                }));
+            }
+        }
+    }
+    let cost = ModeCost::new(n_t, n_classes, m, data).expect("synthetic costs are valid");
+    let mode = |on: usize, g: usize| on * n_gears + g;
+    let mut transitions = Vec::new();
+    for (a, b) in (0..2).flat_map(|a| (0..2).map(move |b| (a, b))) {
+        for g in 0..n_gears {
+            for h in 0..n_gears {
+                if adjacent_shifts && g.abs_diff(h) > 1 {
+                    continue;
+                }
+                let start = if a == 0 && b == 1 { start_cost } else { 0.0 };
+                let shift = if g == h { 0.0 } else { shift_cost };
+                transitions.push(Transition {
+                    from: mode(a, g),
+                    to: mode(b, h),
+                    cost: start + shift,
+                });
+            }
+        }
+    }
+    let graph = ModeGraph {
+        class: (0..n_classes).collect(),
+        transitions,
+        start: (0..n_classes).collect(),
+    };
+    (grid, graph, cost)
 }

@@ -71,32 +71,44 @@ impl Stepper for MatrixStepper<'_> {
         dst: Span,
         out: &mut Layer,
     ) -> Result<(), DpError> {
-        let (u, row) = (self.u, self.cost.row(k));
-        let dmax = u[ctl[ctl.len() - 1]];
-        let n_out = dst.len();
-        let n_pad = n_out.div_ceil(BLOCK) * BLOCK;
-        // Destination i's source under control j is buf[base + i + (dmax − u_j)]; the
-        // margins keep all of them in bounds.
-        let (buf, off) = src.raw();
-        let base = (off as i64 + dst.lo as i64 - src.lo as i64 - dmax) as usize;
-        let src = &buf[base..];
-        let plan = Plan::new(ctl.iter().map(|&j| ((dmax - u[j]) as usize, row[j])));
-        let o = out.reset(dst, n_pad - n_out);
-        let cl = chunk_len(n_pad);
-        if n_pad <= cl {
-            chunk_min(src, o, &plan);
-        } else {
-            o.par_chunks_mut(cl)
-                .enumerate()
-                .for_each(|(i, o)| chunk_min(&src[i * cl..], o, &plan));
-        }
-        out.clear_extra();
+        relax_row(self.u, self.cost.row(k), ctl, src, dst, out);
         Ok(())
     }
 
     fn edge(&self, k: usize, _x: usize, j: usize) -> f64 {
         self.cost.get(k, j)
     }
+}
+
+/// The matrix step for one cost row: `J_{k+1}` on `dst` from `src` with the controls `ctl`
+/// (non-empty, ascending, finite in `row`), under the conditions of [`Stepper::relax`].
+pub(crate) fn relax_row(
+    u: &[i64],
+    row: &[f64],
+    ctl: &[usize],
+    src: &Layer,
+    dst: Span,
+    out: &mut Layer,
+) {
+    let dmax = u[ctl[ctl.len() - 1]];
+    let n_out = dst.len();
+    let n_pad = n_out.div_ceil(BLOCK) * BLOCK;
+    // Destination i's source under control j is buf[base + i + (dmax − u_j)]; the
+    // margins keep all of them in bounds.
+    let (buf, off) = src.raw();
+    let base = (off as i64 + dst.lo as i64 - src.lo as i64 - dmax) as usize;
+    let src = &buf[base..];
+    let plan = Plan::new(ctl.iter().map(|&j| ((dmax - u[j]) as usize, row[j])));
+    let o = out.reset(dst, n_pad - n_out);
+    let cl = chunk_len(n_pad);
+    if n_pad <= cl {
+        chunk_min(src, o, &plan);
+    } else {
+        o.par_chunks_mut(cl)
+            .enumerate()
+            .for_each(|(i, o)| chunk_min(&src[i * cl..], o, &plan));
+    }
+    out.clear_extra();
 }
 
 #[derive(Debug)]

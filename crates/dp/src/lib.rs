@@ -49,19 +49,25 @@
 
 mod block;
 mod brute;
+mod brute_modes;
 mod cost;
 mod error;
 mod grid;
 mod kernel;
 mod layer;
+mod modes;
+mod multi;
 mod solver;
 
 pub mod bench_support;
 
 pub use brute::{brute_force, brute_force_state_dependent, BRUTE_FORCE_LIMIT};
+pub use brute_modes::brute_force_modes;
 pub use cost::{CostMatrix, StateCost, StateCostFn};
 pub use error::DpError;
 pub use grid::{End, Grid};
+pub use modes::{ModeCost, ModeGraph, ModeSolution, Transition};
+pub use multi::{solve_modes, solve_modes_with_progress};
 pub use solver::{
     solve, solve_state_dependent, solve_state_dependent_with_progress, solve_with_progress,
     Solution,

@@ -16,12 +16,19 @@
 //! ```
 
 mod build;
+mod modes;
+mod modes_run;
 mod optimize;
 mod soc;
 
 pub use build::{
     build, grid_size, Choice, EmsProblem, GearMode, GridSize, ProblemError, Spec, MAX_GRID_BYTES,
 };
+pub use modes::{
+    EngineState, GearState, ModeSet, ModeSpec, DEFAULT_SHIFT_COST_G, DEFAULT_START_IDLE_S,
+    MAX_MODES,
+};
+pub use modes_run::{optimize_modes, ModeRun, ModeSummary};
 pub use optimize::{
     optimize, optimize_named, optimize_with_progress, reconstruct, DpResult, GridInfo,
     OptimizeError, Run,

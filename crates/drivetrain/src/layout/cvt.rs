@@ -232,6 +232,11 @@ impl<E: ElectricPath> StepModel for CvtStep<'_, '_, E> {
         Vec::new()
     }
 
+    /// Gearless: the ratio follows each control, so there is no gear to hold.
+    fn gears(&self) -> Vec<Box<dyn StepModel + '_>> {
+        Vec::new()
+    }
+
     fn capped(&self, drive_w: f64) -> Option<Box<dyn StepModel + '_>> {
         let mut d = self.natural.as_ref().ok()?.clone();
         d.shaft_demand_w = drive_w;

@@ -193,6 +193,13 @@ pub trait StepModel: Send + Sync + std::fmt::Debug {
     /// The step with the power-source demand cut to `drive_w` (for runs that go on where the
     /// car cannot follow the trace); `None` when the view's gear cannot drive the step.
     fn capped(&self, drive_w: f64) -> Option<Box<dyn StepModel + '_>>;
+    /// The step held in each gear [`best`](StepModel::best) may drive it in, by ascending
+    /// gear, each a step whose `best` and `at` use that gear alone (what an optimiser with
+    /// the gear as a state evaluates); gears whose speed the engine cannot run are left
+    /// out. Empty where there is no choice of gear: gearless layouts, neutral steps.
+    fn gears(&self) -> Vec<Box<dyn StepModel + '_>> {
+        Vec::new()
+    }
 }
 
 /// The steps of one cycle, stored together.

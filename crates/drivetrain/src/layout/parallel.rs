@@ -299,4 +299,15 @@ impl<E: ElectricPath> StepModel for ParallelStep<'_, '_, E> {
         d.shaft_demand_w = drive_w;
         Some(self.only(d))
     }
+
+    fn gears(&self) -> Vec<Box<dyn StepModel + '_>> {
+        let mut held: Vec<_> = self
+            .candidates()
+            .iter()
+            .filter_map(|d| d.as_ref().ok().filter(|d| d.gear > 0))
+            .map(|d| (d.gear, self.only(d.clone())))
+            .collect();
+        held.sort_by_key(|h| h.0);
+        held.into_iter().map(|h| h.1).collect()
+    }
 }

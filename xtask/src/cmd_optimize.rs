@@ -58,6 +58,9 @@ pub struct OptimizeArgs {
     /// motor give and report the shortfall instead of failing.
     #[arg(long)]
     pub best_effort: bool,
+    /// Engine and gear as DP states (`cmd_modes`).
+    #[command(flatten)]
+    pub modes: crate::cmd_modes::ModeArgs,
 }
 
 /// The problem spec the arguments describe; every nonsensical value is an error.
@@ -170,6 +173,9 @@ pub fn check_freedoms(car: &drivetrain::Powertrain, spec: &Spec) -> Result<(), S
 
 pub fn optimize(a: &OptimizeArgs) -> Result<(), String> {
     let spec = spec_from(a)?;
+    if a.modes.active() {
+        return crate::cmd_modes::optimize(a, spec);
+    }
     let car = load(&a.vehicle)?;
     check_freedoms(&car, &spec)?;
     let cycle = cycles::resolve(&a.cycle).map_err(|e| e.to_string())?;

@@ -49,8 +49,10 @@ pub struct GearState {
 #[derive(Debug, Clone, Copy, PartialEq, Default, Serialize)]
 pub struct ModeSpec {
     /// Engine on/off as a state.
+    #[serde(skip_serializing_if = "Option::is_none")]
     pub engine: Option<EngineState>,
     /// Gear as a state.
+    #[serde(skip_serializing_if = "Option::is_none")]
     pub gear: Option<GearState>,
 }
 

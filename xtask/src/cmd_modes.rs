@@ -1,0 +1,187 @@
+//! `cargo xtask optimize --engine-state … --gear-state …`: the DP with the engine's on/off
+//! state and the gear as states, its output (starts, shifts, time in each state, fuel and
+//! penalties) and its per-step CSV with the states.
+
+use crate::cmd_basic::load;
+use crate::cmd_optimize::OptimizeArgs;
+use crate::output::write_files;
+use clap::Args;
+use problem::{EngineState, GearMode, GearState, ModeSpec, Spec};
+
+/// The engine and gear as DP states (beyond the thesis).
+#[derive(Debug, Args, Default)]
+pub struct ModeArgs {
+    /// Carry the engine's on/off state in the DP, with a cost per start.
+    #[arg(long)]
+    pub engine_state: bool,
+    /// Cost of an engine start in g of fuel (default: 10 s of the engine's idle fuel, the
+    /// fuel of a warm restart; 0.77 g for the Civic IMA).
+    #[arg(long, requires = "engine_state")]
+    pub start_cost_g: Option<f64>,
+    /// Least time the engine runs once started, in s (whole steps).
+    #[arg(long, requires = "engine_state")]
+    pub min_on_s: Option<usize>,
+    /// Least time the engine stays off once stopped, in s (whole steps).
+    #[arg(long, requires = "engine_state")]
+    pub min_off_s: Option<usize>,
+    /// Carry the gear in the DP, with a cost per shift (implies --gear optimal: every
+    /// gear the step allows).
+    #[arg(long)]
+    pub gear_state: bool,
+    /// Cost of a gear shift in g of fuel equivalent (default 0.5).
+    #[arg(long, requires = "gear_state")]
+    pub shift_cost_g: Option<f64>,
+    /// Shifts of at most one gear per step.
+    #[arg(long, requires = "gear_state")]
+    pub adjacent_shifts: bool,
+}
+
+impl ModeArgs {
+    /// Whether any state beyond the battery energy is asked for.
+    pub fn active(&self) -> bool {
+        self.engine_state || self.gear_state
+    }
+}
+
+/// The mode spec the arguments describe, with the engine-start default of `car`.
+pub fn mode_spec(m: &ModeArgs, car: &drivetrain::Powertrain) -> ModeSpec {
+    let idle = car.engine().idle_fuel_g_s;
+    ModeSpec {
+        engine: m.engine_state.then(|| EngineState {
+            start_cost_g: m
+                .start_cost_g
+                .unwrap_or(problem::DEFAULT_START_IDLE_S * idle),
+            min_on_steps: m.min_on_s.unwrap_or(1).max(1),
+            min_off_steps: m.min_off_s.unwrap_or(1).max(1),
+        }),
+        gear: m.gear_state.then(|| GearState {
+            shift_cost_g: m.shift_cost_g.unwrap_or(problem::DEFAULT_SHIFT_COST_G),
+            adjacent_only: m.adjacent_shifts,
+        }),
+    }
+}
+
+/// The trajectory CSV of a mode run: the one-state columns, then `engine_on` (0/1) and
+/// `gear_state` (the held gear; 0 without a gear state).
+fn mode_csv(r: &problem::ModeRun) -> Vec<u8> {
+    let base = crate::output::trajectory_csv(&r.run.problem.cycle, &r.run.points, &r.run.soc);
+    let text = String::from_utf8_lossy(&base);
+    let mut out = String::with_capacity(base.len() + 16 * r.gear_state.len());
+    for (i, line) in text.lines().enumerate() {
+        out.push_str(line);
+        match i.checked_sub(1) {
+            None => out.push_str(",engine_on,gear_state"),
+            Some(k) => out.push_str(&format!(
+                ",{},{}",
+                u8::from(r.engine_on[k]),
+                r.gear_state[k]
+            )),
+        }
+        out.push('\n');
+    }
+    out.into_bytes()
+}
+
+/// `optimize` with mode states: `spec` as the shared arguments give it.
+pub fn optimize(a: &OptimizeArgs, mut spec: Spec) -> Result<(), String> {
+    if a.export_cost_matrix.is_some() {
+        return Err(
+            "--export-cost-matrix writes the one-state matrix: not with --engine-state or --gear-state"
+                .into(),
+        );
+    }
+    if a.modes.gear_state {
+        spec.gear = GearMode::Optimal;
+    }
+    let car = load(&a.vehicle)?;
+    let cycle = cycles::resolve(&a.cycle).map_err(|e| e.to_string())?;
+    let label = match spec.toggles.constant_eta_s {
+        Some(e) => format!("VI (eta_s = {e})"),
+        None => a.model.clone(),
+    };
+    crate::cmd_optimize::announce_grid(&car, &cycle, &spec)?;
+    let mspec = mode_spec(&a.modes, &car);
+    let r = problem::optimize_modes(&car, &cycle, &spec, &mspec, &label, None)
+        .map_err(|e| e.to_string())?;
+    crate::checks::finite_points("optimize", &r.run.points)?;
+    let mut json = crate::checks::finite("optimize", &r.run.result)?;
+    let modes_json = crate::checks::finite("optimize", &r.modes)?;
+    if let Some(path) = &a.trajectory {
+        write_files(&[(path.as_path(), mode_csv(&r).as_slice())])?;
+    }
+    let res = &r.run.result;
+    let optimal = matches!(spec.gear, GearMode::Optimal);
+    let m = &r.modes;
+    if a.json {
+        crate::checks::undefined_per_distance(&mut json, res.distance_km);
+        if let serde_json::Value::Object(o) = &mut json {
+            o.insert("modes".into(), modes_json);
+        }
+        let mut s = crate::settings::model(&a.model, &spec.toggles, optimal);
+        s.insert("command".into(), "optimize".into());
+        s.insert("vehicle".into(), crate::settings::vehicle(&a.vehicle));
+        s.insert("cycle".into(), crate::settings::cycle(&a.cycle));
+        s.insert(
+            "gear".into(),
+            if optimal { "optimal" } else { "cycle" }.into(),
+        );
+        s.insert("grid_j".into(), a.grid_j.into());
+        s.insert("eta_s".into(), serde_json::json!(a.eta_s));
+        s.insert("engine_off".into(), a.engine_off.into());
+        s.insert("set".into(), serde_json::json!(a.set));
+        s.insert("best_effort".into(), a.best_effort.into());
+        s.insert(
+            "states".into(),
+            serde_json::to_value(mspec).map_err(|e| e.to_string())?,
+        );
+        s.insert(
+            "grid".into(),
+            serde_json::to_value(res.grid).map_err(|e| e.to_string())?,
+        );
+        s.insert("program".into(), crate::settings::program());
+        let v = crate::settings::wrap(&json, s)?;
+        say!(
+            "{}",
+            serde_json::to_string_pretty(&v).map_err(|e| e.to_string())?
+        );
+        return Ok(());
+    }
+    let model = crate::settings::effective_model(&a.model, &spec.toggles, optimal);
+    say!(
+        "{} on {}, {} with {} DP modes: fuel {:.2} g ({}), + start penalties {:.2} g + shift penalties {:.2} g = {:.2} g",
+        res.vehicle,
+        res.cycle,
+        model,
+        m.n_modes,
+        m.fuel_g,
+        crate::checks::per_100km(res.fuel_l_per_100km, res.distance_km, 3),
+        m.start_penalty_g,
+        m.shift_penalty_g,
+        m.total_cost_g
+    );
+    let gears: Vec<String> = m
+        .gear_s
+        .iter()
+        .map(|(g, s)| format!("{g}: {s} s"))
+        .collect();
+    say!(
+        "  {} engine starts, {} gear shifts; engine on {} s, off {} s; in gear {}",
+        m.engine_starts,
+        m.gear_shifts,
+        m.engine_on_s,
+        m.engine_off_s,
+        gears.join(", ")
+    );
+    say!(
+        "  SOC {:.3} -> {:.3}; grid {} states x {} controls x {} steps ({} J); costs {:.3} s, solve {:.3} s",
+        res.soc_start,
+        res.soc_end,
+        res.grid.n_x,
+        res.grid.n_u,
+        res.grid.n_t,
+        res.grid.step_j,
+        res.cost_seconds,
+        res.solve_seconds
+    );
+    Ok(())
+}

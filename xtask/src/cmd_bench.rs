@@ -113,5 +113,6 @@ pub fn bench(fine: bool, runs: usize) -> Result<(), String> {
             say!("peak resident memory after the 10 J runs: {mb:.0} MB");
         }
     }
+    crate::cmd_bench_modes::bench(runs)?;
     forward(runs)
 }

@@ -10,6 +10,7 @@ macro_rules! say {
 mod checks;
 mod cmd_basic;
 mod cmd_bench;
+mod cmd_bench_modes;
 mod cmd_modes;
 mod cmd_optimize;
 mod cmd_rules;

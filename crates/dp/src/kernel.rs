@@ -43,7 +43,7 @@ pub(crate) trait Stepper: Sync {
 /// Chunk length for splitting `n` destination states across threads. It depends on
 /// the size only, never on the thread count, so that even the choice among several
 /// invalid costs to report is the same on any pool.
-fn chunk_len(n: usize) -> usize {
+pub(crate) fn chunk_len(n: usize) -> usize {
     (n.div_ceil(16)).div_ceil(BLOCK).max(1024 / BLOCK) * BLOCK
 }
 

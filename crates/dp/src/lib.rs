@@ -57,6 +57,7 @@ mod kernel;
 mod layer;
 mod modes;
 mod multi;
+mod segmented;
 mod solver;
 
 pub mod bench_support;
@@ -68,7 +69,8 @@ pub use error::DpError;
 pub use grid::{End, Grid};
 pub use modes::{ModeCost, ModeGraph, ModeSolution, Transition};
 pub use multi::{solve_modes, solve_modes_with_progress};
+pub use segmented::SegmentedCost;
 pub use solver::{
-    solve, solve_state_dependent, solve_state_dependent_with_progress, solve_with_progress,
-    Solution,
+    solve, solve_segmented, solve_state_dependent, solve_state_dependent_with_progress,
+    solve_with_progress, Solution,
 };

@@ -17,6 +17,7 @@ use crate::error::{invalid, DpError};
 use crate::grid::{target_windows, Grid, Span};
 use crate::kernel::{MatrixStepper, StateStepper, Stepper};
 use crate::layer::Layer;
+use crate::segmented::{SegmentStepper, SegmentedCost};
 
 /// Bytes the forward checkpoints may take (estimated on the full grid width).
 const CHECKPOINT_BUDGET: usize = 128 << 20;
@@ -92,6 +93,26 @@ pub fn solve_state_dependent_with_progress(
         cost,
     };
     run(grid, cost.n_steps(), &stepper, progress, None)
+}
+
+/// Solves the problem with a [`SegmentedCost`] (affine in a state weight per segment)
+/// on its vectorised step: the same problem, tie rule, errors and result, bit for bit, as
+/// [`solve_state_dependent`] on the same cost.
+pub fn solve_segmented(grid: &Grid, cost: &SegmentedCost) -> Result<Solution, DpError> {
+    if cost.n_states() != grid.n_states || cost.n_controls() != grid.n_controls() {
+        return Err(invalid(format!(
+            "segmented cost has {} states x {} controls, the grid {} x {}",
+            cost.n_states(),
+            cost.n_controls(),
+            grid.n_states,
+            grid.n_controls()
+        )));
+    }
+    let stepper = SegmentStepper {
+        u: &grid.u_steps,
+        cost,
+    };
+    run(grid, cost.n_steps(), &stepper, &|_| {}, None)
 }
 
 fn infeasible(from_step: usize, n_steps: usize) -> DpError {

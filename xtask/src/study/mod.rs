@@ -189,6 +189,11 @@ pub const EXPERIMENTS: &[(&str, &str, Run)] = &[
         experiments::beyond,
     ),
     (
+        "states",
+        "Beyond the thesis: engine and gear as DP states",
+        experiments::states,
+    ),
+    (
         "robustness",
         "DP optimum on other cycles",
         experiments::robustness_dp,

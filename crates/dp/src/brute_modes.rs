@@ -38,7 +38,7 @@ pub fn brute_force_modes(
         return Err(invalid("problem too large for brute force"));
     }
     let o = Oracle { grid, modes, cost };
-    let mut best: Option<(f64, Vec<(usize, usize)>, usize)> = None;
+    let mut best: Option<(f64, Path, usize)> = None;
     if o.allowed(0, grid.x0 as i64) {
         for &m in &modes.start {
             let mut path = Vec::new();
@@ -70,6 +70,9 @@ pub fn brute_force_modes(
         controls: path.iter().map(|p| p.1).collect(),
     })
 }
+
+/// A path as (mode of the step, control) per step.
+type Path = Vec<(usize, usize)>;
 
 struct Oracle<'a> {
     grid: &'a Grid,
@@ -114,8 +117,8 @@ impl Oracle<'_> {
         m: usize,
         x: usize,
         acc: f64,
-        path: &mut Vec<(usize, usize)>,
-        best: &mut Option<(f64, Vec<(usize, usize)>)>,
+        path: &mut Path,
+        best: &mut Option<(f64, Path)>,
     ) {
         let k = path.len();
         if k == self.cost.n_steps() {

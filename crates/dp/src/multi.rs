@@ -25,6 +25,9 @@ const INF: f64 = f64::INFINITY;
 /// Bytes the forward checkpoints may take (on the full grid width, all modes).
 const CHECKPOINT_BUDGET: usize = 128 << 20;
 
+/// Every mode's cost-to-come at one time index, `(lo, values)` where finite anywhere.
+type Checkpoint = Vec<Option<(usize, Vec<f64>)>>;
+
 /// One mode's cost-to-come and its scratch entry vector.
 #[derive(Debug, Clone)]
 struct Slot {
@@ -193,7 +196,7 @@ impl<'a> Problem<'a> {
         }
         let mut next = self.slots();
         let mut hulls = vec![Span::new(grid.x0, grid.x0)];
-        let mut checkpoints: Vec<Vec<Option<(usize, Vec<f64>)>>> = Vec::new();
+        let mut checkpoints: Vec<Checkpoint> = Vec::new();
         for k in 0..n_steps {
             if k % stride == 0 {
                 checkpoints.push(snapshot(&cur));
@@ -310,7 +313,7 @@ impl<'a> Problem<'a> {
     }
 }
 
-fn snapshot(slots: &[Slot]) -> Vec<Option<(usize, Vec<f64>)>> {
+fn snapshot(slots: &[Slot]) -> Checkpoint {
     slots
         .iter()
         .map(|s| s.live.then(|| (s.layer.lo, s.layer.vals().to_vec())))

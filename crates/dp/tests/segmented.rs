@@ -23,8 +23,8 @@ fn problem(seed: u64, n_max: usize, steps_max: usize) -> (Grid, SegmentedCost) {
     let mut weight = vec![0.0; n];
     for s in starts.windows(2) {
         let len = (s[1] - s[0]) as f64;
-        for x in s[0]..s[1] {
-            weight[x] = (x - s[0]) as f64 / len;
+        for (i, w) in weight[s[0]..s[1]].iter_mut().enumerate() {
+            *w = i as f64 / len;
         }
     }
     let n_steps = r.range(0, steps_max);

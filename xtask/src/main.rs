@@ -14,12 +14,15 @@ mod cmd_bench_modes;
 mod cmd_modes;
 mod cmd_optimize;
 mod cmd_rules;
+mod cmd_sweep;
 mod ecvt;
 mod fuzz;
 mod kinds;
 mod output;
 mod parts;
 mod settings;
+mod slurm;
+mod slurm_selftest;
 mod study;
 mod temps;
 mod warnings;
@@ -103,6 +106,15 @@ enum Command {
     Simulate(cmd_rules::SimulateArgs),
     /// Derive a rule-based controller from the DP optimum of a cycle.
     Derive(cmd_rules::DeriveArgs),
+    /// A design sweep (sizing) on all cores, one shard of it, its merge, or a Slurm job array.
+    Sweep(cmd_sweep::SweepArgs),
+    /// Start a one-node Slurm on localhost (munged, slurmctld, slurmd; as root), run a small
+    /// sweep through it as a job array, merge, compare with a local run, stop and clean up.
+    SlurmSelftest {
+        /// Keep the temporary directory (config, logs, results) for inspection.
+        #[arg(long)]
+        keep: bool,
+    },
     /// Feed every loader mutated valid files (nightly-style; the test suite runs a few
     /// thousand cases): no panic, no case over a second, no non-finite result.
     Fuzz {
@@ -150,6 +162,8 @@ fn main() -> ExitCode {
         } => ecvt::ecvt(&vehicle, &against, json),
         Command::Simulate(a) => cmd_rules::simulate(&a),
         Command::Derive(a) => cmd_rules::derive(&a),
+        Command::Sweep(a) => cmd_sweep::sweep(&a),
+        Command::SlurmSelftest { keep } => slurm_selftest::run(keep),
         Command::Fuzz {
             cases,
             seed,

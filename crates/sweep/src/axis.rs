@@ -164,19 +164,23 @@ pub fn base_value(a: &Axis, base: &Value) -> Result<f64, String> {
 pub fn apply(a: &Axis, x: f64, base_x: f64, vehicle: &mut Value) -> Result<f64, String> {
     check_value(a, x)?;
     let node = at(vehicle, &a.path)?;
-    match a.op {
+    let k = match a.op {
         Op::Set => {
             if !node.is_number() {
                 return Err(format!("{} is not a number, which `set` needs", a.path));
             }
             *node = Value::from(x);
+            x / base_x
         }
-        Op::Scale => scale::scale_value(node, x).map_err(|e| format!("{}: {e}", a.path))?,
+        Op::Scale => {
+            scale::scale_value(node, x).map_err(|e| format!("{}: {e}", a.path))?;
+            x
+        }
         Op::MotorPower => {
             let obj = node
                 .as_object_mut()
                 .ok_or_else(|| format!("{} is not a motor object", a.path))?;
-            scale::motor(obj, x)?;
+            scale::motor(obj, x)?
         }
         Op::BatteryModules => {
             let base = a
@@ -186,8 +190,17 @@ pub fn apply(a: &Axis, x: f64, base_x: f64, vehicle: &mut Value) -> Result<f64, 
                 .as_object_mut()
                 .ok_or_else(|| format!("{} is not a battery object", a.path))?;
             // check_value made x a whole number in 1..=10000.
-            scale::battery(obj, base, x as u32)?;
+            scale::battery(obj, base, x as u32)?
         }
+    };
+    for p in &a.scale_also {
+        if !k.is_finite() {
+            return Err(format!(
+                "scale_also: the factor x / base = {x} / {base_x} is not finite"
+            ));
+        }
+        let node = at(vehicle, p).map_err(|e| format!("scale_also: {e}"))?;
+        scale::scale_value(node, k).map_err(|e| format!("scale_also: {p}: {e}"))?;
     }
     let Some(per_unit) = a.added_mass_kg_per_unit else {
         return Ok(0.0);

@@ -50,6 +50,11 @@ pub struct Axis {
     /// `base_modules` for `battery_modules`); negative below the base.
     #[serde(default)]
     pub added_mass_kg_per_unit: Option<f64>,
+    /// Other numbers (JSON Pointers) multiplied by the same factor as the axis's target:
+    /// `x / base` for `set`, `x` for `scale`, the power or module ratio for `motor_power`
+    /// and `battery_modules` (a motor's `rated_voltage_v` that follows the pack's voltage).
+    #[serde(default)]
+    pub scale_also: Vec<String>,
 }
 
 /// What an axis value does at its path.

@@ -17,8 +17,10 @@
 //! }
 //! ```
 //!
-//! Every axis value is applied alone to the base vehicle and assembled by the normal loader
-//! before anything runs, so a bad path or value is an error naming the axis. Designs are
+//! Every axis value is applied alone to the base vehicle and its parts checked by the normal
+//! loader before anything runs, so a bad path or value is an error naming the axis; whether
+//! the parts of a design fit together (a battery that can feed the motor) is that design's
+//! outcome, a row of status `invalid` with the loader's reason. Designs are
 //! numbered in grid order (the last axis fastest) or list order; shard K of N takes the
 //! designs `i` with `i mod N = K − 1`.
 

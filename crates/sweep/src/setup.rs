@@ -1,5 +1,6 @@
 //! Reading a sweep file and checking all of it before anything runs: every axis value
-//! applied alone to the base vehicle and assembled, every cycle loaded, every method built.
+//! applied alone to the base vehicle and its parts validated, every cycle loaded, every
+//! method built.
 
 use crate::axis;
 use crate::error::SweepError;
@@ -108,7 +109,7 @@ impl Sweep {
                 file: origin.to_string(),
                 detail: match e {
                     drivetrain::LoadError::Json { path, message, .. } => {
-                        format!("{path}: {message}")
+                        format!("{path}{}: {message}", axis_named(text, &path))
                     }
                     other => other.to_string(),
                 },
@@ -210,7 +211,7 @@ impl Sweep {
             for x in seen {
                 let mut v = self.base.clone();
                 axis::apply(a, x, self.base_values[i], &mut v)
-                    .and_then(|_| assemble(&self.base_label, &v).map(|_| ()))
+                    .and_then(|_| parts_valid(&self.base_label, &v))
                     .map_err(|e| self.axis_error(i, format!("value {x}: {e}")))?;
             }
         }
@@ -319,6 +320,22 @@ impl Sweep {
     }
 }
 
+/// ` (axis `NAME`)` when a parse error at `path` lies inside an axis that has a name.
+fn axis_named(text: &str, path: &str) -> String {
+    let Some(i) = path
+        .strip_prefix("axes[")
+        .and_then(|r| r.split(']').next())
+        .and_then(|i| i.parse::<usize>().ok())
+    else {
+        return String::new();
+    };
+    serde_json::from_str::<Value>(text)
+        .ok()
+        .and_then(|v| Some(v.get("axes")?.get(i)?.get("name")?.as_str()?.to_string()))
+        .map(|n| format!(" (axis `{n}`)"))
+        .unwrap_or_default()
+}
+
 /// The base vehicle's name in errors and its JSON text: a preset, or a file.
 fn vehicle_text(given: &str, dir: &Path) -> Result<(String, String), String> {
     if let Some((name, text)) = PRESETS.iter().find(|(n, _)| *n == given) {
@@ -335,6 +352,16 @@ fn vehicle_text(given: &str, dir: &Path) -> Result<(String, String), String> {
     }
     let text = drivetrain::read_text(&path).map_err(|e| e.to_string())?;
     Ok((path.display().to_string(), text))
+}
+
+/// Whether every part of a vehicle JSON is valid on its own (what one axis value must give;
+/// whether the parts fit together, e.g. a battery that can feed the motor, depends on the
+/// other axes and is a design's own outcome).
+fn parts_valid(label: &str, v: &Value) -> Result<(), String> {
+    let text = serde_json::to_string(v).map_err(|e| e.to_string())?;
+    VehicleFile::from_json(label, &text)
+        .map(|_| ())
+        .map_err(|e| e.to_string())
 }
 
 /// A vehicle JSON assembled by the normal loader, so every rule of a vehicle file holds.

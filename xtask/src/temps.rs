@@ -7,6 +7,25 @@ use std::sync::Mutex;
 /// Every temporary path this process has made and not yet renamed into place.
 static TEMPS: Mutex<Vec<PathBuf>> = Mutex::new(Vec::new());
 
+/// Daemons this process started (`slurm-selftest`), stopped by PID on a signal.
+static CHILDREN: Mutex<Vec<u32>> = Mutex::new(Vec::new());
+
+/// Registers a child process to stop (SIGTERM, by its PID) if this process is interrupted.
+pub fn register_child(pid: u32) {
+    CHILDREN
+        .lock()
+        .unwrap_or_else(std::sync::PoisonError::into_inner)
+        .push(pid);
+}
+
+/// Forgets a child that has been stopped.
+pub fn forget_child(pid: u32) {
+    CHILDREN
+        .lock()
+        .unwrap_or_else(std::sync::PoisonError::into_inner)
+        .retain(|p| *p != pid);
+}
+
 /// The tag in every temporary name: `.NAME.tmp-hybrid-ems-PID` (and `.old-hybrid-ems-PID`
 /// for an old output moved aside during a swap).
 pub const TAG: &str = "-hybrid-ems-";
@@ -33,6 +52,17 @@ fn remove(path: &Path) {
 /// handler takes the registry's lock, so a swap in progress ([`critical`]) finishes first.
 pub fn install_signal_handler() {
     let _ = ctrlc::set_handler(|| {
+        let children: Vec<u32> = CHILDREN
+            .lock()
+            .unwrap_or_else(std::sync::PoisonError::into_inner)
+            .drain(..)
+            .collect();
+        for pid in children.iter().rev() {
+            let _ = std::process::Command::new("kill")
+                .args(["-TERM", &pid.to_string()])
+                .stderr(std::process::Stdio::null())
+                .status();
+        }
         let mut temps = lock();
         for p in temps.drain(..) {
             remove(&p);

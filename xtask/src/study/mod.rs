@@ -213,6 +213,11 @@ pub const EXPERIMENTS: &[(&str, &str, Run)] = &[
         "The Toyota Prius power split (Appendix F): DP, THS baseline, E-CVT efficiency",
         experiments::prius,
     ),
+    (
+        "sizing",
+        "Component sizing: motor power x battery modules (DP, NEDC)",
+        experiments::sizing,
+    ),
 ];
 
 /// The experiments `--only` names (all without it); an empty or unknown selection is an error.

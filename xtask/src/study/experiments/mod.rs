@@ -6,6 +6,7 @@ mod dp_models;
 mod prius;
 mod rules_based;
 mod states;
+mod sizing;
 
 pub use beyond::{beyond, grid_series};
 pub use conventional::{conventional_31, conventional_32, conventional_g1, traction};
@@ -13,6 +14,7 @@ pub use dp_models::{components_55, cvt_g2, cvt_g3, engine_off_63, eta_s_57, grid
 pub use prius::prius;
 pub use rules_based::{power_split_61, robustness_dp, torque_split_62};
 pub use states::states;
+pub use sizing::sizing;
 
 use drivetrain::{Powertrain, Toggles};
 use problem::{GearMode, Spec};

@@ -1,0 +1,164 @@
+//! Component sizing: the study's sweep (sweeps/ima_sizing.json), motor power × battery
+//! modules for the IMA on NEDC under DP; a heat map of fuel and the Pareto front of fuel
+//! against added mass, the thesis's design (10 kW, 20 modules) marked.
+
+use super::super::colour_map::{self, MapGrid};
+use super::super::figures::{chart, Series};
+use super::super::{Ctx, Row, Section};
+use rayon::prelude::*;
+use serde_json::Value;
+
+/// The sweep as the study runs it: the file's full grid under `--fine`; by default every
+/// other motor power and every fifth module count at 500 J (`--quick`: 1000 J, fewer).
+fn sweep_text(ctx: &Ctx) -> Result<(String, String), String> {
+    let path = crate::project_root().join("sweeps").join("ima_sizing.json");
+    let text = std::fs::read_to_string(&path).map_err(|e| format!("{}: {e}", path.display()))?;
+    if ctx.fine {
+        return Ok((text, "the file's full grid (motor 5–30 kW by 2.5 kW × 10–40 modules by 2), DP at 200 J".into()));
+    }
+    let mut v: Value = serde_json::from_str(&text).map_err(|e| e.to_string())?;
+    let (p_step, n_step, grid) = if ctx.quick {
+        (10_000.0, 10.0, 1000.0)
+    } else {
+        (5000.0, 5.0, 500.0)
+    };
+    v["axes"][0]["range"]["step"] = p_step.into();
+    v["axes"][1]["range"]["step"] = n_step.into();
+    v["methods"][0]["grid_j"] = grid.into();
+    let how = format!(
+        "a coarse grid of the file's (motor 5–30 kW by {} kW × 10–40 modules by {n_step}), DP at {grid} J; `--fine` runs the full grid at 200 J",
+        p_step / 1000.0
+    );
+    Ok((v.to_string(), how))
+}
+
+/// The non-dominated points (lower x and lower y both better), by rising x.
+fn pareto(mut pts: Vec<(f64, f64)>) -> Vec<(f64, f64)> {
+    pts.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.total_cmp(&b.1)));
+    let mut front: Vec<(f64, f64)> = Vec::new();
+    for p in pts {
+        if front.last().is_none_or(|l| p.1 < l.1) {
+            front.push(p);
+        }
+    }
+    front
+}
+
+/// Cell edges around sorted centre values.
+fn edges(c: &[f64]) -> Vec<f64> {
+    let half = |i: usize| if c.len() > 1 { (c[i + 1] - c[i]) / 2.0 } else { 1.0 };
+    let mut e = vec![c[0] - half(0)];
+    for i in 0..c.len() - 1 {
+        e.push((c[i] + c[i + 1]) / 2.0);
+    }
+    e.push(c[c.len() - 1] + half(c.len().saturating_sub(2)));
+    e
+}
+
+pub fn sizing(ctx: &Ctx) -> Result<Section, String> {
+    let (text, how) = sweep_text(ctx)?;
+    let dir = crate::project_root().join("sweeps");
+    let s = sweep::Sweep::from_json("sweeps/ima_sizing.json", &text, &dir)
+        .map_err(|e| e.to_string())?;
+    let results: Vec<sweep::DesignResult> = (0..s.n_designs())
+        .into_par_iter()
+        .map(|id| s.run_design(id))
+        .collect();
+    // Timings left out, so the study writes the same bytes on every run.
+    let rows: Vec<sweep::Row> = results
+        .into_iter()
+        .flat_map(|r| r.rows)
+        .map(|r| sweep::Row {
+            cost_seconds: None,
+            solve_seconds: None,
+            seconds: 0.0,
+            ..r
+        })
+        .collect();
+    let axes: Vec<String> = s.file.axes.iter().map(|a| a.name.clone()).collect();
+    let (ps, ns) = match &s.designs {
+        sweep::Designs::Grid(v) => (v[0].clone(), v[1].clone()),
+        sweep::Designs::List(_) => return Err("sizing: expected a grid".into()),
+    };
+    let key = |r: &sweep::Row, a: &str| r.inputs.get(a).copied().unwrap_or(f64::NAN);
+    let ok: Vec<&sweep::Row> = rows
+        .iter()
+        .filter(|r| r.status == sweep::Status::Ok)
+        .collect();
+    let fuel = |r: &sweep::Row| r.fuel_l_per_100km.unwrap_or(f64::NAN);
+    let thesis = ok
+        .iter()
+        .find(|r| key(r, &axes[0]) == 10_000.0 && key(r, &axes[1]) == 20.0)
+        .ok_or("sizing: the thesis's design (10 kW, 20 modules) did not solve")?;
+    let best = ok
+        .iter()
+        .min_by(|a, b| fuel(a).total_cmp(&fuel(b)))
+        .ok_or("sizing: no design solved")?;
+    let mut sec = Section {
+        what: format!("The sizing sweep `sweeps/ima_sizing.json` (`cargo xtask sweep` runs the same file): the IMA's motor re-rated at equal speed range and its battery built of more or fewer modules in series, DP model V on NEDC, {how}. {} designs, {} solved; the others are refused by the vehicle loader because the battery cannot feed the motor (with the IMA's cells, 0.5 kW per module: a P kW motor needs 2P modules).", s.n_designs(), ok.len()),
+        ..Section::default()
+    };
+    sec.rows.push(Row::fuel("sizing/thesis_design", fuel(thesis), None));
+    sec.rows.push(Row::fuel("sizing/best", fuel(best), None));
+    sec.rows.push(Row::other("sizing/best/motor_kw", "motor power of the lowest-fuel design", "kW", key(best, &axes[0]) / 1e3, None));
+    sec.rows.push(Row::other("sizing/best/modules", "battery modules of the lowest-fuel design", "-", key(best, &axes[1]), None));
+    sec.notes.push("Added mass (thesis Appendix D): 6 kg per kW of motor (60 kg for 10 kW), 1.445 kg per module (28.9 kg for 20), counted from the thesis's design and added to the body mass the DP drives. Battery power limits scale with the module count (the same cells, more in series), so the thesis's ±10 kW at 20 modules becomes ±0.5 kW per module.".into());
+    // Heat map: fuel over motor power (kW) × modules; refused designs left blank.
+    let (lo, hi) = ok.iter().map(|r| fuel(r)).fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), f| (a.min(f), b.max(f)));
+    let pk: Vec<f64> = ps.iter().map(|p| p / 1e3).collect();
+    let z: Vec<Vec<Option<f64>>> = ps
+        .iter()
+        .map(|p| {
+            ns.iter()
+                .map(|n| {
+                    ok.iter()
+                        .find(|r| key(r, &axes[0]) == *p && key(r, &axes[1]) == *n)
+                        .map(|r| fuel(r))
+                })
+                .collect()
+        })
+        .collect();
+    let span = (hi - lo).max(1e-3);
+    let grid = MapGrid {
+        xs: edges(&pk),
+        ys: edges(&ns),
+        z,
+        // The best design a tint, not white, so that it stands apart from refused cells.
+        z_range: (lo - 0.2 * span, hi),
+        levels: vec![],
+        z_label: String::new(),
+        format: |v| format!("{v:.2}"),
+    }
+    .with_levels(&[], "fuel [l/100 km]", |v| format!("{v:.2}"));
+    let refused: Vec<(f64, f64)> = rows
+        .iter()
+        .filter(|r| r.status != sweep::Status::Ok)
+        .map(|r| (key(r, &axes[0]) / 1e3, key(r, &axes[1])))
+        .collect();
+    let mark = Series::dots("thesis design (10 kW, 20 modules)", vec![(10.0, 20.0)])
+        .labelled(vec!["thesis".into()]);
+    let refused = Series::dots("refused: the battery cannot feed the motor", refused);
+    colour_map::map(&ctx.figures_dir.join("sizing_heatmap.svg"), "DP fuel on NEDC against motor power and battery modules", "motor power [kW]", "battery modules", &grid, &[mark, refused])?;
+    sec.figures.push(("sizing_heatmap.svg".into(), "Fuel of the DP optimum over the design grid; blank cells are designs the loader refuses".into()));
+    // Pareto front: fuel against added mass.
+    let pts: Vec<(f64, f64)> = ok.iter().map(|r| (r.added_mass_kg, fuel(r))).collect();
+    let front = pareto(pts.clone());
+    let labels: Vec<String> = front
+        .iter()
+        .map(|(m, f)| {
+            ok.iter()
+                .find(|r| r.added_mass_kg == *m && fuel(r) == *f)
+                .map(|r| format!("{:.0} kW/{:.0}", key(r, &axes[0]) / 1e3, key(r, &axes[1])))
+                .unwrap_or_default()
+        })
+        .collect();
+    sec.rows.push(Row::other("sizing/pareto_designs", "designs on the Pareto front of fuel against added mass", "-", front.len() as f64, None));
+    chart(&ctx.figures_dir.join("sizing_pareto.svg"), "Fuel against added mass: every solved design and the Pareto front", "added mass [kg]", "fuel [l/100 km]", &[
+        Series::dots("designs", pts),
+        Series::samples("Pareto front (kW / modules)", front).labelled(labels),
+        Series::dots("thesis design (10 kW, 20 modules)", vec![(thesis.added_mass_kg, fuel(thesis))]).labelled(vec!["thesis".into()]),
+    ])?;
+    sec.figures.push(("sizing_pareto.svg".into(), "Pareto front of fuel against added mass, the thesis's design marked".into()));
+    sec.csv.push(("sizing.csv".into(), sweep::table::csv(&axes, &rows)?));
+    Ok(sec)
+}

@@ -100,8 +100,48 @@ fn forward(runs: usize) -> Result<(), String> {
     Ok(())
 }
 
+/// 100 designs (motor 5–9.5 kW × 20–38 modules, every one valid) × NEDC, DP model V at
+/// 100 J, on every core: the sweep's throughput. The machine may be shared, so the minimum
+/// over runs is the figure.
+fn sweep_throughput(runs: usize) -> Result<(), String> {
+    use rayon::prelude::*;
+    let text = r#"{"name": "bench", "vehicle": "civic_ima_mt",
+      "axes": [
+        {"name": "motor_power_w", "path": "/motor", "op": "motor_power",
+         "range": {"from": 5000, "to": 9500, "step": 500}},
+        {"name": "modules", "path": "/battery", "op": "battery_modules", "base_modules": 20,
+         "range": {"from": 20, "to": 38, "step": 2}, "scale_also": ["/motor/rated_voltage_v"]}],
+      "cycles": ["nedc"], "methods": [{"type": "dp", "model": "V", "grid_j": 100}]}"#;
+    let s = sweep::Sweep::from_json("bench", text, std::path::Path::new("."))
+        .map_err(|e| e.to_string())?;
+    let n = s.n_designs();
+    let cores = rayon::current_num_threads();
+    let mut walls = Vec::new();
+    for _ in 0..runs {
+        let t = Instant::now();
+        let ok = (0..n)
+            .into_par_iter()
+            .map(|id| s.run_design(id))
+            .filter(|r| r.rows.iter().all(|row| row.status == sweep::Status::Ok))
+            .count();
+        walls.push(t.elapsed().as_secs_f64());
+        if ok != n {
+            return Err(format!("sweep bench: {} of {n} designs did not solve", n - ok));
+        }
+    }
+    let best = walls.iter().copied().fold(f64::INFINITY, f64::min);
+    say!(
+        "sweep: {n} designs x NEDC, DP model V at 100 J on {cores} cores: min {best:.2} s, median {:.2} s over {runs} runs; {:.2} designs per core-second ({:.3} core-s per design)",
+        median(walls.clone()),
+        n as f64 / (best * cores as f64),
+        best * cores as f64 / n as f64
+    );
+    Ok(())
+}
+
 pub fn bench(fine: bool, runs: usize) -> Result<(), String> {
     let runs = runs.max(1);
+    sweep_throughput(runs.min(3))?;
     one(100.0, runs)?;
     if let Some(mb) = peak_rss_mb() {
         say!("peak resident memory after the 100 J runs: {mb:.0} MB");

@@ -126,7 +126,10 @@ fn sweep_throughput(runs: usize) -> Result<(), String> {
             .count();
         walls.push(t.elapsed().as_secs_f64());
         if ok != n {
-            return Err(format!("sweep bench: {} of {n} designs did not solve", n - ok));
+            return Err(format!(
+                "sweep bench: {} of {n} designs did not solve",
+                n - ok
+            ));
         }
     }
     let best = walls.iter().copied().fold(f64::INFINITY, f64::min);

@@ -11,7 +11,13 @@ use std::process::{Child, Command, Stdio};
 use std::time::{Duration, Instant};
 
 const TOOLS: [&str; 7] = [
-    "munged", "slurmctld", "slurmd", "sbatch", "squeue", "sinfo", "munge",
+    "munged",
+    "slurmctld",
+    "slurmd",
+    "sbatch",
+    "squeue",
+    "sinfo",
+    "munge",
 ];
 
 fn find(tool: &str) -> Option<PathBuf> {
@@ -111,7 +117,11 @@ fn free_port() -> Result<u16, String> {
     l.local_addr().map(|a| a.port()).map_err(|e| e.to_string())
 }
 
-fn wait_for(what: &str, secs: u64, mut ok: impl FnMut() -> Result<bool, String>) -> Result<(), String> {
+fn wait_for(
+    what: &str,
+    secs: u64,
+    mut ok: impl FnMut() -> Result<bool, String>,
+) -> Result<(), String> {
     let t = Instant::now();
     while t.elapsed() < Duration::from_secs(secs) {
         if ok()? {
@@ -168,7 +178,8 @@ fn start_munge(tools: &[PathBuf], d: &mut Daemons, dir: &Path) -> Result<PathBuf
     use std::os::unix::fs::PermissionsExt;
     let m = dir.join("munge");
     std::fs::create_dir_all(&m).map_err(|e| e.to_string())?;
-    std::fs::set_permissions(&m, std::fs::Permissions::from_mode(0o755)).map_err(|e| e.to_string())?;
+    std::fs::set_permissions(&m, std::fs::Permissions::from_mode(0o755))
+        .map_err(|e| e.to_string())?;
     let mut key = vec![0u8; 1024];
     std::fs::File::open("/dev/urandom")
         .and_then(|mut f| f.read_exact(&mut key))
@@ -209,10 +220,9 @@ pub fn run(keep: bool) -> Result<(), String> {
             return Ok(());
         }
     };
-    let dir = Temp::new(std::env::temp_dir().join(format!(
-        "hybrid-ems-slurm-selftest-{}",
-        std::process::id()
-    )));
+    let dir = Temp::new(
+        std::env::temp_dir().join(format!("hybrid-ems-slurm-selftest-{}", std::process::id())),
+    );
     for sub in ["state", "spool"] {
         std::fs::create_dir_all(dir.path().join(sub)).map_err(|e| e.to_string())?;
     }
@@ -241,7 +251,11 @@ fn cluster(tools: &[PathBuf], d: &mut Daemons, dir: &Path) -> Result<(usize, usi
     let text = config(dir, &node_line(&tools[2])?, (free_port()?, free_port()?));
     std::fs::write(&conf, text).map_err(|e| e.to_string())?;
     let f = conf.display().to_string();
-    d.start("slurmctld", Command::new(&tools[1]).args(["-D", "-f", &f]), &dir.join("slurmctld.out"))?;
+    d.start(
+        "slurmctld",
+        Command::new(&tools[1]).args(["-D", "-f", &f]),
+        &dir.join("slurmctld.out"),
+    )?;
     d.start(
         "slurmd",
         Command::new(&tools[2]).args(["-D", "-N", "localhost", "-f", &f]),
@@ -258,8 +272,14 @@ fn cluster(tools: &[PathBuf], d: &mut Daemons, dir: &Path) -> Result<(usize, usi
     let sweep_file = crate::project_root().join("sweeps").join("example.json");
     let s = sweep::Sweep::load(&sweep_file).map_err(|e| e.to_string())?;
     let local = dir.join("local");
-    sweep::run(&s, &local, sweep::Shard::ALL, &sweep::PlainWriter, &|_, _| {})
-        .map_err(|e| e.to_string())?;
+    sweep::run(
+        &s,
+        &local,
+        sweep::Shard::ALL,
+        &sweep::PlainWriter,
+        &|_, _| {},
+    )
+    .map_err(|e| e.to_string())?;
     let job = dir.join("job");
     let exe = std::env::current_exe().map_err(|e| e.to_string())?;
     let t0 = Instant::now();
@@ -280,11 +300,16 @@ fn cluster(tools: &[PathBuf], d: &mut Daemons, dir: &Path) -> Result<(usize, usi
                 .args(["-h", "-t", "all", "-o", "%i %T"])
                 .env("SLURM_CONF", &conf),
         )?;
-        let states: Vec<&str> = q.lines().filter_map(|l| l.split_whitespace().nth(1)).collect();
-        if let Some(bad) = states
-            .iter()
-            .find(|s| !matches!(**s, "PENDING" | "RUNNING" | "CONFIGURING" | "COMPLETING" | "COMPLETED"))
-        {
+        let states: Vec<&str> = q
+            .lines()
+            .filter_map(|l| l.split_whitespace().nth(1))
+            .collect();
+        if let Some(bad) = states.iter().find(|s| {
+            !matches!(
+                **s,
+                "PENDING" | "RUNNING" | "CONFIGURING" | "COMPLETING" | "COMPLETED"
+            )
+        }) {
             return Err(format!(
                 "a job ended {bad}:\n{q}\nlogs:\n{}",
                 tail(&job.join("slurm").join("merge.out"))
@@ -294,7 +319,8 @@ fn cluster(tools: &[PathBuf], d: &mut Daemons, dir: &Path) -> Result<(usize, usi
     })?;
     let secs = t0.elapsed().as_secs_f64();
     let read = |p: &Path| -> Result<Vec<Vec<String>>, String> {
-        let t = std::fs::read_to_string(p.join("results.csv")).map_err(|e| format!("{}: {e}", p.display()))?;
+        let t = std::fs::read_to_string(p.join("results.csv"))
+            .map_err(|e| format!("{}: {e}", p.display()))?;
         sweep::table::without_timings(&t)
     };
     let (a, b) = (read(&local)?, read(&job)?);

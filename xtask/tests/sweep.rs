@@ -53,7 +53,10 @@ fn a_killed_run_resumes_and_every_design_appears_once() {
         .output()
         .unwrap();
     assert!(!killed.status.success(), "the hook must abort the run");
-    assert!(!out.join("results.csv").exists(), "no table from a killed run");
+    assert!(
+        !out.join("results.csv").exists(),
+        "no table from a killed run"
+    );
     let finished = std::fs::read_dir(out.join("designs")).unwrap().count();
     assert!((3..9).contains(&finished), "{finished} design files");
     let rerun = xtask()
@@ -64,11 +67,17 @@ fn a_killed_run_resumes_and_every_design_appears_once() {
         .output()
         .unwrap();
     let said = String::from_utf8_lossy(&rerun.stdout);
-    assert!(rerun.status.success(), "{}", String::from_utf8_lossy(&rerun.stderr));
+    assert!(
+        rerun.status.success(),
+        "{}",
+        String::from_utf8_lossy(&rerun.stderr)
+    );
     assert!(said.contains("finished before"), "{said}");
     let csv = std::fs::read_to_string(out.join("results.csv")).unwrap();
     let ids = design_ids(&csv);
-    let want: Vec<String> = (0..9).flat_map(|i| [i.to_string(), i.to_string()]).collect();
+    let want: Vec<String> = (0..9)
+        .flat_map(|i| [i.to_string(), i.to_string()])
+        .collect();
     assert_eq!(ids, want);
     let jsonl = std::fs::read_to_string(out.join("results.jsonl")).unwrap();
     assert_eq!(jsonl.lines().count(), 18);
@@ -84,15 +93,19 @@ fn a_killed_run_resumes_and_every_design_appears_once() {
 #[test]
 fn bad_axis_and_missing_shards_fail_with_their_names() {
     let t = TempDir::new("bad");
-    let text = std::fs::read_to_string(example())
-        .unwrap()
-        .replace("/transmission/final_drive_ratio", "/transmission/final_drive");
+    let text = std::fs::read_to_string(example()).unwrap().replace(
+        "/transmission/final_drive_ratio",
+        "/transmission/final_drive",
+    );
     let f = t.0.join("bad.json");
     std::fs::write(&f, text).unwrap();
     let o = xtask().arg("sweep").arg(&f).output().unwrap();
     let err = String::from_utf8_lossy(&o.stderr);
     assert!(!o.status.success());
-    assert!(err.contains("axis `final_drive`: path /transmission/final_drive"), "{err}");
+    assert!(
+        err.contains("axis `final_drive`: path /transmission/final_drive"),
+        "{err}"
+    );
     let shard = t.0.join("s1");
     let o = xtask()
         .arg("sweep")
@@ -119,15 +132,28 @@ fn slurm_scripts_are_written_not_submitted() {
     let o = xtask()
         .arg("sweep")
         .arg(example())
-        .args(["--slurm", "--array-size", "4", "--partition", "short", "--out"])
+        .args([
+            "--slurm",
+            "--array-size",
+            "4",
+            "--partition",
+            "short",
+            "--out",
+        ])
         .arg(t.0.join("job"))
         .output()
         .unwrap();
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let line = String::from_utf8_lossy(&o.stdout);
-    assert!(line.contains("sbatch --parsable") && line.contains("afterok"), "{line}");
+    assert!(
+        line.contains("sbatch --parsable") && line.contains("afterok"),
+        "{line}"
+    );
     let array = std::fs::read_to_string(t.0.join("job/slurm/array.sbatch")).unwrap();
     assert!(array.contains("#SBATCH --array=1-4"), "{array}");
-    assert!(array.contains("--shard \"$SLURM_ARRAY_TASK_ID\"/4"), "{array}");
+    assert!(
+        array.contains("--shard \"$SLURM_ARRAY_TASK_ID\"/4"),
+        "{array}"
+    );
     assert!(!t.0.join("job/shards").exists(), "nothing ran");
 }

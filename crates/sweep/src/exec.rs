@@ -209,7 +209,10 @@ pub fn merge(out: &Path, shards: &[PathBuf], w: &dyn Writer) -> Result<Merged, S
         .and_then(|b| serde_json::from_slice(&b).ok())
         .unwrap_or_else(|| json!({"fingerprint": m.fingerprint}));
     settings["shard"] = json!("merged");
-    settings["merged_from"] = json!(shards.iter().map(|s| s.display().to_string()).collect::<Vec<_>>());
+    settings["merged_from"] = json!(shards
+        .iter()
+        .map(|s| s.display().to_string())
+        .collect::<Vec<_>>());
     let rows: Vec<Row> = all.into_values().flat_map(|(r, _)| r.rows).collect();
     write_tables(out, &merged, &rows, &settings, w)?;
     Ok(Merged {

@@ -33,7 +33,9 @@ pub fn scale_value(v: &mut Value, k: f64) -> Result<(), String> {
 }
 
 fn kind(obj: &Map<String, Value>) -> &str {
-    obj.get("type").and_then(Value::as_str).unwrap_or("(no type)")
+    obj.get("type")
+        .and_then(Value::as_str)
+        .unwrap_or("(no type)")
 }
 
 /// The rated (mechanical) power of a motor object, W: `max_power_w`, or for a tabulated

@@ -128,8 +128,8 @@ impl Sweep {
                 ),
             ));
         }
-        let (base_label, base_text) = vehicle_text(&file.vehicle, dir)
-            .map_err(|e| field("vehicle", e))?;
+        let (base_label, base_text) =
+            vehicle_text(&file.vehicle, dir).map_err(|e| field("vehicle", e))?;
         let base: Value = serde_json::from_str(&base_text)
             .map_err(|e| field("vehicle", format!("{base_label}: {e}")))?;
         assemble(&base_label, &base).map_err(|e| field("vehicle", e))?;

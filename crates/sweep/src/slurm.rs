@@ -124,7 +124,10 @@ mod tests {
         };
         let a = array_script(&job);
         assert!(a.contains("#SBATCH --array=1-3\n"), "{a}");
-        assert!(a.contains("'/opt/x task/xtask' sweep /home/me/s.json"), "{a}");
+        assert!(
+            a.contains("'/opt/x task/xtask' sweep /home/me/s.json"),
+            "{a}"
+        );
         assert!(a.contains("--shard \"$SLURM_ARRAY_TASK_ID\"/3"), "{a}");
         assert!(a.contains("#SBATCH --partition=short"), "{a}");
         let m = merge_script(&job);

@@ -110,10 +110,7 @@ pub fn jsonl(sweep: &str, fingerprint: &str, rows: &[Row]) -> Result<Vec<u8>, St
 pub fn without_timings(csv_text: &str) -> Result<Vec<Vec<String>>, String> {
     let mut r = csv::Reader::from_reader(csv_text.as_bytes());
     let head = r.headers().map_err(|e| e.to_string())?.clone();
-    let skip: Vec<bool> = head
-        .iter()
-        .map(|h| TIMING_COLUMNS.contains(&h))
-        .collect();
+    let skip: Vec<bool> = head.iter().map(|h| TIMING_COLUMNS.contains(&h)).collect();
     let mut out = vec![head.iter().map(str::to_string).collect()];
     for rec in r.records() {
         let rec = rec.map_err(|e| e.to_string())?;

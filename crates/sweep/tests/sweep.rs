@@ -94,7 +94,10 @@ fn a_run_stopped_midway_resumes_without_duplicates() {
     let rows = table(&dir);
     // Two rows (DP, controller) per design, each design once.
     let ids: Vec<&str> = rows[1..].iter().map(|r| r[0].as_str()).collect();
-    assert_eq!(ids, ["0", "0", "1", "1", "2", "2", "3", "3", "4", "4", "5", "5"]);
+    assert_eq!(
+        ids,
+        ["0", "0", "1", "1", "2", "2", "3", "3", "4", "4", "5", "5"]
+    );
     // A rerun finds everything done and rewrites the same table.
     let o = sweep::run(&s, &dir, Shard::ALL, &PlainWriter, &quiet).unwrap();
     assert_eq!((o.ran, o.resumed), (0, 6));
@@ -108,7 +111,7 @@ fn merge_refuses_duplicates_gaps_and_other_sweeps() {
     let d1 = t.0.join("s1");
     let d2 = t.0.join("s2");
     sweep::run(&s, &d1, Shard { k: 1, n: 2 }, &PlainWriter, &quiet).unwrap();
-    let e = sweep::merge(&t.0.join("m"), &[d1.clone()], &PlainWriter).unwrap_err();
+    let e = sweep::merge(&t.0.join("m"), std::slice::from_ref(&d1), &PlainWriter).unwrap_err();
     assert!(e.to_string().contains("3 of 6 designs missing"), "{e}");
     assert!(e.to_string().contains("shard(s) 2 of 2"), "{e}");
     let e = sweep::merge(&t.0.join("m"), &[d1.clone(), d1.clone()], &PlainWriter).unwrap_err();
@@ -220,9 +223,7 @@ fn grid_numbering_is_row_major_and_shards_partition_it() {
     assert_eq!(s.design(0), vec![5000.0, 20.0]);
     assert_eq!(s.design(1), vec![5000.0, 30.0]);
     assert_eq!(s.design(5), vec![10000.0, 40.0]);
-    let mut all: Vec<usize> = (1..=4)
-        .flat_map(|k| Shard { k, n: 4 }.ids(6))
-        .collect();
+    let mut all: Vec<usize> = (1..=4).flat_map(|k| Shard { k, n: 4 }.ids(6)).collect();
     all.sort_unstable();
     assert_eq!(all, (0..6).collect::<Vec<_>>());
     assert!(Shard::parse("0/3").is_err());

@@ -14,11 +14,15 @@ fn sweep_text(ctx: &Ctx) -> Result<(String, String), String> {
     let path = crate::project_root().join("sweeps").join("ima_sizing.json");
     let text = std::fs::read_to_string(&path).map_err(|e| format!("{}: {e}", path.display()))?;
     if ctx.fine {
-        return Ok((text, "the file's full grid (motor 5–30 kW by 2.5 kW × 10–40 modules by 2), DP at 200 J".into()));
+        return Ok((
+            text,
+            "the file's full grid (motor 5–30 kW by 2.5 kW × 10–40 modules by 2), DP at 200 J"
+                .into(),
+        ));
     }
     let mut v: Value = serde_json::from_str(&text).map_err(|e| e.to_string())?;
     let (p_step, n_step, grid) = if ctx.quick {
-        (10_000.0, 10.0, 1000.0)
+        (5000.0, 10.0, 1000.0)
     } else {
         (5000.0, 5.0, 500.0)
     };
@@ -46,7 +50,13 @@ fn pareto(mut pts: Vec<(f64, f64)>) -> Vec<(f64, f64)> {
 
 /// Cell edges around sorted centre values.
 fn edges(c: &[f64]) -> Vec<f64> {
-    let half = |i: usize| if c.len() > 1 { (c[i + 1] - c[i]) / 2.0 } else { 1.0 };
+    let half = |i: usize| {
+        if c.len() > 1 {
+            (c[i + 1] - c[i]) / 2.0
+        } else {
+            1.0
+        }
+    };
     let mut e = vec![c[0] - half(0)];
     for i in 0..c.len() - 1 {
         e.push((c[i] + c[i + 1]) / 2.0);
@@ -98,13 +108,31 @@ pub fn sizing(ctx: &Ctx) -> Result<Section, String> {
         what: format!("The sizing sweep `sweeps/ima_sizing.json` (`cargo xtask sweep` runs the same file): the IMA's motor re-rated at equal speed range and its battery built of more or fewer modules in series, DP model V on NEDC, {how}. {} designs, {} solved; the others are refused by the vehicle loader because the battery cannot feed the motor (with the IMA's cells, 0.5 kW per module: a P kW motor needs 2P modules).", s.n_designs(), ok.len()),
         ..Section::default()
     };
-    sec.rows.push(Row::fuel("sizing/thesis_design", fuel(thesis), None));
+    sec.rows
+        .push(Row::fuel("sizing/thesis_design", fuel(thesis), None));
     sec.rows.push(Row::fuel("sizing/best", fuel(best), None));
-    sec.rows.push(Row::other("sizing/best/motor_kw", "motor power of the lowest-fuel design", "kW", key(best, &axes[0]) / 1e3, None));
-    sec.rows.push(Row::other("sizing/best/modules", "battery modules of the lowest-fuel design", "-", key(best, &axes[1]), None));
+    sec.rows.push(Row::other(
+        "sizing/best/motor_kw",
+        "motor power of the lowest-fuel design",
+        "kW",
+        key(best, &axes[0]) / 1e3,
+        None,
+    ));
+    sec.rows.push(Row::other(
+        "sizing/best/modules",
+        "battery modules of the lowest-fuel design",
+        "-",
+        key(best, &axes[1]),
+        None,
+    ));
     sec.notes.push("Added mass (thesis Appendix D): 6 kg per kW of motor (60 kg for 10 kW), 1.445 kg per module (28.9 kg for 20), counted from the thesis's design and added to the body mass the DP drives. Battery power limits scale with the module count (the same cells, more in series), so the thesis's ±10 kW at 20 modules becomes ±0.5 kW per module.".into());
     // Heat map: fuel over motor power (kW) × modules; refused designs left blank.
-    let (lo, hi) = ok.iter().map(|r| fuel(r)).fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), f| (a.min(f), b.max(f)));
+    let (lo, hi) = ok
+        .iter()
+        .map(|r| fuel(r))
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), f| {
+            (a.min(f), b.max(f))
+        });
     let pk: Vec<f64> = ps.iter().map(|p| p / 1e3).collect();
     let z: Vec<Vec<Option<f64>>> = ps
         .iter()
@@ -138,8 +166,19 @@ pub fn sizing(ctx: &Ctx) -> Result<Section, String> {
     let mark = Series::dots("thesis design (10 kW, 20 modules)", vec![(10.0, 20.0)])
         .labelled(vec!["thesis".into()]);
     let refused = Series::dots("refused: the battery cannot feed the motor", refused);
-    colour_map::map(&ctx.figures_dir.join("sizing_heatmap.svg"), "DP fuel on NEDC against motor power and battery modules", "motor power [kW]", "battery modules", &grid, &[mark, refused])?;
-    sec.figures.push(("sizing_heatmap.svg".into(), "Fuel of the DP optimum over the design grid; blank cells are designs the loader refuses".into()));
+    colour_map::map(
+        &ctx.figures_dir.join("sizing_heatmap.svg"),
+        "DP fuel on NEDC against motor power and battery modules",
+        "motor power [kW]",
+        "battery modules",
+        &grid,
+        &[mark, refused],
+    )?;
+    sec.figures.push((
+        "sizing_heatmap.svg".into(),
+        "Fuel of the DP optimum over the design grid; blank cells are designs the loader refuses"
+            .into(),
+    ));
     // Pareto front: fuel against added mass.
     let pts: Vec<(f64, f64)> = ok.iter().map(|r| (r.added_mass_kg, fuel(r))).collect();
     let front = pareto(pts.clone());
@@ -152,13 +191,33 @@ pub fn sizing(ctx: &Ctx) -> Result<Section, String> {
                 .unwrap_or_default()
         })
         .collect();
-    sec.rows.push(Row::other("sizing/pareto_designs", "designs on the Pareto front of fuel against added mass", "-", front.len() as f64, None));
-    chart(&ctx.figures_dir.join("sizing_pareto.svg"), "Fuel against added mass: every solved design and the Pareto front", "added mass [kg]", "fuel [l/100 km]", &[
-        Series::dots("designs", pts),
-        Series::samples("Pareto front (kW / modules)", front).labelled(labels),
-        Series::dots("thesis design (10 kW, 20 modules)", vec![(thesis.added_mass_kg, fuel(thesis))]).labelled(vec!["thesis".into()]),
-    ])?;
-    sec.figures.push(("sizing_pareto.svg".into(), "Pareto front of fuel against added mass, the thesis's design marked".into()));
-    sec.csv.push(("sizing.csv".into(), sweep::table::csv(&axes, &rows)?));
+    sec.rows.push(Row::other(
+        "sizing/pareto_designs",
+        "designs on the Pareto front of fuel against added mass",
+        "-",
+        front.len() as f64,
+        None,
+    ));
+    chart(
+        &ctx.figures_dir.join("sizing_pareto.svg"),
+        "Fuel against added mass: every solved design and the Pareto front",
+        "added mass [kg]",
+        "fuel [l/100 km]",
+        &[
+            Series::dots("designs", pts),
+            Series::samples("Pareto front (kW / modules)", front).labelled(labels),
+            Series::dots(
+                "thesis design (10 kW, 20 modules)",
+                vec![(thesis.added_mass_kg, fuel(thesis))],
+            )
+            .labelled(vec!["thesis".into()]),
+        ],
+    )?;
+    sec.figures.push((
+        "sizing_pareto.svg".into(),
+        "Pareto front of fuel against added mass, the thesis's design marked".into(),
+    ));
+    sec.csv
+        .push(("sizing.csv".into(), sweep::table::csv(&axes, &rows)?));
     Ok(sec)
 }

@@ -60,6 +60,12 @@ pub fn car(
             .into_iter()
             .map(|w| w.within("engine")),
     );
+    out.extend(
+        car.transmission()
+            .warnings()
+            .into_iter()
+            .map(|w| w.within("transmission")),
+    );
     if let (Some(m), Some(v)) = (car.motor(), rated_voltage_v) {
         out.extend(
             plausible::motor(m, v)
@@ -107,7 +113,8 @@ pub fn print(file: &str, warnings: &[Warning]) {
     }
 }
 
-/// Warnings on a file `validate` accepted: a vehicle (assembled) or one engine, motor or battery.
+/// Warnings on a file `validate` accepted: a vehicle (assembled) or one engine, motor, battery
+/// or transmission.
 pub fn of_file(file: &str, text: &str, dir: &std::path::Path) -> Vec<Warning> {
     let Ok(value) = serde_json::from_str::<serde_json::Value>(text) else {
         return Vec::new();
@@ -141,6 +148,11 @@ pub fn of_file(file: &str, text: &str, dir: &std::path::Path) -> Vec<Warning> {
             .ok()
             .and_then(|b| b.model().ok())
             .map(|b| plausible::battery(&b, value["capacity_ah"].as_f64())),
+        Some("transmission") => {
+            serde_json::from_value::<Box<dyn components::Transmission>>(value.clone())
+                .ok()
+                .map(|t| t.warnings())
+        }
         _ => None,
     };
     component.unwrap_or_default()

@@ -40,7 +40,9 @@ pub use motor::{LossModelMotor, Motor, MotorAtSpeed, MotorLimit, MotorMap, Tabul
 pub use registry::{kinds, Kind};
 pub use scale::{Scale, Scaled};
 pub use table::{cell, Curve, Map2};
-pub use transmission::{Cvt, ManualTransmission, PlanetaryGear, Ratios, Transmission};
+pub use transmission::{
+    Cvt, ManualTransmission, PlanetaryGear, Ratios, TabulatedCvt, Transmission,
+};
 
 #[doc(hidden)]
 pub use inventory;

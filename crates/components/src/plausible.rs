@@ -15,7 +15,7 @@ pub struct Warning {
 }
 
 impl Warning {
-    fn new(path: &str, message: String) -> Self {
+    pub(crate) fn new(path: &str, message: String) -> Self {
         Self {
             path: path.to_owned(),
             message,

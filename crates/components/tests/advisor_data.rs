@@ -180,6 +180,51 @@ fn prius_engine_source_names_the_wot_artefact() {
     );
 }
 
+/// The gearbox ratios of a shipped CVT copy are ADVISOR's overall ratios over the final drive
+/// (to rounding: 8.745 / 5.83 is 1.5000000000000002 in binary); the rest is equal.
+fn check_cvt(name: &str) {
+    let Some(tx) = advisor::shared(name) else {
+        return;
+    };
+    let ours = without_source(advisor::shipped(name));
+    let fd = ours["final_drive_ratio"].as_f64().expect("final drive");
+    let mut theirs = advisor::cvt(&tx, fd);
+    for key in ["ratio_breakpoints", "ratio_min", "ratio_max"] {
+        let (a, b) = (&ours[key], &theirs[key]);
+        let pairs: Vec<(f64, f64)> = match (a.as_array(), b.as_array()) {
+            (Some(x), Some(y)) => x
+                .iter()
+                .zip(y)
+                .map(|(p, q)| (p.as_f64().unwrap(), q.as_f64().unwrap()))
+                .collect(),
+            _ => vec![(a.as_f64().unwrap(), b.as_f64().unwrap())],
+        };
+        for (p, q) in pairs {
+            approx::assert_relative_eq!(p, q, max_relative = 1e-12);
+        }
+        theirs[key] = a.clone();
+    }
+    assert_same(&ours, &theirs, name);
+    let t: Box<dyn components::Transmission> = serde_json::from_value(ours).unwrap();
+    t.validate().unwrap_or_else(|e| panic!("{name}: {e}"));
+}
+
+#[test]
+fn shipped_subaru_cvt_is_tx_cvt50_subaru_without_its_final_drive() {
+    check_cvt("TX_CVT50_SUBARU");
+    let ours = advisor::shipped("TX_CVT50_SUBARU");
+    assert_eq!(ours["final_drive_ratio"], 5.83);
+    assert!(ours["source"]
+        .as_str()
+        .unwrap()
+        .contains("5.83 final drive"));
+}
+
+#[test]
+fn shipped_folsom_cvt_is_tx_cvt50_folsom_converted() {
+    check_cvt("TX_CVT50_FOLSOM");
+}
+
 #[test]
 fn the_licence_sits_beside_the_copies() {
     let licence = test_support::project_file("data/advisor/LICENSE-ADVISOR.txt");

@@ -93,7 +93,7 @@ pub enum LoadError {
 }
 
 /// The built-in vehicles, by name, as the JSON shipped in `vehicles/`.
-pub const PRESETS: [(&str, &str); 10] = [
+pub const PRESETS: [(&str, &str); 13] = [
     (
         "civic_ima_mt",
         include_str!("../../../vehicles/civic_ima_mt.json"),
@@ -133,6 +133,18 @@ pub const PRESETS: [(&str, &str); 10] = [
     (
         "prius_jpn",
         include_str!("../../../vehicles/prius_jpn.json"),
+    ),
+    (
+        "civic_ima_cvt_measured",
+        include_str!("../../../vehicles/civic_ima_cvt_measured.json"),
+    ),
+    (
+        "civic_cvt_conventional_measured",
+        include_str!("../../../vehicles/civic_cvt_conventional_measured.json"),
+    ),
+    (
+        "jazz_1.4_cvt_measured",
+        include_str!("../../../vehicles/jazz_1.4_cvt_measured.json"),
     ),
 ];
 

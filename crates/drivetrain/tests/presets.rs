@@ -124,7 +124,9 @@ fn validate_json_unknown_type_and_shapeless_text() {
             for k in components::kinds() {
                 assert!(message.contains(k.tag), "{message} lists {}", k.tag);
             }
-            assert_eq!(message.matches("cvt").count(), 1, "{message}");
+            // `cvt` is both a transmission and an architecture: listed once.
+            let cvt = message.split([' ', ',']).filter(|t| *t == "cvt").count();
+            assert_eq!(cvt, 1, "{message}");
         }
         other => panic!("expected Json, got {other:?}"),
     }

@@ -27,6 +27,8 @@ pub enum Shape {
     FixedIntegers(usize),
     /// A list of rows of numbers (`rows[i][j]`).
     Table,
+    /// A list of tables (`maps[k][i][j]`).
+    Tables,
     /// A list of text lines.
     Lines,
     /// A nested object (another table, or a component with its own `type`).
@@ -186,6 +188,8 @@ impl Field {
                 "minItems": n, "maxItems": n}),
             Shape::Table => json!({"type": "array",
                 "items": {"type": "array", "items": self.number_schema(false)}}),
+            Shape::Tables => json!({"type": "array", "items": {"type": "array",
+                "items": {"type": "array", "items": self.number_schema(false)}}}),
         };
         let mut text = self.meaning.to_owned();
         if self.unit != "-" {

@@ -152,6 +152,25 @@ inventory::submit! { Schema { role: "transmission", tag: "cvt", notes: &[
     F::new("mechanical_loss_fraction", S::Number, "-", B::Closed(0.0, 0.49), P::Required, "Mechanical loss as a share k of the primary torque."),
 ]}}
 
+inventory::submit! { Schema { role: "transmission", tag: "tabulated_cvt", notes: &[
+    "Orientation: efficiency_map[k][i][j] is at ratio_breakpoints[k], input_speed_breakpoints_rad_s[i] and input_torque_breakpoints_nm[j] (ADVISOR's gb_map<k>_eff as evaluated: one row per speed, one column per torque).",
+    "Ratios are gearbox ratios (primary / secondary speed), without the final drive: ADVISOR's TX_CVT50_SUBARU ratios include a 5.83 final drive, divide it out. The vehicle's ratio_min..ratio_max may reach beyond the map; the end maps hold there.",
+    "Driving, the output gets T·η of input torque T; braking, the input gets T of T/η from the wheels. η is bilinear over ratio and speed (held beyond the outer breakpoints); output torque is linear between torque breakpoints and straight across zero between -T_0 and +T_0 (a loss at zero load, as ADVISOR's signed table); beyond the last torque its efficiency holds.",
+    "The efficiencies of ADVISOR's CVT files include the final drive: give final_drive_efficiency 1.",
+], fields: &[
+    SOURCE,
+    F::new("ratio_min", S::Number, "-", B::Positive, P::Required, "Lowest ratio the vehicle uses (overdrive)."),
+    F::new("ratio_max", S::Number, "-", B::Positive, P::Required, "Highest ratio the vehicle uses (underdrive).").rule("> ratio_min"),
+    F::new("final_drive_ratio", S::Number, "-", B::Positive, P::Required, "Final drive ratio."),
+    F::new("final_drive_efficiency", S::Number, "-", B::Fraction, P::Required, "Final drive and differential efficiency (1 when the map includes them)."),
+    F::new("primary_inertia_kg_m2", S::Number, "kg·m²", B::NonNegative, P::Required, "Primary pulley inertia."),
+    F::new("secondary_inertia_kg_m2", S::Number, "kg·m²", B::NonNegative, P::Required, "Secondary pulley inertia."),
+    F::new("ratio_breakpoints", S::Numbers, "-", B::Positive, P::Required, "Gearbox ratios of the maps.").rule("at least 2, strictly increasing"),
+    F::new("input_speed_breakpoints_rad_s", S::Numbers, "rad/s", B::NonNegative, P::Required, "Input speeds of the maps' rows.").rule("at least 2, strictly increasing"),
+    F::new("input_torque_breakpoints_nm", S::Numbers, "N·m", B::Positive, P::Required, "Input torques of the maps' columns.").rule("at least 2, strictly increasing"),
+    F::new("efficiency_map", S::Tables, "-", B::Fraction, P::Required, "Efficiency, efficiency_map[ratio k][speed i][torque j], in [0.2, 1].").rule("T·η and T/η rise with torque"),
+]}}
+
 inventory::submit! { Schema { role: "clutch", tag: "friction_clutch", notes: &[], fields: &[
     F::new("engage_wheel_speed_rad_s", S::Number, "rad/s", B::NonNegative, P::Required, "Wheel speed at which the clutch closes (thesis: 6.02 rad/s)."),
 ]}}

@@ -6,13 +6,16 @@
 mod cvt;
 mod manual;
 mod planetary;
+mod tabulated_cvt;
 
 pub use cvt::Cvt;
 pub use manual::ManualTransmission;
 pub use planetary::PlanetaryGear;
+pub use tabulated_cvt::TabulatedCvt;
 
 use crate::error::FieldError;
 use crate::scale::{Scale, Scaled};
+use crate::plausible::Warning;
 
 /// The ratios a transmission offers (gearbox only; the final drive is separate).
 #[derive(Debug, Clone, PartialEq)]
@@ -57,5 +60,10 @@ pub trait Transmission: Send + Sync + std::fmt::Debug {
     /// The same transmission scaled; no kind scales yet, so each refuses.
     fn scaled(&self, scale: &Scale) -> Result<Scaled<Box<dyn Transmission>>, FieldError> {
         Err(scale.refused(self.typetag_name()))
+    }
+    /// Values that pass [`Transmission::validate`] but are probably a mistake (printed once
+    /// after loading; paths relative to the component).
+    fn warnings(&self) -> Vec<Warning> {
+        Vec::new()
     }
 }

@@ -290,3 +290,40 @@ pub fn nimh7_rc_module(ess: &Value) -> Value {
         volts,
     )
 }
+
+/// `tabulated_cvt` JSON from an ADVISOR CVT file whose overall ratios hold `final_drive`
+/// (5.83 for the Subaru Justy, 1 where the file does not give it): gearbox ratios = overall
+/// / final drive, listed upwards with their maps; the efficiencies include the final drive.
+pub fn cvt(tx: &Value, final_drive: f64) -> Value {
+    assert_eq!(tx["input_speed_breakpoints"]["units"], "rad/s");
+    assert_eq!(tx["input_torque_breakpoints"]["units"], "N*m");
+    assert_eq!(
+        scalar(tx, "fd_ratio"),
+        1.0,
+        "ADVISOR folds the final drive in"
+    );
+    assert_eq!(scalar(tx, "gb_inertia"), 0.0);
+    let mut ratios: Vec<f64> = values(tx, "ratios")
+        .iter()
+        .map(|r| r / final_drive)
+        .collect();
+    let mut maps: Vec<Value> = tx["efficiency_maps"]["values"]
+        .as_array()
+        .expect("maps")
+        .clone();
+    ratios.reverse();
+    maps.reverse();
+    json!({
+        "type": "tabulated_cvt",
+        "ratio_min": ratios[0],
+        "ratio_max": ratios[ratios.len() - 1],
+        "final_drive_ratio": final_drive,
+        "final_drive_efficiency": 1.0,
+        "primary_inertia_kg_m2": 0.0,
+        "secondary_inertia_kg_m2": 0.0,
+        "ratio_breakpoints": ratios,
+        "input_speed_breakpoints_rad_s": values(tx, "input_speed_breakpoints"),
+        "input_torque_breakpoints_nm": values(tx, "input_torque_breakpoints"),
+        "efficiency_map": maps,
+    })
+}

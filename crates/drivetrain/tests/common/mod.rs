@@ -44,15 +44,17 @@ pub fn nedc(car: &Powertrain) -> Cycle {
 }
 
 /// The conventional presets and the hybrids.
-pub const CONVENTIONAL: [&str; 5] = [
+pub const CONVENTIONAL: [&str; 7] = [
     "civic_1.3_conventional",
     "civic_1.6_conventional",
     "civic_cvt_conventional",
+    "civic_cvt_conventional_measured",
     "jazz_1.4_mt",
     "jazz_1.4_cvt",
+    "jazz_1.4_cvt_measured",
 ];
 /// Hybrid presets.
-pub const HYBRID: [&str; 2] = ["civic_ima_mt", "civic_ima_cvt"];
+pub const HYBRID: [&str; 3] = ["civic_ima_mt", "civic_ima_cvt", "civic_ima_cvt_measured"];
 /// The hybrid with ADVISOR's measured Insight maps: its fuel map starts at 7.6 N·m, so low
 /// engine torques are outside it and fewer steps are feasible at a given battery power.
 pub const HYBRID_MEASURED_MAPS: [&str; 1] = ["civic_ima_insight_maps"];

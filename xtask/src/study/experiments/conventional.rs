@@ -77,7 +77,21 @@ pub fn conventional_g1(_: &Ctx) -> Result<Section, String> {
         [6.69, 4.92, 5.59],
         &mut s,
     )?;
+    // The same cars with a measured map (ADVISOR's Subaru Justy ECVT) for the assumed losses.
+    conventional(
+        "G.1m/jazz_cvt",
+        "jazz_1.4_cvt_measured",
+        [6.46, 4.72, 5.38],
+        &mut s,
+    )?;
+    conventional(
+        "G.1m/ima_cvt",
+        "civic_cvt_conventional_measured",
+        [6.69, 4.92, 5.59],
+        &mut s,
+    )?;
     s.notes.push("The thesis's CVT efficiency map (figure G.5) was lost; our loss-torque coefficients (pump 2 N·m + 0.004 N·m/(rad/s), 3 % mechanical) are assumptions, and OOL tracking is idealised (no ratio-change dynamics).".into());
+    s.notes.push("`G.1m/…`: the same cars with the measured efficiency map of the Subaru Justy ECVT (ADVISOR's TX_CVT50_SUBARU, University of Maryland test data; `vehicles/*_cvt_measured.json`) instead of the assumed loss coefficients, with the cars' own ratio range and final drive; the map includes the final drive's losses. Its data cover pulley ratios 0.5–2.5, 1500–5000 rpm and 13.6–95 N·m; below 0.5 and 1500 rpm the nearest map holds.".into());
     Ok(s)
 }
 

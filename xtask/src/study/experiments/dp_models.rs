@@ -251,18 +251,30 @@ pub fn cvt_g2(ctx: &Ctx) -> Result<Section, String> {
     let mut s = Section { what: format!("DP of the Civic IMA with the CVT on NEDC (engine on its OOL), without CVT losses, auxiliaries or drag as the thesis's Appendix G.3, {} J grid.", ctx.grid_j), ..Section::default() };
     let car = car("civic_ima_cvt")?;
     let nedc = cycle("nedc")?;
-    for (id, m, th) in [
-        ("basic", "I", 278.0),
-        ("battery", "II", 285.3),
-        ("em", "III", 289.7),
-        ("battery_em", "IV", 295.7),
-    ] {
+    for (id, m, th) in G2 {
         let r = dp(&car, &nedc, cvt_toggles(m)?, ctx.grid_j, m)?;
         s.rows
             .push(Row::grams(format!("G.2/{id}"), r.result.fuel_g, Some(th)));
     }
+    let measured = super::car("civic_ima_cvt_measured")?;
+    for (id, m, th) in G2 {
+        let r = dp(&measured, &nedc, toggles(m)?, ctx.grid_j, m)?;
+        s.rows
+            .push(Row::grams(format!("G.2m/{id}"), r.result.fuel_g, Some(th)));
+    }
+    s.notes.push(MEASURED_NOTE.into());
     Ok(s)
 }
+
+/// The G.2 models: id, thesis model, thesis's grams.
+const G2: [(&str, &str, f64); 4] = [
+    ("basic", "I", 278.0),
+    ("battery", "II", 285.3),
+    ("em", "III", 289.7),
+    ("battery_em", "IV", 295.7),
+];
+
+const MEASURED_NOTE: &str = "`G.2m/…`, `G.3m/…`: the same DP with the CVT's losses in, from the measured efficiency map of the Subaru Justy ECVT (ADVISOR's TX_CVT50_SUBARU, `vehicles/civic_ima_cvt_measured.json`); the thesis's G.2 and G.3 leave CVT losses out, so these show what a real CVT would add, not a reproduction.";
 
 pub fn cvt_g3(ctx: &Ctx) -> Result<Section, String> {
     let mut s = Section {
@@ -272,10 +284,7 @@ pub fn cvt_g3(ctx: &Ctx) -> Result<Section, String> {
     };
     let car = car("civic_ima_cvt")?;
     let nedc = cycle("nedc")?;
-    for (id, m, th0, th60) in [
-        ("basic", "I", 309.1, 277.9),
-        ("battery_em", "IV", 327.7, 295.7),
-    ] {
+    for (id, m, th0, th60) in G3 {
         let without = Toggles {
             ber: false,
             ..cvt_toggles(m)?
@@ -293,5 +302,25 @@ pub fn cvt_g3(ctx: &Ctx) -> Result<Section, String> {
             Some(th60),
         ));
     }
+    let measured = super::car("civic_ima_cvt_measured")?;
+    for (id, m, th0, th60) in G3 {
+        for (ber, th) in [(false, th0), (true, th60)] {
+            let t = Toggles { ber, ..toggles(m)? };
+            let r = dp(&measured, &nedc, t, ctx.grid_j, m)?;
+            let tag = if ber { "ber60" } else { "ber0" };
+            s.rows.push(Row::grams(
+                format!("G.3m/{id}/{tag}"),
+                r.result.fuel_g,
+                Some(th),
+            ));
+        }
+    }
+    s.notes.push(MEASURED_NOTE.into());
     Ok(s)
 }
+
+/// The G.3 models: id, thesis model, thesis's grams without and with BER.
+const G3: [(&str, &str, f64, f64); 2] = [
+    ("basic", "I", 309.1, 277.9),
+    ("battery_em", "IV", 327.7, 295.7),
+];

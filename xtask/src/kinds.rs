@@ -30,6 +30,7 @@ components::inventory::submit! { Schema { role: "body", tag: "body", notes: &[
     F::new("wheel_radius_m", S::Number, "m", B::Positive, P::Required, "Dynamic wheel radius r_w."),
     F::new("wheel_inertia_kg_m2", S::Number, "kg·m²", B::NonNegative, P::Required, "Inertia of all wheels together J_w."),
     F::new("aux_power_w", S::Number, "W", B::NonNegative, P::Required, "Constant auxiliary load (electrical in a hybrid, on the crank in a conventional car)."),
+    F::new("aux_drive", S::Text, "-", B::None, P::Value("\"bus\""), "What drives a hybrid's auxiliaries: \"bus\" (electrical, on the battery bus) or \"crank\" (belt-driven: engine or motor pays them while the shaft turns, they stop with the engine when the clutch is open). A car without a battery has them on the crank."),
     F::new("ber_fraction", S::Number, "-", B::Closed(0.0, 1.0), P::Required, "Share of the braking power at the wheels that may go back through the drivetrain (front-axle stability)."),
     F::new("gravity_m_s2", S::Number, "m/s²", B::Positive, P::Value("9.81"), "Gravity."),
 ]}}

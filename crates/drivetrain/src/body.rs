@@ -24,12 +24,33 @@ pub struct Body {
     pub wheel_inertia_kg_m2: f64,
     /// Constant auxiliary load (electrical in a hybrid, on the crank in a conventional car).
     pub aux_power_w: f64,
+    /// What drives a hybrid's auxiliaries: the battery bus (default) or the crank.
+    #[serde(default, skip_serializing_if = "AuxDrive::is_bus")]
+    pub aux_drive: AuxDrive,
     /// Share of the braking power at the wheels that may go back through the drivetrain
     /// (front-axle stability), in [0, 1].
     pub ber_fraction: f64,
     /// Gravity.
     #[serde(default = "gravity")]
     pub gravity_m_s2: f64,
+}
+
+/// What drives the auxiliaries of a hybrid (a car without a battery has them on the crank).
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum AuxDrive {
+    /// Electrical, on the battery bus.
+    #[default]
+    Bus,
+    /// Belt-driven from the crank: engine or motor pays them while the shaft turns, and they
+    /// stop with the engine when the clutch is open (the thesis's free idle stop).
+    Crank,
+}
+
+impl AuxDrive {
+    fn is_bus(&self) -> bool {
+        *self == AuxDrive::Bus
+    }
 }
 
 fn air() -> f64 {

@@ -35,7 +35,7 @@ mod simulate;
 mod validate;
 mod vehicle;
 
-pub use body::Body;
+pub use body::{AuxDrive, Body};
 pub use csv::{trajectory_header, trajectory_row};
 pub use error::{Infeasible, StepError};
 pub use layout::{

@@ -3,7 +3,7 @@
 //! for one gearbox ratio (lumped inertia, clutch, transmission losses, the braking split and
 //! engine drag; thesis eq. 2.6, 2.30–2.33), and the operating point for one battery power.
 
-use crate::body::Body;
+use crate::body::{AuxDrive, Body};
 use crate::electric::ElectricPath;
 use crate::model::{Toggles, UnloadedEngine};
 use crate::point::{classify, ClutchState, MachinePoint, OperatingPoint};
@@ -195,7 +195,7 @@ impl<'a, E: ElectricPath> Shaft<'a, E> {
             ((b.mass_kg + m_rot) * a + load) * v
         };
         let hybrid = self.hybrid();
-        let (aux_electric_w, aux_shaft_w) = if hybrid {
+        let (aux_electric_w, aux_shaft_w) = if hybrid && b.aux_drive == AuxDrive::Bus {
             (self.aux_w, 0.0)
         } else {
             (0.0, self.aux_w)
@@ -360,7 +360,17 @@ impl<'a, E: ElectricPath> Shaft<'a, E> {
             d.aux_electric_w,
             soc,
         )?;
-        let raw = d.shaft_demand_w - el.mech_w;
+        // A hybrid's belt-driven auxiliaries stop with the engine when nothing turns the crank.
+        let stopped = if !engine_on
+            && d.clutch == ClutchState::Open
+            && self.hybrid()
+            && self.body.aux_drive == AuxDrive::Crank
+        {
+            d.aux_shaft_w
+        } else {
+            0.0
+        };
+        let raw = d.shaft_demand_w - stopped - el.mech_w;
         if !self.rules.charging && engine_on && raw > 1e-9 && el.terminal_w > 1e-6 {
             return Err(Infeasible::ChargingDisabled {
                 k,
@@ -388,7 +398,7 @@ impl<'a, E: ElectricPath> Shaft<'a, E> {
             })),
             battery_terminal_w: el.terminal_w,
             battery_internal_w: internal_w,
-            aux_w: d.aux_electric_w + d.aux_shaft_w,
+            aux_w: d.aux_electric_w + d.aux_shaft_w - stopped,
             wheel_w: d.wheel_w,
             shaft_demand_w: d.shaft_demand_w,
             friction_brake_w: d.wheel_brake_w + (-raw).max(0.0),

@@ -8,6 +8,7 @@ mod outdir;
 mod plots;
 mod report;
 mod saved;
+mod tornado;
 
 use clap::Args;
 use indicatif::{MultiProgress, ProgressBar, ProgressDrawTarget, ProgressStyle};
@@ -121,6 +122,9 @@ pub struct Ctx {
     pub grid_j: f64,
     /// Where figures go (inside the temporary output directory).
     pub figures_dir: PathBuf,
+    /// The rows of the experiments run before this one (the uncertainty experiment varies
+    /// their thesis numbers); empty for those.
+    pub baseline: Vec<Row>,
 }
 
 type Run = fn(&Ctx) -> Result<Section, String>;
@@ -218,7 +222,15 @@ pub const EXPERIMENTS: &[(&str, &str, Run)] = &[
         "Component sizing: motor power x battery modules (DP, NEDC)",
         experiments::sizing,
     ),
+    (
+        UNCERTAINTY,
+        "What each unknown of the thesis does to each of its numbers",
+        experiments::uncertainty,
+    ),
 ];
+
+/// The experiment that runs after the others, on their rows.
+const UNCERTAINTY: &str = "uncertainty";
 
 /// The experiments `--only` names (all without it); an empty or unknown selection is an error.
 fn select(only: Option<&str>) -> Result<Vec<&'static (&'static str, &'static str, Run)>, String> {
@@ -351,13 +363,31 @@ pub fn study(a: &StudyArgs) -> Result<(), String> {
     let tmp = outdir::temp_beside(&out)?;
     // The manifest goes in first, so a killed run's leftover is recognisably ours.
     Manifest::new(Vec::new(), Vec::new()).write(tmp.path())?;
-    let ctx = Ctx {
+    let mut ctx = Ctx {
         quick: a.quick,
         fine: a.fine,
         grid_j: if a.quick { 1000.0 } else { 100.0 },
         figures_dir: tmp.path().join("figures"),
+        baseline: Vec::new(),
     };
-    let results = run_all(&chosen, &ctx);
+    let earlier = match (&existing, &a.only) {
+        (outdir::Existing::Ours(m), Some(_)) => Some(m),
+        _ => None,
+    };
+    // The uncertainty experiment varies the others' thesis numbers: it runs after them, on
+    // their fresh rows or, with --only, on those the earlier output keeps.
+    let (last, first): (Vec<_>, Vec<_>) = chosen.into_iter().partition(|e| e.0 == UNCERTAINTY);
+    let mut results = run_all(&first, &ctx);
+    if !last.is_empty() {
+        let fresh = results.iter().filter_map(|(_, _, r, _)| r.as_ref().ok());
+        ctx.baseline = fresh.flat_map(|s| s.rows.iter().cloned()).collect();
+        for s in earlier.iter().flat_map(|m| m.sections.iter()) {
+            if !results.iter().any(|(id, _, _, _)| *id == s.id) {
+                ctx.baseline.extend(s.rows.iter().cloned());
+            }
+        }
+        results.extend(run_all(&last, &ctx));
+    }
     let total = started.elapsed().as_secs_f64();
     let run = command_line(a);
     let mut fresh = Vec::new();
@@ -370,10 +400,6 @@ pub fn study(a: &StudyArgs) -> Result<(), String> {
         }
         fresh.push(Saved::new(id, title, &run, *secs, res));
     }
-    let earlier = match (&existing, &a.only) {
-        (outdir::Existing::Ours(m), Some(_)) => Some(m),
-        _ => None,
-    };
     let sections = merge(fresh, earlier, &out, tmp.path())?;
     let rows: Vec<&Row> = sections.iter().flat_map(|s| s.rows.iter()).collect();
     // Rows in seconds are the optimiser's wall-clock times, which vary run to run: they go to

@@ -22,13 +22,20 @@ fn diff(r: &Row) -> String {
     }
 }
 
+/// Rows the tables list: the uncertainty experiment's hundreds go to summary.json only, its
+/// section shows them as one table of spans.
+fn listed(r: &Row) -> bool {
+    !r.id.starts_with("uncertainty/")
+}
+
 /// The table printed to stdout.
 pub fn summary_table(rows: &[&Row]) -> String {
     let mut s = format!(
         "{:<34} {:>10} {:>10} {:>9}  unit\n",
         "id", "ours", "thesis", "diff"
     );
-    for r in rows {
+    let hidden = rows.iter().filter(|r| !listed(r)).count();
+    for r in rows.iter().filter(|r| listed(r)) {
         s.push_str(&format!(
             "{:<34} {:>10} {:>10} {:>9}  {}\n",
             r.id,
@@ -36,6 +43,11 @@ pub fn summary_table(rows: &[&Row]) -> String {
             r.thesis.map(fmt).unwrap_or_default(),
             diff(r),
             r.unit
+        ));
+    }
+    if hidden > 0 {
+        s.push_str(&format!(
+            "(and {hidden} uncertainty/… rows: summary.json, REPORT.md)\n"
         ));
     }
     s
@@ -81,11 +93,11 @@ fn section_body(md: &mut String, s: &Saved) {
     if !s.what.is_empty() {
         md.push_str(&format!("{}\n\n", s.what));
     }
-    if !s.rows.is_empty() {
+    if s.rows.iter().any(listed) {
         md.push_str(
             "| id | quantity | ours | thesis | difference | unit |\n|---|---|---|---|---|---|\n",
         );
-        for r in &s.rows {
+        for r in s.rows.iter().filter(|r| listed(r)) {
             md.push_str(&format!(
                 "| `{}` | {} | {} | {} | {} | {} |\n",
                 r.id,

@@ -239,7 +239,7 @@ pub fn engine_off_63(ctx: &Ctx) -> Result<Section, String> {
     Ok(s)
 }
 
-fn cvt_toggles(model: &str) -> Result<Toggles, String> {
+pub(super) fn cvt_toggles(model: &str) -> Result<Toggles, String> {
     // Appendix G.3: no CVT losses, no auxiliaries, no drag in the CVT DP runs.
     Ok(Toggles {
         transmission_losses: false,

@@ -7,6 +7,7 @@ mod prius;
 mod rules_based;
 mod states;
 mod sizing;
+mod uncertainty;
 
 pub use beyond::{beyond, grid_series};
 pub use conventional::{conventional_31, conventional_32, conventional_g1, traction};
@@ -15,6 +16,10 @@ pub use prius::prius;
 pub use rules_based::{power_split_61, robustness_dp, torque_split_62};
 pub use states::states;
 pub use sizing::sizing;
+pub use uncertainty::uncertainty;
+
+use dp_models::cvt_toggles;
+use rules_based::{named, rule_run};
 
 use drivetrain::{Powertrain, Toggles};
 use problem::{GearMode, Spec};

@@ -47,7 +47,7 @@ pub fn robustness_dp(ctx: &Ctx) -> Result<Section, String> {
 }
 
 /// A forward run of a fresh copy of `controller` (its state starts anew each run).
-fn rule_run(
+pub(super) fn rule_run(
     car: &Powertrain,
     cyc: &cycles::Cycle,
     controller: &dyn rules::Controller,
@@ -76,7 +76,7 @@ fn rule_run_with(
 }
 
 /// A built-in controller by name.
-fn named(name: &str) -> Result<Box<dyn rules::Controller>, String> {
+pub(super) fn named(name: &str) -> Result<Box<dyn rules::Controller>, String> {
     rules::controller_by_name_or_path(name).map_err(|e| e.to_string())
 }
 

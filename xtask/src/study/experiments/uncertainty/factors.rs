@@ -1,0 +1,303 @@
+//! The unknowns of the thesis and their documented alternatives, each an edit of one part of
+//! the vehicle file (and, for the CVT of runs the thesis made without CVT losses, the model).
+
+use drivetrain::{Powertrain, Toggles, VehicleFile, PRESETS};
+use serde_json::{json, Value};
+
+/// One unknown.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Factor {
+    /// The Civic's final drive: Appendix D's 3.0 or the Jazz's 4.111.
+    FinalDrive,
+    /// The CVT's losses: our assumed loss torque or a measured map.
+    Cvt,
+    /// The engine's friction (fmep) ±5 % about the calibration.
+    EngineFriction,
+    /// The engine's indicated efficiency ±5 % about the calibration.
+    EngineEfficiency,
+    /// A hybrid's auxiliaries on the battery bus or belt-driven on the crank.
+    Aux,
+    /// Fuel density 0.72 / 0.745 / 0.76 kg/l.
+    FuelDensity,
+}
+
+impl Factor {
+    /// Every factor, in report order.
+    pub const ALL: [Factor; 6] = [
+        Factor::FinalDrive,
+        Factor::Cvt,
+        Factor::EngineFriction,
+        Factor::EngineEfficiency,
+        Factor::Aux,
+        Factor::FuelDensity,
+    ];
+
+    /// Its name in ids.
+    pub fn name(self) -> &'static str {
+        match self {
+            Factor::FinalDrive => "final_drive",
+            Factor::Cvt => "cvt",
+            Factor::EngineFriction => "engine_friction",
+            Factor::EngineEfficiency => "engine_efficiency",
+            Factor::Aux => "aux",
+            Factor::FuelDensity => "fuel_density",
+        }
+    }
+
+    /// What it is, for the report.
+    pub fn meaning(self) -> &'static str {
+        match self {
+            Factor::FinalDrive => "the manual Civic's final drive, Appendix D's 3.0 or the Jazz's 4.111",
+            Factor::Cvt => "the CVT's losses: our assumed loss torque, or the measured Subaru Justy ECVT map (ADVISOR TX_CVT50_SUBARU); where the thesis left CVT losses out (G.2, G.3) also `lossless`, its own setting",
+            Factor::EngineFriction => "the Willans engine's friction mean effective pressure (all three fmep coefficients) as calibrated, −5 % and +5 %",
+            Factor::EngineEfficiency => "the Willans engine's indicated efficiency as calibrated, −5 % and +5 %",
+            Factor::Aux => "a hybrid's 300 W of auxiliaries on the battery bus (ours) or belt-driven on the crank, stopping with the engine at standstill",
+            Factor::FuelDensity => "fuel density 0.72, 0.745 (ours) and 0.76 kg/l",
+        }
+    }
+}
+
+/// One alternative of a factor: a name in ids, and the edit that makes it.
+#[derive(Debug, Clone)]
+pub struct Alternative {
+    pub factor: Factor,
+    pub name: &'static str,
+    edit: Edit,
+}
+
+#[derive(Debug, Clone, Copy)]
+enum Edit {
+    FinalDrive(f64),
+    /// The transmission of the `<vehicle>_measured` preset; `losses` forces CVT losses on.
+    CvtMeasured,
+    CvtAssumed,
+    CvtLossless,
+    FmepScale(f64),
+    EfficiencyScale(f64),
+    AuxOnCrank(bool),
+    Density(f64),
+}
+
+/// What a run is made of: the vehicle's JSON and the model.
+#[derive(Debug, Clone)]
+pub struct Setup {
+    pub vehicle: Value,
+    pub toggles: Toggles,
+}
+
+impl Setup {
+    /// A preset's JSON under model `toggles`.
+    pub fn preset(name: &str, toggles: Toggles) -> Result<Self, String> {
+        Ok(Self {
+            vehicle: preset_json(name)?,
+            toggles,
+        })
+    }
+
+    /// The assembled car (no plausibility warnings: the experiments print them once).
+    pub fn car(&self, label: &str) -> Result<Powertrain, String> {
+        let v =
+            VehicleFile::from_json(label, &self.vehicle.to_string()).map_err(|e| e.to_string())?;
+        Powertrain::assemble(v).map_err(|e| format!("{label}: {e}"))
+    }
+}
+
+fn preset_json(name: &str) -> Result<Value, String> {
+    let (_, text) = PRESETS
+        .iter()
+        .find(|(n, _)| *n == name)
+        .ok_or_else(|| format!("no preset {name}"))?;
+    serde_json::from_str(text).map_err(|e| format!("preset {name}: {e}"))
+}
+
+/// The alternatives of every factor that applies to preset `vehicle` under `toggles`.
+pub fn alternatives(vehicle: &str, toggles: &Toggles) -> Vec<Alternative> {
+    let Ok(v) = preset_json(vehicle) else {
+        return Vec::new();
+    };
+    let transmission = v["transmission"]["type"].as_str().unwrap_or_default();
+    let hybrid = v["motor"].is_object();
+    let willans = v["engine"]["type"] == "willans_engine";
+    let alt = |factor, name, edit| Alternative { factor, name, edit };
+    let mut out = Vec::new();
+    if vehicle.starts_with("civic_") && transmission == "manual_transmission" {
+        out.push(alt(Factor::FinalDrive, "3.0", Edit::FinalDrive(3.0)));
+        out.push(alt(Factor::FinalDrive, "4.111", Edit::FinalDrive(4.111)));
+    }
+    if transmission == "cvt"
+        && PRESETS
+            .iter()
+            .any(|(n, _)| *n == format!("{vehicle}_measured"))
+    {
+        if !toggles.transmission_losses {
+            out.push(alt(Factor::Cvt, "lossless", Edit::CvtLossless));
+        }
+        out.push(alt(Factor::Cvt, "assumed", Edit::CvtAssumed));
+        out.push(alt(Factor::Cvt, "measured", Edit::CvtMeasured));
+    }
+    if willans {
+        for (name, k) in [
+            ("minus_5pct", 0.95),
+            ("calibrated", 1.0),
+            ("plus_5pct", 1.05),
+        ] {
+            out.push(alt(Factor::EngineFriction, name, Edit::FmepScale(k)));
+        }
+        for (name, k) in [
+            ("minus_5pct", 0.95),
+            ("calibrated", 1.0),
+            ("plus_5pct", 1.05),
+        ] {
+            out.push(alt(
+                Factor::EngineEfficiency,
+                name,
+                Edit::EfficiencyScale(k),
+            ));
+        }
+    }
+    if hybrid && toggles.auxiliaries {
+        out.push(alt(Factor::Aux, "battery", Edit::AuxOnCrank(false)));
+        out.push(alt(Factor::Aux, "crank", Edit::AuxOnCrank(true)));
+    }
+    for (name, rho) in [("0.72", 0.72), ("0.745", 0.745), ("0.76", 0.76)] {
+        out.push(alt(Factor::FuelDensity, name, Edit::Density(rho)));
+    }
+    out
+}
+
+impl Alternative {
+    /// `base` (preset `vehicle` as the thesis row runs it) with this alternative applied.
+    pub fn apply(&self, vehicle: &str, base: &Setup) -> Result<Setup, String> {
+        let mut s = base.clone();
+        let v = &mut s.vehicle;
+        match self.edit {
+            Edit::FinalDrive(fd) => v["transmission"]["final_drive_ratio"] = json!(fd),
+            Edit::CvtLossless => s.toggles.transmission_losses = false,
+            Edit::CvtAssumed => s.toggles.transmission_losses = true,
+            Edit::CvtMeasured => {
+                v["transmission"] =
+                    preset_json(&format!("{vehicle}_measured"))?["transmission"].clone();
+                s.toggles.transmission_losses = true;
+            }
+            Edit::FmepScale(k) => {
+                let f = v["engine"]["fmep_pa"]
+                    .as_array()
+                    .cloned()
+                    .unwrap_or_default();
+                let scaled: Vec<f64> = f.iter().filter_map(Value::as_f64).map(|c| c * k).collect();
+                v["engine"]["fmep_pa"] = json!(scaled);
+            }
+            Edit::EfficiencyScale(k) => {
+                let e = v["engine"]["indicated_efficiency"]
+                    .as_f64()
+                    .unwrap_or(f64::NAN);
+                v["engine"]["indicated_efficiency"] = json!(e * k);
+            }
+            Edit::AuxOnCrank(crank) => {
+                let body = v["body"].as_object_mut().ok_or("vehicle without a body")?;
+                if crank {
+                    body.insert("aux_drive".into(), json!("crank"));
+                } else {
+                    body.remove("aux_drive");
+                }
+            }
+            Edit::Density(rho) => v["engine"]["fuel_density_kg_l"] = json!(rho),
+        }
+        Ok(s)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::super::jobs;
+    use super::*;
+
+    fn part(car: &Powertrain, which: &str) -> Value {
+        let p = car.parts();
+        match which {
+            "body" => serde_json::to_value(&p.body).unwrap(),
+            "transmission" => serde_json::to_value(&p.transmission).unwrap(),
+            "clutch" => serde_json::to_value(&p.clutch).unwrap(),
+            other => panic!("{other}"),
+        }
+    }
+
+    /// Every alternative of every job, assembled: only its own factor's part (and field)
+    /// differs from the car as the thesis row runs it.
+    #[test]
+    fn every_alternative_changes_only_its_own_factor() {
+        let mut seen = std::collections::BTreeSet::new();
+        for job in jobs::all().unwrap() {
+            let base = Setup::preset(job.vehicle, job.toggles).unwrap();
+            let b = base.car("base").unwrap();
+            for a in alternatives(job.vehicle, &job.toggles) {
+                let s = a.apply(job.vehicle, &base).unwrap();
+                let c = s.car("alt").unwrap();
+                let f = a.factor;
+                seen.insert(f.name());
+                let as_run = s.vehicle == base.vehicle && s.toggles == base.toggles;
+                let engine = matches!(
+                    f,
+                    Factor::EngineFriction | Factor::EngineEfficiency | Factor::FuelDensity
+                );
+                let (be, ce) = (b.engine(), c.engine());
+                assert_eq!(
+                    engine && !as_run,
+                    be != ce,
+                    "{} {f:?} {}",
+                    job.vehicle,
+                    a.name
+                );
+                if engine && !as_run {
+                    // Density changes no fuel map; friction and efficiency change no density.
+                    let density = f == Factor::FuelDensity;
+                    assert_eq!(density, be.fuel_g_s == ce.fuel_g_s);
+                    assert_eq!(density, be.fuel_density_kg_l != ce.fuel_density_kg_l);
+                }
+                assert_eq!(b.motor(), c.motor());
+                assert_eq!(b.battery(), c.battery());
+                assert_eq!(part(&b, "clutch"), part(&c, "clutch"));
+                let aux = f == Factor::Aux && !as_run;
+                assert_eq!(
+                    aux,
+                    part(&b, "body") != part(&c, "body"),
+                    "{f:?} {}",
+                    a.name
+                );
+                let (bt, ct) = (part(&b, "transmission"), part(&c, "transmission"));
+                let trans = matches!(f, Factor::FinalDrive | Factor::Cvt);
+                if !trans {
+                    assert_eq!(bt, ct, "{f:?} {}", a.name);
+                }
+                if f == Factor::FinalDrive {
+                    let mut x = bt.clone();
+                    x["final_drive_ratio"] = ct["final_drive_ratio"].clone();
+                    assert_eq!(x, ct);
+                    assert_eq!(ct["final_drive_ratio"].as_f64(), a.name.parse().ok());
+                }
+                if f == Factor::Cvt {
+                    let want = if a.name == "measured" {
+                        "tabulated_cvt"
+                    } else {
+                        "cvt"
+                    };
+                    assert_eq!(ct["type"], want);
+                    assert_eq!(c.body(), b.body());
+                    assert_eq!(s.toggles.transmission_losses, a.name != "lossless");
+                    let t = Toggles {
+                        transmission_losses: base.toggles.transmission_losses,
+                        ..s.toggles
+                    };
+                    assert_eq!(t, base.toggles);
+                } else {
+                    assert_eq!(s.toggles, base.toggles, "{f:?} changes no model");
+                }
+            }
+        }
+        assert_eq!(
+            seen.len(),
+            Factor::ALL.len(),
+            "every factor applies somewhere: {seen:?}"
+        );
+    }
+}

@@ -52,7 +52,7 @@ pub fn conventional_31(_: &Ctx) -> Result<Section, String> {
         &mut s,
     )?;
     s.notes.push("The Willans engine model was calibrated once, on the Jazz MT, together with the thesis's idle fuel (0.076 g/s), sweet spot (32 %) and OOL fuel at 10 kW (0.737 g/s); the other vehicles use it untuned.".into());
-    s.notes.push("The Civic runs Appendix D's final drive of 3.0, much taller than the Jazz's 4.111; with 4.111 the same Civic gives 7.26 / 5.01 / 5.84 l/100 km (`cargo xtask simulate` on an edited copy), close to the thesis, which suggests the thesis's Civic model had a shorter final drive.".into());
+    s.notes.push("The Civic runs Appendix D's final drive of 3.0, much taller than the Jazz's 4.111; with 4.111 the same Civic gives 7.26 / 5.01 / 5.84 l/100 km (`uncertainty/3.1/civic_1.3/…/final_drive/4.111`, measured in the uncertainty section), close to the thesis, which suggests the thesis's Civic model had a shorter final drive.".into());
     s.notes.push("The thesis's combined 5.6 for the Jazz is not the distance-weighted mean of its own 7.0 and 5.0 (5.74).".into());
     Ok(s)
 }
@@ -91,6 +91,20 @@ pub fn conventional_g1(_: &Ctx) -> Result<Section, String> {
         &mut s,
     )?;
     s.notes.push("The thesis's CVT efficiency map (figure G.5) was lost; our loss-torque coefficients (pump 2 N·m + 0.004 N·m/(rad/s), 3 % mechanical) are assumptions, and OOL tracking is idealised (no ratio-change dynamics).".into());
+    let ours = |id: &str| {
+        s.rows
+            .iter()
+            .find(|r| r.id == id)
+            .map_or(f64::NAN, |r| r.ours)
+    };
+    let change = |car: &str| {
+        let (m, a) = (
+            ours(&format!("G.1m/{car}/combined")),
+            ours(&format!("G.1/{car}/combined")),
+        );
+        (m / a - 1.0) * 100.0
+    };
+    s.notes.push(format!("The measured map changes the combined figures by {:+.1} % (Jazz) and {:+.1} % (Civic): the lost map does not explain G.1's gap to the thesis.", change("jazz_cvt"), change("ima_cvt")));
     s.notes.push("`G.1m/…`: the same cars with the measured efficiency map of the Subaru Justy ECVT (ADVISOR's TX_CVT50_SUBARU, University of Maryland test data; `vehicles/*_cvt_measured.json`) instead of the assumed loss coefficients, with the cars' own ratio range and final drive; the map includes the final drive's losses. Its data cover pulley ratios 0.5–2.5, 1500–5000 rpm and 13.6–95 N·m; below 0.5 and 1500 rpm the nearest map holds.".into());
     Ok(s)
 }

@@ -2,7 +2,7 @@
 //! value, rerun under each documented alternative of each unknown, one at a time.
 //!
 //! The runs are differences: `uncertainty/<id>/<factor>/<alternative>` is the study's own value
-//! of `<id>` plus (alternative − as run), both at the uncertainty grid (1000 J by default, the
+//! of `<id>` plus (alternative − as run), both at the uncertainty grid (250 J by default, the
 //! study's grid under `--fine`), so a coarse grid's offset cancels; rows without a DP are exact.
 
 mod factors;
@@ -17,8 +17,10 @@ use std::collections::BTreeMap;
 
 pub use factors::alternatives;
 
-/// The DP grid of the uncertainty runs unless `--fine`.
-pub const COARSE_J: f64 = 1000.0;
+/// The DP grid of the uncertainty runs unless `--fine` (the quick study's 1000 J if coarser).
+/// At 1000 J the hybrid's differences came out up to 4.7 percentage points off the full
+/// grid's; at 250 J within 0.9 for the DP rows (README, "Measured CVT map").
+pub const COARSE_J: f64 = 250.0;
 
 /// Ids with a thesis value that are themselves an alternative of another row (the measured
 /// CVT map of G.1–G.3): their uncertainty is that of the row they vary.
@@ -72,6 +74,8 @@ impl Measured {
 }
 
 type Task = (usize, Option<usize>);
+/// A job's ids and values, or why it failed.
+type Values = Result<Vec<(String, f64)>, String>;
 
 pub fn uncertainty(ctx: &Ctx) -> Result<Section, String> {
     let grid = if ctx.fine {
@@ -114,7 +118,7 @@ pub fn uncertainty(ctx: &Ctx) -> Result<Section, String> {
             }
         }
     }
-    let results: Vec<(Task, Result<Vec<(String, f64)>, String>)> = tasks
+    let results: Vec<(Task, Values)> = tasks
         .par_iter()
         .map(|&(i, k)| {
             let s = k.map_or(&setups[i], |k| &alts[i][k].1);

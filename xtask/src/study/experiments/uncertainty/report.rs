@@ -8,7 +8,10 @@ use super::{rows, Measured};
 use std::fmt::Write as _;
 
 /// The chapters of the charts: title, file, whether an id belongs.
-const CHAPTERS: [(&str, &str, fn(&str) -> bool); 4] = [
+/// Whether an id belongs to a chapter.
+type Belongs = fn(&str) -> bool;
+
+const CHAPTERS: [(&str, &str, Belongs); 4] = [
     ("Chapter 3: conventional cars", "tornado_ch3.svg", |id| {
         id.starts_with("3.")
     }),
@@ -128,7 +131,7 @@ fn gap_notes(measured: &[Measured]) -> Vec<String> {
     out
 }
 
-fn chart_groups(measured: &[Measured], belongs: fn(&str) -> bool) -> Vec<Group> {
+fn chart_groups(measured: &[Measured], belongs: Belongs) -> Vec<Group> {
     measured
         .iter()
         .filter(|m| belongs(&m.id) && ["l/100km", "g", "kJ"].contains(&m.unit.as_str()))

@@ -52,6 +52,16 @@ impl Architecture for PowerSplit {
                 "none",
             ));
         }
+        match parts.body.aux_drive {
+            crate::body::AuxDrive::Bus => {}
+            crate::body::AuxDrive::Crank => {
+                return Err(FieldError::new(
+                    "body.aux_drive",
+                    "a power split feeds its auxiliaries from the battery bus (its engine stops while driving)",
+                    "crank",
+                ))
+            }
+        }
         if parts.clutch.is_some() {
             return Err(FieldError::new(
                 "drivetrain.clutch",

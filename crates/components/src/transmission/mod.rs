@@ -14,8 +14,8 @@ pub use planetary::PlanetaryGear;
 pub use tabulated_cvt::TabulatedCvt;
 
 use crate::error::FieldError;
-use crate::scale::{Scale, Scaled};
 use crate::plausible::Warning;
+use crate::scale::{Scale, Scaled};
 
 /// The ratios a transmission offers (gearbox only; the final drive is separate).
 #[derive(Debug, Clone, PartialEq)]

@@ -5,8 +5,8 @@ mod conventional;
 mod dp_models;
 mod prius;
 mod rules_based;
-mod states;
 mod sizing;
+mod states;
 mod uncertainty;
 
 pub use beyond::{beyond, grid_series};
@@ -14,8 +14,8 @@ pub use conventional::{conventional_31, conventional_32, conventional_g1, tracti
 pub use dp_models::{components_55, cvt_g2, cvt_g3, engine_off_63, eta_s_57, grid_54, modes_56};
 pub use prius::prius;
 pub use rules_based::{power_split_61, robustness_dp, torque_split_62};
-pub use states::states;
 pub use sizing::sizing;
+pub use states::states;
 pub use uncertainty::uncertainty;
 
 use dp_models::cvt_toggles;

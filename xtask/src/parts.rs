@@ -68,6 +68,27 @@ fn summary(text: &str) -> Result<(String, String, String), String> {
                 b.max_charge_power_w,
             ))
         }
+        "tabulated_cvt" => {
+            let t: Box<dyn components::Transmission> =
+                serde_json::from_value(v.clone()).map_err(|e| e.to_string())?;
+            t.validate().map_err(|e| e.to_string())?;
+            let range = match t.ratios() {
+                components::Ratios::Continuous { min, max } => format!("ratio {min}-{max}"),
+                components::Ratios::Discrete(g) => format!("{} gears", g.len()),
+                components::Ratios::Planetary {
+                    ring_teeth,
+                    sun_teeth,
+                    ..
+                } => format!("{ring_teeth}/{sun_teeth} teeth"),
+            };
+            (
+                "transmission",
+                format!(
+                    "measured efficiency map, {range}, final drive {}",
+                    t.final_drive_ratio()
+                ),
+            )
+        }
         other => ("?", format!("kind {other}")),
     };
     Ok((role.to_string(), tag, what))

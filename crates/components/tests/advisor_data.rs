@@ -86,6 +86,9 @@ fn every_shipped_copy_loads_and_validates() {
             Some("internal_resistance_battery") => {
                 serde_json::from_value::<Box<dyn Battery>>(v).map(|b| b.validate())
             }
+            Some("tabulated_cvt") => {
+                serde_json::from_value::<Box<dyn components::Transmission>>(v).map(|t| t.validate())
+            }
             other => panic!("{path:?}: unexpected kind {other:?}"),
         };
         checked
@@ -93,7 +96,7 @@ fn every_shipped_copy_loads_and_validates() {
             .unwrap_or_else(|e| panic!("{path:?}: {e}"));
         n += 1;
     }
-    assert_eq!(n, 13, "the shipped library");
+    assert_eq!(n, 15, "the shipped library");
 }
 
 #[test]

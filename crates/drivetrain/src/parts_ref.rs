@@ -38,6 +38,8 @@ library!(
     "GC_PRIUS_JPN",
     "ESS_NIMH6",
     "ESS_NiMH7_rc_temp",
+    "TX_CVT50_SUBARU",
+    "TX_CVT50_FOLSOM",
 );
 
 /// The slots that may hold a part reference.

@@ -102,7 +102,7 @@ fn every_thesis_number_under_every_alternative() {
     }
     let thesis: Vec<&String> = all
         .iter()
-        .filter(|(id, r)| r["thesis"].is_number() && !id.contains("m/"))
+        .filter(|(id, r)| r["thesis"].is_number() && !id.contains("m/") && !id.starts_with("F."))
         .map(|(id, _)| id)
         .collect();
     assert!(thesis.len() > 50, "{} thesis ids", thesis.len());

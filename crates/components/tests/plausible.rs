@@ -37,13 +37,17 @@ fn battery_warnings(v: &Value) -> Vec<String> {
 fn shipped_presets_and_advisor_copies_warn_nothing() {
     for name in common::preset_names() {
         let v = common::preset(&name);
-        assert_eq!(
-            engine_warnings(&v["engine"]),
-            Vec::<String>::new(),
-            "{name}"
-        );
+        if v["engine"].is_object() {
+            assert_eq!(
+                engine_warnings(&v["engine"]),
+                Vec::<String>::new(),
+                "{name}"
+            );
+        }
         if v["motor"].is_object() {
             assert_eq!(motor_warnings(&v["motor"]), Vec::<String>::new(), "{name}");
+        }
+        if v["battery"].is_object() {
             assert_eq!(
                 battery_warnings(&v["battery"]),
                 Vec::<String>::new(),

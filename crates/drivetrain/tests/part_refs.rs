@@ -353,6 +353,7 @@ fn every_library_part_loads_in_its_slot() {
         let role = match serde_json::from_str::<Value>(text).expect("JSON")["type"].as_str() {
             Some("tabulated_engine") => "engine",
             Some("tabulated_motor") => "motor",
+            Some("tabulated_cvt") => "transmission",
             _ => "battery",
         };
         let mut v = vehicle("advisor/MC_INSIGHT_draft");

@@ -43,8 +43,13 @@ fn every_preset_loads_validates_and_assembles() {
     for (name, text) in PRESETS {
         let v = VehicleFile::from_json(name, text).unwrap_or_else(|e| panic!("{e}"));
         v.validate().unwrap();
+        // The first line names the vehicle; the part references follow, one per line.
         let label = validate_json(name, text).unwrap();
-        assert_eq!(label, format!("vehicle {}", v.name));
+        assert_eq!(
+            label.lines().next(),
+            Some(format!("vehicle {}", v.name).as_str())
+        );
+        assert_eq!(label.lines().count(), 1 + v.parts.len(), "{label}");
         let car = Powertrain::assemble(v).unwrap_or_else(|e| panic!("{name}: {e}"));
         let hybrid = common::HYBRID.contains(&name)
             || common::HYBRID_MEASURED_MAPS.contains(&name)
@@ -94,7 +99,8 @@ fn validate_json_checks_a_single_component_of_each_kind() {
             "transmission",
             "clutch",
         ] {
-            if !v[role].is_object() {
+            // A part reference is no component by itself (`part_refs.rs` checks those).
+            if !v[role].is_object() || v[role].get("part").is_some() {
                 continue;
             }
             let tag = v[role]["type"].as_str().unwrap().to_string();

@@ -15,7 +15,13 @@ pub fn root() -> PathBuf {
 pub fn preset(name: &str) -> Value {
     let path = root().join("vehicles").join(format!("{name}.json"));
     let text = std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{path:?}: {e}"));
-    serde_json::from_str(&text).unwrap_or_else(|e| panic!("{path:?}: {e}"))
+    let mut v: Value = serde_json::from_str(&text).unwrap_or_else(|e| panic!("{path:?}: {e}"));
+    // A slot that names a library part (`{"part": ...}`) is resolved, scaled and checked by
+    // the drivetrain, which owns part references; here only inline components are.
+    if let Some(o) = v.as_object_mut() {
+        o.retain(|_, slot| slot.get("part").is_none());
+    }
+    v
 }
 
 /// Names of every preset file in `vehicles/`.

@@ -22,10 +22,11 @@ pub use factors::alternatives;
 /// grid's; at 250 J within 0.9 for the DP rows (README, "Measured CVT map").
 pub const COARSE_J: f64 = 250.0;
 
-/// Ids with a thesis value that are themselves an alternative of another row (the measured
-/// CVT map of G.1–G.3): their uncertainty is that of the row they vary.
+/// Ids with a thesis value the experiment leaves out: an alternative of another row (the
+/// measured CVT map of G.1–G.3), or the Prius paper's numbers.
 pub fn exempt(id: &str) -> bool {
-    ["G.1m/", "G.2m/", "G.3m/"]
+    // No unknown of the thesis (Civic final drive, CVT map, Willans engine, ...) concerns F.*.
+    ["G.1m/", "G.2m/", "G.3m/", "F."]
         .iter()
         .any(|p| id.starts_with(p))
 }

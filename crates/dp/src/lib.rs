@@ -57,6 +57,7 @@ mod kernel;
 mod layer;
 mod modes;
 mod multi;
+mod reach;
 mod segmented;
 mod solver;
 
@@ -69,6 +70,7 @@ pub use error::DpError;
 pub use grid::{End, Grid};
 pub use modes::{ModeCost, ModeGraph, ModeSolution, Transition};
 pub use multi::{solve_modes, solve_modes_with_progress};
+pub use reach::{end_costs, EndCosts};
 pub use segmented::SegmentedCost;
 pub use solver::{
     solve, solve_segmented, solve_state_dependent, solve_state_dependent_with_progress,

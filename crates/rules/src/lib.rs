@@ -50,7 +50,7 @@ mod sustain;
 mod ths;
 mod torque_split;
 
-pub use compare::{dp_energy_price, dp_fuel_at_end_soc};
+pub use compare::{dp_energy_price, dp_fuel_at_end_soc, dp_fuel_by_end_soc, DpEndFuel};
 pub use context::{Context, Decision};
 pub use controller::Controller;
 pub use correction::{

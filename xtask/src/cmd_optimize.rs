@@ -61,6 +61,9 @@ pub struct OptimizeArgs {
     /// Engine and gear as DP states (`cmd_modes`).
     #[command(flatten)]
     pub modes: crate::cmd_modes::ModeArgs,
+    /// `--method` and the PMP options (`cmd_pmp`).
+    #[command(flatten)]
+    pub pmp: crate::cmd_pmp::PmpArgs,
 }
 
 /// The problem spec the arguments describe; every nonsensical value is an error.
@@ -172,6 +175,9 @@ pub fn check_freedoms(car: &drivetrain::Powertrain, spec: &Spec) -> Result<(), S
 }
 
 pub fn optimize(a: &OptimizeArgs) -> Result<(), String> {
+    if let Some(done) = crate::cmd_pmp::dispatch(a) {
+        return done;
+    }
     let spec = spec_from(a)?;
     if a.modes.active() {
         return crate::cmd_modes::optimize(a, spec);

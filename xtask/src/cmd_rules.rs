@@ -142,7 +142,9 @@ pub struct DeriveArgs {
     /// Training cycle.
     #[arg(long, default_value = "nedc")]
     pub cycle: String,
-    /// `torque-split` or `power-split`.
+    /// `torque-split` or `power-split` (rules read off the DP optimum), or `ecms` or
+    /// `a-ecms` (the equivalence factor s, s₀ for A-ECMS, set to the DP costate: its
+    /// marginal price of stored energy on the training cycle).
     #[arg(long, default_value = "torque-split")]
     pub kind: String,
     /// Thesis model the DP optimum and the rules use.
@@ -159,8 +161,25 @@ pub struct DeriveArgs {
     pub out: Option<PathBuf>,
 }
 
+/// What `derive --kind` names.
+enum DeriveKind {
+    Rules(rules::RuleKind),
+    /// ECMS (`false`) or A-ECMS (`true`).
+    Ecms(bool),
+}
+
+fn derive_kind(kind: &str) -> Result<DeriveKind, String> {
+    match kind.trim().to_ascii_lowercase().replace('-', "_").as_str() {
+        "ecms" => Ok(DeriveKind::Ecms(false)),
+        "a_ecms" => Ok(DeriveKind::Ecms(true)),
+        _ => kind.parse().map(DeriveKind::Rules).map_err(|_| {
+            format!("--kind: unknown controller kind `{kind}` (known: torque-split, power-split, ecms, a-ecms)")
+        }),
+    }
+}
+
 pub fn derive(a: &DeriveArgs) -> Result<(), String> {
-    let kind: rules::RuleKind = a.kind.parse().map_err(|e: String| format!("--kind: {e}"))?;
+    let kind = derive_kind(&a.kind)?;
     let car = load(&a.vehicle)?;
     let cycle = cycles::resolve(&a.cycle).map_err(|e| e.to_string())?;
     let t = toggles(&a.model, a.engine_off)?;
@@ -175,6 +194,10 @@ pub fn derive(a: &DeriveArgs) -> Result<(), String> {
     };
     crate::cmd_optimize::announce_grid(&car, &cycle, &spec)?;
     let dp = problem::optimize_named(&car, &cycle, &spec, &a.model).map_err(|e| e.to_string())?;
+    let kind = match kind {
+        DeriveKind::Rules(k) => k,
+        DeriveKind::Ecms(adaptive) => return derive_ecms(a, &car, &t, &dp, adaptive),
+    };
     let d = rules::derive(
         &car,
         &cycle,
@@ -188,6 +211,59 @@ pub fn derive(a: &DeriveArgs) -> Result<(), String> {
     say!("{}", d.report);
     if let Some(out) = &a.out {
         let json = serde_json::to_string_pretty(&d.controller).map_err(|e| e.to_string())?;
+        write_atomic(out, json.as_bytes())?;
+        eprintln!("wrote {}", out.display());
+    }
+    Ok(())
+}
+
+/// `derive --kind ecms|a-ecms`: s (s₀) from the DP costate on the training cycle, the
+/// controller run forward there against the DP, and written like the other kinds.
+fn derive_ecms(
+    a: &DeriveArgs,
+    car: &drivetrain::Powertrain,
+    t: &Toggles,
+    dp: &problem::Run,
+    adaptive: bool,
+) -> Result<(), String> {
+    let s = rules::equivalence_from_dp(dp).map_err(|e| e.to_string())?;
+    let mut controller: Box<dyn rules::Controller> = if adaptive {
+        Box::new(rules::AEcms::new(s))
+    } else {
+        Box::new(rules::Ecms {
+            equivalence_g_per_j: s,
+        })
+    };
+    let layout = car.layout(t, drivetrain::GearMode::Cycle);
+    let prep = rules::Prepared::new(car, layout.as_ref(), &dp.problem.cycle, &Default::default())
+        .map_err(|e| e.to_string())?;
+    let run = prep.run(controller.as_mut()).map_err(|e| e.to_string())?;
+    let same = rules::dp_fuel_by_end_soc(dp)
+        .and_then(|d| d.at(run.soc_end))
+        .map_err(|e| e.to_string())?;
+    let dp_g = dp.result.fuel_g;
+    say!(
+        "  DP        fuel {dp_g:.1} g ({:.3} l/100 km)",
+        dp.result.fuel_l_per_100km
+    );
+    say!(
+        "  s         {s:.4e} g/J: the DP costate (marginal price of stored energy, central difference over ±{} SOC)",
+        rules::COSTATE_DELTA_SOC
+    );
+    say!(
+        "  {}    fuel {:.1} g ({:.3} l/100 km), SOC-corrected {:.1} g ({:+.2} % vs DP), dSOC {:+.4} ({:+.2} % vs the DP ending there, {same:.1} g)",
+        if adaptive { "a_ecms" } else { "ecms  " },
+        run.fuel_g,
+        run.fuel_l_per_100km,
+        run.fuel_corrected_g,
+        (run.fuel_corrected_g / dp_g - 1.0) * 100.0,
+        run.delta_soc,
+        (run.fuel_g / same - 1.0) * 100.0
+    );
+    say!("  {}", controller.describe());
+    crate::checks::finite("derive", &controller)?;
+    if let Some(out) = &a.out {
+        let json = serde_json::to_string_pretty(&controller).map_err(|e| e.to_string())?;
         write_atomic(out, json.as_bytes())?;
         eprintln!("wrote {}", out.display());
     }

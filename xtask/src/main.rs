@@ -13,6 +13,7 @@ mod cmd_bench;
 mod cmd_bench_modes;
 mod cmd_modes;
 mod cmd_optimize;
+mod cmd_pmp;
 mod cmd_rules;
 mod cmd_sweep;
 mod ecvt;
@@ -99,7 +100,7 @@ enum Command {
         #[arg(long)]
         json: bool,
     },
-    /// The DP optimum of a hybrid on a cycle.
+    /// The DP optimum of a hybrid on a cycle (or `--method pmp`: Pontryagin's principle).
     Optimize(cmd_optimize::OptimizeArgs),
     /// Drive a cycle forward: a conventional car, or a hybrid under a rule-based controller
     /// (a hybrid without --controller runs with its battery idle, and says so).

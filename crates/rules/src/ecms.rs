@@ -120,8 +120,8 @@ fn check_factor(kind: &'static str, field: &str, s: f64) -> Result<(), RulesErro
 pub struct AEcms {
     /// The factor at the reference SOC, s₀ (g/J), e.g. the DP's price on a training cycle.
     pub equivalence_g_per_j: f64,
-    /// SOC the factor steers to; `None`: the SOC at the run's first step.
-    #[serde(default)]
+    /// SOC the factor steers to; `None` (left out): the SOC at the run's first step.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub soc_ref: Option<f64>,
     /// Proportional gain per unit of SOC.
     #[serde(default = "default_kp")]
@@ -204,6 +204,19 @@ impl Controller for AEcms {
                 .map_or_else(|| "the starting SOC".to_string(), |r| format!("{r}"))
         )
     }
+}
+
+/// SOC step of the central difference that reads the DP costate off the optimum's end.
+pub const COSTATE_DELTA_SOC: f64 = 0.01;
+
+/// The equivalence factor `s` (s₀ for A-ECMS) from the DP optimum `dp` of a training cycle:
+/// the DP costate, i.e. its marginal price of stored energy `∂(fuel)/∂E_end` at the start
+/// SOC, by central difference over ±[`COSTATE_DELTA_SOC`] (one forward pass for all end
+/// SOCs, [`crate::dp_fuel_by_end_soc`]).
+pub fn equivalence_from_dp(dp: &problem::Run) -> Result<f64, RulesError> {
+    let s = crate::compare::dp_fuel_by_end_soc(dp)?.price(COSTATE_DELTA_SOC)?;
+    check_factor("ecms", "equivalence_g_per_j", s)?;
+    Ok(s)
 }
 
 inventory::submit! {

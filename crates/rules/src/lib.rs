@@ -58,7 +58,7 @@ pub use correction::{
 };
 pub use csv::trajectory_csv;
 pub use derive::{derive, DeriveOptions, Derived, Fit, Price, RuleKind};
-pub use ecms::{AEcms, Ecms, CANDIDATES};
+pub use ecms::{equivalence_from_dp, AEcms, Ecms, CANDIDATES, COSTATE_DELTA_SOC};
 pub use error::RulesError;
 pub use fallback::Fallback;
 pub use pmp::{pmp, PmpRun};

@@ -16,7 +16,7 @@ pub struct SimulateArgs {
     #[arg(long)]
     pub cycle: String,
     /// Rule-based controller for a hybrid: power-split, torque-split, power-split-cs,
-    /// torque-split-cs, or a controller JSON file (e.g. from `derive`).
+    /// torque-split-cs, honda-ima, or a controller JSON file (e.g. from `derive`).
     #[arg(long)]
     pub controller: Option<String>,
     /// Drive the cycle this many times back to back, the SOC carried over.

@@ -8,17 +8,19 @@ use crate::torque_split::TorqueSplit;
 use std::path::Path;
 
 /// Built-in names [`controller_by_name_or_path`] knows.
-pub const CONTROLLER_NAMES: [&str; 5] = [
+pub const CONTROLLER_NAMES: [&str; 6] = [
     "power-split",
     "torque-split",
     "power-split-cs",
     "torque-split-cs",
     "ths",
+    "honda-ima",
 ];
 
 /// `power-split` (the thesis's table), `torque-split` (the default derived table), either
 /// with `-cs` for the charge-sustaining guard around it (`_` works for `-`), `ths` (the
-/// Prius's own strategy as ADVISOR models it), else a JSON file
+/// Prius's own strategy as ADVISOR models it), `honda-ima` (Honda's production strategy,
+/// thesis App. C), else a JSON file
 /// such as the `rules.json` that `derive` writes. A built-in name wins over a file of that
 /// name; write `./power-split` for the file. The controller is validated.
 ///
@@ -33,6 +35,7 @@ pub fn controller_by_name_or_path(arg: &str) -> Result<Box<dyn Controller>, Rule
         "power-split-cs" => Box::new(ChargeSustaining::new(Box::new(PowerSplit::default()))),
         "torque-split-cs" => Box::new(ChargeSustaining::new(Box::new(TorqueSplit::default()))),
         "ths" => Box::new(crate::ths::Ths::default()),
+        "honda-ima" => Box::new(crate::honda::HondaIma::default()),
         _ => {
             let path = Path::new(arg);
             let load = |detail: String| RulesError::Load {

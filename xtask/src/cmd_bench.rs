@@ -142,6 +142,42 @@ fn sweep_throughput(runs: usize) -> Result<(), String> {
     Ok(())
 }
 
+/// The online controllers deciding a whole NEDC on a prepared cycle (step models built once,
+/// as in a car whose models are compiled in): the target is 20 ms a cycle.
+fn online(runs: usize) -> Result<(), String> {
+    let car = load("civic_ima_mt")?;
+    let nedc = cycles::by_name("nedc").map_err(|e| e.to_string())?;
+    let t = Toggles::model("V").unwrap_or_default();
+    let layout = car.layout(&t, drivetrain::GearMode::Cycle);
+    let prepared = rules::Prepared::new(&car, layout.as_ref(), &nedc, &Default::default())
+        .map_err(|e| e.to_string())?;
+    // The NEDC costate of the 100 J DP (`derive --kind ecms`).
+    let s = 6.99e-5;
+    let controllers: [(&str, Box<dyn rules::Controller>); 4] = [
+        ("ECMS", Box::new(rules::Ecms { equivalence_g_per_j: s })),
+        ("A-ECMS", Box::new(rules::AEcms::new(s))),
+        ("Honda IMA", Box::new(rules::HondaIma::default())),
+        ("torque split", Box::new(rules::TorqueSplit::default())),
+    ];
+    let n = runs * 5;
+    for (name, c) in controllers {
+        let mut times = Vec::with_capacity(n);
+        for _ in 0..n {
+            let mut c = c.clone();
+            let t0 = Instant::now();
+            prepared.run(c.as_mut()).map_err(|e| e.to_string())?;
+            times.push(t0.elapsed().as_secs_f64());
+        }
+        let min = times.iter().copied().fold(f64::INFINITY, f64::min);
+        say!(
+            "online controller {name} deciding a whole NEDC: {:.2} ms median, {:.2} ms min ({n} runs; target 20 ms)",
+            median(times) * 1e3,
+            min * 1e3
+        );
+    }
+    Ok(())
+}
+
 pub fn bench(fine: bool, runs: usize) -> Result<(), String> {
     let runs = runs.max(1);
     sweep_throughput(runs.min(3))?;
@@ -157,5 +193,6 @@ pub fn bench(fine: bool, runs: usize) -> Result<(), String> {
         }
     }
     crate::cmd_bench_modes::bench(runs)?;
-    forward(runs)
+    forward(runs)?;
+    online(runs)
 }

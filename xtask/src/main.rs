@@ -46,7 +46,8 @@ struct Cli {
 enum Command {
     /// Run the whole thesis study and write the report.
     Study(study::StudyArgs),
-    /// Time the optimiser on the thesis's problem (NEDC, model V): cost matrix and solve.
+    /// Time the optimiser on the thesis's problem (NEDC, model V): cost matrix and solve;
+    /// forward simulation; online controllers (ECMS, A-ECMS, Honda IMA, torque split) on NEDC.
     Bench {
         /// Also the 10 J grid (155 001 states x 2111 controls).
         #[arg(long)]

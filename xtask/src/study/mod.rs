@@ -1,5 +1,6 @@
 //! `cargo xtask study`: every experiment of the thesis (SPEC §4), compared, with figures.
 
+mod bars;
 mod colour_map;
 mod contour;
 mod experiments;
@@ -221,6 +222,11 @@ pub const EXPERIMENTS: &[(&str, &str, Run)] = &[
         "sizing",
         "Component sizing: motor power x battery modules (DP, NEDC)",
         experiments::sizing,
+    ),
+    (
+        "strategies",
+        "Strategy comparison: DP, PMP, ECMS, A-ECMS and rules on six cycles",
+        experiments::strategies,
     ),
     (
         UNCERTAINTY,

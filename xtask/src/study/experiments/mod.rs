@@ -7,6 +7,7 @@ mod prius;
 mod rules_based;
 mod sizing;
 mod states;
+mod strategies;
 mod uncertainty;
 
 pub use beyond::{beyond, grid_series};
@@ -16,6 +17,7 @@ pub use prius::prius;
 pub use rules_based::{power_split_61, robustness_dp, torque_split_62};
 pub use sizing::sizing;
 pub use states::states;
+pub use strategies::strategies;
 pub use uncertainty::uncertainty;
 
 use dp_models::cvt_toggles;

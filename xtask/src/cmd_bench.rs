@@ -154,7 +154,12 @@ fn online(runs: usize) -> Result<(), String> {
     // The NEDC costate of the 100 J DP (`derive --kind ecms`).
     let s = 6.99e-5;
     let controllers: [(&str, Box<dyn rules::Controller>); 4] = [
-        ("ECMS", Box::new(rules::Ecms { equivalence_g_per_j: s })),
+        (
+            "ECMS",
+            Box::new(rules::Ecms {
+                equivalence_g_per_j: s,
+            }),
+        ),
         ("A-ECMS", Box::new(rules::AEcms::new(s))),
         ("Honda IMA", Box::new(rules::HondaIma::default())),
         ("torque split", Box::new(rules::TorqueSplit::default())),

@@ -69,6 +69,22 @@ fn quick_study_writes_a_complete_report() {
     ] {
         expected.push(id.to_string());
     }
+    for method in [
+        "dp",
+        "pmp",
+        "ecms",
+        "a_ecms",
+        "torque_split",
+        "power_split",
+        "honda_ima",
+    ] {
+        for what in ["fuel", "delta_soc", "engine_starts", "engine_on"] {
+            expected.push(format!("strategies/civic_ima_mt/nedc/{method}/{what}"));
+        }
+        if method != "dp" {
+            expected.push(format!("strategies/civic_ima_mt/nedc/{method}/vs_dp_exact"));
+        }
+    }
     for id in &expected {
         assert!(ids.contains(&id.as_str()), "summary lacks {id}");
     }

@@ -108,7 +108,8 @@ fn one_cycle(
         best_effort,
         ..Default::default()
     };
-    let prep = rules::Prepared::new(car, layout.as_ref(), &cyc, &opts).map_err(|e| e.to_string())?;
+    let prep =
+        rules::Prepared::new(car, layout.as_ref(), &cyc, &opts).map_err(|e| e.to_string())?;
     let pmp = rules::pmp(&prep, PMP_S_MAX, PMP_SOC_TOL).map_err(|e| format!("PMP: {e}"))?;
     let mut runs: Vec<(String, String, rules::RuleRun)> =
         vec![("pmp".into(), "PMP (costate shot per cycle)".into(), pmp.run)];
@@ -117,10 +118,18 @@ fn one_cycle(
     };
     let mut a_ecms = rules::AEcms::new(s_nedc);
     for (id, label, c) in [
-        ("ecms", "ECMS (s from the NEDC DP)", &mut ecms as &mut dyn rules::Controller),
+        (
+            "ecms",
+            "ECMS (s from the NEDC DP)",
+            &mut ecms as &mut dyn rules::Controller,
+        ),
         ("a_ecms", "A-ECMS (s0 from the NEDC DP)", &mut a_ecms),
     ] {
-        runs.push((id.into(), label.into(), prep.run(c).map_err(|e| e.to_string())?));
+        runs.push((
+            id.into(),
+            label.into(),
+            prep.run(c).map_err(|e| e.to_string())?,
+        ));
     }
     for (ctl, label) in entry.controllers {
         let mut c = rules::controller_by_name_or_path(ctl).map_err(|e| e.to_string())?;
@@ -177,7 +186,8 @@ pub fn strategies(ctx: &Ctx) -> Result<Section, String> {
             let outcomes = match res {
                 Ok(o) => o,
                 Err(e) => {
-                    s.notes.push(format!("{} on {name}: not run: {e}", entry.preset));
+                    s.notes
+                        .push(format!("{} on {name}: not run: {e}", entry.preset));
                     continue;
                 }
             };
@@ -233,9 +243,27 @@ pub fn strategies(ctx: &Ctx) -> Result<Section, String> {
 fn push_rows(rows: &mut Vec<Row>, vehicle: &str, cycle: &str, o: &Outcome) {
     let id = |what: &str| format!("strategies/{vehicle}/{cycle}/{}/{what}", o.method);
     rows.push(Row::fuel(id("fuel"), o.fuel_l_per_100km, None));
-    rows.push(Row::other(id("delta_soc"), "SOC end − start", "-", o.delta_soc, None));
-    rows.push(Row::other(id("engine_starts"), "engine starts", "-", o.starts as f64, None));
-    rows.push(Row::other(id("engine_on"), "engine run time", "s on", o.engine_s as f64, None));
+    rows.push(Row::other(
+        id("delta_soc"),
+        "SOC end − start",
+        "-",
+        o.delta_soc,
+        None,
+    ));
+    rows.push(Row::other(
+        id("engine_starts"),
+        "engine starts",
+        "-",
+        o.starts as f64,
+        None,
+    ));
+    rows.push(Row::other(
+        id("engine_on"),
+        "engine run time",
+        "s on",
+        o.engine_s as f64,
+        None,
+    ));
     if o.method != "dp" {
         rows.push(Row::other(
             id("vs_dp_corrected"),

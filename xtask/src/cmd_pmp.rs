@@ -114,43 +114,69 @@ fn pmp(a: &OptimizeArgs) -> Result<(), String> {
     }
     if a.json {
         crate::checks::undefined_per_distance(&mut json, run.distance_km);
-        let mut s = crate::settings::model(&a.model, &spec.toggles, false);
-        s.insert("command".into(), "optimize".into());
-        s.insert("method".into(), "pmp".into());
-        s.insert("vehicle".into(), crate::settings::vehicle(&a.vehicle));
-        s.insert("cycle".into(), crate::settings::cycle(&a.cycle));
-        s.insert("engine_off".into(), a.engine_off.into());
-        s.insert("set".into(), serde_json::json!(a.set));
-        s.insert("best_effort".into(), a.best_effort.into());
-        s.insert("soc_tol".into(), soc_tol.into());
-        s.insert("s_max_g_per_j".into(), s_max.into());
-        s.insert("candidates_per_step".into(), rules::CANDIDATES.into());
-        s.insert("program".into(), crate::settings::program());
+        let s = settings(a, &spec.toggles, soc_tol, s_max);
         let v = crate::settings::wrap(&json, s)?;
         say!(
             "{}",
             serde_json::to_string_pretty(&v).map_err(|e| e.to_string())?
         );
     } else {
-        let per = |x| crate::checks::per_100km(x, run.distance_km, 3);
-        say!(
-            "{} on {}, {}, PMP: {:.1} g, {} over {:.3} km; SOC {:.3} -> {:.3} (min {:.3}, max {:.3}); SOC-corrected {:.1} g",
-            run.vehicle, run.cycle, crate::settings::effective_model(&a.model, &spec.toggles, false), run.fuel_g, per(run.fuel_l_per_100km), run.distance_km, run.soc_start, run.soc_end, run.soc_min_reached, run.soc_max_reached, run.fuel_corrected_g
-        );
-        say!(
-            "  costate s = {:.4e} g/J after {} shooting runs ({:.3} s), {}; {} machine powers per step",
-            found.equivalence_g_per_j,
-            found.iterations,
-            seconds,
-            if converged { format!("|ΔSOC| <= {soc_tol}") } else { format!("NOT within {soc_tol}") },
-            rules::CANDIDATES
-        );
-        let modes: Vec<String> = run
-            .mode_seconds
-            .iter()
-            .map(|(m, s)| format!("{m} {s} s"))
-            .collect();
-        say!("  modes: {}", modes.join(", "));
+        say_text(a, &spec.toggles, &found, seconds, soc_tol);
     }
     Ok(())
+}
+
+/// What made a PMP result, for its JSON.
+fn settings(
+    a: &OptimizeArgs,
+    t: &drivetrain::Toggles,
+    soc_tol: f64,
+    s_max: f64,
+) -> serde_json::Map<String, serde_json::Value> {
+    let mut s = crate::settings::model(&a.model, t, false);
+    s.insert("command".into(), "optimize".into());
+    s.insert("method".into(), "pmp".into());
+    s.insert("vehicle".into(), crate::settings::vehicle(&a.vehicle));
+    s.insert("cycle".into(), crate::settings::cycle(&a.cycle));
+    s.insert("engine_off".into(), a.engine_off.into());
+    s.insert("set".into(), serde_json::json!(a.set));
+    s.insert("best_effort".into(), a.best_effort.into());
+    s.insert("soc_tol".into(), soc_tol.into());
+    s.insert("s_max_g_per_j".into(), s_max.into());
+    s.insert("candidates_per_step".into(), rules::CANDIDATES.into());
+    s.insert("program".into(), crate::settings::program());
+    s
+}
+
+/// The text result.
+fn say_text(
+    a: &OptimizeArgs,
+    t: &drivetrain::Toggles,
+    found: &rules::PmpRun,
+    seconds: f64,
+    soc_tol: f64,
+) {
+    let run = &found.run;
+    let per = |x| crate::checks::per_100km(x, run.distance_km, 3);
+    say!(
+        "{} on {}, {}, PMP: {:.1} g, {} over {:.3} km; SOC {:.3} -> {:.3} (min {:.3}, max {:.3}); SOC-corrected {:.1} g",
+        run.vehicle, run.cycle, crate::settings::effective_model(&a.model, t, false), run.fuel_g, per(run.fuel_l_per_100km), run.distance_km, run.soc_start, run.soc_end, run.soc_min_reached, run.soc_max_reached, run.fuel_corrected_g
+    );
+    let within = if run.delta_soc.abs() <= soc_tol {
+        format!("|ΔSOC| <= {soc_tol}")
+    } else {
+        format!("NOT within {soc_tol}")
+    };
+    say!(
+        "  costate s = {:.4e} g/J after {} shooting runs ({seconds:.3} s), {within}; {} machine powers per step",
+        found.equivalence_g_per_j,
+        found.iterations,
+        rules::CANDIDATES
+    );
+    let modes: Vec<String> = run
+        .mode_seconds
+        .iter()
+        .map(|(m, s)| format!("{m} {s} s"))
+        .collect();
+    say!("  modes: {}", modes.join(", "));
 }

@@ -80,14 +80,20 @@ fn one_cycle(
     car: &Powertrain,
     entry: &Entry,
     name: &str,
-    s_nedc: f64,
+    (s_nedc, nedc): (f64, &problem::Run),
     grid: f64,
 ) -> Result<Vec<Outcome>, String> {
     let t = toggles("V")?;
     let best_effort = name == "us06";
     let cyc = cycle(name)?;
-    let dp = dp_with(car, &cyc, t, grid, "V", best_effort)?;
-    let end = rules::dp_fuel_by_end_soc(&dp).map_err(|e| e.to_string())?;
+    let solved;
+    let dp = if name == "nedc" {
+        nedc
+    } else {
+        solved = dp_with(car, &cyc, t, grid, "V", best_effort)?;
+        &solved
+    };
+    let end = rules::dp_fuel_by_end_soc(dp).map_err(|e| e.to_string())?;
     let dp_g = dp.result.fuel_g;
     let (starts, engine_s) = engine_use(&dp.points);
     let mut out = vec![Outcome {
@@ -155,6 +161,85 @@ fn one_cycle(
     Ok(out)
 }
 
+/// The figure's bars: one group per (vehicle, cycle), one series per method.
+#[derive(Default)]
+struct Figure {
+    groups: Vec<String>,
+    series: Vec<(String, Vec<Option<f64>>)>,
+}
+
+impl Figure {
+    /// `value` for method `label` in the last group.
+    fn bar(&mut self, label: &str, value: Option<f64>) {
+        let g = self.groups.len().saturating_sub(1);
+        let i = match self.series.iter().position(|(l, _)| l == label) {
+            Some(i) => i,
+            None => {
+                self.series.push((label.to_string(), Vec::new()));
+                self.series.len() - 1
+            }
+        };
+        let bars = &mut self.series[i].1;
+        bars.resize(g + 1, None);
+        bars[g] = value;
+    }
+}
+
+/// Every cycle for one vehicle: rows, the vehicle's table, its notes and its bars.
+fn one_vehicle(
+    ctx: &Ctx,
+    entry: &Entry,
+    grid: f64,
+    s: &mut Section,
+    fig: &mut Figure,
+) -> Result<(), String> {
+    let car = car(entry.preset)?;
+    let nedc = dp_with(&car, &cycle("nedc")?, toggles("V")?, grid, "V", false)?;
+    let s_nedc = rules::equivalence_from_dp(&nedc).map_err(|e| e.to_string())?;
+    s.notes.push(format!(
+        "{}: ECMS s = A-ECMS s₀ = {s_nedc:.4e} g/J, the DP costate on NEDC (central difference over ±{} SOC of the DP ending there); A-ECMS gains k_p = 10, k_i = 0.02 /s (the defaults).",
+        entry.preset,
+        rules::COSTATE_DELTA_SOC
+    ));
+    let results: Vec<(&str, Result<Vec<Outcome>, String>)> = cycles_for(ctx)
+        .par_iter()
+        .map(|name| (*name, one_cycle(&car, entry, name, (s_nedc, &nedc), grid)))
+        .collect();
+    let mut table = String::from(
+        "| cycle | method | fuel g | fuel l/100 km | ΔSOC | engine starts | engine on s | vs DP corrected | vs DP exact | fallbacks |\n|---|---|---|---|---|---|---|---|---|---|\n",
+    );
+    for (name, res) in results {
+        let outcomes = match res {
+            Ok(o) => o,
+            Err(e) => {
+                s.notes
+                    .push(format!("{} on {name}: not run: {e}", entry.preset));
+                continue;
+            }
+        };
+        fig.groups.push(if VEHICLES.len() > 1 {
+            format!("{name} ({})", entry.preset)
+        } else {
+            name.to_string()
+        });
+        for o in &outcomes {
+            push_rows(&mut s.rows, entry.preset, name, o);
+            table.push_str(&table_line(name, o));
+            if o.unmet_kj > 0.0 {
+                s.notes.push(format!(
+                    "{} on {name}, {}: {:.1} kJ of the demand unmet (best effort).",
+                    entry.preset, o.label, o.unmet_kj
+                ));
+            }
+            if o.method != "dp" {
+                fig.bar(&o.label, o.vs_exact.map(|x| x * 100.0));
+            }
+        }
+    }
+    s.notes.push(format!("{}:\n\n{table}", entry.preset));
+    Ok(())
+}
+
 pub fn strategies(ctx: &Ctx) -> Result<Section, String> {
     let grid = grid_j(ctx);
     let mut s = Section {
@@ -164,74 +249,22 @@ pub fn strategies(ctx: &Ctx) -> Result<Section, String> {
         ),
         ..Section::default()
     };
-    let mut figure_groups = Vec::new();
-    let mut figure: Vec<(String, Vec<Option<f64>>)> = Vec::new();
+    let mut fig = Figure::default();
     for entry in VEHICLES {
-        let car = car(entry.preset)?;
-        let nedc = dp_with(&car, &cycle("nedc")?, toggles("V")?, grid, "V", false)?;
-        let s_nedc = rules::equivalence_from_dp(&nedc).map_err(|e| e.to_string())?;
-        s.notes.push(format!(
-            "{}: ECMS s = A-ECMS s₀ = {s_nedc:.4e} g/J, the DP costate on NEDC (central difference over ±{} SOC of the DP ending there); A-ECMS gains k_p = 10, k_i = 0.02 /s (the defaults).",
-            entry.preset,
-            rules::COSTATE_DELTA_SOC
-        ));
-        let results: Vec<(&str, Result<Vec<Outcome>, String>)> = cycles_for(ctx)
-            .par_iter()
-            .map(|name| (*name, one_cycle(&car, entry, name, s_nedc, grid)))
-            .collect();
-        let mut table = String::from(
-            "| cycle | method | fuel g | fuel l/100 km | ΔSOC | engine starts | engine on s | vs DP corrected | vs DP exact | fallbacks |\n|---|---|---|---|---|---|---|---|---|---|\n",
-        );
-        for (name, res) in results {
-            let outcomes = match res {
-                Ok(o) => o,
-                Err(e) => {
-                    s.notes
-                        .push(format!("{} on {name}: not run: {e}", entry.preset));
-                    continue;
-                }
-            };
-            figure_groups.push(if VEHICLES.len() > 1 {
-                format!("{name} ({})", entry.preset)
-            } else {
-                name.to_string()
-            });
-            for o in &outcomes {
-                push_rows(&mut s.rows, entry.preset, name, o);
-                table.push_str(&table_line(name, o));
-                if o.unmet_kj > 0.0 {
-                    s.notes.push(format!(
-                        "{} on {name}, {}: {:.1} kJ of the demand unmet (best effort).",
-                        entry.preset, o.label, o.unmet_kj
-                    ));
-                }
-                if o.method == "dp" {
-                    continue;
-                }
-                let g = figure_groups.len() - 1;
-                let bars = match figure.iter_mut().find(|(l, _)| *l == o.label) {
-                    Some((_, v)) => v,
-                    None => {
-                        figure.push((o.label.clone(), Vec::new()));
-                        &mut figure.last_mut().expect("pushed").1
-                    }
-                };
-                bars.resize(g + 1, None);
-                bars[g] = o.vs_exact.map(|x| x * 100.0);
-            }
-        }
-        s.notes.push(format!("{}:\n\n{table}", entry.preset));
+        one_vehicle(ctx, entry, grid, &mut s, &mut fig)?;
     }
-    for (_, v) in &mut figure {
-        v.resize(figure_groups.len(), None);
+    s.notes.push("In model V the engine runs whenever the car moves and stops at standstill under every method, so engine starts and run time agree across methods; they differ where the engine may stop while driving (`engine_off_unloaded`).".into());
+    let n = fig.groups.len();
+    for (_, v) in &mut fig.series {
+        v.resize(n, None);
     }
     let file = "strategies_vs_dp.svg";
     bars::grouped(
         &ctx.figures_dir.join(file),
         "Fuel above the DP ending at the same SOC",
         "% above DP (exact)",
-        &figure_groups,
-        &figure,
+        &fig.groups,
+        &fig.series,
     )?;
     s.figures.push((
         file.into(),

@@ -4,8 +4,11 @@
 //! Controllers are registered, serializable kinds (role `"controller"`), so a user writes one
 //! in JSON: [`PowerSplit`] (`power_split`, regions on drive power, thesis §6.1, the thesis's
 //! table by default), [`TorqueSplit`] (`torque_split`, regions on gearbox-input torque,
-//! §6.2) and [`ChargeSustaining`] (`charge_sustaining`, the SOC guard of §6.1.2 around any
-//! controller). [`simulate`] drives one forward over a cycle and reports fuel raw and
+//! §6.2), [`ChargeSustaining`] (`charge_sustaining`, the SOC guard of §6.1.2 around any
+//! controller), [`Ecms`] and [`AEcms`] (`ecms`, `a_ecms`: equivalent consumption
+//! minimisation, s from the DP costate by [`equivalence_from_dp`]) and [`HondaIma`]
+//! (`honda_ima`, Honda's production strategy, thesis App. C); [`pmp()`] is Pontryagin's
+//! principle offline. [`simulate`] drives one forward over a cycle and reports fuel raw and
 //! SOC-corrected ([`charging_optimum`], fig. 6.4); [`derive()`] reads the regions and laws off
 //! a DP optimum and refines them by a derivative-free search on the training cycle.
 //! The engine-off variant of §6.3 is the model toggle `engine_off_unloaded`: controllers

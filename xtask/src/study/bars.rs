@@ -24,7 +24,8 @@ pub fn grouped(
     series: &[(String, Vec<Option<f64>>)],
 ) -> Result<(), String> {
     let err = |e: &dyn std::fmt::Display| format!("{}: {e}", path.display());
-    let root = SVGBackend::new(path, (960, 540)).into_drawing_area();
+    let width = (90 * groups.len() as u32).max(960);
+    let root = SVGBackend::new(path, (width, 540)).into_drawing_area();
     root.fill(&WHITE).map_err(|e| err(&e))?;
     let vals = series.iter().flat_map(|(_, v)| v.iter().flatten().copied());
     let (lo, hi) = vals.fold((0.0f64, 0.0f64), |(a, b), v| (a.min(v), b.max(v)));

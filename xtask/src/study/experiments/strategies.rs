@@ -13,19 +13,35 @@ use rayon::prelude::*;
 pub struct Entry {
     /// Preset name.
     pub preset: &'static str,
+    /// Short name for the figure.
+    pub short: &'static str,
+    /// In the default study (else only under `--fine`, to keep the default study short).
+    pub by_default: bool,
     /// Built-in controllers: (name, label).
     pub controllers: &'static [(&'static str, &'static str)],
 }
 
 /// The vehicles compared.
-pub const VEHICLES: &[Entry] = &[Entry {
-    preset: "civic_ima_mt",
-    controllers: &[
-        ("torque-split", "torque split (derived on NEDC)"),
-        ("power-split", "power split (thesis §6.1)"),
-        ("honda-ima", "Honda IMA (App. C)"),
-    ],
-}];
+pub const VEHICLES: &[Entry] = &[
+    Entry {
+        preset: "civic_ima_mt",
+        short: "IMA",
+        by_default: true,
+        controllers: &[
+            ("torque-split", "torque split (derived on NEDC)"),
+            ("power-split", "power split (thesis §6.1)"),
+            ("honda-ima", "Honda IMA (App. C)"),
+        ],
+    },
+    Entry {
+        preset: "prius_ths",
+        short: "Prius",
+        // Its step models (the engine speed searched per battery power) make each ECMS run
+        // some ten times the IMA's: PMP alone takes about 15 s of CPU over the six cycles.
+        by_default: false,
+        controllers: &[("ths", "THS (ADVISOR PTC_PRIUS_JPN)")],
+    },
+];
 
 /// The cycles, in table order; the car cannot follow US06 everywhere, so every method
 /// drives it best effort (as the robustness rows do).
@@ -208,6 +224,7 @@ fn one_vehicle(
     let mut table = String::from(
         "| cycle | method | fuel g | fuel l/100 km | ΔSOC | engine starts | engine on s | vs DP corrected | vs DP exact | fallbacks |\n|---|---|---|---|---|---|---|---|---|---|\n",
     );
+    let mut same_engine_use = true;
     for (name, res) in results {
         let outcomes = match res {
             Ok(o) => o,
@@ -218,10 +235,13 @@ fn one_vehicle(
             }
         };
         fig.groups.push(if VEHICLES.len() > 1 {
-            format!("{name} ({})", entry.preset)
+            format!("{} {name}", entry.short)
         } else {
             name.to_string()
         });
+        same_engine_use &= outcomes
+            .windows(2)
+            .all(|w| (w[0].starts, w[0].engine_s) == (w[1].starts, w[1].engine_s));
         for o in &outcomes {
             push_rows(&mut s.rows, entry.preset, name, o);
             table.push_str(&table_line(name, o));
@@ -237,6 +257,9 @@ fn one_vehicle(
         }
     }
     s.notes.push(format!("{}:\n\n{table}", entry.preset));
+    if same_engine_use {
+        s.notes.push(format!("{}: in this model the engine runs whenever the car moves and stops at standstill under every method, so engine starts and run time agree across methods on every cycle.", entry.preset));
+    }
     Ok(())
 }
 
@@ -250,10 +273,20 @@ pub fn strategies(ctx: &Ctx) -> Result<Section, String> {
         ..Section::default()
     };
     let mut fig = Figure::default();
-    for entry in VEHICLES {
+    for entry in VEHICLES.iter().filter(|e| e.by_default || ctx.fine) {
         one_vehicle(ctx, entry, grid, &mut s, &mut fig)?;
     }
-    s.notes.push("In model V the engine runs whenever the car moves and stops at standstill under every method, so engine starts and run time agree across methods; they differ where the engine may stop while driving (`engine_off_unloaded`).".into());
+    let skipped: Vec<&str> = VEHICLES
+        .iter()
+        .filter(|e| !(e.by_default || ctx.fine))
+        .map(|e| e.preset)
+        .collect();
+    if !skipped.is_empty() {
+        s.notes.push(format!(
+            "Only under `--fine`: {} (slower step models).",
+            skipped.join(", ")
+        ));
+    }
     let n = fig.groups.len();
     for (_, v) in &mut fig.series {
         v.resize(n, None);

@@ -57,6 +57,9 @@ fn refuse_dp_options(a: &OptimizeArgs) -> Result<(), String> {
     if a.gear.trim() != "cycle" {
         bad.push("--gear (PMP drives the cycle's prescribed gears, as the controllers do)");
     }
+    if a.modes.active() {
+        bad.push("--engine-state / --gear-state (states of the DP's grid)");
+    }
     if a.eta_s.is_some() || a.model.trim().eq_ignore_ascii_case("VI") {
         bad.push("--model VI / --eta-s (a constant η_s is the DP's model only)");
     }

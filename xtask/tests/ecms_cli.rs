@@ -127,6 +127,10 @@ fn options_of_the_other_method_are_errors() {
             ][..],
             "--model VI",
         ),
+        (
+            &["optimize", "--method", "pmp", "--engine-state"][..],
+            "--engine-state",
+        ),
         (&["optimize", "--soc-tol", "0.01"][..], "--method pmp"),
         (&["optimize", "--method", "shooting"][..], "--method"),
         (

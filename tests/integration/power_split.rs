@@ -285,3 +285,16 @@ fn the_ths_baseline_drives_the_prius_within_its_window_and_above_the_optimum() {
     );
     r.points.iter().for_each(check);
 }
+
+#[test]
+fn us06_drives_best_effort_where_the_prius_cannot_follow() {
+    let mut s = spec("V", 500.0);
+    s.best_effort = true;
+    let run = problem::optimize(&car("prius_ths"), &cycle("us06"), &s).unwrap();
+    assert!(
+        !run.result.unmet_steps.is_empty(),
+        "US06 asks more than the Prius has"
+    );
+    assert!(run.result.unmet_energy_j > 0.0 && run.result.fuel_l_per_100km.is_finite());
+    run.points.iter().for_each(check);
+}

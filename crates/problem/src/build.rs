@@ -186,7 +186,19 @@ type RowResult = Result<(Vec<f64>, Vec<Choice>, f64), StepError>;
 
 /// Shares of the most the sources give that a best-effort step tries, largest first (the
 /// most itself is rarely reachable on a control grid).
-const EFFORT_SHARES: [f64; 8] = [1.0 - 1e-6, 0.995, 0.99, 0.98, 0.97, 0.95, 0.9, 0.8];
+const EFFORT_SHARES: [f64; 11] = [
+    1.0 - 1e-6,
+    0.995,
+    0.99,
+    0.98,
+    0.97,
+    0.95,
+    0.9,
+    0.8,
+    0.7,
+    0.6,
+    0.5,
+];
 
 /// For a step that no control can drive: `with` gets the step cut to the most that engine
 /// and machine give, in the gear (the step's own or a lower one) where that is the most,
@@ -204,7 +216,10 @@ pub(crate) fn best_effort<T>(
         .chain(lower.iter().map(|b| b.as_ref()))
         .filter_map(|s| {
             let v = s.view().ok()?;
-            Some((s, v.engine_max_w + v.machine_max_w))
+            // A layout's sum of its sources' maxima may overstate what reaches the wheels
+            // (a power split's engine power passes through its machines): never cut above
+            // the demand, where nothing would change.
+            Some((s, (v.engine_max_w + v.machine_max_w).min(demanded)))
         })
         .collect();
     // The gear that gives the most first; stable, so ties keep the higher gear.

@@ -136,23 +136,31 @@ pub fn ecvt(vehicle: &str, against: &str, json: bool) -> Result<(), String> {
             "mean_efficiency": [ma, mb],
             "mean_gain_pct": gain,
         });
-        println!(
+        say!(
             "{}",
             serde_json::to_string_pretty(&out).map_err(|e| e.to_string())?
         );
         return Ok(());
     }
-    println!(
-        "{:>8} {:>8} {:>9} {:>9} {:>9} {:>9}",
-        "wheel", "km/h", "eta", "EM1", "eta", ""
-    );
-    println!(
+    say!(
         "{:>8} {:>8} {:>9} {:>9} {:>9}",
-        "rad/s", "", "(1)", "rad/s", "(2)"
+        "wheel",
+        "km/h",
+        "eta",
+        "EM1",
+        "eta"
+    );
+    say!(
+        "{:>8} {:>8} {:>9} {:>9} {:>9}",
+        "rad/s",
+        "",
+        "(1)",
+        "rad/s",
+        "(2)"
     );
     for p in &a.points {
         let q = b.points.iter().find(|q| q.wheel_rad_s == p.wheel_rad_s);
-        println!(
+        say!(
             "{:>8.0} {:>8.1} {:>9.4} {:>9} {:>9}",
             p.wheel_rad_s,
             p.speed_km_h,
@@ -161,9 +169,9 @@ pub fn ecvt(vehicle: &str, against: &str, json: bool) -> Result<(), String> {
             q.map_or("-".into(), |q| format!("{:.4}", q.efficiency)),
         );
     }
-    println!("(1) {}, (2) {}", a.vehicle, b.vehicle);
+    say!("(1) {}, (2) {}", a.vehicle, b.vehicle);
     let say = |x: Option<f64>| x.map_or("never".to_string(), |w| format!("{w:.0} rad/s"));
-    println!(
+    say!(
         "power recirculates from {}; least efficient recirculating point at {}; mean efficiency {ma:.4} against {mb:.4} ({gain:+.1} %)",
         say(a.recirculation_from_wheel_rad_s),
         say(a.least_efficient_recirculating_wheel_rad_s),

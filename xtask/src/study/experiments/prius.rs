@@ -85,21 +85,25 @@ fn ecvt_rows(ctx: &Ctx, s: &mut Section) -> Result<(), String> {
     let b = ecvt::curve(&ima, EngineSpeed::Ool);
     let (_, _, gain) = ecvt::mean_gain(&a, &b);
     let (_, _, gain_free) = ecvt::mean_gain(&free, &b);
-    let nan = f64::NAN;
-    s.rows.push(Row::other(
-        "F.ecvt/recirculation_from_wheel_rad_s",
-        "wheel speed",
-        "rad/s",
-        a.recirculation_from_wheel_rad_s.unwrap_or(nan),
-        Some(13.4),
-    ));
-    s.rows.push(Row::other(
-        "F.ecvt/least_efficient_wheel_rad_s",
-        "wheel speed",
-        "rad/s",
-        a.least_efficient_recirculating_wheel_rad_s.unwrap_or(nan),
-        Some(63.0),
-    ));
+    // A curve without recirculation has no such speed: no row rather than a NaN.
+    let speeds = [
+        (
+            "F.ecvt/recirculation_from_wheel_rad_s",
+            a.recirculation_from_wheel_rad_s,
+            13.4,
+        ),
+        (
+            "F.ecvt/least_efficient_wheel_rad_s",
+            a.least_efficient_recirculating_wheel_rad_s,
+            63.0,
+        ),
+    ];
+    for (id, w, paper) in speeds {
+        if let Some(w) = w {
+            s.rows
+                .push(Row::other(id, "wheel speed", "rad/s", w, Some(paper)));
+        }
+    }
     s.rows.push(Row::other(
         "F.ecvt/mean_gain_vs_cvt",
         "efficiency gain",

@@ -1,5 +1,6 @@
 //! Integration tests across crates: the DP optimum of the Civic IMA and its invariants.
 
+mod appendix_f;
 mod best_effort;
 mod dp_problem;
 mod gearboxes;

@@ -146,3 +146,44 @@ fn unknown_experiment_is_an_error() {
     assert!(!res.status.success());
     assert!(String::from_utf8_lossy(&res.stderr).contains("unknown experiment"));
 }
+
+#[test]
+fn a_chapter_letter_runs_every_experiment_of_that_chapter_and_no_other() {
+    let out = std::env::temp_dir().join(format!("study-chapter-f-{}", std::process::id()));
+    let res = Command::new(env!("CARGO_BIN_EXE_xtask"))
+        .args(["study", "--quick", "--only", "F", "--out"])
+        .arg(&out)
+        .output()
+        .unwrap();
+    assert!(
+        res.status.success(),
+        "{}",
+        String::from_utf8_lossy(&res.stderr)
+    );
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    let ids: Vec<&str> = summary["rows"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|r| r["id"].as_str().unwrap())
+        .collect();
+    assert!(ids.iter().all(|id| id.starts_with("F.")), "{ids:?}");
+    for want in [
+        "F.ths/nedc/dp",
+        "F.fuel/reference",
+        "F.fuel/6_ber",
+        "F.ecvt/mean_gain_pct",
+    ] {
+        assert!(ids.contains(&want), "{want} missing from {ids:?}");
+    }
+    let report = std::fs::read_to_string(out.join("REPORT.md")).unwrap();
+    assert!(report.contains("## F.ths") && report.contains("## F.table3"));
+    // A letter that starts an id but is not a chapter of it picks nothing.
+    let res = Command::new(env!("CARGO_BIN_EXE_xtask"))
+        .args(["study", "--only", "F.t"])
+        .output()
+        .unwrap();
+    assert!(!res.status.success());
+    let _ = std::fs::remove_dir_all(&out);
+}

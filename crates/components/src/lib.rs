@@ -34,7 +34,10 @@ mod transmission;
 
 pub use battery::{Battery, BatteryLimit, BatteryModel, InternalResistanceBattery};
 pub use clutch::{Clutch, FrictionClutch};
-pub use engine::{Engine, EngineLimit, EngineMap, Ool, OolPoint, TabulatedEngine, WillansEngine};
+pub use engine::{
+    AboveWot, BelowMap, Engine, EngineLimit, EngineMap, Ool, OolPoint, TabulatedEngine,
+    WillansEngine,
+};
 pub use error::{check, FieldError};
 pub use motor::{LossModelMotor, Motor, MotorAtSpeed, MotorLimit, MotorMap, TabulatedMotor};
 pub use registry::{kinds, Kind};

@@ -265,3 +265,34 @@ fn willans_trends() {
     assert_relative_eq!(m.idle_fuel_g_s, e.fuel_g_s(e.idle_speed_rad_s, 0.0));
     check_ool(&m);
 }
+
+#[test]
+fn below_the_map_the_willans_line_continues_each_row_to_zero_torque() {
+    let mut fc = advisor::insight_engine(true);
+    let ws = advisor::nums(&fc, "speed_breakpoints_rad_s");
+    let ts = advisor::nums(&fc, "torque_breakpoints_nm");
+    let fuel = advisor::table(&fc, "fuel_map_g_s");
+    fc["fuel_below_map"] = "extrapolated".into();
+    let m = map_of(fc.clone());
+    for (i, w) in ws.iter().enumerate() {
+        let slope = (fuel[i][1] - fuel[i][0]) / (ts[1] - ts[0]);
+        let zero = (fuel[i][0] - slope * ts[0]).max(0.0);
+        assert_relative_eq!(m.fuel_rate_g_s(*w, 0.0).unwrap(), zero, epsilon = 1e-12);
+        // Halfway down: on the line where it stays above zero, the chord to zero otherwise.
+        let half = m.fuel_rate_g_s(*w, 0.5 * ts[0]).unwrap();
+        assert_relative_eq!(half, 0.5 * (zero + fuel[i][0]), epsilon = 1e-12);
+        assert!(half >= 0.0 && half <= fuel[i][0] + 1e-12);
+        // The measured cells are unchanged.
+        for (j, t) in ts.iter().enumerate() {
+            if m.fuel_rate_g_s(*w, *t).is_ok() {
+                assert_eq!(m.fuel_rate_g_s(*w, *t).unwrap(), fuel[i][j]);
+            }
+        }
+    }
+    // The default keeps the map as given: below it nothing runs.
+    fc["fuel_below_map"] = "as_given".into();
+    assert!(matches!(
+        map_of(fc).fuel_rate_g_s(ws[3], 0.5 * ts[0]),
+        Err(EngineLimit::OutsideMap { .. })
+    ));
+}

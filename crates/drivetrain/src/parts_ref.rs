@@ -1,11 +1,12 @@
-//! Part references in a vehicle file: a component slot may name a library part or a component
-//! file instead of inlining it, scale it physically and override its fields:
+//! Part references in a vehicle file: a component slot (or the body) may name a library part
+//! or a component file instead of inlining it, scale it physically and override its fields:
 //! `"motor": {"part": "advisor/MC_PRIUS_JPN", "scale": {"rated_power_w": 50000}, "set": {...}}`.
 //!
 //! The part is read and checked as its kind, scaled by the kind itself (`Engine::scaled` and
 //! so on), then `set` is merged over the scaled part's JSON and the result checked again; the
 //! slot then holds that JSON, and the vehicle is read as if it had been written inline.
 
+use crate::body::Body;
 use crate::vehicle::{parse_json, read_text, LoadError};
 use components::scale::FACTOR_WARN;
 use components::{Battery, Clutch, Engine, FieldError, Motor, Scale, Scaled, Transmission};
@@ -42,8 +43,10 @@ library!(
     "TX_CVT50_FOLSOM",
 );
 
-/// The slots that may hold a part reference.
-pub const SLOTS: [&str; 6] = [
+/// The slots that may hold a part reference (the body too: a body file holds a plain body,
+/// which has no `type` and no scale).
+pub const SLOTS: [&str; 7] = [
+    "body",
     "engine",
     "motor",
     "generator",
@@ -155,12 +158,17 @@ fn one(
     let (label, text) = locate(name, dir).map_err(|m| err(file, slot, name, m))?;
     let part: Value =
         parse_json(&label, &text).map_err(|e| err(file, slot, &label, e.to_string()))?;
-    if !part.is_object() || part.get("type").is_none() {
+    let typed = slot != "body";
+    if !part.is_object() || (typed && part.get("type").is_none()) {
         return Err(err(
             file,
             slot,
             &label,
-            "a part file is one component with a \"type\"",
+            if typed {
+                "a part file is one component with a \"type\""
+            } else {
+                "a body part file is one object of body fields"
+            },
         ));
     }
     if is_ref(&part) {
@@ -178,7 +186,7 @@ fn one(
         .map_err(|e| err(file, slot, &label, e.within("scale").to_string()))?;
     let set = match obj.get("set") {
         None => None,
-        Some(Value::Object(m)) if !m.contains_key("type") => Some(m),
+        Some(Value::Object(m)) if !(typed && m.contains_key("type")) => Some(m),
         Some(Value::Object(_)) => {
             return Err(err(
                 file,
@@ -202,6 +210,7 @@ fn one(
         part: &label,
     };
     let (value, factor) = match slot {
+        "body" => build::<Body>(&at, part, scale, set)?,
         "engine" => build::<Box<dyn Engine>>(&at, part, scale, set)?,
         "motor" | "generator" => build::<Box<dyn Motor>>(&at, part, scale, set)?,
         "battery" => build::<Box<dyn Battery>>(&at, part, scale, set)?,
@@ -288,6 +297,20 @@ macro_rules! part {
     )*};
 }
 part!(Engine, Motor, Battery, Transmission, Clutch);
+
+impl Part for Body {
+    fn check(&self) -> Result<(), FieldError> {
+        self.validate()
+    }
+    /// A body has no physical scaling a part reference could name: its fields are set.
+    fn scale(&self, s: &Scale) -> Result<Scaled<Self>, FieldError> {
+        Err(FieldError::new(
+            "",
+            "a body is not scaled; change its fields with \"set\"",
+            s,
+        ))
+    }
+}
 
 type Built = (Value, Option<(f64, &'static str)>);
 

@@ -370,3 +370,42 @@ fn every_library_part_loads_in_its_slot() {
         );
     }
 }
+
+#[test]
+fn a_body_part_file_is_read_as_the_body_with_set_over_it_and_no_scale() {
+    let dir = TempDir::new("body");
+    let inline = vehicle("advisor/MC_INSIGHT_draft");
+    std::fs::write(dir.0.join("parts/body.json"), inline["body"].to_string()).expect("write");
+    let path = dir.0.join("vehicle.json");
+    let mut v = inline.clone();
+    v["body"] = json!({"part": "parts/body.json", "set": {"mass_kg": 1300.0}});
+    std::fs::write(&path, v.to_string()).expect("write vehicle");
+    let from_file = VehicleFile::load(&path).unwrap_or_else(|e| panic!("{e}"));
+    let mut want = load(&inline).body;
+    assert_ne!(from_file.body, want);
+    want.mass_kg = 1300.0;
+    assert_eq!(from_file.body, want);
+    assert_eq!(from_file.parts[0].slot, "body");
+    assert_eq!(from_file.parts[0].set, vec!["mass_kg".to_string()]);
+    // A body has no physical scale, and its file's fields are checked like an inline body's.
+    let mut bad = |r: Value, wants: &[&str]| {
+        v["body"] = r;
+        std::fs::write(&path, v.to_string()).expect("write vehicle");
+        let e = VehicleFile::load(&path).unwrap_err().to_string();
+        for w in wants {
+            assert!(e.contains(w), "{w:?} not in {e}");
+        }
+    };
+    bad(
+        json!({"part": "parts/body.json", "scale": {"modules": 2}}),
+        &["body", "not scaled"],
+    );
+    bad(
+        json!({"part": "parts/body.json", "set": {"mass_kg": -1.0}}),
+        &["body", "mass_kg"],
+    );
+    bad(
+        json!({"part": "parts/body.json", "set": {"wings": 2}}),
+        &["body", "wings"],
+    );
+}

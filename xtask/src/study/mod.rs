@@ -219,6 +219,11 @@ pub const EXPERIMENTS: &[(&str, &str, Run)] = &[
         experiments::prius,
     ),
     (
+        "F.table3",
+        "Appendix F's cross-technology exchange (Table 3): fuel steps 1–6 and 0–100 km/h",
+        experiments::table3,
+    ),
+    (
         "sizing",
         "Component sizing: motor power x battery modules (DP, NEDC)",
         experiments::sizing,
@@ -261,9 +266,11 @@ fn select(only: Option<&str>) -> Result<Vec<&'static (&'static str, &'static str
             known()
         ));
     }
+    // A chapter's letter names all of its experiments: `F` is `F.ths` and `F.table3`.
+    let picks = |w: &str, e: &str| e == w || e.strip_prefix(w).is_some_and(|r| r.starts_with('.'));
     if let Some(id) = wanted
         .iter()
-        .find(|id| !EXPERIMENTS.iter().any(|(e, _, _)| e == *id))
+        .find(|id| !EXPERIMENTS.iter().any(|(e, _, _)| picks(id, e)))
     {
         return Err(format!(
             "--only: unknown experiment `{id}` (known: {})",
@@ -272,7 +279,7 @@ fn select(only: Option<&str>) -> Result<Vec<&'static (&'static str, &'static str
     }
     Ok(EXPERIMENTS
         .iter()
-        .filter(|(id, _, _)| wanted.contains(id))
+        .filter(|(id, _, _)| wanted.iter().any(|w| picks(w, id)))
         .collect())
 }
 

@@ -5,7 +5,7 @@ mod tabulated;
 mod willans;
 
 pub use map::{EngineLimit, EngineMap, Ool, OolPoint};
-pub use tabulated::TabulatedEngine;
+pub use tabulated::{AboveWot, BelowMap, TabulatedEngine};
 pub use willans::WillansEngine;
 
 use crate::error::FieldError;

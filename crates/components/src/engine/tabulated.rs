@@ -48,6 +48,11 @@ pub struct TabulatedEngine {
     /// interpolating towards them understates the fuel near full load).
     #[serde(default, skip_serializing_if = "AboveWot::is_as_given")]
     pub fuel_above_wot: AboveWot,
+    /// What the engine burns below the map's lowest torque column (at light load, where
+    /// many maps stop above zero torque): nothing it can run (the map as given), or the
+    /// fuel rate continued linearly in torque down to zero (the Willans line).
+    #[serde(default, skip_serializing_if = "BelowMap::is_as_given")]
+    pub fuel_below_map: BelowMap,
     /// Swept volume the tables were measured at; needed to scale the engine to another
     /// displacement. Not used in computing.
     #[serde(default, skip_serializing_if = "Option::is_none")]
@@ -69,6 +74,25 @@ pub enum AboveWot {
 impl AboveWot {
     fn is_as_given(&self) -> bool {
         *self == AboveWot::AsGiven
+    }
+}
+
+/// How a fuel map is read below its lowest torque breakpoint.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum BelowMap {
+    /// Outside the map: torques below the lowest breakpoint cannot be run.
+    #[default]
+    AsGiven,
+    /// A zero-torque column is added, each row continued linearly (the Willans line through
+    /// its two lowest cells, never below zero fuel), so light loads burn what the trend of
+    /// the measured cells says.
+    Extrapolated,
+}
+
+impl BelowMap {
+    fn is_as_given(&self) -> bool {
+        *self == BelowMap::AsGiven
     }
 }
 
@@ -98,6 +122,25 @@ impl TabulatedEngine {
             }
         }
         std::borrow::Cow::Owned(rows)
+    }
+}
+
+impl TabulatedEngine {
+    /// The torque breakpoints and rows with the zero-torque column [`BelowMap::Extrapolated`]
+    /// adds; the map as given where it already reaches zero or its shape does not fit.
+    fn with_zero_torque(&self, mut rows: Vec<Vec<f64>>) -> (Vec<f64>, Vec<Vec<f64>>) {
+        let ts = &self.torque_breakpoints_nm;
+        let fits = ts.len() >= 2 && rows.iter().all(|r| r.len() == ts.len());
+        if self.fuel_below_map == BelowMap::AsGiven || !fits || ts[0] <= 0.0 {
+            return (ts.clone(), rows);
+        }
+        for row in &mut rows {
+            let slope = (row[1] - row[0]) / (ts[1] - ts[0]);
+            row.insert(0, (row[0] - slope * ts[0]).max(0.0));
+        }
+        let mut torques = vec![0.0];
+        torques.extend_from_slice(ts);
+        (torques, rows)
     }
 }
 
@@ -180,13 +223,14 @@ impl Engine for TabulatedEngine {
     }
 
     fn map(&self) -> Result<EngineMap, FieldError> {
+        let (torques, rows) = self.with_zero_torque(self.fuel_rows().into_owned());
         let fuel = Map2::new(
             "fuel_map_g_s",
             "speed_breakpoints_rad_s",
             self.speed_breakpoints_rad_s.clone(),
             "torque_breakpoints_nm",
-            self.torque_breakpoints_nm.clone(),
-            &self.fuel_rows(),
+            torques,
+            &rows,
             |p, v| {
                 if !(v.is_finite() && v >= 0.0) {
                     Err(FieldError::new(p, "fuel rate must be finite and >= 0", v))

@@ -44,6 +44,8 @@ inventory::submit! { Schema { role: "engine", tag: "tabulated_engine", notes: &[
         "Fuel flow while idling (clutch open, no load)."),
     F::new("fuel_above_wot", S::Text, "-", B::None, P::Value("\"as_given\""),
         "\"as_given\" or \"extrapolated\": cells above the full-load torque are placeholders (some ADVISOR maps repeat the full-load fuel rate there), replaced by the row's linear trend from its two highest cells at or below full load."),
+    F::new("fuel_below_map", S::Text, "-", B::None, P::Value("\"as_given\""),
+        "\"as_given\" or \"extrapolated\": below the lowest torque breakpoint the engine cannot run, or burns the row's linear trend from its two lowest cells (the Willans line) down to a zero-torque column, never below zero."),
     F::new("displacement_l", S::Number, "l", B::Positive, P::Computed("none"),
         "Swept volume the tables were measured at; needed to scale the engine by displacement (a vehicle's part reference with \"scale\": {\"displacement_l\": x}). Not used in computing."),
 ]}}

@@ -1,5 +1,6 @@
 //! The experiments of the study, one function each, returning rows, figures and CSVs.
 
+mod appendix_f;
 mod beyond;
 mod conventional;
 mod dp_models;
@@ -10,6 +11,7 @@ mod states;
 mod strategies;
 mod uncertainty;
 
+pub use appendix_f::table3;
 pub use beyond::{beyond, grid_series};
 pub use conventional::{conventional_31, conventional_32, conventional_g1, traction};
 pub use dp_models::{components_55, cvt_g2, cvt_g3, engine_off_63, eta_s_57, grid_54, modes_56};

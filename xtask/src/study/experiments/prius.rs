@@ -83,17 +83,21 @@ fn ecvt_rows(ctx: &Ctx, s: &mut Section) -> Result<(), String> {
     let a = ecvt::curve(&prius, EngineSpeed::Ool);
     let free = ecvt::curve(&prius, EngineSpeed::Optimal);
     let b = ecvt::curve(&ima, EngineSpeed::Ool);
-    let (_, _, gain) = ecvt::mean_gain(&a, &b);
-    let (_, _, gain_free) = ecvt::mean_gain(&free, &b);
+    // The paper compares mean efficiencies as a difference: percentage points.
+    let points = |x: &ecvt::Curve| {
+        let (ma, mb, _) = ecvt::mean_gain(x, &b);
+        (ma - mb) * 100.0
+    };
+    let (gain, gain_free) = (points(&a), points(&free));
     // A curve without recirculation has no such speed: no row rather than a NaN.
     let speeds = [
         (
-            "F.ecvt/recirculation_from_wheel_rad_s",
+            "F.ecvt/recirculation_onset_rad_s",
             a.recirculation_from_wheel_rad_s,
             13.4,
         ),
         (
-            "F.ecvt/least_efficient_wheel_rad_s",
+            "F.ecvt/least_efficient_rad_s",
             a.least_efficient_recirculating_wheel_rad_s,
             63.0,
         ),
@@ -105,16 +109,16 @@ fn ecvt_rows(ctx: &Ctx, s: &mut Section) -> Result<(), String> {
         }
     }
     s.rows.push(Row::other(
-        "F.ecvt/mean_gain_vs_cvt",
+        "F.ecvt/mean_gain_pct",
         "efficiency gain",
-        "%",
+        "points",
         gain,
         Some(5.0),
     ));
     s.rows.push(Row::other(
-        "F.ecvt/mean_gain_vs_cvt/engine_speed_optimal",
+        "F.ecvt/mean_gain_pct/engine_speed_optimal",
         "efficiency gain",
-        "%",
+        "points",
         gain_free,
         None,
     ));

@@ -1,0 +1,287 @@
+//! Appendix F's cross-technology exchange (the paper's Table 3): each research step swaps one
+//! technology of its reference, and every vehicle is a file of `studies/appendix_f/` made of
+//! the same part files. Fuel steps 1–6 on NEDC with the engine on its line (DP for the hybrid).
+
+use super::super::{bars, Ctx, Row, Section};
+use super::{car, cycle, dp, toggles};
+use drivetrain::{EngineSpeed, Powertrain, Toggles};
+use serde::Deserialize;
+use std::collections::BTreeMap;
+use std::path::PathBuf;
+
+/// `studies/appendix_f/steps.json`.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Steps {
+    /// Where the table comes from.
+    pub source: String,
+    /// The vehicle every fuel step is measured against unless it names its own.
+    pub reference: String,
+    /// The research steps.
+    pub steps: Vec<StepDef>,
+}
+
+/// One research step of Table 3.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct StepDef {
+    /// Summary id under `F.fuel/` or `F.accel/`.
+    pub id: String,
+    /// The step's number in Table 3.
+    pub step: u8,
+    /// What is computed.
+    pub kind: Kind,
+    /// The letters of the parts swapped against `against`.
+    pub swap: String,
+    /// Vehicle file (without `.json`).
+    pub vehicle: String,
+    /// Vehicle compared with.
+    pub against: String,
+    /// The paper's result.
+    pub paper: Option<f64>,
+    /// The paper's text for it.
+    pub text: String,
+}
+
+/// What a step computes.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Kind {
+    /// Forward on NEDC without battery use, the engine on its line: % against `against`.
+    Fuel,
+    /// DP on NEDC with the battery; brake energy recovery and idle stop as shares.
+    FuelHybrid,
+    /// Full-throttle 0–100 km/h.
+    Accel,
+}
+
+/// The study's folder of part files, vehicles and steps (a repository file, not user input).
+pub fn folder() -> PathBuf {
+    crate::project_root().join("studies/appendix_f")
+}
+
+/// The steps of Table 3.
+pub fn steps() -> Result<Steps, String> {
+    let path = folder().join("steps.json");
+    let text = std::fs::read_to_string(&path).map_err(|e| format!("{}: {e}", path.display()))?;
+    serde_json::from_str(&text).map_err(|e| format!("{}: {e}", path.display()))
+}
+
+fn vehicle(name: &str) -> Result<Powertrain, String> {
+    car(&folder().join(format!("{name}.json")).display().to_string())
+}
+
+/// Cars without battery use run as conventional cars: the hybrid losses, no idle stop, no
+/// brake energy recovery, no charging (model VII), the same for every such step.
+const NO_BATTERY: Toggles = Toggles::CONVENTIONAL;
+
+/// Forward NEDC fuel of one vehicle under `t`, l/100 km and g, each vehicle computed once.
+struct FuelCache {
+    nedc: cycles::Cycle,
+    done: BTreeMap<(String, bool), (f64, f64)>,
+}
+
+impl FuelCache {
+    fn get(&mut self, name: &str, free_speed: bool) -> Result<(f64, f64), String> {
+        let key = (name.to_string(), free_speed);
+        if let Some(v) = self.done.get(&key) {
+            return Ok(*v);
+        }
+        let mut t = NO_BATTERY;
+        if free_speed {
+            t.engine_speed = EngineSpeed::Optimal;
+        }
+        let (r, _) = drivetrain::simulate_conventional(&vehicle(name)?, &self.nedc, &t)
+            .map_err(|e| format!("{name}: {e}"))?;
+        let v = (r.fuel_l_per_100km, r.fuel_g);
+        self.done.insert(key, v);
+        Ok(v)
+    }
+}
+
+fn pct(a: f64, b: f64) -> f64 {
+    (a / b - 1.0) * 100.0
+}
+
+pub fn table3(ctx: &Ctx) -> Result<Section, String> {
+    let def = steps()?;
+    let mut s = Section {
+        what: what(&def),
+        ..Section::default()
+    };
+    let mut fuel = FuelCache {
+        nedc: cycle("nedc")?,
+        done: BTreeMap::new(),
+    };
+    let (reference, _) = fuel.get(&def.reference, false)?;
+    s.rows.push(Row::fuel("F.fuel/reference", reference, None));
+    let mut bars = Vec::new();
+    for st in &def.steps {
+        match st.kind {
+            Kind::Fuel => {
+                let (a, ga) = fuel.get(&st.vehicle, false)?;
+                let (b, gb) = fuel.get(&st.against, false)?;
+                let id = format!("F.fuel/{}", st.id);
+                s.rows
+                    .push(Row::other(&id, "fuel change", "%", pct(a, b), st.paper));
+                // Only where the two fuels differ in density does mass tell another story.
+                if (pct(ga, gb) - pct(a, b)).abs() > 0.05 {
+                    s.rows.push(Row::other(
+                        format!("{id}/by_mass"),
+                        "fuel mass change",
+                        "%",
+                        pct(ga, gb),
+                        None,
+                    ));
+                }
+                let short = st.id.split_once('_').map_or(&st.id[..], |x| x.1);
+                let label = format!("{} ({}) {}", st.step, st.swap, short.replace('_', " "));
+                bars.push((label, pct(a, b), st.paper));
+            }
+            Kind::FuelHybrid => hybrid(ctx, st, &mut fuel, &mut s, &mut bars)?,
+            Kind::Accel => {}
+        }
+    }
+    free_speed_rows(&def, &mut fuel, &mut s)?;
+    figure(ctx, &bars, &mut s)?;
+    notes(&mut s);
+    Ok(s)
+}
+
+/// Step 6: the DP optimum of the hybrid, and how much of its saving over the car without
+/// battery brake energy recovery (with the optimal split and charging) and idle stop make.
+fn hybrid(
+    ctx: &Ctx,
+    st: &StepDef,
+    fuel: &mut FuelCache,
+    s: &mut Section,
+    bars: &mut Vec<(String, f64, Option<f64>)>,
+) -> Result<(), String> {
+    let car = vehicle(&st.vehicle)?;
+    let v = toggles("V")?;
+    let mut no_is = v;
+    no_is.idle_stop = false;
+    let full = dp(&car, &fuel.nedc, v, ctx.grid_j, "V")?;
+    let without_is = dp(&car, &fuel.nedc, no_is, ctx.grid_j, "V without idle stop")?;
+    let (conv, _) = fuel.get(&st.against, false)?;
+    let id = format!("F.fuel/{}", st.id);
+    s.rows
+        .push(Row::fuel(&id, full.result.fuel_l_per_100km, st.paper));
+    let ber = pct(without_is.result.fuel_l_per_100km, conv);
+    let is = pct(
+        full.result.fuel_l_per_100km,
+        without_is.result.fuel_l_per_100km,
+    );
+    s.rows.push(Row::other(
+        "F.fuel/6_ber",
+        "fuel change",
+        "%",
+        ber,
+        Some(-18.0),
+    ));
+    s.rows.push(Row::other(
+        "F.fuel/6_idle_stop",
+        "fuel change",
+        "%",
+        is,
+        Some(-6.0),
+    ));
+    bars.push(("6 (S) BER + optimal split".into(), ber, Some(-18.0)));
+    bars.push(("6 (S) idle stop".into(), is, Some(-6.0)));
+    Ok(())
+}
+
+/// The transmission step again with the E-CVT free to choose its engine speed: how much of
+/// its result is the line Ω rather than the transmission.
+fn free_speed_rows(def: &Steps, fuel: &mut FuelCache, s: &mut Section) -> Result<(), String> {
+    for st in def.steps.iter().filter(|st| st.swap == "T") {
+        let (a, _) = fuel.get(&st.vehicle, false)?;
+        let (b, _) = fuel.get(&st.against, true)?;
+        s.rows.push(Row::other(
+            format!("F.fuel/{}/ecvt_engine_speed_optimal", st.id),
+            "fuel change",
+            "%",
+            pct(a, b),
+            None,
+        ));
+    }
+    Ok(())
+}
+
+fn figure(ctx: &Ctx, bars: &[(String, f64, Option<f64>)], s: &mut Section) -> Result<(), String> {
+    let file = "appendix_f_fuel_steps.svg";
+    let groups: Vec<String> = bars.iter().map(|b| b.0.clone()).collect();
+    let series = vec![
+        ("ours".to_string(), bars.iter().map(|b| Some(b.1)).collect()),
+        (
+            "the paper's text".to_string(),
+            bars.iter().map(|b| b.2).collect(),
+        ),
+    ];
+    bars::grouped(
+        &ctx.figures_dir.join(file),
+        "Appendix F, fuel economy on NEDC: each research step against its reference",
+        "fuel change [%]",
+        &groups,
+        &series,
+    )?;
+    s.figures.push((
+        file.into(),
+        "Fuel change of each research step of Table 3 against its reference (the paper's lost figure 9, left)".into(),
+    ));
+    Ok(())
+}
+
+/// Table 3 as the paper lays it out.
+fn what(def: &Steps) -> String {
+    let letters = |name: &str| {
+        let p: Vec<&str> = name.split('_').collect();
+        let up = |x: &str| x.replace("star", "*").replace("s0", "S*").to_uppercase();
+        p.iter().map(|x| up(x)).collect::<Vec<_>>()
+    };
+    let mut md = format!("{}\n\n| step | id | T | P | V | S | C | swapped | the paper's text |\n|---|---|---|---|---|---|---|---|---|\n", def.source);
+    for st in &def.steps {
+        let (a, b) = (letters(&st.vehicle), letters(&st.against));
+        let cell = |i: usize| {
+            if a[i] == b[i] {
+                a[i].clone()
+            } else {
+                format!("{} ↔ {}", b[i], a[i])
+            }
+        };
+        let c = match st.kind {
+            Kind::Fuel => "Ω",
+            Kind::FuelHybrid => "Ω – DP",
+            Kind::Accel => "max. torque",
+        };
+        md.push_str(&format!(
+            "| {} | `{}` | {} | {} | {} | {} | {c} | {} | {} |\n",
+            st.step,
+            st.id,
+            cell(0),
+            cell(1),
+            cell(2),
+            cell(3),
+            st.swap,
+            st.text
+        ));
+    }
+    md
+}
+
+fn notes(s: &mut Section) {
+    for n in NOTES {
+        s.notes.push((*n).to_string());
+    }
+}
+
+/// The assumptions behind each gap to the paper.
+const NOTES: &[&str] = &[
+    "Parts (studies/appendix_f/README.md): T1 the IMA's CVT preset with its start clutch, T2 the `prius_ths` E-CVT with its 50 kW EM2 and 22 kW EM1; P1 the project's IMA Otto engine (a Willans model of the 1.339 l engine the paper calls 1.4 l), P*, P4, P5 the same part scaled by displacement to 1.5, 1.6 and 2.0 l at equal BMEP (the paper's 'linearly up-scaled'); P2 ADVISOR FC_PRIUS_JPN as in `prius_ths`; P3 ADVISOR FC_CI37 (1.47 l diesel, 0.85 kg/l, 43 000 J/g) scaled to 1.5 l; V1, V2 the paper's Table 2 bodies, V* their mean; S1 the IMA preset's battery and 10 kW motor, S2 `prius_ths`'s 28 modules.",
+    "Both ADVISOR maps (P2, P3) stop above zero torque; their fuel below the lowest torque column is continued on each row's Willans line (`fuel_below_map: extrapolated`). Without it the diesel, whose map starts at 23 N·m, must run at 3.8 kW at a standstill to feed 325 W of auxiliaries, and step 3 comes out +6 % instead of its value here.",
+    "A car without battery drives NEDC forward, the engine on its line and idling at a standstill where nothing else can feed the auxiliaries (model VII: no idle stop, no brake energy recovery). The THS without battery runs its auxiliaries from EM1, and what EM2 cannot take of EM1's power is lost (the paper's §3.1.1).",
+    "Step 1 disagrees in sign with the paper: the E-CVT on Ω recirculates power over most of NEDC's speeds (see F.ths and `F.ecvt/*`), so its mean efficiency is below the CVT's, while the paper finds it 5 points above. With the E-CVT free to choose its engine speed (`…/ecvt_engine_speed_optimal`) most of the gap closes. Ω is our monotone smoothing of the map's OOL; the paper's own 6th-order fit is lost, and its 1997 generator and motor maps are scaled to the second-generation ratings.",
+    "Diesel fuel is denser than gasoline (0.85 against 0.745 kg/l): in litres the diesel saves more than in grams (`…/by_mass`). The paper does not say which it compares.",
+    "The CVT (T1) runs the engine on the map's raw OOL, the E-CVT (T2) on Ω; for the Willans engines P*, P1, P4, P5 the raw OOL is already monotone, so the two lines differ only by Ω's smoothing.",
+    "Step 6 splits the hybrid's saving as the paper does: the DP with the battery but the engine idling at standstill (brake energy recovery, the optimal split and charging) against the car without battery, then idle stop on top. Our IMA body V1 is Table 2's (rolling resistance 0.0054, air 1.19 kg/m³), not the thesis's (0.009, 1.22) that the `civic_ima_cvt` preset uses.",
+];

@@ -105,10 +105,7 @@ fn pct(a: f64, b: f64) -> f64 {
 
 pub fn table3(ctx: &Ctx) -> Result<Section, String> {
     let def = steps()?;
-    let mut s = Section {
-        what: what(&def),
-        ..Section::default()
-    };
+    let mut s = Section::default();
     let mut fuel = FuelCache {
         nedc: cycle("nedc")?,
         done: BTreeMap::new(),
@@ -144,6 +141,7 @@ pub fn table3(ctx: &Ctx) -> Result<Section, String> {
     }
     free_speed_rows(&def, &mut fuel, &mut s)?;
     figure(ctx, &bars, &mut s)?;
+    s.what = what(&def, &s.rows);
     notes(&mut s);
     Ok(s)
 }
@@ -232,14 +230,31 @@ fn figure(ctx: &Ctx, bars: &[(String, f64, Option<f64>)], s: &mut Section) -> Re
     Ok(())
 }
 
-/// Table 3 as the paper lays it out.
-fn what(def: &Steps) -> String {
+/// Our result of a step, as the table shows it.
+fn ours(st: &StepDef, rows: &[Row]) -> String {
+    let prefix = match st.kind {
+        Kind::Fuel | Kind::FuelHybrid => "F.fuel",
+        Kind::Accel => "F.accel",
+    };
+    let id = format!("{prefix}/{}", st.id);
+    rows.iter().find(|r| r.id == id).map_or_else(
+        || "–".to_string(),
+        |r| match r.unit.as_str() {
+            "%" => format!("{:+.1} %", r.ours),
+            "s" => format!("{:.1} s", r.ours),
+            _ => format!("{:.2} {}", r.ours, r.unit),
+        },
+    )
+}
+
+/// Table 3 as the paper lays it out, with our result beside the paper's text.
+fn what(def: &Steps, rows: &[Row]) -> String {
     let letters = |name: &str| {
         let p: Vec<&str> = name.split('_').collect();
         let up = |x: &str| x.replace("star", "*").replace("s0", "S*").to_uppercase();
         p.iter().map(|x| up(x)).collect::<Vec<_>>()
     };
-    let mut md = format!("{}\n\n| step | id | T | P | V | S | C | swapped | the paper's text |\n|---|---|---|---|---|---|---|---|---|\n", def.source);
+    let mut md = format!("{}\n\n| step | id | T | P | V | S | C | swapped | ours | the paper's text |\n|---|---|---|---|---|---|---|---|---|---|\n", def.source);
     for st in &def.steps {
         let (a, b) = (letters(&st.vehicle), letters(&st.against));
         let cell = |i: usize| {
@@ -255,7 +270,7 @@ fn what(def: &Steps) -> String {
             Kind::Accel => "max. torque",
         };
         md.push_str(&format!(
-            "| {} | `{}` | {} | {} | {} | {} | {c} | {} | {} |\n",
+            "| {} | `{}` | {} | {} | {} | {} | {c} | {} | {} | {} |\n",
             st.step,
             st.id,
             cell(0),
@@ -263,6 +278,7 @@ fn what(def: &Steps) -> String {
             cell(2),
             cell(3),
             st.swap,
+            ours(st, rows),
             st.text
         ));
     }
@@ -283,5 +299,7 @@ const NOTES: &[&str] = &[
     "Step 1 disagrees in sign with the paper: the E-CVT on Ω recirculates power over most of NEDC's speeds (see F.ths and `F.ecvt/*`), so its mean efficiency is below the CVT's, while the paper finds it 5 points above. With the E-CVT free to choose its engine speed (`…/ecvt_engine_speed_optimal`) most of the gap closes. Ω is our monotone smoothing of the map's OOL; the paper's own 6th-order fit is lost, and its 1997 generator and motor maps are scaled to the second-generation ratings.",
     "Diesel fuel is denser than gasoline (0.85 against 0.745 kg/l): in litres the diesel saves more than in grams (`…/by_mass`). The paper does not say which it compares.",
     "The CVT (T1) runs the engine on the map's raw OOL, the E-CVT (T2) on Ω; for the Willans engines P*, P1, P4, P5 the raw OOL is already monotone, so the two lines differ only by Ω's smoothing.",
+    "Step 5: the Prius body needs about 5 % more traction energy on NEDC than the average body (`cargo xtask simulate` prints it), mostly from its rolling resistance, 0.009 against V*'s 0.0072 (the mean of the Prius's 0.009 and Table 2's 0.0054 for the Civic), and its 27 kg; the paper finds almost no influence, which suggests its vehicles differed less than its Table 2 says.",
+    "Step 6's savings are smaller than the paper's because the car without battery is already frugal here: our conventional CVT cars come out 13–18 % below the thesis's own (G.1; the CVT's loss map, thesis fig. G.5, was lost and ours is an assumption), so the hybrid has less to save against them.",
     "Step 6 splits the hybrid's saving as the paper does: the DP with the battery but the engine idling at standstill (brake energy recovery, the optimal split and charging) against the car without battery, then idle stop on top. Our IMA body V1 is Table 2's (rolling resistance 0.0054, air 1.19 kg/m³), not the thesis's (0.009, 1.22) that the `civic_ima_cvt` preset uses.",
 ];

@@ -14,9 +14,13 @@ use crate::Infeasible;
 use components::{FieldError, Kind, Ool, Ratios};
 use cycles::{Cycle, CycleError, Step};
 use serde::{Deserialize, Serialize};
+use std::sync::OnceLock;
 
 /// Iterations of the CVT's ratio ↔ engine-power fixed point; the ratio moves little after 3.
 pub const CVT_ITERATIONS: usize = 6;
+/// Ratios tried across the whole range at full throttle (beside the OOL's): 1/47 of the
+/// range apart, which puts the engine within about 1 % of its best speed.
+const FULL_THROTTLE_RATIOS: usize = 48;
 
 /// Engine and machine on one shaft driving a CVT whose ratio keeps the engine on its
 /// optimal operating line (thesis Appendix G).
@@ -90,12 +94,22 @@ impl<'a, E: ElectricPath> CvtLayout<'a, E> {
         let s = &self.shaft;
         let w_out =
             (step.speed_m_s / s.body.wheel_radius_m * s.transmission.final_drive_ratio()).max(1e-9);
+        let (lo, hi) = self.ratio_range(step);
+        (self.ool.speed_for_power(engine_w.max(0.0)) / w_out).clamp(lo, hi)
+    }
+
+    /// The ratio range at `step`: the CVT's, narrowed to the engine's speed range where
+    /// that range allows (as [`Self::ool_ratio`] clamps).
+    fn ratio_range(&self, step: &Step) -> (f64, f64) {
+        let s = &self.shaft;
+        let w_out =
+            (step.speed_m_s / s.body.wheel_radius_m * s.transmission.final_drive_ratio()).max(1e-9);
         let hi = self
             .max
             .min(s.engine.max_speed_rad_s() / w_out)
             .max(self.min);
         let lo = self.min.max(s.engine.min_speed_rad_s() / w_out).min(hi);
-        (self.ool.speed_for_power(engine_w.max(0.0)) / w_out).clamp(lo, hi)
+        (lo, hi)
     }
 
     fn make(&self, step: Step) -> CvtStep<'_, 'a, E> {
@@ -103,6 +117,7 @@ impl<'a, E: ElectricPath> CvtLayout<'a, E> {
             layout: self,
             step,
             natural: self.controller_demand(&step),
+            across: OnceLock::new(),
         }
     }
 
@@ -186,6 +201,8 @@ struct CvtStep<'s, 'a, E: ElectricPath> {
     step: Step,
     /// The demand at the controller's ratio.
     natural: Result<Demand<E::AtSpeed>, Infeasible>,
+    /// The demands across the ratio range, made when full throttle first asks.
+    across: OnceLock<Vec<Result<Demand<E::AtSpeed>, Infeasible>>>,
 }
 
 impl<E: ElectricPath> StepModel for CvtStep<'_, '_, E> {
@@ -228,6 +245,30 @@ impl<E: ElectricPath> StepModel for CvtStep<'_, '_, E> {
             .internal_for_machine(d, machine_w, on, soc)
     }
 
+    /// Ratios evenly across the whole range.
+    fn full_throttle(&self, internal_w: f64, soc: f64) -> Result<OperatingPoint, Infeasible> {
+        let layout = self.layout;
+        if self.step.is_standstill() {
+            return self.at(internal_w, true, soc);
+        }
+        let across = self.across.get_or_init(|| {
+            let (lo, hi) = layout.ratio_range(&self.step);
+            let n = FULL_THROTTLE_RATIOS;
+            (0..n)
+                .map(|i| layout.demand(&self.step, lo + (hi - lo) * i as f64 / (n - 1) as f64))
+                .collect()
+        });
+        let mut cheapest = Cheapest::default();
+        for d in across {
+            let res = match d {
+                Ok(d) => layout.shaft.evaluate(d, internal_w, true, soc),
+                Err(e) => Err(*e),
+            };
+            cheapest.consider(res, f64::INFINITY);
+        }
+        cheapest.finish(Infeasible::NoGear { k: self.step.k })
+    }
+
     fn downshifts(&self) -> Vec<Box<dyn StepModel + '_>> {
         Vec::new()
     }
@@ -244,6 +285,7 @@ impl<E: ElectricPath> StepModel for CvtStep<'_, '_, E> {
             layout: self.layout,
             step: self.step,
             natural: Ok(d),
+            across: OnceLock::new(),
         }))
     }
 }

@@ -190,6 +190,13 @@ pub trait StepModel: Send + Sync + std::fmt::Debug {
     /// What a driver tries when the engine cannot deliver in the view's gear: the step in
     /// lower gears, highest first (empty for a gearless layout).
     fn downshifts(&self) -> Vec<Box<dyn StepModel + '_>>;
+    /// The cheapest feasible point for battery internal power `internal_w` with the engine
+    /// running, over every engine speed the hardware allows here rather than the ones the
+    /// model's control would choose: every gear (whatever the gear mode), a CVT's whole
+    /// ratio range, a power split's engine at full load across the speeds its generator
+    /// allows as well as on its line. What a full-throttle run asks: the largest
+    /// acceleration some point drives is then the drivetrain's, not its controller's.
+    fn full_throttle(&self, internal_w: f64, soc: f64) -> Result<OperatingPoint, Infeasible>;
     /// The step with the power-source demand cut to `drive_w` (for runs that go on where the
     /// car cannot follow the trace); `None` when the view's gear cannot drive the step.
     fn capped(&self, drive_w: f64) -> Option<Box<dyn StepModel + '_>>;

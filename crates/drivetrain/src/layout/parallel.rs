@@ -111,6 +111,7 @@ impl<'a, E: ElectricPath> ParallelLayout<'a, E> {
             prescribed,
             natural,
             candidates: OnceLock::new(),
+            every_gear: OnceLock::new(),
         }
     }
 
@@ -204,6 +205,8 @@ struct ParallelStep<'s, 'a, E: ElectricPath> {
     prescribed: Option<(u8, f64)>,
     natural: Result<Demand<E::AtSpeed>, Infeasible>,
     candidates: OnceLock<Candidates<E::AtSpeed>>,
+    /// The demands in every gear, made when full throttle first asks.
+    every_gear: OnceLock<Candidates<E::AtSpeed>>,
 }
 
 impl<E: ElectricPath> ParallelStep<'_, '_, E> {
@@ -215,6 +218,7 @@ impl<E: ElectricPath> ParallelStep<'_, '_, E> {
             prescribed: (d.gear > 0).then_some((d.gear, d.ratio)),
             natural: Ok(d.clone()),
             candidates: OnceLock::from(vec![Ok(d)]),
+            every_gear: OnceLock::new(),
         })
     }
 
@@ -278,6 +282,33 @@ impl<E: ElectricPath> StepModel for ParallelStep<'_, '_, E> {
         self.layout
             .shaft
             .internal_for_machine(d, machine_w, on, soc)
+    }
+
+    /// Every gear the engine's speed allows, whatever the gear mode (at a standstill the
+    /// clutch is open and the step's own demand is the only one).
+    fn full_throttle(&self, internal_w: f64, soc: f64) -> Result<OperatingPoint, Infeasible> {
+        let shaft = &self.layout.shaft;
+        if self.step.is_standstill() {
+            return self.at(internal_w, true, soc);
+        }
+        let every = self.every_gear.get_or_init(|| {
+            (1..=self.layout.n_gears())
+                .filter_map(|g| self.layout.gear(g))
+                .map(|e| shaft.demand(&self.step, Some(e)))
+                .collect()
+        });
+        let mut cheapest = Cheapest::default();
+        let mut step_level = Infeasible::NoGear { k: self.step.k };
+        for d in every {
+            match d {
+                // A gear the engine cannot turn in says least about the step's limit.
+                Err(r) => step_level = *r,
+                Ok(d) => {
+                    cheapest.consider(shaft.evaluate(d, internal_w, true, soc), f64::INFINITY);
+                }
+            }
+        }
+        cheapest.finish(step_level)
     }
 
     fn downshifts(&self) -> Vec<Box<dyn StepModel + '_>> {

@@ -25,6 +25,8 @@ const LINE_NODES: usize = 32;
 const OPTIMAL_SPEEDS: usize = 12;
 /// Torque nodes per speed under [`EngineSpeed::Optimal`].
 const TORQUE_NODES: usize = 20;
+/// Speeds searched for the engine's most powerful one at full throttle.
+const FULL_LOAD_SPEEDS: usize = 64;
 /// Electrical balance the engine-power search closes to (W).
 const BALANCE_TOL_W: f64 = 1e-7;
 
@@ -335,6 +337,22 @@ impl<S: Storage, M: Machine> Split<'_, S, M> {
             }
         }
         lines
+    }
+
+    /// The engine at full throttle: the fixed-speed line, up to full load, at the speed of
+    /// the most engine power within the window EM1 allows (`None` if there is none).
+    pub fn full_load_line(&self, d: &Ring<M::AtSpeed>) -> Option<Line> {
+        let (w_lo, w_hi) = self.speed_window(d.w_ring);
+        if w_lo > w_hi {
+            return None;
+        }
+        let power = |w: f64| self.engine.max_torque_nm(w).map_or(0.0, |t| t * w);
+        let w = (0..=FULL_LOAD_SPEEDS)
+            .map(|i| w_lo + (w_hi - w_lo) * i as f64 / FULL_LOAD_SPEEDS as f64)
+            .max_by(|a, b| power(*a).total_cmp(&power(*b)))?;
+        let t_lo = self.engine.fuel_g_s.ys()[0].max(0.0);
+        let t_hi = self.engine.max_torque_nm(w).ok()?;
+        (t_hi > t_lo).then(|| self.table(d, Some(w), t_lo, t_hi, TORQUE_NODES))
     }
 
     fn table(&self, d: &Ring<M::AtSpeed>, speed: Option<f64>, a: f64, b: f64, n: usize) -> Line {

@@ -22,6 +22,7 @@ use cycles::{Cycle, CycleError, Step};
 use flow::{Line, Ring, Split};
 use omega::Omega;
 use serde::{Deserialize, Serialize};
+use std::sync::OnceLock;
 
 /// The planetary power split of the Toyota Prius (THS).
 #[derive(Debug, Clone, Default, Serialize, Deserialize)]
@@ -161,6 +162,7 @@ impl<S: Storage, M: Machine> SplitLayout<'_, S, M> {
         SplitStep {
             split: &self.0,
             lines: self.0.lines(&ring),
+            full_load: OnceLock::new(),
             ring,
         }
     }
@@ -226,6 +228,8 @@ struct SplitStep<'s, 'a, S: Storage, M: Machine> {
     split: &'s Split<'a, S, M>,
     ring: Ring<M::AtSpeed>,
     lines: Vec<Line>,
+    /// The full-throttle line, made when first asked for.
+    full_load: OnceLock<Option<Line>>,
 }
 
 impl<S: Storage, M: Machine> SplitStep<'_, '_, S, M> {
@@ -240,13 +244,14 @@ impl<S: Storage, M: Machine> SplitStep<'_, '_, S, M> {
         }
     }
 
-    /// The cheapest point with the engine in state `on`.
+    /// The cheapest point with the engine in state `on`, on the step's lines and `extra`.
     fn point(
         &self,
         internal_w: f64,
         on: bool,
         soc: f64,
         max_waste_w: f64,
+        extra: Option<&Line>,
     ) -> Result<OperatingPoint, Infeasible> {
         let s = self.split;
         let d = &self.ring;
@@ -290,7 +295,7 @@ impl<S: Storage, M: Machine> SplitStep<'_, '_, S, M> {
         // The engine's lines first: where nothing drives the step, their reason is the one
         // to report.
         let mut cheapest = Cheapest::default();
-        for line in &self.lines {
+        for line in self.lines.iter().chain(extra) {
             let res = s.solve(d, line, target_w).map(|x| {
                 s.point(
                     d, &x.flow, true, x.fuel_g_s, internal_w, terminal_w, x.unused_w,
@@ -365,7 +370,7 @@ impl<S: Storage, M: Machine> StepModel for SplitStep<'_, '_, S, M> {
         let mut cheapest = Cheapest::default();
         for on in engine_states(q, self.engine_off_allowed()) {
             cheapest.consider(
-                self.point(internal_w, on, q.soc, q.max_waste_w),
+                self.point(internal_w, on, q.soc, q.max_waste_w, None),
                 q.max_waste_w,
             );
         }
@@ -373,7 +378,15 @@ impl<S: Storage, M: Machine> StepModel for SplitStep<'_, '_, S, M> {
     }
 
     fn at(&self, internal_w: f64, engine_on: bool, soc: f64) -> Result<OperatingPoint, Infeasible> {
-        self.point(internal_w, engine_on, soc, f64::INFINITY)
+        self.point(internal_w, engine_on, soc, f64::INFINITY, None)
+    }
+
+    /// The engine on its lines and at full load at its most powerful speed EM1 allows.
+    fn full_throttle(&self, internal_w: f64, soc: f64) -> Result<OperatingPoint, Infeasible> {
+        let extra = self
+            .full_load
+            .get_or_init(|| self.split.full_load_line(&self.ring));
+        self.point(internal_w, true, soc, f64::INFINITY, extra.as_ref())
     }
 
     fn internal_for_machine(&self, machine_w: f64, on: bool, soc: f64) -> Result<f64, Infeasible> {
@@ -438,6 +451,7 @@ impl<S: Storage, M: Machine> StepModel for SplitStep<'_, '_, S, M> {
         Some(Box::new(SplitStep {
             split: self.split,
             lines: self.split.lines(&ring),
+            full_load: OnceLock::new(),
             ring,
         }))
     }

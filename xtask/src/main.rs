@@ -7,6 +7,7 @@ macro_rules! say {
     };
 }
 
+mod accelerate;
 mod checks;
 mod cmd_basic;
 mod cmd_bench;
@@ -101,6 +102,10 @@ enum Command {
         #[arg(long)]
         json: bool,
     },
+    /// A full-throttle run from standstill: 0-100 km/h time and distance, top speed, and
+    /// with --out the per-step CSV, the JSON result and the figure of each source's power
+    /// against wheel speed (the paper's figure 11).
+    Accelerate(accelerate::AccelerateArgs),
     /// The DP optimum of a hybrid on a cycle (or `--method pmp`: Pontryagin's principle).
     Optimize(cmd_optimize::OptimizeArgs),
     /// Drive a cycle forward: a conventional car, or a hybrid under a rule-based controller
@@ -156,6 +161,7 @@ fn main() -> ExitCode {
         Command::Cycles { json } => cmd_basic::cycles(json),
         Command::Validate { file } => cmd_basic::validate(&file),
         Command::Optimize(a) => cmd_optimize::optimize(&a),
+        Command::Accelerate(a) => accelerate::accelerate(&a),
         Command::Engine { vehicle, json } => cmd_basic::engine(&vehicle, json),
         Command::Ecvt {
             vehicle,

@@ -73,6 +73,15 @@ pub fn car(
                 .map(|w| w.within("motor")),
         );
     }
+    let layout = car.layout(&drivetrain::Toggles::default(), drivetrain::GearMode::Cycle);
+    if car.motor().is_some() && !layout.machine_slots().contains(&"motor") {
+        out.push(Warning {
+            path: "motor".into(),
+            message:
+                "no battery feeds it: the motor turns idle with the shaft (only its inertia counts)"
+                    .into(),
+        });
+    }
     if let Some(b) = car.battery() {
         out.extend(
             plausible::battery(b, battery_capacity_ah)

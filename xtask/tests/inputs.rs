@@ -351,12 +351,16 @@ fn validate_runs_the_whole_assembly_and_knows_controllers() {
     let dir = scratch("validate");
     let mut no_battery = civic();
     no_battery.as_object_mut().unwrap().remove("battery");
+    // No battery (the paper's S*): valid, with a warning that the motor stays idle.
+    let f = write_json(&dir, "v.json", &no_battery);
+    let (ok, out, err) = xtask(&dir, &["validate", &f]);
+    assert!(ok && out.trim() == "ok", "{err}");
+    assert!(err.contains("motor: no battery feeds it"), "{err}");
     let mut no_clutch = civic();
     no_clutch.as_object_mut().unwrap().remove("clutch");
     let mut short = civic();
     short["transmission"]["final_drive_ratio"] = json!(0.5);
     for (v, message) in [
-        (no_battery, "drivetrain.battery: a motor needs a battery"),
         (no_clutch, "drivetrain.clutch: a stepped gearbox needs a launch clutch"),
         (short, "drivetrain.transmission.gear_ratios[0]: first gear holds the engine's minimum speed only above"),
     ] {

@@ -584,9 +584,13 @@ pub(crate) fn terminal<S: Storage>(
     Ok(terminal_w)
 }
 
-/// A conventional car: no battery, no machine.
+/// A conventional car: no battery, no machine (or a machine with no battery to feed it,
+/// which turns idle with the shaft).
 #[derive(Debug, Clone, Copy)]
-pub(crate) struct NoBus;
+pub(crate) struct NoBus {
+    /// Inertia of an idle machine's rotor on the shaft (0 without one).
+    pub inertia_kg_m2: f64,
+}
 
 impl ElectricPath for NoBus {
     type AtSpeed = ();
@@ -595,7 +599,7 @@ impl ElectricPath for NoBus {
         None
     }
     fn inertia_kg_m2(&self) -> f64 {
-        0.0
+        self.inertia_kg_m2
     }
     fn machine_limits(&self) -> (f64, f64) {
         (0.0, 0.0)

@@ -48,14 +48,9 @@ impl Parts {
         }
         let (mm, b) = match (&self.motor, &self.battery) {
             (Some(m), Some(b)) => (m, b),
-            (Some(_), None) => {
-                return Err(FieldError::new(
-                    "drivetrain.battery",
-                    "a motor needs a battery",
-                    "none",
-                ))
-            }
-            (None, _) => return Ok(()),
+            // No battery (the paper's S*): nothing feeds the motor, which turns idle with
+            // the shaft (its rotor's inertia stays).
+            (Some(_), None) | (None, _) => return Ok(()),
         };
         if let Some(vm) = self.motor_voltage_v {
             let vb = b.nominal_voltage_v;

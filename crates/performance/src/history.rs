@@ -114,9 +114,11 @@ pub struct AccelRun {
     pub settings: AccelSettings,
     /// The machines' slots, in the order each step lists them.
     pub machine_slots: Vec<&'static str>,
-    /// Time from standstill to 100 km/h (`None` if not reached).
+    /// Time from standstill to 100 km/h (`None`, and absent in JSON, if not reached).
+    #[serde(skip_serializing_if = "Option::is_none")]
     pub time_0_100_s: Option<f64>,
     /// Distance covered by then.
+    #[serde(skip_serializing_if = "Option::is_none")]
     pub distance_0_100_m: Option<f64>,
     /// The highest speed reached.
     pub top_speed_m_s: f64,

@@ -55,7 +55,9 @@ pub struct AccelSettings {
     pub time_limit_s: f64,
     /// Below this acceleration the car has reached its top speed and the run ends.
     pub min_accel_m_s2: f64,
-    /// State of charge at the start (`None`: the battery's initial SOC).
+    /// State of charge at the start (`None`: the battery's initial SOC; a run's result
+    /// gives the SOC it started from, absent without a battery).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub soc0: Option<f64>,
     /// The model (losses and modes); the gear choice is always the best one.
     pub toggles: Toggles,

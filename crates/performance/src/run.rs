@@ -26,7 +26,8 @@ pub fn accelerate_on(
     let (soc_min, soc_max, capacity_j) = battery.map_or((0.0, 1.0, f64::INFINITY), |b| {
         (b.soc_min, b.soc_max, b.energy_capacity_j)
     });
-    let mut soc = s.soc0.unwrap_or(battery.map_or(0.5, |b| b.soc_initial));
+    let soc0 = s.soc0.unwrap_or(battery.map_or(0.5, |b| b.soc_initial));
+    let mut soc = soc0;
     if battery.is_some() && !(soc_min..=soc_max).contains(&soc) {
         return Err(AccelError::Setting {
             field: "soc0",
@@ -106,7 +107,10 @@ pub fn accelerate_on(
     }
     Ok(AccelRun {
         vehicle: car.name().to_string(),
-        settings: *s,
+        settings: AccelSettings {
+            soc0: battery.map(|_| soc0),
+            ..*s
+        },
         machine_slots: layout.machine_slots().to_vec(),
         time_0_100_s: t100,
         distance_0_100_m: x100,

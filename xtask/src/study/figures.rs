@@ -235,11 +235,27 @@ pub fn chart(
     y_label: &str,
     series: &[Series],
 ) -> Result<(), String> {
-    let root = SVGBackend::new(path, (800, 520)).into_drawing_area();
-    let err = |e: &dyn std::fmt::Display| format!("{}: {e}", path.display());
-    root.fill(&WHITE).map_err(|e| err(&e))?;
-    let (x0, x1, y0, y1) = bounds(series);
-    let mut chart = axes(&root, title, (x_label, y_label), (x0, x1, y0, y1), &err)?;
-    draw_series(&mut chart, series, 0, (x0, x1, y0, y1), &err)?;
-    root.present().map_err(|e| err(&e))
+    let svg = chart_svg(title, x_label, y_label, series)
+        .map_err(|e| format!("{}: {e}", path.display()))?;
+    std::fs::write(path, svg).map_err(|e| format!("{}: {e}", path.display()))
+}
+
+/// The SVG text of [`chart`], for a caller that writes it where it wants.
+pub fn chart_svg(
+    title: &str,
+    x_label: &str,
+    y_label: &str,
+    series: &[Series],
+) -> Result<String, String> {
+    let mut svg = String::new();
+    {
+        let root = SVGBackend::with_string(&mut svg, (800, 520)).into_drawing_area();
+        let err = |e: &dyn std::fmt::Display| e.to_string();
+        root.fill(&WHITE).map_err(|e| err(&e))?;
+        let (x0, x1, y0, y1) = bounds(series);
+        let mut chart = axes(&root, title, (x_label, y_label), (x0, x1, y0, y1), &err)?;
+        draw_series(&mut chart, series, 0, (x0, x1, y0, y1), &err)?;
+        root.present().map_err(|e| err(&e))?;
+    }
+    Ok(svg)
 }

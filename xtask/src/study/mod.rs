@@ -4,11 +4,11 @@ mod bars;
 mod colour_map;
 mod contour;
 mod experiments;
-mod figures;
-mod outdir;
+pub(crate) mod figures;
+pub(crate) mod outdir;
 mod plots;
 mod report;
-mod saved;
+pub(crate) mod saved;
 mod tornado;
 
 use clap::Args;

@@ -275,7 +275,10 @@ pub(crate) fn with_electric<'a, F: LayoutFactory<'a>>(
     f: F,
 ) -> Box<dyn Layout + 'a> {
     let (Some(motor), Some(batt)) = (&parts.motor, &parts.battery) else {
-        return f.make(NoBus);
+        // A motor without a battery turns idle with the shaft: only its inertia counts.
+        return f.make(NoBus {
+            inertia_kg_m2: parts.motor.as_ref().map_or(0.0, |m| m.inertia_kg_m2),
+        });
     };
     match choices(t) {
         (_, MachineChoice::ConstantEta(eta)) => f.make(Bus {

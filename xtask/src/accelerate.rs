@@ -1,0 +1,164 @@
+//! `cargo xtask accelerate`: a full-throttle run from standstill (crates/performance): the
+//! 0–100 km/h time and distance, the top speed reached, and with `--out` the per-step CSV,
+//! the JSON result with its settings and the figure of each source's power against wheel
+//! speed (the paper's figure 11), written as one output directory the program owns.
+
+use crate::study::figures::{chart_svg, Series};
+use crate::study::{outdir, saved::Manifest};
+use performance::{AccelRun, AccelSettings, End};
+use std::path::{Path, PathBuf};
+
+/// `accelerate` options.
+#[derive(Debug, clap::Args)]
+pub struct AccelerateArgs {
+    /// Preset name or vehicle JSON file.
+    #[arg(long)]
+    vehicle: String,
+    /// Write `accelerate.json`, `csv/accelerate.csv` and `figures/accelerate_power.svg`
+    /// into this directory (against the current directory); it must be new, empty or an
+    /// earlier output of this program.
+    #[arg(long)]
+    out: Option<PathBuf>,
+    /// Replace `--out` even if it holds files this program did not write.
+    #[arg(long, requires = "out")]
+    force: bool,
+    /// Print the JSON result (settings and every step) on stdout.
+    #[arg(long)]
+    json: bool,
+    /// Time step (s).
+    #[arg(long, default_value_t = 0.1)]
+    dt_s: f64,
+    /// The run ends at this speed (m/s).
+    #[arg(long, default_value_t = 45.0)]
+    top_speed_m_s: f64,
+}
+
+/// The power of each source against wheel speed (the paper's figure 11), as SVG text.
+pub fn power_figure(run: &AccelRun, title: &str) -> Result<String, String> {
+    let kw = |f: &dyn Fn(&performance::AccelStep) -> f64| -> Vec<(f64, f64)> {
+        run.steps
+            .iter()
+            .map(|s| (s.mean_speed_m_s, f(s) / 1e3))
+            .collect()
+    };
+    let mut series = vec![
+        Series::line("wheels", kw(&|s| s.wheel_w)),
+        Series::line("engine", kw(&|s| s.engine_w)),
+    ];
+    for (i, slot) in run.machine_slots.iter().enumerate() {
+        let pts = kw(&|s| s.machines.get(i).map_or(f64::NAN, |m| m.mech_w));
+        series.push(Series::line(slot, pts));
+    }
+    if !run.machine_slots.is_empty() {
+        series.push(Series::line(
+            "battery (terminals, discharging > 0)",
+            kw(&|s| -s.battery_terminal_w),
+        ));
+    }
+    chart_svg(title, "wheel speed [m/s]", "power [kW]", &series)
+}
+
+/// The settings object of a run's JSON result.
+fn settings(a: &AccelerateArgs, s: &AccelSettings) -> serde_json::Map<String, serde_json::Value> {
+    let mut m = crate::settings::model("V", &s.toggles, true);
+    m.insert("command".into(), "accelerate".into());
+    m.insert("vehicle".into(), crate::settings::vehicle(&a.vehicle));
+    m.insert("run".into(), serde_json::to_value(s).unwrap_or_default());
+    m.insert("program".into(), crate::settings::program());
+    m
+}
+
+/// `accelerate --vehicle V [--out DIR] [--json] [--dt-s X] [--top-speed-m-s V]`.
+pub fn accelerate(a: &AccelerateArgs) -> Result<(), String> {
+    let car = crate::cmd_basic::load(&a.vehicle)?;
+    let s = AccelSettings {
+        dt_s: a.dt_s,
+        top_speed_m_s: a.top_speed_m_s,
+        ..AccelSettings::default()
+    };
+    let run = performance::accelerate(&car, &s).map_err(|e| format!("{}: {e}", a.vehicle))?;
+    // The numbers (the settings hold nulls of their own: toggles not set).
+    let numbers = (
+        &run.steps,
+        &run.engine_load,
+        run.top_speed_m_s,
+        run.time_0_100_s.unwrap_or(0.0),
+        run.distance_0_100_m.unwrap_or(0.0),
+    );
+    crate::checks::finite("accelerate", &numbers)?;
+    let result = crate::settings::wrap(&run, settings(a, &s))?;
+    if let Some(out) = &a.out {
+        let json = serde_json::to_string_pretty(&result).map_err(|e| e.to_string())?;
+        let csv = run.csv().map_err(|e| e.to_string())?;
+        let svg = power_figure(&run, &format!("{}: full throttle", car.name()))?;
+        write_out(
+            out,
+            a.force,
+            &[
+                ("accelerate.json", json.as_bytes()),
+                ("csv/accelerate.csv", &csv),
+                ("figures/accelerate_power.svg", svg.as_bytes()),
+            ],
+        )?;
+    }
+    if a.json {
+        say!(
+            "{}",
+            serde_json::to_string_pretty(&result).map_err(|e| e.to_string())?
+        );
+        return Ok(());
+    }
+    print_summary(&run);
+    if let Some(out) = &a.out {
+        say!("wrote {}", out.display());
+    }
+    Ok(())
+}
+
+fn print_summary(run: &AccelRun) {
+    say!("{} (model V, dt {} s)", run.vehicle, run.settings.dt_s);
+    match (run.time_0_100_s, run.distance_0_100_m) {
+        (Some(t), Some(x)) => say!("0-100 km/h: {t:.2} s, {x:.0} m"),
+        _ => say!("0-100 km/h: not reached"),
+    }
+    let v = run.top_speed_m_s;
+    let why = match run.end {
+        End::Reached => "the speed asked for".to_string(),
+        End::TopSpeed { accel_m_s2 } => {
+            format!("the car's top speed (acceleration {accel_m_s2:.3} m/s²)")
+        }
+        End::TimeLimit => format!("the time limit of {} s", run.settings.time_limit_s),
+    };
+    say!("top speed reached: {v:.2} m/s ({:.1} km/h), {why}", v * 3.6);
+    let l = &run.engine_load;
+    say!(
+        "engine torque / full-load torque: mean {:.4}, least {:.4}; within 1 % of full load {:.1} % of the time",
+        l.mean_share,
+        l.min_share,
+        l.at_full_load_time_share * 100.0
+    );
+}
+
+/// Writes `files` (paths relative to `out`) as the whole of the output directory `out`:
+/// built beside it and swapped in, so an error or Ctrl-C leaves the old output whole.
+fn write_out(out: &Path, force: bool, files: &[(&str, &[u8])]) -> Result<(), String> {
+    let out = outdir::resolve(Some(out))?;
+    outdir::clean_stale(&out);
+    let existing = outdir::check(&out, force, false)?;
+    if matches!(existing, outdir::Existing::Forced) {
+        eprintln!(
+            "accelerate: --force: {} will be replaced whole, files this program did not write included",
+            out.display()
+        );
+    }
+    let tmp = outdir::temp_beside(&out)?;
+    // The manifest goes in first, so a killed run's leftover is recognisably ours.
+    Manifest::new(Vec::new(), Vec::new()).write(tmp.path())?;
+    for (rel, bytes) in files {
+        let path = tmp.path().join(rel);
+        std::fs::write(&path, bytes).map_err(|e| format!("{}: {e}", path.display()))?;
+    }
+    let listed = files.iter().map(|(rel, _)| (*rel).to_string()).collect();
+    Manifest::new(Vec::new(), listed).write(tmp.path())?;
+    outdir::swap(tmp, &out)
+}

@@ -482,9 +482,11 @@ impl<S: Storage, M: Machine> ElectricPath for Bus<S, M> {
                     electrical_w: el,
                 });
             }
+            // A stopped machine draws nothing: what the bus gives it is unused (kept apart
+            // from the machines' electrical power, as a power split keeps it).
             return Ok(Electric {
                 terminal_w,
-                electrical_w: el,
+                electrical_w: el.min(0.0),
                 unused_w: el.max(0.0),
                 ..Electric::NONE
             });

@@ -232,9 +232,10 @@ impl OperatingPoint {
             .map(|m| m.electrical_w)
             .sum()
     }
-    /// Machine losses incl. electronics, all machines.
+    /// Machine losses incl. electronics, all machines (power left unused on the bus is
+    /// apart from the machines' electrical power, in every layout).
     pub fn machine_loss_w(&self) -> f64 {
-        self.machines_electrical_w() - self.machines_mech_w() - self.unused_electrical_w
+        self.machines_electrical_w() - self.machines_mech_w()
     }
     /// Battery losses.
     pub fn battery_loss_w(&self) -> f64 {

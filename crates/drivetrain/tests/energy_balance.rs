@@ -34,7 +34,7 @@ fn check_point(car: &Powertrain, p: &OperatingPoint) {
         "step {k}: shaft supply {supply} != use {uses} ({p:?})"
     );
     // Electrical bus: what leaves the store feeds the motor, the auxiliaries and the I²R loss.
-    let bus = p.machines_electrical_w() + aux_electric + p.battery_loss_w();
+    let bus = p.machines_electrical_w() + aux_electric + p.battery_loss_w() + p.unused_electrical_w;
     let escale = [p.battery_internal_w, p.motor().electrical_w, p.aux_w]
         .iter()
         .fold(1.0_f64, |m, x| m.max(x.abs()));

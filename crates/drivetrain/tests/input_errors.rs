@@ -150,10 +150,12 @@ fn assembly_error(v: &Value) -> components::FieldError {
 
 #[test]
 fn assembly_cross_checks_name_the_slot() {
+    // No battery (the paper's S*) assembles: the motor turns idle with the shaft.
     let mut v = common::json("civic_ima_mt");
     v.as_object_mut().unwrap().remove("battery");
-    let err = assembly_error(&v);
-    assert_eq!(err.path, "drivetrain.battery");
+    let car = Powertrain::assemble(common::parse(&v)).expect("a motor without a battery");
+    let layout = car.layout(&drivetrain::Toggles::default(), drivetrain::GearMode::Cycle);
+    assert!(layout.machine_slots().is_empty() && !car.is_hybrid());
 
     let mut v = common::json("civic_ima_mt");
     v.as_object_mut().unwrap().remove("motor");

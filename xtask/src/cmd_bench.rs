@@ -100,6 +100,34 @@ fn forward(runs: usize) -> Result<(), String> {
     Ok(())
 }
 
+/// Full-throttle runs to 45 m/s (crates/performance) of the cars the paper compares.
+fn full_throttle(runs: usize) -> Result<(), String> {
+    for name in [
+        "prius_ths",
+        "civic_ima_cvt",
+        "civic_cvt_conventional",
+        "civic_ima_mt",
+    ] {
+        let car = load(name)?;
+        let s = performance::AccelSettings::default();
+        let mut t = Vec::with_capacity(runs);
+        let mut steps = 0;
+        for _ in 0..runs {
+            let t0 = Instant::now();
+            let r = performance::accelerate(&car, &s).map_err(|e| e.to_string())?;
+            t.push(t0.elapsed().as_secs_f64());
+            steps = r.steps.len();
+        }
+        say!(
+            "full-throttle run of {name} to {} m/s: {:.1} ms median ({steps} steps of {} s, {runs} runs)",
+            s.top_speed_m_s,
+            median(t) * 1e3,
+            s.dt_s
+        );
+    }
+    Ok(())
+}
+
 /// 100 designs (motor 5–9.5 kW × 20–38 modules, every one valid) × NEDC, DP model V at
 /// 100 J, on every core: the sweep's throughput. The machine may be shared, so the minimum
 /// over runs is the figure.
@@ -199,5 +227,6 @@ pub fn bench(fine: bool, runs: usize) -> Result<(), String> {
     }
     crate::cmd_bench_modes::bench(runs)?;
     forward(runs)?;
+    full_throttle(runs)?;
     online(runs)
 }

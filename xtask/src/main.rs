@@ -48,7 +48,8 @@ enum Command {
     /// Run the whole thesis study and write the report.
     Study(study::StudyArgs),
     /// Time the optimiser on the thesis's problem (NEDC, model V): cost matrix and solve;
-    /// forward simulation; online controllers (ECMS, A-ECMS, Honda IMA, torque split) on NEDC.
+    /// forward simulation; full-throttle runs; online controllers (ECMS, A-ECMS, Honda IMA,
+    /// torque split) on NEDC.
     Bench {
         /// Also the 10 J grid (155 001 states x 2111 controls).
         #[arg(long)]

@@ -245,7 +245,7 @@ impl<E: ElectricPath> StepModel for CvtStep<'_, '_, E> {
             .internal_for_machine(d, machine_w, on, soc)
     }
 
-    /// Ratios evenly across the whole range.
+    /// The controller's ratio and ratios evenly across the whole range.
     fn full_throttle(&self, internal_w: f64, soc: f64) -> Result<OperatingPoint, Infeasible> {
         let layout = self.layout;
         if self.step.is_standstill() {
@@ -259,6 +259,9 @@ impl<E: ElectricPath> StepModel for CvtStep<'_, '_, E> {
                 .collect()
         });
         let mut cheapest = Cheapest::default();
+        // The controller's ratio first: where nothing drives the step, its reason is the
+        // one to report.
+        cheapest.consider(self.at(internal_w, true, soc), f64::INFINITY);
         for d in across {
             let res = match d {
                 Ok(d) => layout.shaft.evaluate(d, internal_w, true, soc),

@@ -55,7 +55,7 @@ fn quick_study_matches_its_snapshot_and_repeats_byte_for_byte() {
     let doc: serde_json::Value = serde_json::from_slice(&first).unwrap();
     let rows = doc["rows"].as_array().expect("rows").clone();
     assert!(
-        rows.iter().all(|r| r["unit"] != "s"),
+        rows.iter().all(|r| r["unit"] != "s (wall clock)"),
         "timings stay out of summary.json"
     );
     if std::env::var("UPDATE_SNAPSHOT").is_ok_and(|v| v == "1") {

@@ -174,11 +174,20 @@ fn a_chapter_letter_runs_every_experiment_of_that_chapter_and_no_other() {
         "F.fuel/reference",
         "F.fuel/6_ber",
         "F.ecvt/mean_gain_pct",
+        "F.accel/prius",
+        "F.accel/ima",
     ] {
         assert!(ids.contains(&want), "{want} missing from {ids:?}");
     }
     let report = std::fs::read_to_string(out.join("REPORT.md")).unwrap();
     assert!(report.contains("## F.ths") && report.contains("## F.table3"));
+    for fig in [
+        "appendix_f_fuel_steps.svg",
+        "appendix_f_accel_times.svg",
+        "appendix_f_power_prius.svg",
+    ] {
+        assert!(out.join("figures").join(fig).is_file(), "{fig}");
+    }
     // A letter that starts an id but is not a chapter of it picks nothing.
     let res = Command::new(env!("CARGO_BIN_EXE_xtask"))
         .args(["study", "--only", "F.t"])

@@ -240,6 +240,10 @@ pub const EXPERIMENTS: &[(&str, &str, Run)] = &[
     ),
 ];
 
+/// The unit of a row that is a wall-clock time (it varies run to run, so it goes to
+/// timings.json, not summary.json); simulated times such as a 0–100 km/h time are in `s`.
+pub const WALL_CLOCK_S: &str = "s (wall clock)";
+
 /// The experiment that runs after the others, on their rows.
 const UNCERTAINTY: &str = "uncertainty";
 
@@ -417,7 +421,8 @@ pub fn study(a: &StudyArgs) -> Result<(), String> {
     let rows: Vec<&Row> = sections.iter().flat_map(|s| s.rows.iter()).collect();
     // Rows in seconds are the optimiser's wall-clock times, which vary run to run: they go to
     // timings.json with the experiments' times, so two runs write byte-identical summaries.
-    let (timed, rows): (Vec<&Row>, Vec<&Row>) = rows.into_iter().partition(|r| r.unit == "s");
+    let (timed, rows): (Vec<&Row>, Vec<&Row>) =
+        rows.into_iter().partition(|r| r.unit == WALL_CLOCK_S);
     let settings = crate::settings::study(a.quick, a.fine, a.only.as_deref(), ctx.grid_j);
     let summary = serde_json::json!({ "settings": settings, "rows": rows });
     let summary = serde_json::to_string_pretty(&summary).map_err(|e| e.to_string())?;

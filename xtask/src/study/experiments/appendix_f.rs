@@ -1,10 +1,14 @@
 //! Appendix F's cross-technology exchange (the paper's Table 3): each research step swaps one
 //! technology of its reference, and every vehicle is a file of `studies/appendix_f/` made of
-//! the same part files. Fuel steps 1–6 on NEDC with the engine on its line (DP for the hybrid).
+//! the same part files. Fuel steps 1–6 on NEDC with the engine on its line (DP for the hybrid),
+//! steps 7–10 as full-throttle runs from standstill (crates/performance).
 
 use super::super::{bars, Ctx, Row, Section};
 use super::{car, cycle, dp, toggles};
+use crate::accelerate::power_figure;
 use drivetrain::{EngineSpeed, Powertrain, Toggles};
+use performance::{AccelRun, AccelSettings};
+use rayon::prelude::*;
 use serde::Deserialize;
 use std::collections::BTreeMap;
 use std::path::PathBuf;
@@ -141,6 +145,7 @@ pub fn table3(ctx: &Ctx) -> Result<Section, String> {
     }
     free_speed_rows(&def, &mut fuel, &mut s)?;
     figure(ctx, &bars, &mut s)?;
+    accel(ctx, &def, &mut s)?;
     s.what = what(&def, &s.rows);
     notes(&mut s);
     Ok(s)
@@ -247,6 +252,91 @@ fn ours(st: &StepDef, rows: &[Row]) -> String {
     )
 }
 
+/// Steps 7–10: each car's full-throttle run, its 0–100 km/h time, the times as bars (the
+/// lost figure 9, right) and the power of each source of the two hybrids (figure 11).
+fn accel(ctx: &Ctx, def: &Steps, s: &mut Section) -> Result<(), String> {
+    let todo: Vec<&StepDef> = def
+        .steps
+        .iter()
+        .filter(|st| st.kind == Kind::Accel)
+        .collect();
+    let settings = AccelSettings::default();
+    let runs: Vec<AccelRun> = todo
+        .par_iter()
+        .map(|st| {
+            performance::accelerate(&vehicle(&st.vehicle)?, &settings)
+                .map_err(|e| format!("{}: {e}", st.vehicle))
+        })
+        .collect::<Result<_, String>>()?;
+    let mut bars = Vec::new();
+    for (st, run) in todo.iter().zip(&runs) {
+        match run.time_0_100_s {
+            Some(t) => {
+                s.rows.push(Row::other(
+                    format!("F.accel/{}", st.id),
+                    "0–100 km/h",
+                    "s",
+                    t,
+                    st.paper,
+                ));
+                bars.push((
+                    format!("{} {}", st.step, st.id.replace('_', " ")),
+                    t,
+                    st.paper,
+                ));
+            }
+            None => s.notes.push(format!(
+                "`{}` does not reach 100 km/h at full throttle (top speed {:.1} m/s).",
+                st.vehicle, run.top_speed_m_s
+            )),
+        }
+        let name = format!("appendix_f_accel_{}.csv", st.id.replace('.', "_"));
+        s.csv
+            .push((name, run.csv().map_err(|e| format!("{}: {e}", st.vehicle))?));
+    }
+    accel_figures(ctx, &todo, &runs, &bars, s)
+}
+
+fn accel_figures(
+    ctx: &Ctx,
+    todo: &[&StepDef],
+    runs: &[AccelRun],
+    bars: &[(String, f64, Option<f64>)],
+    s: &mut Section,
+) -> Result<(), String> {
+    let file = "appendix_f_accel_times.svg";
+    let groups: Vec<String> = bars.iter().map(|b| b.0.clone()).collect();
+    let series = vec![
+        ("ours".to_string(), bars.iter().map(|b| Some(b.1)).collect()),
+        ("catalogue".to_string(), bars.iter().map(|b| b.2).collect()),
+    ];
+    bars::grouped(
+        &ctx.figures_dir.join(file),
+        "Appendix F, 0–100 km/h at full throttle",
+        "0–100 km/h [s]",
+        &groups,
+        &series,
+    )?;
+    s.figures.push((
+        file.into(),
+        "0–100 km/h of the cars of steps 7–10 (the paper's lost figure 9, right; catalogue values from its Table 1)".into(),
+    ));
+    for (st, run) in todo.iter().zip(runs) {
+        if !matches!(st.id.as_str(), "prius" | "ima") {
+            continue;
+        }
+        let file = format!("appendix_f_power_{}.svg", st.id);
+        let title = format!("Full throttle, {}: power of each source", run.vehicle);
+        let svg = power_figure(run, &title)?;
+        std::fs::write(ctx.figures_dir.join(&file), svg).map_err(|e| format!("{file}: {e}"))?;
+        s.figures.push((
+            file,
+            format!("Power of each source against wheel speed during a full-throttle run to 45 m/s, `{}` (the paper's lost figure 11)", st.vehicle),
+        ));
+    }
+    Ok(())
+}
+
 /// Table 3 as the paper lays it out, with our result beside the paper's text.
 fn what(def: &Steps, rows: &[Row]) -> String {
     let letters = |name: &str| {
@@ -301,5 +391,8 @@ const NOTES: &[&str] = &[
     "The CVT (T1) runs the engine on the map's raw OOL, the E-CVT (T2) on Ω; for the Willans engines P*, P1, P4, P5 the raw OOL is already monotone, so the two lines differ only by Ω's smoothing.",
     "Step 5: the Prius body needs about 5 % more traction energy on NEDC than the average body (`cargo xtask simulate` prints it), mostly from its rolling resistance, 0.009 against V*'s 0.0072 (the mean of the Prius's 0.009 and Table 2's 0.0054 for the Civic), and its 27 kg; the paper finds almost no influence, which suggests its vehicles differed less than its Table 2 says.",
     "Step 6's savings are smaller than the paper's because the car without battery is already frugal here: our conventional CVT cars come out 13–18 % below the thesis's own (G.1; the CVT's loss map, thesis fig. G.5, was lost and ours is an assumption), so the hybrid has less to save against them.",
+    "Steps 7–10 are full-throttle runs from standstill (`cargo xtask accelerate --vehicle studies/appendix_f/NAME.json` runs one; crates/performance): each 0.1 s step takes the largest acceleration the drivetrain can drive, the engine at full load at the speed the transmission allows, the machines at their limits, the battery at its power limit until its SOC floor; no tyre-grip limit, ratio changes take no time, the clutch launch is ideal (engine held at the lowest speed that covers the torque).",
+    "The Prius is 35 % slower than the catalogue's 10.9 s because its parts are the 1997 car's (ADVISOR): a 43 kW engine (the second generation's has 57 kW), a generator limited to 5500 rpm that holds the engine near 1528 rpm at launch (the second generation's runs to about 10 000 rpm), and 28 modules giving 15.1 kW at the terminals (the paper's 20.9 kW belongs to the second-generation pack); the battery reaches its SOC floor at about 37 m/s. So the conventional 2.0 l CVT car is well ahead of it here, while the paper finds the two about equal.",
+    "The IMA (10.2 s) beats the conventional 1.6 l CVT Civic, as the paper says, and is quicker than the catalogue's 12.9 s: no grip limit, an ideal launch and no ratio-change time, and the 1.339 l Willans engine's 61 kW is reached early by the CVT.",
     "Step 6 splits the hybrid's saving as the paper does: the DP with the battery but the engine idling at standstill (brake energy recovery, the optimal split and charging) against the car without battery, then idle stop on top. Our IMA body V1 is Table 2's (rolling resistance 0.0054, air 1.19 kg/m³), not the thesis's (0.009, 1.22) that the `civic_ima_cvt` preset uses.",
 ];

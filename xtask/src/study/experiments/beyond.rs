@@ -30,7 +30,7 @@ pub fn grid_series(ctx: &Ctx) -> Result<Section, String> {
         s.rows.push(Row::other(
             format!("grid/{g:.0}J/solve_seconds"),
             "solve time",
-            "s",
+            super::super::WALL_CLOCK_S,
             r.result.solve_seconds,
             None,
         ));
@@ -113,7 +113,7 @@ pub fn beyond(ctx: &Ctx) -> Result<Section, String> {
     s.rows.push(Row::other(
         format!("beyond/V/battery_soc_dependent/{g:.0}J/solve_seconds"),
         "solve time",
-        "s",
+        super::super::WALL_CLOCK_S,
         varying.result.solve_seconds,
         None,
     ));

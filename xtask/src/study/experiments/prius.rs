@@ -110,15 +110,15 @@ fn ecvt_rows(ctx: &Ctx, s: &mut Section) -> Result<(), String> {
     }
     s.rows.push(Row::other(
         "F.ecvt/mean_gain_pct",
-        "efficiency gain",
-        "points",
+        "mean efficiency difference",
+        "%",
         gain,
         Some(5.0),
     ));
     s.rows.push(Row::other(
         "F.ecvt/mean_gain_pct/engine_speed_optimal",
-        "efficiency gain",
-        "points",
+        "mean efficiency difference",
+        "%",
         gain_free,
         None,
     ));

@@ -166,6 +166,21 @@ pub fn alternatives(vehicle: &str, toggles: &Toggles) -> Vec<Alternative> {
 }
 
 impl Alternative {
+    /// The fuel density this alternative sets, if that is all it changes: grams stay, a
+    /// figure in l/100 km scales by the ratio of densities, so nothing needs to run again.
+    pub fn density_only(&self) -> Option<f64> {
+        match self.edit {
+            Edit::Density(rho) => Some(rho),
+            Edit::FinalDrive(_)
+            | Edit::CvtMeasured
+            | Edit::CvtLossless
+            | Edit::CvtAssumed
+            | Edit::FmepScale(_)
+            | Edit::EfficiencyScale(_)
+            | Edit::AuxOnCrank(_) => None,
+        }
+    }
+
     /// `base` (preset `vehicle` as the thesis row runs it) with this alternative applied.
     pub fn apply(&self, vehicle: &str, base: &Setup) -> Result<Setup, String> {
         let mut s = base.clone();

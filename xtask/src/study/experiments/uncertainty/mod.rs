@@ -113,8 +113,8 @@ pub fn uncertainty(ctx: &Ctx) -> Result<Section, String> {
     let same = |s: &Setup, b: &Setup| s.vehicle == b.vehicle && s.toggles == b.toggles;
     let mut tasks: Vec<Task> = (0..jobs.len()).map(|i| (i, None)).collect();
     for (i, list) in alts.iter().enumerate() {
-        for (k, (_, s)) in list.iter().enumerate() {
-            if !same(s, &setups[i]) {
+        for (k, (a, s)) in list.iter().enumerate() {
+            if !same(s, &setups[i]) && a.density_only().is_none() {
                 tasks.push((i, Some(k)));
             }
         }
@@ -156,6 +156,13 @@ pub fn uncertainty(ctx: &Ctx) -> Result<Section, String> {
             for (k, (a, s)) in alts[i].iter().enumerate() {
                 let v = if same(s, &setups[i]) {
                     ours
+                } else if let Some(rho) = a.density_only() {
+                    // The same run: litres are grams over the density.
+                    if row.unit == "l/100km" {
+                        ours * density(&setups[i]) / rho
+                    } else {
+                        ours
+                    }
                 } else {
                     let alt = got[&(i, Some(k))].iter().find(|(x, _)| x == id);
                     ours + alt.map_or(f64::NAN, |(_, v)| v - b)
@@ -184,6 +191,13 @@ pub fn uncertainty(ctx: &Ctx) -> Result<Section, String> {
         .copied()
         .collect();
     report::section(ctx, grid, &measured, &missing, tasks.len())
+}
+
+/// The fuel density a setup's engine burns at (the engine kinds' default where unset).
+fn density(s: &Setup) -> f64 {
+    s.vehicle["engine"]["fuel_density_kg_l"]
+        .as_f64()
+        .unwrap_or(0.745)
 }
 
 /// The grid a job runs at in this experiment.

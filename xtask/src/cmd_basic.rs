@@ -47,11 +47,8 @@ pub fn validate(file: &Path) -> Result<(), String> {
 /// A preset or vehicle file, assembled; its plausibility warnings go to stderr.
 pub fn load(vehicle: &str) -> Result<Powertrain, String> {
     let v = VehicleFile::resolve(vehicle).map_err(|e| e.to_string())?;
-    let (ah, volts) = crate::warnings::facts(&v);
-    let parts = crate::warnings::parts(&v);
-    let car = Powertrain::assemble(v).map_err(|e| format!("{vehicle}: {e}"))?;
-    crate::warnings::print(vehicle, &parts);
-    crate::warnings::print(vehicle, &crate::warnings::car(&car, ah, volts));
+    let (car, warnings) = api::assemble(v, vehicle)?;
+    crate::warnings::print(vehicle, &warnings);
     Ok(car)
 }
 
@@ -81,19 +78,14 @@ pub fn simulate(
     }
     // A hybrid without a controller runs as the conventional car it also is: say so.
     let how = if car.is_hybrid() {
-        "no controller, so battery idle: motor unused, no idle stop, no braking recovery"
+        api::simulate::NO_CONTROLLER
     } else {
-        "conventional car"
+        api::simulate::CONVENTIONAL
     };
     if as_json {
         crate::checks::undefined_per_distance(&mut json, res.distance_km);
-        let mut s = crate::settings::model("VII", &t, false);
-        s.insert("command".into(), "simulate".into());
-        s.insert("vehicle".into(), crate::settings::vehicle(vehicle));
-        s.insert("cycle".into(), crate::settings::cycle(cycle));
-        s.insert("controller".into(), serde_json::Value::Null);
-        s.insert("mode".into(), how.into());
-        s.insert("program".into(), crate::settings::program());
+        let inputs = api::optimize::Inputs::given(vehicle, cycle);
+        let s = api::simulate::conventional_settings(how, &inputs);
         let v = crate::settings::wrap(&json, s)?;
         say!(
             "{}",

@@ -6,7 +6,7 @@ use crate::cmd_basic::load;
 use crate::cmd_optimize::OptimizeArgs;
 use crate::output::write_files;
 use clap::Args;
-use problem::{EngineState, GearMode, GearState, ModeSpec, Spec};
+use problem::{GearMode, Spec};
 
 /// The engine and gear as DP states (beyond the thesis).
 #[derive(Debug, Args, Default)]
@@ -43,43 +43,19 @@ impl ModeArgs {
     }
 }
 
-/// The mode spec the arguments describe, with the engine-start default of `car`.
-pub fn mode_spec(m: &ModeArgs, car: &drivetrain::Powertrain) -> ModeSpec {
-    let idle = car.engine().idle_fuel_g_s;
-    ModeSpec {
-        engine: m.engine_state.then(|| EngineState {
-            start_cost_g: m
-                .start_cost_g
-                .unwrap_or(problem::DEFAULT_START_IDLE_S * idle),
-            min_on_steps: m.min_on_s.unwrap_or(1).max(1),
-            min_off_steps: m.min_off_s.unwrap_or(1).max(1),
-        }),
-        gear: m.gear_state.then(|| GearState {
-            shift_cost_g: m.shift_cost_g.unwrap_or(problem::DEFAULT_SHIFT_COST_G),
-            adjacent_only: m.adjacent_shifts,
-        }),
-    }
-}
-
-/// The trajectory CSV of a mode run: the one-state columns, then `engine_on` (0/1) and
-/// `gear_state` (the held gear; 0 without a gear state).
-fn mode_csv(r: &problem::ModeRun) -> Vec<u8> {
-    let base = crate::output::trajectory_csv(&r.run.problem.cycle, &r.run.points, &r.run.soc);
-    let text = String::from_utf8_lossy(&base);
-    let mut out = String::with_capacity(base.len() + 16 * r.gear_state.len());
-    for (i, line) in text.lines().enumerate() {
-        out.push_str(line);
-        match i.checked_sub(1) {
-            None => out.push_str(",engine_on,gear_state"),
-            Some(k) => out.push_str(&format!(
-                ",{},{}",
-                u8::from(r.engine_on[k]),
-                r.gear_state[k]
-            )),
+impl ModeArgs {
+    /// The options as the shared layer (`api`) takes them.
+    pub fn options(&self) -> api::ModeOptions {
+        api::ModeOptions {
+            engine_state: self.engine_state,
+            start_cost_g: self.start_cost_g,
+            min_on_s: self.min_on_s,
+            min_off_s: self.min_off_s,
+            gear_state: self.gear_state,
+            shift_cost_g: self.shift_cost_g,
+            adjacent_shifts: self.adjacent_shifts,
         }
-        out.push('\n');
     }
-    out.into_bytes()
 }
 
 /// `optimize` with mode states: `spec` as the shared arguments give it.
@@ -95,19 +71,16 @@ pub fn optimize(a: &OptimizeArgs, mut spec: Spec) -> Result<(), String> {
     }
     let car = load(&a.vehicle)?;
     let cycle = cycles::resolve(&a.cycle).map_err(|e| e.to_string())?;
-    let label = match spec.toggles.constant_eta_s {
-        Some(e) => format!("VI (eta_s = {e})"),
-        None => a.model.clone(),
-    };
+    let label = a.options().label(&spec);
     crate::cmd_optimize::announce_grid(&car, &cycle, &spec)?;
-    let mspec = mode_spec(&a.modes, &car);
+    let mspec = a.modes.options().spec(&car);
     let r = problem::optimize_modes(&car, &cycle, &spec, &mspec, &label, None)
         .map_err(|e| e.to_string())?;
     crate::checks::finite_points("optimize", &r.run.points)?;
     let mut json = crate::checks::finite("optimize", &r.run.result)?;
     let modes_json = crate::checks::finite("optimize", &r.modes)?;
     if let Some(path) = &a.trajectory {
-        write_files(&[(path.as_path(), mode_csv(&r).as_slice())])?;
+        write_files(&[(path.as_path(), api::trajectory::mode_csv(&r).as_slice())])?;
     }
     let res = &r.run.result;
     let optimal = matches!(spec.gear, GearMode::Optimal);
@@ -117,28 +90,10 @@ pub fn optimize(a: &OptimizeArgs, mut spec: Spec) -> Result<(), String> {
         if let serde_json::Value::Object(o) = &mut json {
             o.insert("modes".into(), modes_json);
         }
-        let mut s = crate::settings::model(&a.model, &spec.toggles, optimal);
-        s.insert("command".into(), "optimize".into());
-        s.insert("vehicle".into(), crate::settings::vehicle(&a.vehicle));
-        s.insert("cycle".into(), crate::settings::cycle(&a.cycle));
-        s.insert(
-            "gear".into(),
-            if optimal { "optimal" } else { "cycle" }.into(),
-        );
-        s.insert("grid_j".into(), a.grid_j.into());
-        s.insert("eta_s".into(), serde_json::json!(a.eta_s));
-        s.insert("engine_off".into(), a.engine_off.into());
-        s.insert("set".into(), serde_json::json!(a.set));
-        s.insert("best_effort".into(), a.best_effort.into());
-        s.insert(
-            "states".into(),
-            serde_json::to_value(mspec).map_err(|e| e.to_string())?,
-        );
-        s.insert(
-            "grid".into(),
-            serde_json::to_value(res.grid).map_err(|e| e.to_string())?,
-        );
-        s.insert("program".into(), crate::settings::program());
+        let inputs = api::optimize::Inputs::given(&a.vehicle, &a.cycle);
+        let s = a
+            .options()
+            .modes_settings(&spec, &mspec, &res.grid, &inputs);
         let v = crate::settings::wrap(&json, s)?;
         say!(
             "{}",

@@ -3,7 +3,6 @@
 use crate::cmd_basic::load;
 use crate::output::{trajectory_csv, write_files};
 use clap::Args;
-use drivetrain::Toggles;
 use problem::{GearMode, Spec};
 use std::path::PathBuf;
 
@@ -66,112 +65,30 @@ pub struct OptimizeArgs {
     pub pmp: crate::cmd_pmp::PmpArgs,
 }
 
-/// The problem spec the arguments describe; every nonsensical value is an error.
-pub fn spec_from(a: &OptimizeArgs) -> Result<Spec, String> {
-    let mut t = Toggles::model(&a.model).ok_or_else(|| {
-        format!(
-            "--model: unknown model `{}` (known: {})",
-            a.model,
-            Toggles::MODELS.join(", ")
-        )
-    })?;
-    let is_vi = a.model.trim().eq_ignore_ascii_case("VI");
-    match (a.eta_s, is_vi) {
-        (Some(e), true) => {
-            if !(0.0..=1.0).contains(&e) {
-                return Err(format!("--eta-s: must be in [0, 1], got {e}"));
-            }
-            t.constant_eta_s = Some(e);
+impl OptimizeArgs {
+    /// The options as the shared layer (`api`) takes them.
+    pub fn options(&self) -> api::OptimizeOptions {
+        api::OptimizeOptions {
+            model: self.model.clone(),
+            eta_s: self.eta_s,
+            grid_j: self.grid_j,
+            gear: self.gear.clone(),
+            engine_speed: self.engine_speed.clone(),
+            engine_off: self.engine_off,
+            set: self.set.clone(),
+            best_effort: self.best_effort,
+            modes: self.modes.options(),
+            method: self.pmp.method.clone(),
+            soc_tol: self.pmp.soc_tol,
+            s_max_g_per_j: self.pmp.s_max_g_per_j,
+            export_cost_matrix: self.export_cost_matrix.is_some(),
         }
-        (Some(_), false) => return Err("--eta-s only applies to --model VI".to_string()),
-        (None, true) => {
-            return Err(
-                "--model VI needs --eta-s (a constant battery + motor efficiency in [0, 1])"
-                    .to_string(),
-            )
-        }
-        (None, false) => {}
     }
-    if a.engine_off {
-        t.engine_off_unloaded = true;
-    }
-    let mut seen: Vec<(&str, bool)> = Vec::new();
-    for s in &a.set {
-        let (name, val) = s
-            .split_once('=')
-            .ok_or_else(|| format!("--set {s}: expected NAME=on|off"))?;
-        let on = match val {
-            "on" | "true" => true,
-            "off" | "false" => false,
-            _ => return Err(format!("--set {s}: value must be on or off")),
-        };
-        if a.engine_off && name == "engine_off_unloaded" && !on {
-            return Err(format!(
-                "--set {s} contradicts --engine-off (which sets engine_off_unloaded=on)"
-            ));
-        }
-        if let Some((_, before)) = seen.iter().find(|(n, _)| *n == name) {
-            if *before != on {
-                return Err(format!("--set {name} is given both on and off"));
-            }
-        }
-        seen.push((name, on));
-        let field = match name {
-            "battery_efficiency" => &mut t.battery_efficiency,
-            "motor_efficiency" => &mut t.motor_efficiency,
-            "engine_drag" => &mut t.engine_drag,
-            "auxiliaries" => &mut t.auxiliaries,
-            "idle_stop" => &mut t.idle_stop,
-            "ber" => &mut t.ber,
-            "charging" => &mut t.charging,
-            "engine_off_unloaded" => &mut t.engine_off_unloaded,
-            "transmission_losses" => &mut t.transmission_losses,
-            "clutch_slip" => &mut t.clutch_slip,
-            _ => return Err(format!("--set {s}: unknown toggle `{name}`")),
-        };
-        *field = on;
-    }
-    if !(a.grid_j.is_finite() && a.grid_j >= 1.0) {
-        return Err(format!("--grid-j: must be a number >= 1, got {}", a.grid_j));
-    }
-    let gear = match a.gear.as_str() {
-        "cycle" => GearMode::Cycle,
-        "optimal" => GearMode::Optimal,
-        g => return Err(format!("--gear: must be `cycle` or `optimal`, got `{g}`")),
-    };
-    t.engine_speed = match a.engine_speed.as_str() {
-        "ool" => drivetrain::EngineSpeed::Ool,
-        "optimal" => drivetrain::EngineSpeed::Optimal,
-        e => {
-            return Err(format!(
-                "--engine-speed: must be `ool` or `optimal`, got `{e}`"
-            ))
-        }
-    };
-    Ok(Spec {
-        toggles: t,
-        grid_j: a.grid_j,
-        gear,
-        best_effort: a.best_effort,
-    })
 }
 
-/// Refuses the options that mean nothing for the vehicle's layout.
-pub fn check_freedoms(car: &drivetrain::Powertrain, spec: &Spec) -> Result<(), String> {
-    let free = car.layout(&spec.toggles, spec.gear).freedoms();
-    if spec.gear == GearMode::Optimal && !free.gears {
-        return Err(format!(
-            "--gear optimal: {} has no stepped gearbox to choose gears in",
-            car.name()
-        ));
-    }
-    if spec.toggles.engine_speed == drivetrain::EngineSpeed::Optimal && !free.engine_speed {
-        return Err(format!(
-            "--engine-speed optimal: {}'s engine speed follows the road speed (only a power split leaves it free)",
-            car.name()
-        ));
-    }
-    Ok(())
+/// The problem spec the arguments describe; every nonsensical value is an error.
+pub fn spec_from(a: &OptimizeArgs) -> Result<Spec, String> {
+    a.options().spec()
 }
 
 pub fn optimize(a: &OptimizeArgs) -> Result<(), String> {
@@ -183,12 +100,9 @@ pub fn optimize(a: &OptimizeArgs) -> Result<(), String> {
         return crate::cmd_modes::optimize(a, spec);
     }
     let car = load(&a.vehicle)?;
-    check_freedoms(&car, &spec)?;
+    api::optimize::check_freedoms(&car, &spec)?;
     let cycle = cycles::resolve(&a.cycle).map_err(|e| e.to_string())?;
-    let label = match spec.toggles.constant_eta_s {
-        Some(e) => format!("VI (eta_s = {e})"),
-        None => a.model.clone(),
-    };
+    let label = a.options().label(&spec);
     let size = announce_grid(&car, &cycle, &spec)?;
     // Progress for the grids that take seconds: a bar on a terminal, plain lines elsewhere.
     let big = size.seconds > 5.0;
@@ -245,20 +159,8 @@ pub fn optimize(a: &OptimizeArgs) -> Result<(), String> {
     let optimal = matches!(spec.gear, GearMode::Optimal);
     if a.json {
         crate::checks::undefined_per_distance(&mut json, r.distance_km);
-        let mut s = crate::settings::model(&a.model, &spec.toggles, optimal);
-        s.insert("command".into(), "optimize".into());
-        s.insert("vehicle".into(), crate::settings::vehicle(&a.vehicle));
-        s.insert("cycle".into(), crate::settings::cycle(&a.cycle));
-        s.insert("gear".into(), a.gear.clone().into());
-        s.insert("grid_j".into(), a.grid_j.into());
-        s.insert("eta_s".into(), serde_json::json!(a.eta_s));
-        s.insert("engine_off".into(), a.engine_off.into());
-        s.insert("set".into(), serde_json::json!(a.set));
-        s.insert(
-            "grid".into(),
-            serde_json::to_value(r.grid).map_err(|e| e.to_string())?,
-        );
-        s.insert("program".into(), crate::settings::program());
+        let inputs = api::optimize::Inputs::given(&a.vehicle, &a.cycle);
+        let s = a.options().dp_settings(&spec, &r.grid, &inputs);
         let v = crate::settings::wrap(&json, s)?;
         say!(
             "{}",
@@ -297,14 +199,8 @@ pub fn optimize(a: &OptimizeArgs) -> Result<(), String> {
 /// Says so when the grid cannot hold the battery's start SOC exactly and the DP ran from
 /// (and back to) the nearest node instead.
 fn say_soc_snap(car: &drivetrain::Powertrain, r: &problem::DpResult) {
-    if let Some(b) = car.battery() {
-        if (r.soc_start - b.soc_initial).abs() > 1e-9 {
-            eprintln!(
-                "note: SOC {} is not on the {} J grid; the DP starts and ends at the nearest \
-                 node, SOC {:.4} (a grid_j that divides the SOC window's energy avoids this)",
-                b.soc_initial, r.grid.step_j, r.soc_start
-            );
-        }
+    if let Some(note) = api::optimize::soc_snap_note(car, r) {
+        eprintln!("note: {note}");
     }
 }
 
@@ -315,23 +211,9 @@ pub fn announce_grid(
     cycle: &cycles::Cycle,
     spec: &Spec,
 ) -> Result<problem::GridSize, String> {
-    let size = problem::grid_size(car, cycle, spec).map_err(|e| e.to_string())?;
-    if size.bytes > problem::MAX_GRID_BYTES {
-        return Err(problem::ProblemError::TooBig { size }.to_string());
-    }
-    if size.bytes > 500e6 || size.seconds > 10.0 {
-        eprintln!(
-            "grid: {} states x {} controls x {} steps: needs up to {:.2} GB and roughly {}",
-            size.n_x,
-            size.n_u,
-            size.n_t,
-            size.bytes / 1e9,
-            if size.seconds < 120.0 {
-                format!("{:.0} s", size.seconds)
-            } else {
-                format!("{:.0} min", size.seconds / 60.0)
-            }
-        );
+    let size = api::optimize::check_grid(car, cycle, spec)?;
+    if let Some(note) = api::optimize::grid_note(&size) {
+        eprintln!("grid: {note}");
     }
     Ok(size)
 }

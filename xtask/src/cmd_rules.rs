@@ -40,42 +40,28 @@ pub struct SimulateArgs {
     pub trajectory: Option<PathBuf>,
 }
 
-fn toggles(model: &str, engine_off: bool) -> Result<Toggles, String> {
-    let mut t = Toggles::model(model).ok_or_else(|| {
-        format!(
-            "--model: unknown model `{model}` (known: {})",
-            Toggles::MODELS.join(", ")
-        )
-    })?;
-    if t.constant_eta_s.is_some() {
-        return Err("--model VI is for the optimiser (`optimize --model VI --eta-s X`)".into());
+impl SimulateArgs {
+    /// The options as the shared layer (`api`) takes them.
+    fn options(&self) -> api::SimulateOptions {
+        api::SimulateOptions {
+            repeat: self.repeat,
+            model: self.model.clone(),
+            engine_off: self.engine_off,
+            best_effort: self.best_effort,
+        }
     }
-    t.engine_off_unloaded |= engine_off;
-    Ok(t)
 }
 
 pub fn simulate(a: &SimulateArgs) -> Result<(), String> {
     let Some(name) = &a.controller else {
-        if a.repeat != 1 || a.engine_off || a.best_effort {
-            return Err(
-                "--repeat, --engine-off and --best-effort need --controller (a hybrid under rules)"
-                    .into(),
-            );
-        }
+        a.options().check_without_controller()?;
         return crate::cmd_basic::simulate(&a.vehicle, &a.cycle, a.json, a.trajectory.as_deref());
     };
-    if a.repeat == 0 || a.repeat > 1000 {
-        return Err(format!("--repeat: must be in 1..=1000, got {}", a.repeat));
-    }
+    a.options().check_repeat()?;
     let car = load(&a.vehicle)?;
     let cycle = cycles::resolve(&a.cycle).map_err(|e| e.to_string())?;
-    let t = toggles(&a.model, a.engine_off)?;
+    let (t, opts) = a.options().with_controller()?;
     let mut controller = rules::controller_by_name_or_path(name).map_err(|e| e.to_string())?;
-    let opts = rules::SimOptions {
-        repeat: a.repeat,
-        soc0: None,
-        best_effort: a.best_effort,
-    };
     let run =
         rules::simulate(&car, &cycle, controller.as_mut(), &t, &opts).map_err(|e| e.to_string())?;
     crate::checks::finite_points("simulate", &run.points)?;
@@ -86,15 +72,9 @@ pub fn simulate(a: &SimulateArgs) -> Result<(), String> {
     let km = run.distance_km;
     if a.json {
         crate::checks::undefined_per_distance(&mut json, km);
-        let mut s = crate::settings::model(&a.model, &t, false);
-        s.insert("command".into(), "simulate".into());
-        s.insert("vehicle".into(), crate::settings::vehicle(&a.vehicle));
-        s.insert("cycle".into(), crate::settings::cycle(&a.cycle));
-        s.insert("controller".into(), controller_settings(name));
-        s.insert("repeat".into(), a.repeat.into());
-        s.insert("engine_off".into(), a.engine_off.into());
-        s.insert("best_effort".into(), a.best_effort.into());
-        s.insert("program".into(), crate::settings::program());
+        let inputs = api::optimize::Inputs::given(&a.vehicle, &a.cycle);
+        let controller = api::simulate::controller_settings(name);
+        let s = a.options().settings(&t, controller, &inputs);
         let v = crate::settings::wrap(&json, s)?;
         say!(
             "{}",
@@ -120,17 +100,6 @@ pub fn simulate(a: &SimulateArgs) -> Result<(), String> {
         );
     }
     Ok(())
-}
-
-/// A controller as given: a built-in name, or a file with its hash.
-fn controller_settings(given: &str) -> serde_json::Value {
-    if rules::CONTROLLER_NAMES.contains(&given) {
-        return serde_json::json!({ "built_in": given });
-    }
-    match std::fs::read(given) {
-        Ok(bytes) => serde_json::json!({"file": given, "sha256": crate::settings::sha256(&bytes)}),
-        Err(_) => serde_json::json!({ "file": given }),
-    }
 }
 
 /// Options of `derive`.
@@ -161,42 +130,28 @@ pub struct DeriveArgs {
     pub out: Option<PathBuf>,
 }
 
-/// What `derive --kind` names.
-enum DeriveKind {
-    Rules(rules::RuleKind),
-    /// ECMS (`false`) or A-ECMS (`true`).
-    Ecms(bool),
-}
-
-fn derive_kind(kind: &str) -> Result<DeriveKind, String> {
-    match kind.trim().to_ascii_lowercase().replace('-', "_").as_str() {
-        "ecms" => Ok(DeriveKind::Ecms(false)),
-        "a_ecms" => Ok(DeriveKind::Ecms(true)),
-        _ => kind.parse().map(DeriveKind::Rules).map_err(|_| {
-            format!("--kind: unknown controller kind `{kind}` (known: torque-split, power-split, ecms, a-ecms)")
-        }),
+impl DeriveArgs {
+    /// The options as the shared layer (`api`) takes them.
+    fn options(&self) -> api::DeriveOptions {
+        api::DeriveOptions {
+            kind: self.kind.clone(),
+            model: self.model.clone(),
+            engine_off: self.engine_off,
+            grid_j: self.grid_j,
+        }
     }
 }
 
 pub fn derive(a: &DeriveArgs) -> Result<(), String> {
-    let kind = derive_kind(&a.kind)?;
+    let kind = a.options().kind()?;
     let car = load(&a.vehicle)?;
     let cycle = cycles::resolve(&a.cycle).map_err(|e| e.to_string())?;
-    let t = toggles(&a.model, a.engine_off)?;
-    if !(a.grid_j.is_finite() && a.grid_j >= 1.0) {
-        return Err(format!("--grid-j: must be a number >= 1, got {}", a.grid_j));
-    }
-    let spec = problem::Spec {
-        toggles: t,
-        grid_j: a.grid_j,
-        gear: problem::GearMode::Cycle,
-        best_effort: false,
-    };
+    let (t, spec) = a.options().spec()?;
     crate::cmd_optimize::announce_grid(&car, &cycle, &spec)?;
     let dp = problem::optimize_named(&car, &cycle, &spec, &a.model).map_err(|e| e.to_string())?;
     let kind = match kind {
-        DeriveKind::Rules(k) => k,
-        DeriveKind::Ecms(adaptive) => return derive_ecms(a, &car, &t, &dp, adaptive),
+        api::DeriveKind::Rules(k) => k,
+        api::DeriveKind::Ecms(adaptive) => return derive_ecms(a, &car, &t, &dp, adaptive),
     };
     let d = rules::derive(
         &car,

@@ -8,7 +8,6 @@ macro_rules! say {
 }
 
 mod accelerate;
-mod checks;
 mod cmd_basic;
 mod cmd_bench;
 mod cmd_bench_modes;
@@ -22,13 +21,13 @@ mod fuzz;
 mod kinds;
 mod output;
 mod parts;
-mod settings;
 mod slurm;
 mod slurm_selftest;
 mod study;
 mod temps;
-mod warnings;
 
+// Shared with the Python package (`crates/python`), so both give the same results and messages.
+use api::{checks, settings, warnings};
 use clap::{Parser, Subcommand};
 use std::path::PathBuf;
 use std::process::ExitCode;

@@ -1,0 +1,436 @@
+"""hybrid_ems: globally optimal (dynamic programming) energy management of hybrid drivetrains.
+
+The same Rust core as ``cargo xtask``: the same defaults, results and error messages.
+
+>>> import hybrid_ems as he
+>>> car = he.Vehicle.preset("civic_ima_mt")
+>>> nedc = he.Cycle.builtin("nedc")
+>>> r = he.optimize(car, nedc, model="V", grid_j=100)
+>>> r.fuel_g, r.soc_end                      # scalars of the CLI's JSON
+>>> r.trajectory["soc"]                      # numpy arrays keyed like the per-step CSV
+>>> r.to_pandas()                            # where pandas is installed
+
+Every input the CLI would refuse raises :class:`HybridEmsError` (a ``ValueError``) with the
+CLI's message; Ctrl-C interrupts a long solve (``KeyboardInterrupt``); plausible-but-odd
+values give a :class:`HybridEmsWarning`.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import warnings as _warnings
+from typing import Any, Dict, Iterable, List, Mapping, Optional, Union
+
+import numpy as np
+
+from . import _core
+from ._core import HybridEmsError
+
+__version__ = _core.__version__
+
+__all__ = [
+    "HybridEmsError",
+    "HybridEmsWarning",
+    "Vehicle",
+    "Cycle",
+    "Controller",
+    "OptimizeResult",
+    "SimulateResult",
+    "optimize",
+    "simulate",
+    "derive",
+    "kinds",
+    "schema",
+    "presets",
+    "cycles",
+    "controllers",
+]
+
+
+class HybridEmsWarning(UserWarning):
+    """A plausible-but-odd input, or a note on a result (the CLI prints these on stderr)."""
+
+
+def _warn(lines: Iterable[str]) -> None:
+    for line in lines:
+        _warnings.warn(line, HybridEmsWarning, stacklevel=3)
+
+
+def _json_text(d: Mapping[str, Any]) -> str:
+    # allow_nan: a NaN reaches the Rust loader as the token `NaN`, which it refuses with the
+    # message a file holding it gets.
+    return json.dumps(d, allow_nan=True)
+
+
+class Vehicle:
+    """A vehicle: a preset, a JSON file or a dict, checked whole when made."""
+
+    __slots__ = ("_v",)
+
+    def __init__(self, native: "_core.Vehicle") -> None:
+        self._v = native
+        _warn(native.warnings())
+
+    @classmethod
+    def preset(cls, name: str) -> "Vehicle":
+        """A preset by name (:func:`presets` lists them)."""
+        return cls(_core.Vehicle.preset(name))
+
+    @classmethod
+    def from_file(cls, path: Union[str, "os.PathLike[str]"]) -> "Vehicle":
+        """A vehicle JSON file; part files it names resolve against its directory."""
+        return cls(_core.Vehicle.from_file(os.fspath(path)))
+
+    @classmethod
+    def from_dict(cls, d: Mapping[str, Any], name: str = "dict") -> "Vehicle":
+        """A vehicle from a dict shaped as a vehicle file (what :meth:`to_dict` gives)."""
+        return cls(_core.Vehicle.from_json(_json_text(d), name))
+
+    @classmethod
+    def load(cls, name_or_path: str) -> "Vehicle":
+        """What the CLI's ``--vehicle`` takes: a preset name, else a file."""
+        return cls(_core.Vehicle.load(os.fspath(name_or_path)))
+
+    def to_dict(self) -> Dict[str, Any]:
+        """The vehicle as a vehicle file's JSON (part references resolved)."""
+        return json.loads(self._v.to_json())
+
+    def validate(self) -> List[str]:
+        """The plausibility warnings (an invalid vehicle cannot be made at all)."""
+        return list(self._v.warnings())
+
+    @property
+    def name(self) -> str:
+        """The display name."""
+        return self._v.name
+
+    @property
+    def is_hybrid(self) -> bool:
+        """Whether it has a battery and a motor."""
+        return self._v.is_hybrid
+
+    @property
+    def source(self) -> Dict[str, Any]:
+        """What results' ``settings`` say about where it came from."""
+        return json.loads(self._v.source)
+
+    def __repr__(self) -> str:
+        return repr(self._v)
+
+
+class Cycle:
+    """A drive cycle on a 1 s time base (samples at t = 0, 1, 2, ... s)."""
+
+    __slots__ = ("_c",)
+
+    def __init__(self, native: "_core.Cycle") -> None:
+        self._c = native
+
+    @classmethod
+    def builtin(cls, name: str) -> "Cycle":
+        """A built-in cycle (:func:`cycles` lists them)."""
+        return cls(_core.Cycle.builtin(name))
+
+    @classmethod
+    def from_file(cls, path: Union[str, "os.PathLike[str]"]) -> "Cycle":
+        """A CSV or JSON trace file (the CLI's column names and checks)."""
+        return cls(_core.Cycle.from_file(os.fspath(path)))
+
+    @classmethod
+    def load(cls, name_or_path: str) -> "Cycle":
+        """What the CLI's ``--cycle`` takes: a built-in name, else a trace file."""
+        return cls(_core.Cycle.load(os.fspath(name_or_path)))
+
+    @classmethod
+    def from_arrays(
+        cls,
+        time_s: Any,
+        speed_m_s: Any,
+        gear: Any = None,
+        grade: Any = None,
+        name: str = "arrays",
+    ) -> "Cycle":
+        """A trace from samples: time (s), speed (m/s), optional gear and grade per sample."""
+
+        def floats(x: Any) -> Optional[List[float]]:
+            return None if x is None else np.asarray(x, dtype=float).ravel().tolist()
+
+        return cls(
+            _core.Cycle.from_arrays(
+                floats(time_s), floats(speed_m_s), floats(gear), floats(grade), name
+            )
+        )
+
+    @classmethod
+    def from_dict(cls, d: Mapping[str, Any], name: str = "dict") -> "Cycle":
+        """A cycle from a dict: columns, rows, or what :meth:`to_dict` gives."""
+        return cls(_core.Cycle.from_json(_json_text(d), name))
+
+    def to_dict(self) -> Dict[str, Any]:
+        """The cycle serialized: speed samples, grade and gear per step, phases, soak."""
+        return json.loads(self._c.to_json())
+
+    @property
+    def name(self) -> str:
+        return self._c.name
+
+    @property
+    def n_steps(self) -> int:
+        """Number of 1 s steps (one less than the samples)."""
+        return self._c.n_steps
+
+    @property
+    def time_s(self) -> np.ndarray:
+        """Sample times, 0 to n_steps s."""
+        return np.arange(self._c.n_steps + 1, dtype=float)
+
+    @property
+    def speed_m_s(self) -> np.ndarray:
+        """Speed samples (m/s)."""
+        return np.frombuffer(self._c.speed_bytes(), dtype="<f8")
+
+    @property
+    def grade(self) -> np.ndarray:
+        """Grade per step (rise over run)."""
+        return np.frombuffer(self._c.grade_bytes(), dtype="<f8")
+
+    @property
+    def gear(self) -> Optional[np.ndarray]:
+        """Prescribed gear per step (0 = neutral), or None."""
+        g = self._c.gears()
+        return None if g is None else np.asarray(g, dtype=np.uint8)
+
+    @property
+    def phases(self) -> Dict[str, range]:
+        """Named phases as ranges of steps."""
+        return {n: range(a, b) for n, a, b in self._c.phases()}
+
+    def summary(self) -> Dict[str, Any]:
+        """Duration, distance, top speed and idle share (``cargo xtask cycles``)."""
+        return json.loads(self._c.summary())
+
+    @property
+    def source(self) -> Dict[str, Any]:
+        """What results' ``settings`` say about where it came from."""
+        return json.loads(self._c.source)
+
+    def __len__(self) -> int:
+        return self._c.n_steps
+
+    def __repr__(self) -> str:
+        return repr(self._c)
+
+
+class Controller:
+    """A rule-based or ECMS controller, as :func:`derive` returns or a dict describes."""
+
+    __slots__ = ("_json", "report")
+
+    def __init__(self, text: str, report: str = "") -> None:
+        self._json = text
+        self.report = report
+
+    @classmethod
+    def from_dict(cls, d: Mapping[str, Any]) -> "Controller":
+        """A controller from its JSON as a dict (``{"type": "ecms", ...}``)."""
+        return cls(_json_text(d))
+
+    @classmethod
+    def from_file(cls, path: Union[str, "os.PathLike[str]"]) -> "Controller":
+        """A controller JSON file (what ``cargo xtask derive --out`` writes)."""
+        with open(path, encoding="utf-8") as f:
+            return cls(f.read())
+
+    def to_dict(self) -> Dict[str, Any]:
+        return json.loads(self._json)
+
+    def to_json(self) -> str:
+        """The JSON text (what ``cargo xtask derive --out`` writes)."""
+        return self._json
+
+    def save(self, path: Union[str, "os.PathLike[str]"]) -> None:
+        """Writes the JSON, as ``derive --out``, for the CLI's ``--controller``."""
+        with open(path, "w", encoding="utf-8") as f:
+            f.write(self._json)
+
+    def __repr__(self) -> str:
+        return f"Controller({self.to_dict().get('type')})"
+
+
+class _Result:
+    """A run's result: the CLI's JSON as attributes, and the per-step trajectory."""
+
+    def __init__(self, text: str, csv: bytes) -> None:
+        self._d: Dict[str, Any] = json.loads(text)
+        self._csv = csv
+        self._traj: Optional[Dict[str, np.ndarray]] = None
+
+    def __getattr__(self, name: str) -> Any:
+        try:
+            return self.__dict__["_d"][name]
+        except KeyError:
+            raise AttributeError(name) from None
+
+    def __dir__(self) -> List[str]:
+        return sorted(set(super().__dir__()) | set(self._d))
+
+    def to_dict(self) -> Dict[str, Any]:
+        """The result as the CLI's ``--json`` prints it (``settings`` included)."""
+        return json.loads(json.dumps(self._d))
+
+    @property
+    def trajectory(self) -> Dict[str, np.ndarray]:
+        """Per-step columns keyed as the ``--trajectory`` CSV's (``soc`` is at each step's end)."""
+        if self._traj is None:
+            cols = {}
+            for name, v in _core.columns(self._csv):
+                if isinstance(v, bytes):
+                    a = np.frombuffer(v, dtype="<f8")
+                else:
+                    a = np.asarray(v, dtype=str)
+                a.flags.writeable = False
+                cols[name] = a
+            self._traj = cols
+        return dict(self._traj)
+
+    def trajectory_csv(self) -> bytes:
+        """The per-step CSV, the same bytes ``--trajectory`` writes."""
+        return self._csv
+
+    def to_pandas(self) -> Any:
+        """The trajectory as a pandas DataFrame (needs pandas)."""
+        try:
+            import pandas as pd
+        except ImportError as e:  # pragma: no cover - depends on the environment
+            raise ImportError("to_pandas() needs pandas: pip install pandas") from e
+        return pd.DataFrame(self.trajectory)
+
+    def __repr__(self) -> str:
+        keys = ("vehicle", "cycle", "fuel_g", "fuel_l_per_100km", "soc_end")
+        inner = ", ".join(f"{k}={self._d[k]!r}" for k in keys if k in self._d)
+        return f"{type(self).__name__}({inner})"
+
+
+class OptimizeResult(_Result):
+    """The DP (or PMP) optimum: ``fuel_g``, ``fuel_l_per_100km``, ``soc_end``, ``grid``, ``detail``, ..."""
+
+
+class SimulateResult(_Result):
+    """A forward run: ``fuel_g``, ``fuel_corrected_g``, ``soc_end``, ``mode_seconds``, ..."""
+
+
+def _set_list(set: Union[None, Mapping[str, bool], Iterable[str]]) -> List[str]:
+    if set is None:
+        return []
+    if isinstance(set, Mapping):
+        return [f"{k}={'on' if v else 'off'}" for k, v in set.items()]
+    return list(set)
+
+
+def optimize(
+    vehicle: Vehicle,
+    cycle: Cycle,
+    model: str = "V",
+    grid_j: float = 100.0,
+    *,
+    eta_s: Optional[float] = None,
+    gear: str = "cycle",
+    engine_speed: str = "ool",
+    engine_off: bool = False,
+    set: Union[None, Mapping[str, bool], Iterable[str]] = None,
+    best_effort: bool = False,
+    method: str = "dp",
+    soc_tol: Optional[float] = None,
+    s_max_g_per_j: Optional[float] = None,
+    engine_state: bool = False,
+    start_cost_g: Optional[float] = None,
+    min_on_s: Optional[int] = None,
+    min_off_s: Optional[int] = None,
+    gear_state: bool = False,
+    shift_cost_g: Optional[float] = None,
+    adjacent_shifts: bool = False,
+) -> OptimizeResult:
+    """The optimum of ``vehicle`` on ``cycle``: ``cargo xtask optimize`` with the same options.
+
+    ``set`` overrides toggles, as a dict (``{"auxiliaries": False}``) or ``["auxiliaries=off"]``;
+    ``method="pmp"`` runs Pontryagin's principle; ``engine_state``/``gear_state`` carry the
+    engine and the gear as DP states. The GIL is released while it runs; Ctrl-C interrupts it.
+    """
+    text, csv, notes = _core.optimize(
+        vehicle._v, cycle._c, model, float(grid_j), eta_s, gear, engine_speed, engine_off,
+        _set_list(set), best_effort, method, soc_tol, s_max_g_per_j, engine_state,
+        start_cost_g, min_on_s, min_off_s, gear_state, shift_cost_g, adjacent_shifts,
+    )
+    _warn(notes)
+    return OptimizeResult(text, csv)
+
+
+def simulate(
+    vehicle: Vehicle,
+    cycle: Cycle,
+    controller: Union[None, str, Controller, Mapping[str, Any]] = None,
+    *,
+    repeat: int = 1,
+    model: str = "V",
+    engine_off: bool = False,
+    best_effort: bool = False,
+) -> SimulateResult:
+    """A forward run, as ``cargo xtask simulate``: without ``controller`` a conventional car
+    (a hybrid with its battery idle); else under a built-in (:func:`controllers`), a file, a
+    :class:`Controller` or a dict."""
+    name, text = None, None
+    if isinstance(controller, Controller):
+        text = controller.to_json()
+    elif isinstance(controller, Mapping):
+        text = _json_text(controller)
+    elif controller is not None:
+        name = os.fspath(controller)
+    out, csv, notes = _core.simulate(
+        vehicle._v, cycle._c, name, text, repeat, model, engine_off, best_effort
+    )
+    _warn(notes)
+    return SimulateResult(out, csv)
+
+
+def derive(
+    vehicle: Vehicle,
+    cycle: Cycle,
+    kind: str = "torque-split",
+    *,
+    model: str = "V",
+    engine_off: bool = False,
+    grid_j: float = 100.0,
+) -> Controller:
+    """A controller from the DP optimum on ``cycle``, as ``cargo xtask derive``:
+    ``torque-split``, ``power-split``, ``ecms`` or ``a-ecms``."""
+    text, report, notes = _core.derive(
+        vehicle._v, cycle._c, kind, model, engine_off, float(grid_j)
+    )
+    _warn(notes)
+    return Controller(text, report)
+
+
+def kinds() -> List[Dict[str, str]]:
+    """Every registered kind: ``[{"tag", "role", "summary"}, ...]``."""
+    return json.loads(_core.kinds())
+
+
+def schema(kind: str) -> Dict[str, Any]:
+    """The fields of a kind (or ``"vehicle"``, ``"body"``) as a JSON Schema."""
+    return json.loads(_core.schema(kind))
+
+
+def presets() -> List[str]:
+    """The preset vehicle names."""
+    return list(_core.presets())
+
+
+def cycles() -> List[Dict[str, Any]]:
+    """The built-in cycles with duration, distance, top speed and idle share."""
+    return json.loads(_core.cycles_json())
+
+
+def controllers() -> List[str]:
+    """The built-in controller names :func:`simulate` takes."""
+    return list(_core.controller_names())

@@ -1,0 +1,104 @@
+//! `hybrid_ems._core`: the native half of the Python package `hybrid_ems` (the other half,
+//! `python/hybrid_ems/__init__.py`, turns what this returns into numpy arrays and result
+//! objects). It runs what `cargo xtask` runs, through the same shared layer (`api`), so the
+//! results and the error messages are the CLI's; results cross as JSON text and the per-step
+//! CSV bytes of `--trajectory`.
+
+mod columns;
+mod cycle;
+mod interrupt;
+mod run;
+mod vehicle;
+
+use pyo3::prelude::*;
+
+pyo3::create_exception!(
+    _core,
+    HybridEmsError,
+    pyo3::exceptions::PyValueError,
+    "An input or an option the CLI would refuse; the message is the CLI's."
+);
+
+/// A message of the shared layer as the package's exception.
+pub(crate) fn err(message: impl Into<String>) -> PyErr {
+    HybridEmsError::new_err(message.into())
+}
+
+/// JSON text of a value the library serialized (never fails for our types; an error would be
+/// a bug, reported rather than panicking).
+pub(crate) fn to_json(v: &impl serde::Serialize) -> PyResult<String> {
+    serde_json::to_string(v).map_err(|e| err(format!("internal error: {e}")))
+}
+
+/// What made a result computed from Python.
+pub(crate) fn program() -> serde_json::Value {
+    serde_json::json!({"name": "hybrid-ems python", "version": env!("CARGO_PKG_VERSION")})
+}
+
+/// Every registered kind as JSON: `[{tag, role, summary}, ...]`, as `cargo xtask kinds --json`.
+#[pyfunction]
+fn kinds() -> PyResult<String> {
+    to_json(&components::kinds())
+}
+
+/// The JSON Schema of one kind (or `vehicle`, `body`), as `cargo xtask kinds --schema KIND --json`.
+#[pyfunction]
+fn schema(kind: &str) -> PyResult<String> {
+    let found = components::schema::schemas_for(kind);
+    if found.is_empty() {
+        let registered = components::kinds()
+            .into_iter()
+            .find(|k| k.tag == kind || format!("{}/{}", k.role, k.tag) == kind);
+        return Err(err(match registered {
+            Some(k) => format!("{} `{}`: no field table registered", k.role, k.tag),
+            None => {
+                let mut known: Vec<&str> = components::kinds().iter().map(|k| k.tag).collect();
+                known.sort_unstable();
+                known.dedup();
+                format!("no kind `{kind}`; known: vehicle, body, {}", known.join(", "))
+            }
+        }));
+    }
+    let all: Vec<serde_json::Value> = found.iter().map(|s| s.json_schema()).collect();
+    match <[serde_json::Value; 1]>::try_from(all) {
+        Ok([one]) => to_json(&one),
+        Err(all) => to_json(&all),
+    }
+}
+
+/// The preset vehicle names.
+#[pyfunction]
+fn presets() -> Vec<&'static str> {
+    drivetrain::PRESETS.iter().map(|(n, _)| *n).collect()
+}
+
+/// The built-in cycles' summaries as JSON, as `cargo xtask cycles --json`.
+#[pyfunction]
+fn cycles_json() -> PyResult<String> {
+    let s = cycles::builtin_summaries().map_err(|e| err(e.to_string()))?;
+    to_json(&s)
+}
+
+/// The built-in controller names `simulate` takes.
+#[pyfunction]
+fn controller_names() -> Vec<&'static str> {
+    rules::CONTROLLER_NAMES.to_vec()
+}
+
+#[pymodule]
+fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add("HybridEmsError", m.py().get_type::<HybridEmsError>())?;
+    m.add("__version__", env!("CARGO_PKG_VERSION"))?;
+    m.add_class::<vehicle::Vehicle>()?;
+    m.add_class::<cycle::Cycle>()?;
+    m.add_function(wrap_pyfunction!(kinds, m)?)?;
+    m.add_function(wrap_pyfunction!(schema, m)?)?;
+    m.add_function(wrap_pyfunction!(presets, m)?)?;
+    m.add_function(wrap_pyfunction!(cycles_json, m)?)?;
+    m.add_function(wrap_pyfunction!(controller_names, m)?)?;
+    m.add_function(wrap_pyfunction!(columns::columns, m)?)?;
+    m.add_function(wrap_pyfunction!(run::optimize, m)?)?;
+    m.add_function(wrap_pyfunction!(run::simulate, m)?)?;
+    m.add_function(wrap_pyfunction!(run::derive, m)?)?;
+    Ok(())
+}

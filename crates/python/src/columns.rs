@@ -10,10 +10,7 @@ const TEXT: [&str; 4] = ["clutch", "mode", "intended_mode", "fallback"];
 
 /// `[(name, bytes | list[str]), ...]` in the CSV's column order.
 #[pyfunction]
-pub fn columns<'py>(
-    py: Python<'py>,
-    csv: &[u8],
-) -> PyResult<Vec<(String, Bound<'py, PyAny>)>> {
+pub fn columns<'py>(py: Python<'py>, csv: &[u8]) -> PyResult<Vec<(String, Bound<'py, PyAny>)>> {
     let text = std::str::from_utf8(csv).map_err(|e| err(format!("trajectory: {e}")))?;
     let mut lines = text.lines();
     let names: Vec<&str> = lines.next().unwrap_or_default().split(',').collect();

@@ -73,8 +73,8 @@ impl Cycle {
     /// A CSV or JSON trace file, read with the CLI's default options.
     #[staticmethod]
     fn from_file(path: PathBuf) -> PyResult<Self> {
-        let cycle = cycles::load(&path, &cycles::LoadOptions::default())
-            .map_err(|e| err(e.to_string()))?;
+        let cycle =
+            cycles::load(&path, &cycles::LoadOptions::default()).map_err(|e| err(e.to_string()))?;
         let bytes = std::fs::read(&path).map_err(|e| err(format!("{}: {e}", path.display())))?;
         Ok(Self {
             cycle,

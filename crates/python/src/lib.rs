@@ -55,7 +55,10 @@ fn schema(kind: &str) -> PyResult<String> {
                 let mut known: Vec<&str> = components::kinds().iter().map(|k| k.tag).collect();
                 known.sort_unstable();
                 known.dedup();
-                format!("no kind `{kind}`; known: vehicle, body, {}", known.join(", "))
+                format!(
+                    "no kind `{kind}`; known: vehicle, body, {}",
+                    known.join(", ")
+                )
             }
         }));
     }

@@ -279,8 +279,7 @@ fn with_controller(
             serde_json::json!({"json": settings::sha256(json.as_bytes())}),
         ),
     };
-    let run =
-        rules::simulate(&car, &c.cycle, controller.as_mut(), &t, &opts).map_err(text)?;
+    let run = rules::simulate(&car, &c.cycle, controller.as_mut(), &t, &opts).map_err(text)?;
     checks::finite_points("simulate", &run.points)?;
     let mut json = checks::finite("simulate", &run)?;
     let csv = rules::trajectory_csv(&run).into_bytes();
@@ -325,8 +324,8 @@ pub fn derive<'py>(
             .map_err(text)?;
         let (json, report) = match kind {
             api::DeriveKind::Rules(k) => {
-                let d = rules::derive(&car, &c.cycle, &dp, k, &t, &Default::default())
-                    .map_err(text)?;
+                let d =
+                    rules::derive(&car, &c.cycle, &dp, k, &t, &Default::default()).map_err(text)?;
                 checks::finite("derive", &d.controller)?;
                 (serde_json::to_string_pretty(&d.controller), d.report)
             }

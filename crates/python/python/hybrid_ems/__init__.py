@@ -52,9 +52,9 @@ class HybridEmsWarning(UserWarning):
     """A plausible-but-odd input, or a note on a result (the CLI prints these on stderr)."""
 
 
-def _warn(lines: Iterable[str]) -> None:
+def _warn(lines: Iterable[str], stacklevel: int = 3) -> None:
     for line in lines:
-        _warnings.warn(line, HybridEmsWarning, stacklevel=3)
+        _warnings.warn(line, HybridEmsWarning, stacklevel=stacklevel)
 
 
 def _json_text(d: Mapping[str, Any]) -> str:
@@ -70,7 +70,8 @@ class Vehicle:
 
     def __init__(self, native: "_core.Vehicle") -> None:
         self._v = native
-        _warn(native.warnings())
+        # Reported where the user's code made the vehicle (through a class method).
+        _warn(native.warnings(), stacklevel=4)
 
     @classmethod
     def preset(cls, name: str) -> "Vehicle":
@@ -199,7 +200,7 @@ class Cycle:
     def gear(self) -> Optional[np.ndarray]:
         """Prescribed gear per step (0 = neutral), or None."""
         g = self._c.gears()
-        return None if g is None else np.asarray(g, dtype=np.uint8)
+        return None if g is None else np.frombuffer(bytes(g), dtype=np.uint8)
 
     @property
     def phases(self) -> Dict[str, range]:

@@ -121,10 +121,7 @@ pub fn sweep(a: &SweepArgs) -> Result<(), String> {
     let o = sweep::run(&s, &dir, shard, &Atomic, &on_done).map_err(|e| e.to_string())?;
     progress.finish();
     for p in &o.unusable {
-        eprintln!(
-            "note: {} was unreadable or of another sweep; its design was run again",
-            p.display()
-        );
+        eprintln!("note: {}", sweep::unusable_note(p));
     }
     let secs = started.elapsed().as_secs_f64();
     say!(

@@ -44,4 +44,12 @@ pub enum SweepError {
     /// Shards that do not add up to one sweep.
     #[error("merge: {0}")]
     Merge(String),
+    /// The run was asked to stop between designs (`run_until`).
+    #[error("stopped after {done} of {total} designs (the finished ones are kept; a rerun resumes)")]
+    Stopped {
+        /// Designs finished (now and before).
+        done: usize,
+        /// Designs of the shard.
+        total: usize,
+    },
 }

@@ -51,6 +51,20 @@ pub fn run(
     w: &dyn Writer,
     on_done: &(dyn Fn(usize, usize) + Sync),
 ) -> Result<Outcome, SweepError> {
+    run_until(sweep, dir, shard, w, on_done, &|| false)
+}
+
+/// [`run`], stopping between designs once `stop()` says so: the designs running then
+/// finish and are written (a rerun resumes after them), no other starts, no table is
+/// written, and the result is [`SweepError::Stopped`]. The Python package's Ctrl-C.
+pub fn run_until(
+    sweep: &Sweep,
+    dir: &Path,
+    shard: Shard,
+    w: &dyn Writer,
+    on_done: &(dyn Fn(usize, usize) + Sync),
+    stop: &(dyn Fn() -> bool + Sync),
+) -> Result<Outcome, SweepError> {
     let marker = store::marker_for(sweep, &shard.to_string());
     store::open(dir, &marker, w)?;
     let ids = shard.ids(sweep.n_designs());
@@ -64,6 +78,12 @@ pub fn run(
     let count = AtomicUsize::new(resumed);
     on_done(resumed, ids.len());
     todo.par_iter().try_for_each(|id| {
+        if stop() {
+            return Err(SweepError::Stopped {
+                done: count.load(Ordering::Relaxed),
+                total: ids.len(),
+            });
+        }
         let r = sweep.run_design(*id);
         store::write_design(dir, &r, w)?;
         on_done(count.fetch_add(1, Ordering::Relaxed) + 1, ids.len());
@@ -120,6 +140,14 @@ fn write_tables(
         (&dir.join("settings.json"), &settings),
     ])
     .map_err(err)
+}
+
+/// What the CLI says of a design file a rerun could not use.
+pub fn unusable_note(path: &Path) -> String {
+    format!(
+        "{} was unreadable or of another sweep; its design was run again",
+        path.display()
+    )
 }
 
 /// What a merge gathered.

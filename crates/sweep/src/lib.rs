@@ -38,7 +38,7 @@ pub mod table;
 
 pub use axis::MAX_AXIS_VALUES;
 pub use error::SweepError;
-pub use exec::{merge, run, settings, Merged, Outcome};
+pub use exec::{merge, run, run_until, settings, unusable_note, Merged, Outcome};
 pub use file::{Axis, ControllerMethod, DpMethod, Method, Op, Range, SweepFile};
 pub use method::{Plan, Source};
 pub use run::{DesignResult, Limits, Row, Status};

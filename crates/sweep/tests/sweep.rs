@@ -105,6 +105,25 @@ fn a_run_stopped_midway_resumes_without_duplicates() {
 }
 
 #[test]
+fn a_stopped_run_keeps_its_finished_designs_and_a_rerun_resumes() {
+    let s = load(SWEEP).unwrap();
+    let t = TempDir::new("stop");
+    let dir = t.0.join("out");
+    let finished = std::sync::atomic::AtomicUsize::new(0);
+    let count = |done: usize, _: usize| finished.store(done, std::sync::atomic::Ordering::SeqCst);
+    // Stop once two designs are written: those running then finish, no new one starts.
+    let stop = || finished.load(std::sync::atomic::Ordering::SeqCst) >= 2;
+    let e = sweep::run_until(&s, &dir, Shard::ALL, &PlainWriter, &count, &stop).unwrap_err();
+    assert!(matches!(e, SweepError::Stopped { total: 6, .. }), "{e}");
+    assert!(!dir.join("results.csv").exists());
+    let kept = std::fs::read_dir(dir.join("designs")).unwrap().count();
+    assert!((2..6).contains(&kept), "{kept} design files");
+    let o = sweep::run(&s, &dir, Shard::ALL, &PlainWriter, &quiet).unwrap();
+    assert_eq!((o.ran + o.resumed, o.resumed, o.rows), (6, kept, 12));
+    assert!(o.unusable.is_empty());
+}
+
+#[test]
 fn merge_refuses_duplicates_gaps_and_other_sweeps() {
     let s = load(SWEEP).unwrap();
     let t = TempDir::new("merge");

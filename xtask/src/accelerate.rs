@@ -5,7 +5,7 @@
 
 use crate::study::figures::{chart_svg, Series};
 use crate::study::{outdir, saved::Manifest};
-use performance::{AccelRun, AccelSettings, End};
+use performance::{AccelRun, End};
 use std::path::{Path, PathBuf};
 
 /// `accelerate` options.
@@ -58,35 +58,13 @@ pub fn power_figure(run: &AccelRun, title: &str) -> Result<String, String> {
     chart_svg(title, "wheel speed [m/s]", "power [kW]", &series)
 }
 
-/// The settings object of a run's JSON result.
-fn settings(a: &AccelerateArgs, s: &AccelSettings) -> serde_json::Map<String, serde_json::Value> {
-    let mut m = crate::settings::model("V", &s.toggles, true);
-    m.insert("command".into(), "accelerate".into());
-    m.insert("vehicle".into(), crate::settings::vehicle(&a.vehicle));
-    m.insert("run".into(), serde_json::to_value(s).unwrap_or_default());
-    m.insert("program".into(), crate::settings::program());
-    m
-}
-
 /// `accelerate --vehicle V [--out DIR] [--json] [--dt-s X] [--top-speed-m-s V]`.
 pub fn accelerate(a: &AccelerateArgs) -> Result<(), String> {
     let car = crate::cmd_basic::load(&a.vehicle)?;
-    let s = AccelSettings {
-        dt_s: a.dt_s,
-        top_speed_m_s: a.top_speed_m_s,
-        ..AccelSettings::default()
-    };
-    let run = performance::accelerate(&car, &s).map_err(|e| format!("{}: {e}", a.vehicle))?;
-    // The numbers (the settings hold nulls of their own: toggles not set).
-    let numbers = (
-        &run.steps,
-        &run.engine_load,
-        run.top_speed_m_s,
-        run.time_0_100_s.unwrap_or(0.0),
-        run.distance_0_100_m.unwrap_or(0.0),
-    );
-    crate::checks::finite("accelerate", &numbers)?;
-    let result = crate::settings::wrap(&run, settings(a, &s))?;
+    let s = api::accelerate::options(a.dt_s, a.top_speed_m_s);
+    let run = api::accelerate::run(&car, &a.vehicle, &s)?;
+    let vehicle = crate::settings::vehicle(&a.vehicle);
+    let result = api::accelerate::json(&run, &s, vehicle, crate::settings::program())?;
     if let Some(out) = &a.out {
         let json = serde_json::to_string_pretty(&result).map_err(|e| e.to_string())?;
         let csv = run.csv().map_err(|e| e.to_string())?;

@@ -83,7 +83,9 @@ pub fn simulate(
         api::simulate::CONVENTIONAL
     };
     if as_json {
-        crate::checks::undefined_per_distance(&mut json, res.distance_km);
+        if let Some(note) = crate::checks::undefined_per_distance(&mut json, res.distance_km) {
+            eprintln!("note: {note}");
+        }
         let inputs = api::optimize::Inputs::given(vehicle, cycle);
         let s = api::simulate::conventional_settings(how, &inputs);
         let v = crate::settings::wrap(&json, s)?;

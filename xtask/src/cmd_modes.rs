@@ -61,10 +61,7 @@ impl ModeArgs {
 /// `optimize` with mode states: `spec` as the shared arguments give it.
 pub fn optimize(a: &OptimizeArgs, mut spec: Spec) -> Result<(), String> {
     if a.export_cost_matrix.is_some() {
-        return Err(
-            "--export-cost-matrix writes the one-state matrix: not with --engine-state or --gear-state"
-                .into(),
-        );
+        return Err(api::optimize::EXPORT_WITH_MODES.into());
     }
     if a.modes.gear_state {
         spec.gear = GearMode::Optimal;
@@ -86,7 +83,9 @@ pub fn optimize(a: &OptimizeArgs, mut spec: Spec) -> Result<(), String> {
     let optimal = matches!(spec.gear, GearMode::Optimal);
     let m = &r.modes;
     if a.json {
-        crate::checks::undefined_per_distance(&mut json, res.distance_km);
+        if let Some(note) = crate::checks::undefined_per_distance(&mut json, res.distance_km) {
+            eprintln!("note: {note}");
+        }
         if let serde_json::Value::Object(o) = &mut json {
             o.insert("modes".into(), modes_json);
         }

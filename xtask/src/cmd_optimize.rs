@@ -150,7 +150,7 @@ pub fn optimize(a: &OptimizeArgs) -> Result<(), String> {
         ));
     }
     if let Some(path) = &a.export_cost_matrix {
-        files.push((path, cost_matrix_json(&run.problem)?));
+        files.push((path, api::optimize::cost_matrix_json(&run.problem)?));
     }
     let refs: Vec<(&std::path::Path, &[u8])> =
         files.iter().map(|(p, b)| (*p, b.as_slice())).collect();
@@ -158,7 +158,9 @@ pub fn optimize(a: &OptimizeArgs) -> Result<(), String> {
     let r = &run.result;
     let optimal = matches!(spec.gear, GearMode::Optimal);
     if a.json {
-        crate::checks::undefined_per_distance(&mut json, r.distance_km);
+        if let Some(note) = crate::checks::undefined_per_distance(&mut json, r.distance_km) {
+            eprintln!("note: {note}");
+        }
         let inputs = api::optimize::Inputs::given(&a.vehicle, &a.cycle);
         let s = a.options().dp_settings(&spec, &r.grid, &inputs);
         let v = crate::settings::wrap(&json, s)?;
@@ -216,26 +218,4 @@ pub fn announce_grid(
         eprintln!("grid: {note}");
     }
     Ok(size)
-}
-
-/// The cost matrix as JSON: grid, controls and one row per step (`null` = infeasible).
-fn cost_matrix_json(p: &problem::EmsProblem) -> Result<Vec<u8>, String> {
-    let rows: Vec<Vec<Option<f64>>> = (0..p.cost.n_steps())
-        .map(|k| {
-            p.cost
-                .row(k)
-                .iter()
-                .map(|c| c.is_finite().then_some(*c))
-                .collect()
-        })
-        .collect();
-    let (x_end, _) = p.grid.end.range();
-    let doc = serde_json::json!({
-        "n_x": p.grid.n_states,
-        "x0": p.grid.x0,
-        "x_end": x_end,
-        "u_steps": p.grid.u_steps,
-        "cost": rows,
-    });
-    serde_json::to_vec(&doc).map_err(|e| e.to_string())
 }

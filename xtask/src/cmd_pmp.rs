@@ -61,7 +61,9 @@ fn pmp(a: &OptimizeArgs) -> Result<(), String> {
     }
     let mut json = api::optimize::pmp_json(&found, converged, seconds)?;
     if a.json {
-        crate::checks::undefined_per_distance(&mut json, run.distance_km);
+        if let Some(note) = crate::checks::undefined_per_distance(&mut json, run.distance_km) {
+            eprintln!("note: {note}");
+        }
         let inputs = api::optimize::Inputs::given(&a.vehicle, &a.cycle);
         let s = a
             .options()

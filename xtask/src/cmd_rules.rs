@@ -71,7 +71,9 @@ pub fn simulate(a: &SimulateArgs) -> Result<(), String> {
     }
     let km = run.distance_km;
     if a.json {
-        crate::checks::undefined_per_distance(&mut json, km);
+        if let Some(note) = crate::checks::undefined_per_distance(&mut json, km) {
+            eprintln!("note: {note}");
+        }
         let inputs = api::optimize::Inputs::given(&a.vehicle, &a.cycle);
         let controller = api::simulate::controller_settings(name);
         let s = a.options().settings(&t, controller, &inputs);
@@ -181,42 +183,8 @@ fn derive_ecms(
     dp: &problem::Run,
     adaptive: bool,
 ) -> Result<(), String> {
-    let s = rules::equivalence_from_dp(dp).map_err(|e| e.to_string())?;
-    let mut controller: Box<dyn rules::Controller> = if adaptive {
-        Box::new(rules::AEcms::new(s))
-    } else {
-        Box::new(rules::Ecms {
-            equivalence_g_per_j: s,
-        })
-    };
-    let layout = car.layout(t, drivetrain::GearMode::Cycle);
-    let prep = rules::Prepared::new(car, layout.as_ref(), &dp.problem.cycle, &Default::default())
-        .map_err(|e| e.to_string())?;
-    let run = prep.run(controller.as_mut()).map_err(|e| e.to_string())?;
-    let same = rules::dp_fuel_by_end_soc(dp)
-        .and_then(|d| d.at(run.soc_end))
-        .map_err(|e| e.to_string())?;
-    let dp_g = dp.result.fuel_g;
-    say!(
-        "  DP        fuel {dp_g:.1} g ({:.3} l/100 km)",
-        dp.result.fuel_l_per_100km
-    );
-    say!(
-        "  s         {s:.4e} g/J: the DP costate (marginal price of stored energy, central difference over ±{} SOC)",
-        rules::COSTATE_DELTA_SOC
-    );
-    say!(
-        "  {}    fuel {:.1} g ({:.3} l/100 km), SOC-corrected {:.1} g ({:+.2} % vs DP), dSOC {:+.4} ({:+.2} % vs the DP ending there, {same:.1} g)",
-        if adaptive { "a_ecms" } else { "ecms  " },
-        run.fuel_g,
-        run.fuel_l_per_100km,
-        run.fuel_corrected_g,
-        (run.fuel_corrected_g / dp_g - 1.0) * 100.0,
-        run.delta_soc,
-        (run.fuel_g / same - 1.0) * 100.0
-    );
-    say!("  {}", controller.describe());
-    crate::checks::finite("derive", &controller)?;
+    let (controller, report) = api::derive::ecms(car, t, dp, adaptive)?;
+    say!("{report}");
     if let Some(out) = &a.out {
         let json = serde_json::to_string_pretty(&controller).map_err(|e| e.to_string())?;
         write_atomic(out, json.as_bytes())?;

@@ -69,9 +69,15 @@ pub fn per_100km(x: f64, distance_km: f64, decimals: usize) -> String {
     }
 }
 
+/// What is said (after `note: `) when a JSON result's consumption per distance is undefined.
+pub const UNDEFINED_PER_DISTANCE: &str =
+    "the trace drives no distance: l/100 km is undefined (null in the JSON)";
+
 /// For JSON output over no distance: every `*_l_per_100km` field becomes `null` (undefined,
-/// not zero), and stderr says so.
-pub fn undefined_per_distance(v: &mut Value, distance_km: f64) {
+/// not zero), and the note to say so is returned ([`UNDEFINED_PER_DISTANCE`]; the CLI
+/// prints it on stderr, the Python package warns).
+#[must_use = "the note must reach the user"]
+pub fn undefined_per_distance(v: &mut Value, distance_km: f64) -> Option<&'static str> {
     fn clear(v: &mut Value) {
         match v {
             Value::Object(m) => {
@@ -87,10 +93,10 @@ pub fn undefined_per_distance(v: &mut Value, distance_km: f64) {
             _ => {}
         }
     }
-    if distance_km < MIN_DISTANCE_KM {
+    (distance_km < MIN_DISTANCE_KM).then(|| {
         clear(v);
-        eprintln!("note: the trace drives no distance: l/100 km is undefined (null in the JSON)");
-    }
+        UNDEFINED_PER_DISTANCE
+    })
 }
 
 #[cfg(test)]
@@ -132,10 +138,16 @@ mod tests {
         assert_eq!(per_100km(4.4541, 11.0, 3), "4.454 l/100km");
         assert!(per_100km(0.0, 0.0, 2).contains("undefined"));
         let mut v = serde_json::json!({"fuel_l_per_100km": 0.0, "phases": {"a": {"fuel_corrected_l_per_100km": 1e8}}});
-        undefined_per_distance(&mut v, 0.0);
+        assert_eq!(
+            undefined_per_distance(&mut v, 0.0),
+            Some(UNDEFINED_PER_DISTANCE)
+        );
         assert!(
             v["fuel_l_per_100km"].is_null()
                 && v["phases"]["a"]["fuel_corrected_l_per_100km"].is_null()
         );
+        let mut w = serde_json::json!({"fuel_l_per_100km": 4.0});
+        assert_eq!(undefined_per_distance(&mut w, 1.0), None);
+        assert_eq!(w["fuel_l_per_100km"], 4.0);
     }
 }

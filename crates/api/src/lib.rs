@@ -6,7 +6,9 @@
 //! Errors are the messages the CLI prints after `error: ` (plain `String`s): this crate is
 //! the boundary where typed errors of the library crates become text for a person.
 
+pub mod accelerate;
 pub mod checks;
+pub mod derive;
 pub mod load;
 pub mod optimize;
 pub mod schema;

@@ -464,3 +464,30 @@ pub fn grid_note(size: &problem::GridSize) -> Option<String> {
         )
     })
 }
+
+/// Why `--export-cost-matrix` is refused with mode states.
+pub const EXPORT_WITH_MODES: &str =
+    "--export-cost-matrix writes the one-state matrix: not with --engine-state or --gear-state";
+
+/// The cost matrix as JSON (what `--export-cost-matrix` writes): grid, controls and one row
+/// per step (`null` = infeasible).
+pub fn cost_matrix_json(p: &problem::EmsProblem) -> Result<Vec<u8>, String> {
+    let rows: Vec<Vec<Option<f64>>> = (0..p.cost.n_steps())
+        .map(|k| {
+            p.cost
+                .row(k)
+                .iter()
+                .map(|c| c.is_finite().then_some(*c))
+                .collect()
+        })
+        .collect();
+    let (x_end, _) = p.grid.end.range();
+    let doc = json!({
+        "n_x": p.grid.n_states,
+        "x0": p.grid.x0,
+        "x_end": x_end,
+        "u_steps": p.grid.u_steps,
+        "cost": rows,
+    });
+    serde_json::to_vec(&doc).map_err(|e| e.to_string())
+}

@@ -8,7 +8,8 @@
 //! solver's progress hook reads after every step: the hook then unwinds out of the solver
 //! with [`std::panic::resume_unwind`] (which runs no panic hook, so nothing is printed), every
 //! buffer is dropped on the way, and the caller gets the KeyboardInterrupt. Work without a
-//! hook (building the cost matrix, a forward simulation, PMP's shooting) runs to its end first.
+//! hook (building the cost matrix, a forward simulation, PMP's shooting) runs to its end first;
+//! a sweep reads the flag ([`Stop::stopped`]) before each design and stops between designs.
 
 use crate::err;
 use pyo3::prelude::*;
@@ -33,6 +34,12 @@ impl Stop {
         if self.0.load(Ordering::Relaxed) {
             resume_unwind(Box::new(Interrupted));
         }
+    }
+
+    /// Whether Ctrl-C was pressed (for work that stops between items, as a sweep does
+    /// between designs, instead of unwinding).
+    pub fn stopped(&self) -> bool {
+        self.0.load(Ordering::Relaxed)
     }
 }
 

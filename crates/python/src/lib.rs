@@ -4,10 +4,12 @@
 //! results and the error messages are the CLI's; results cross as JSON text and the per-step
 //! CSV bytes of `--trajectory`.
 
+mod accel;
 mod columns;
 mod cycle;
 mod interrupt;
 mod run;
+mod sweep;
 mod vehicle;
 
 use pyo3::prelude::*;
@@ -103,5 +105,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(run::optimize, m)?)?;
     m.add_function(wrap_pyfunction!(run::simulate, m)?)?;
     m.add_function(wrap_pyfunction!(run::derive, m)?)?;
+    m.add_function(wrap_pyfunction!(accel::accelerate, m)?)?;
+    m.add_function(wrap_pyfunction!(sweep::sweep, m)?)?;
     Ok(())
 }

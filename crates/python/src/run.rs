@@ -11,22 +11,44 @@ use api::{checks, settings, OptimizeOptions};
 use pyo3::prelude::*;
 use pyo3::types::PyBytes;
 
-/// A run's result JSON, per-step CSV and warnings.
+/// A run's result JSON, per-step CSV and warnings (and the cost matrix when asked for).
 struct Output {
     json: serde_json::Value,
     csv: Vec<u8>,
     warnings: Vec<String>,
+    cost_matrix: Option<Vec<u8>>,
 }
 
 type Returned<'py> = (String, Bound<'py, PyBytes>, Vec<String>);
+type Optimized<'py> = (
+    String,
+    Bound<'py, PyBytes>,
+    Vec<String>,
+    Option<Bound<'py, PyBytes>>,
+);
 
 impl Output {
+    fn new(json: serde_json::Value, csv: Vec<u8>, warnings: Vec<String>) -> Self {
+        Self {
+            json,
+            csv,
+            warnings,
+            cost_matrix: None,
+        }
+    }
+
     fn into_py(self, py: Python<'_>) -> PyResult<Returned<'_>> {
         Ok((
             crate::to_json(&self.json)?,
             PyBytes::new(py, &self.csv),
             self.warnings,
         ))
+    }
+
+    fn into_optimized(self, py: Python<'_>) -> PyResult<Optimized<'_>> {
+        let cost = self.cost_matrix.as_deref().map(|b| PyBytes::new(py, b));
+        let (json, csv, warnings) = self.into_py(py)?;
+        Ok((json, csv, warnings, cost))
     }
 }
 
@@ -42,13 +64,18 @@ fn text(e: impl std::fmt::Display) -> String {
     e.to_string()
 }
 
+/// A note the CLI prints on stderr as `note: ...`, as one of a run's warnings.
+fn note(n: Option<&str>) -> Option<String> {
+    n.map(|n| format!("note: {n}"))
+}
+
 /// The DP optimum (or `method="pmp"`) of `vehicle` on `cycle`; options as `cargo xtask optimize`.
 #[pyfunction]
 #[pyo3(signature = (vehicle, cycle, model = "V".to_owned(), grid_j = opt::GRID_J, eta_s = None,
     gear = "cycle".to_owned(), engine_speed = "ool".to_owned(), engine_off = false, set = Vec::new(),
     best_effort = false, method = "dp".to_owned(), soc_tol = None, s_max_g_per_j = None,
     engine_state = false, start_cost_g = None, min_on_s = None, min_off_s = None,
-    gear_state = false, shift_cost_g = None, adjacent_shifts = false))]
+    gear_state = false, shift_cost_g = None, adjacent_shifts = false, export_cost_matrix = false))]
 #[allow(clippy::too_many_arguments)]
 pub fn optimize<'py>(
     py: Python<'py>,
@@ -72,7 +99,8 @@ pub fn optimize<'py>(
     gear_state: bool,
     shift_cost_g: Option<f64>,
     adjacent_shifts: bool,
-) -> PyResult<Returned<'py>> {
+    export_cost_matrix: bool,
+) -> PyResult<Optimized<'py>> {
     let o = OptimizeOptions {
         model,
         eta_s,
@@ -94,7 +122,7 @@ pub fn optimize<'py>(
         method,
         soc_tol,
         s_max_g_per_j,
-        export_cost_matrix: false,
+        export_cost_matrix,
     };
     let (v, c) = (vehicle.get(), cycle.get());
     interrupt::run(py, |stop| match o.method()? {
@@ -102,7 +130,7 @@ pub fn optimize<'py>(
         Method::Dp if o.modes.active() => modes(&o, v, c, stop),
         Method::Dp => dp(&o, v, c, stop),
     })?
-    .into_py(py)
+    .into_optimized(py)
 }
 
 fn dp(o: &OptimizeOptions, v: &Vehicle, c: &Cycle, stop: &Stop) -> Result<Output, String> {
@@ -119,16 +147,19 @@ fn dp(o: &OptimizeOptions, v: &Vehicle, c: &Cycle, stop: &Stop) -> Result<Output
     let mut json = checks::finite("optimize", &run.result)?;
     warnings.extend(opt::soc_snap_note(&car, &run.result).map(|n| format!("note: {n}")));
     let csv = api::trajectory::trajectory_csv(&run.problem.cycle, &run.points, &run.soc);
-    checks::undefined_per_distance(&mut json, run.result.distance_km);
+    warnings.extend(note(checks::undefined_per_distance(&mut json, run.result.distance_km)));
     let s = o.dp_settings(&spec, &run.result.grid, &inputs(v, c));
-    Ok(Output {
-        json: settings::wrap(&json, s)?,
-        csv,
-        warnings,
-    })
+    let mut out = Output::new(settings::wrap(&json, s)?, csv, warnings);
+    if o.export_cost_matrix {
+        out.cost_matrix = Some(opt::cost_matrix_json(&run.problem)?);
+    }
+    Ok(out)
 }
 
 fn modes(o: &OptimizeOptions, v: &Vehicle, c: &Cycle, stop: &Stop) -> Result<Output, String> {
+    if o.export_cost_matrix {
+        return Err(opt::EXPORT_WITH_MODES.into());
+    }
     let mut spec = o.spec()?;
     if o.modes.gear_state {
         spec.gear = problem::GearMode::Optimal;
@@ -145,16 +176,12 @@ fn modes(o: &OptimizeOptions, v: &Vehicle, c: &Cycle, stop: &Stop) -> Result<Out
     let mut json = checks::finite("optimize", &r.run.result)?;
     let modes_json = checks::finite("optimize", &r.modes)?;
     let csv = api::trajectory::mode_csv(&r);
-    checks::undefined_per_distance(&mut json, r.run.result.distance_km);
+    warnings.extend(note(checks::undefined_per_distance(&mut json, r.run.result.distance_km)));
     if let serde_json::Value::Object(obj) = &mut json {
         obj.insert("modes".into(), modes_json);
     }
     let s = o.modes_settings(&spec, &mspec, &r.run.result.grid, &inputs(v, c));
-    Ok(Output {
-        json: settings::wrap(&json, s)?,
-        csv,
-        warnings,
-    })
+    Ok(Output::new(settings::wrap(&json, s)?, csv, warnings))
 }
 
 fn pmp(o: &OptimizeOptions, v: &Vehicle, c: &Cycle) -> Result<Output, String> {
@@ -180,13 +207,9 @@ fn pmp(o: &OptimizeOptions, v: &Vehicle, c: &Cycle) -> Result<Output, String> {
     }
     let csv = rules::trajectory_csv(&found.run).into_bytes();
     let mut json = opt::pmp_json(&found, converged, seconds)?;
-    checks::undefined_per_distance(&mut json, found.run.distance_km);
+    warnings.extend(note(checks::undefined_per_distance(&mut json, found.run.distance_km)));
     let s = o.pmp_settings(&spec.toggles, soc_tol, s_max, &inputs(v, c));
-    Ok(Output {
-        json: settings::wrap(&json, s)?,
-        csv,
-        warnings,
-    })
+    Ok(Output::new(settings::wrap(&json, s)?, csv, warnings))
 }
 
 /// A forward run: a conventional car (or a hybrid with its battery idle) without a
@@ -238,7 +261,7 @@ enum Given {
 
 fn conventional(o: &api::SimulateOptions, v: &Vehicle, c: &Cycle) -> Result<Output, String> {
     o.check_without_controller()?;
-    let (car, warnings) = v.assemble()?;
+    let (car, mut warnings) = v.assemble()?;
     let t = drivetrain::Toggles::CONVENTIONAL;
     let (res, points) = drivetrain::simulate_conventional(&car, &c.cycle, &t).map_err(text)?;
     checks::finite_points("simulate", &points)?;
@@ -251,13 +274,9 @@ fn conventional(o: &api::SimulateOptions, v: &Vehicle, c: &Cycle) -> Result<Outp
     } else {
         api::simulate::CONVENTIONAL
     };
-    checks::undefined_per_distance(&mut json, res.distance_km);
+    warnings.extend(note(checks::undefined_per_distance(&mut json, res.distance_km)));
     let s = api::simulate::conventional_settings(how, &inputs(v, c));
-    Ok(Output {
-        json: settings::wrap(&json, s)?,
-        csv,
-        warnings,
-    })
+    Ok(Output::new(settings::wrap(&json, s)?, csv, warnings))
 }
 
 fn with_controller(
@@ -267,7 +286,7 @@ fn with_controller(
     given: &Given,
 ) -> Result<Output, String> {
     o.check_repeat()?;
-    let (car, warnings) = v.assemble()?;
+    let (car, mut warnings) = v.assemble()?;
     let (t, opts) = o.with_controller()?;
     let (mut controller, source) = match given {
         Given::Name(name) => (
@@ -283,17 +302,14 @@ fn with_controller(
     checks::finite_points("simulate", &run.points)?;
     let mut json = checks::finite("simulate", &run)?;
     let csv = rules::trajectory_csv(&run).into_bytes();
-    checks::undefined_per_distance(&mut json, run.distance_km);
+    warnings.extend(note(checks::undefined_per_distance(&mut json, run.distance_km)));
     let s = o.settings(&t, source, &inputs(v, c));
-    Ok(Output {
-        json: settings::wrap(&json, s)?,
-        csv,
-        warnings,
-    })
+    Ok(Output::new(settings::wrap(&json, s)?, csv, warnings))
 }
 
 /// A controller from the DP optimum of `cycle`, as `cargo xtask derive`: its JSON (what
-/// `--out` writes), the report, and the warnings.
+/// `--out` writes), the report (what the CLI prints: the rules' table, or for ECMS the DP
+/// against the controller on the training cycle), and the warnings.
 #[pyfunction]
 #[pyo3(signature = (vehicle, cycle, kind = "torque-split".to_owned(), model = "V".to_owned(),
     engine_off = false, grid_j = opt::GRID_J))]
@@ -330,19 +346,8 @@ pub fn derive<'py>(
                 (serde_json::to_string_pretty(&d.controller), d.report)
             }
             api::DeriveKind::Ecms(adaptive) => {
-                let s = rules::equivalence_from_dp(&dp).map_err(text)?;
-                let controller: Box<dyn rules::Controller> = if adaptive {
-                    Box::new(rules::AEcms::new(s))
-                } else {
-                    Box::new(rules::Ecms {
-                        equivalence_g_per_j: s,
-                    })
-                };
-                checks::finite("derive", &controller)?;
-                (
-                    serde_json::to_string_pretty(&controller),
-                    controller.describe(),
-                )
+                let (controller, report) = api::derive::ecms(&car, &t, &dp, adaptive)?;
+                (serde_json::to_string_pretty(&controller), report)
             }
         };
         Ok((json.map_err(text)?, report, warnings))

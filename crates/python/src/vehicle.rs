@@ -39,6 +39,11 @@ impl Vehicle {
         Ok((car, lines))
     }
 
+    /// How errors name it (the CLI's: the argument as given).
+    pub fn given(&self) -> &str {
+        &self.given
+    }
+
     /// The settings of a result computed with this vehicle.
     pub fn settings(&self) -> serde_json::Value {
         self.settings.clone()

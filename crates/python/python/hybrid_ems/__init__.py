@@ -9,6 +9,8 @@ The same Rust core as ``cargo xtask``: the same defaults, results and error mess
 >>> r.fuel_g, r.soc_end                      # scalars of the CLI's JSON
 >>> r.trajectory["soc"]                      # numpy arrays keyed like the per-step CSV
 >>> r.to_pandas()                            # where pandas is installed
+>>> he.accelerate(car).time_0_100_s          # the full-throttle run
+>>> he.sweep("sweeps/example.json").table    # a design sweep, numpy columns of results.csv
 
 Every input the CLI would refuse raises :class:`HybridEmsError` (a ``ValueError``) with the
 CLI's message; Ctrl-C interrupts a long solve (``KeyboardInterrupt``); plausible-but-odd
@@ -17,8 +19,11 @@ values give a :class:`HybridEmsWarning`.
 
 from __future__ import annotations
 
+import csv as _csv
+import io
 import json
 import os
+import tempfile
 import warnings as _warnings
 from typing import Any, Dict, Iterable, List, Mapping, Optional, Union
 
@@ -37,9 +42,13 @@ __all__ = [
     "Controller",
     "OptimizeResult",
     "SimulateResult",
+    "AccelerateResult",
+    "SweepResult",
     "optimize",
     "simulate",
     "derive",
+    "accelerate",
+    "sweep",
     "kinds",
     "schema",
     "presets",
@@ -55,6 +64,41 @@ class HybridEmsWarning(UserWarning):
 def _warn(lines: Iterable[str], stacklevel: int = 3) -> None:
     for line in lines:
         _warnings.warn(line, HybridEmsWarning, stacklevel=stacklevel)
+
+
+def _write_atomic(path: Union[str, "os.PathLike[str]"], data: bytes) -> None:
+    """Writes ``data`` to ``path`` (against the current directory) whole or not at all: a
+    temporary beside it, renamed over it; an error or Ctrl-C removes the temporary."""
+    path = os.path.abspath(os.fspath(path))
+    fd, tmp = tempfile.mkstemp(dir=os.path.dirname(path), prefix=f".{os.path.basename(path)}.tmp-")
+    try:
+        with os.fdopen(fd, "wb") as f:
+            f.write(data)
+        os.replace(tmp, path)
+    except BaseException:
+        try:
+            os.unlink(tmp)
+        except FileNotFoundError:
+            pass
+        raise
+
+
+def _csv_columns(data: bytes, text: Iterable[str]) -> Dict[str, np.ndarray]:
+    """A CSV (as the ``csv`` crate writes it, quoted where needed) as columns: numbers as
+    float64 (an empty cell NaN), the columns named in ``text`` as str arrays."""
+    text = set(text)
+    rows = list(_csv.reader(io.StringIO(data.decode("utf-8"))))
+    head, body = (rows[0], rows[1:]) if rows else ([], [])
+    cols: Dict[str, np.ndarray] = {}
+    for i, name in enumerate(head):
+        cells = [r[i] for r in body]
+        if name in text:
+            a = np.asarray(cells, dtype=str)
+        else:
+            a = np.array([float(c) if c != "" else np.nan for c in cells], dtype=float)
+        a.flags.writeable = False
+        cols[name] = a
+    return cols
 
 
 def _json_text(d: Mapping[str, Any]) -> str:
@@ -284,16 +328,19 @@ class _Result:
     def trajectory(self) -> Dict[str, np.ndarray]:
         """Per-step columns keyed as the ``--trajectory`` CSV's (``soc`` is at each step's end)."""
         if self._traj is None:
-            cols = {}
-            for name, v in _core.columns(self._csv):
-                if isinstance(v, bytes):
-                    a = np.frombuffer(v, dtype="<f8")
-                else:
-                    a = np.asarray(v, dtype=str)
-                a.flags.writeable = False
-                cols[name] = a
-            self._traj = cols
+            self._traj = self._columns()
         return dict(self._traj)
+
+    def _columns(self) -> Dict[str, np.ndarray]:
+        cols = {}
+        for name, v in _core.columns(self._csv):
+            if isinstance(v, bytes):
+                a = np.frombuffer(v, dtype="<f8")
+            else:
+                a = np.asarray(v, dtype=str)
+            a.flags.writeable = False
+            cols[name] = a
+        return cols
 
     def trajectory_csv(self) -> bytes:
         """The per-step CSV, the same bytes ``--trajectory`` writes."""
@@ -319,6 +366,107 @@ class OptimizeResult(_Result):
 
 class SimulateResult(_Result):
     """A forward run: ``fuel_g``, ``fuel_corrected_g``, ``soc_end``, ``mode_seconds``, ..."""
+
+
+class AccelerateResult(_Result):
+    """A full-throttle run from standstill, as ``cargo xtask accelerate --json``:
+    ``time_0_100_s``, ``distance_0_100_m`` (None where 100 km/h is not reached),
+    ``top_speed_m_s``, ``end``, ``engine_load``, ``steps``, ``machine_slots``, ``settings``.
+    ``trajectory`` holds the columns of its per-step CSV (``csv/accelerate.csv`` of ``--out``):
+    ``time_s``, ``speed_m_s``, ``engine_w``, ``motor_w``, ``soc``, ...; ``clutch``,
+    ``limits`` and ``next_limit`` are text."""
+
+    _TEXT = ("clutch", "limits", "next_limit")
+
+    @property
+    def time_0_100_s(self) -> Optional[float]:
+        """Time from standstill to 100 km/h (s), None if not reached."""
+        return self._d.get("time_0_100_s")
+
+    @property
+    def distance_0_100_m(self) -> Optional[float]:
+        """Distance covered by 100 km/h (m), None if not reached."""
+        return self._d.get("distance_0_100_m")
+
+    def _columns(self) -> Dict[str, np.ndarray]:
+        return _csv_columns(self._csv, self._TEXT)
+
+    def __repr__(self) -> str:
+        return (
+            f"AccelerateResult(vehicle={self._d['vehicle']!r}, time_0_100_s={self.time_0_100_s!r}, "
+            f"top_speed_m_s={self._d['top_speed_m_s']!r})"
+        )
+
+
+class SweepResult:
+    """A design sweep's tables, as ``cargo xtask sweep`` writes them into ``--out``.
+
+    ``rows`` holds the rows of ``results.jsonl`` (dicts), ``table`` the columns of
+    ``results.csv`` as numpy arrays (numbers float64 with NaN for an empty cell; ``design``
+    and the limit-step counts int64; ``soc_min_hit``/``soc_max_hit`` bool; ``cycle``,
+    ``method``, ``status``, ``reason`` str), ``settings`` its ``settings.json``. ``designs``,
+    ``ran`` and ``resumed`` say what this run did; ``out`` is the directory (None when the
+    sweep ran in a temporary one, removed since).
+    """
+
+    _TEXT = ("cycle", "method", "status", "reason")
+    _INT = ("design", "battery_power_limit_steps", "motor_torque_limit_steps", "engine_wot_steps")
+    _BOOL = ("soc_min_hit", "soc_max_hit")
+
+    def __init__(self, out: str, kept: bool, done: Any) -> None:
+        self.designs, self.ran, self.resumed, self.n_rows = done[:4]
+        self.out: Optional[str] = out if kept else None
+        with open(os.path.join(out, "results.csv"), "rb") as f:
+            self._csv = f.read()
+        with open(os.path.join(out, "results.jsonl"), "rb") as f:
+            self._jsonl = f.read()
+        with open(os.path.join(out, "settings.json"), "rb") as f:
+            self.settings: Dict[str, Any] = json.loads(f.read())
+        self.rows: List[Dict[str, Any]] = [json.loads(l) for l in self._jsonl.splitlines() if l]
+        self._table: Optional[Dict[str, np.ndarray]] = None
+
+    @property
+    def table(self) -> Dict[str, np.ndarray]:
+        """The columns of ``results.csv``, keyed by its header (axis columns after ``design``)."""
+        if self._table is None:
+            cols = _csv_columns(self._csv, self._TEXT + self._BOOL)
+            for name in self._INT:
+                if name in cols:
+                    a = cols[name].astype(np.int64)
+                    a.flags.writeable = False
+                    cols[name] = a
+            for name in self._BOOL:
+                if name in cols:
+                    a = cols[name] == "true"
+                    a.flags.writeable = False
+                    cols[name] = a
+            self._table = cols
+        return dict(self._table)
+
+    def results_csv(self) -> bytes:
+        """``results.csv``, the bytes the CLI writes (its timing columns differ run to run)."""
+        return self._csv
+
+    def results_jsonl(self) -> bytes:
+        """``results.jsonl``, the bytes the CLI writes."""
+        return self._jsonl
+
+    def to_pandas(self) -> Any:
+        """``table`` as a pandas DataFrame (needs pandas)."""
+        try:
+            import pandas as pd
+        except ImportError as e:  # pragma: no cover - depends on the environment
+            raise ImportError("to_pandas() needs pandas: pip install pandas") from e
+        return pd.DataFrame(self.table)
+
+    def __len__(self) -> int:
+        return self.n_rows
+
+    def __repr__(self) -> str:
+        return (
+            f"SweepResult(sweep={self.settings.get('sweep', {}).get('name')!r}, "
+            f"designs={self.designs}, rows={self.n_rows}, out={self.out!r})"
+        )
 
 
 def _set_list(set: Union[None, Mapping[str, bool], Iterable[str]]) -> List[str]:
@@ -351,18 +499,24 @@ def optimize(
     gear_state: bool = False,
     shift_cost_g: Optional[float] = None,
     adjacent_shifts: bool = False,
+    export_cost_matrix: Union[None, str, "os.PathLike[str]"] = None,
 ) -> OptimizeResult:
     """The optimum of ``vehicle`` on ``cycle``: ``cargo xtask optimize`` with the same options.
 
     ``set`` overrides toggles, as a dict (``{"auxiliaries": False}``) or ``["auxiliaries=off"]``;
     ``method="pmp"`` runs Pontryagin's principle; ``engine_state``/``gear_state`` carry the
-    engine and the gear as DP states. The GIL is released while it runs; Ctrl-C interrupts it.
+    engine and the gear as DP states; ``export_cost_matrix`` writes the cost matrix as JSON to
+    that path (the bytes ``--export-cost-matrix`` writes; one-state DP only). The GIL is
+    released while it runs; Ctrl-C interrupts it.
     """
-    text, csv, notes = _core.optimize(
+    text, csv, notes, cost = _core.optimize(
         vehicle._v, cycle._c, model, float(grid_j), eta_s, gear, engine_speed, engine_off,
         _set_list(set), best_effort, method, soc_tol, s_max_g_per_j, engine_state,
         start_cost_g, min_on_s, min_off_s, gear_state, shift_cost_g, adjacent_shifts,
+        export_cost_matrix is not None,
     )
+    if export_cost_matrix is not None and cost is not None:
+        _write_atomic(export_cost_matrix, cost)
     _warn(notes)
     return OptimizeResult(text, csv)
 
@@ -404,12 +558,52 @@ def derive(
     grid_j: float = 100.0,
 ) -> Controller:
     """A controller from the DP optimum on ``cycle``, as ``cargo xtask derive``:
-    ``torque-split``, ``power-split``, ``ecms`` or ``a-ecms``."""
+    ``torque-split``, ``power-split``, ``ecms`` or ``a-ecms``. Its ``report`` is what the CLI
+    prints: the rules read off the DP, or for ECMS the DP's fuel, s and the controller's run
+    on the training cycle against the DP."""
     text, report, notes = _core.derive(
         vehicle._v, cycle._c, kind, model, engine_off, float(grid_j)
     )
     _warn(notes)
     return Controller(text, report)
+
+
+def accelerate(vehicle: Vehicle, dt_s: float = 0.1, top_speed_m_s: float = 45.0) -> AccelerateResult:
+    """A full-throttle run from standstill, as ``cargo xtask accelerate``: the 0-100 km/h time
+    and distance, the top speed reached, every step. The GIL is released while it runs."""
+    text, csv, notes = _core.accelerate(vehicle._v, float(dt_s), float(top_speed_m_s))
+    _warn(notes)
+    return AccelerateResult(text, csv)
+
+
+def sweep(
+    spec: Union[str, "os.PathLike[str]", Mapping[str, Any]],
+    out: Union[None, str, "os.PathLike[str]"] = None,
+    *,
+    shard: Optional[str] = None,
+) -> SweepResult:
+    """A design sweep, as ``cargo xtask sweep FILE --out DIR [--shard K/N]`` (README "Sweeps
+    and clusters"): ``spec`` a sweep file or a dict shaped as one (its relative paths then
+    resolve against the current directory). With ``out`` the CLI's files are written there
+    and a rerun resumes; without, the sweep runs in a temporary directory, removed after.
+    All cores; the GIL is released; Ctrl-C stops it between designs (``KeyboardInterrupt``;
+    in ``out`` the finished designs stay and a rerun resumes after them).
+    """
+    path, text = (None, _json_text(spec)) if isinstance(spec, Mapping) else (os.fspath(spec), None)
+
+    def run(where: str) -> Any:
+        done = _core.sweep(where, path, text, "dict", shard)
+        _warn(done[4])
+        return done
+
+    if out is not None:
+        # As the CLI: the path as given, against the current directory (in Rust).
+        given = os.fspath(out)
+        done = run(given)
+        return SweepResult(os.path.join(os.getcwd(), given), True, done)
+    with tempfile.TemporaryDirectory(prefix="hybrid-ems-sweep-") as tmp:
+        where = os.path.join(tmp, "out")
+        return SweepResult(where, False, run(where))
 
 
 def kinds() -> List[Dict[str, str]]:

@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 import hybrid_ems as he
-from conftest import cli_json, comparable, xtask
+from conftest import cli_error, cli_json, comparable, xtask
 
 CIVIC = he.Vehicle.preset("civic_ima_mt")
 NEDC = he.Cycle.builtin("nedc")
@@ -123,3 +123,59 @@ def test_kinds_and_schemas_equal_the_cli():
         assert code == 0 and he.schema(kind) == json.loads(out)
     code, out, _ = xtask(["cycles", "--json"])
     assert he.cycles() == json.loads(out)
+
+
+@pytest.mark.parametrize("kind", ["torque-split", "power-split", "ecms", "a-ecms"])
+def test_derive_reports_what_the_cli_prints(kind):
+    code, out, err = xtask(["derive", "--kind", kind, "--grid-j", "1000"])
+    assert code == 0, err
+    c = he.derive(CIVIC, NEDC, kind, grid_j=1000)
+    assert c.report + "\n" == out
+    if kind.endswith("ecms"):
+        assert "DP        fuel" in c.report and "% vs DP" in c.report
+
+
+def test_the_cost_matrix_export_writes_the_cli_bytes(tmp_path):
+    code, _, err = xtask(["optimize", "--grid-j", "1000", "--export-cost-matrix", str(tmp_path / "cli.json")])
+    assert code == 0, err
+    r = he.optimize(CIVIC, NEDC, grid_j=1000, export_cost_matrix=tmp_path / "py.json")
+    assert (tmp_path / "py.json").read_bytes() == (tmp_path / "cli.json").read_bytes()
+    assert len(json.loads((tmp_path / "py.json").read_text())["cost"]) == r.grid["n_t"]
+    assert [p.name for p in tmp_path.iterdir() if "tmp" in p.name] == []
+
+
+@pytest.mark.parametrize(
+    "args, kwargs",
+    [(["--engine-state"], dict(engine_state=True)), (["--method", "pmp"], dict(method="pmp"))],
+)
+def test_the_cost_matrix_export_is_refused_where_the_cli_refuses_it(tmp_path, args, kwargs):
+    expected = cli_error(["optimize", "--export-cost-matrix", str(tmp_path / "c.json")] + args)
+    with pytest.raises(he.HybridEmsError) as e:
+        he.optimize(CIVIC, NEDC, export_cost_matrix=tmp_path / "c.json", **kwargs)
+    assert str(e.value) == expected and not (tmp_path / "c.json").exists()
+
+
+def notes_of(err: str):
+    return [l for l in err.splitlines() if l.startswith(("note: ", "warning: ", "grid: "))]
+
+
+@pytest.mark.parametrize(
+    "args, call",
+    [
+        (["optimize", "--grid-j", "1000"], lambda c: he.optimize(CIVIC, c, grid_j=1000)),
+        (["optimize", "--method", "pmp"], lambda c: he.optimize(CIVIC, c, method="pmp")),
+        (["simulate", "--vehicle", "civic_ima_mt", "--controller", "power-split"], lambda c: he.simulate(CIVIC, c, "power-split")),
+        (["simulate", "--vehicle", "jazz_1.4_mt"], lambda c: he.simulate(he.Vehicle.preset("jazz_1.4_mt"), c)),
+    ],
+)
+def test_a_trace_of_no_distance_warns_as_the_cli_notes(tmp_path, args, call):
+    trace = tmp_path / "idle.csv"
+    trace.write_text("time_s,speed_m_s\n" + "".join(f"{t},0\n" for t in range(30)))
+    code, out, err = xtask(args + ["--cycle", str(trace), "--json"])
+    assert code == 0, err
+    expected = notes_of(err)
+    assert "note: the trace drives no distance: l/100 km is undefined (null in the JSON)" in expected
+    with pytest.warns(he.HybridEmsWarning) as w:
+        r = call(he.Cycle.from_file(trace))
+    assert [str(x.message) for x in w] == expected
+    assert r.fuel_l_per_100km is None and json.loads(out)["fuel_l_per_100km"] is None

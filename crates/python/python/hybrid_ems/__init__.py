@@ -85,19 +85,24 @@ def _write_atomic(path: Union[str, "os.PathLike[str]"], data: bytes) -> None:
 
 def _csv_columns(data: bytes, text: Iterable[str]) -> Dict[str, np.ndarray]:
     """A CSV (as the ``csv`` crate writes it, quoted where needed) as columns: numbers as
-    float64 (an empty cell NaN), the columns named in ``text`` as str arrays."""
+    float64 (an empty cell NaN), the columns named in ``text`` as str arrays. A name the
+    header repeats gets ``.1``, ``.2``, ... as ``pandas.read_csv`` gives it."""
     text = set(text)
     rows = list(_csv.reader(io.StringIO(data.decode("utf-8"))))
     head, body = (rows[0], rows[1:]) if rows else ([], [])
     cols: Dict[str, np.ndarray] = {}
     for i, name in enumerate(head):
+        key, n = name, 0
+        while key in cols:
+            n += 1
+            key = f"{name}.{n}"
         cells = [r[i] for r in body]
         if name in text:
             a = np.asarray(cells, dtype=str)
         else:
             a = np.array([float(c) if c != "" else np.nan for c in cells], dtype=float)
         a.flags.writeable = False
-        cols[name] = a
+        cols[key] = a
     return cols
 
 
@@ -404,7 +409,10 @@ class SweepResult:
     ``rows`` holds the rows of ``results.jsonl`` (dicts), ``table`` the columns of
     ``results.csv`` as numpy arrays (numbers float64 with NaN for an empty cell; ``design``
     and the limit-step counts int64; ``soc_min_hit``/``soc_max_hit`` bool; ``cycle``,
-    ``method``, ``status``, ``reason`` str), ``settings`` its ``settings.json``. ``designs``,
+    ``method``, ``status``, ``reason`` str; an axis named like a result column, as
+    ``motor_power_w`` in sweeps/example.json, keeps the name and the result column becomes
+    ``motor_power_w.1``, as ``pandas.read_csv`` reads the file), ``settings`` its
+    ``settings.json``. ``designs``,
     ``ran`` and ``resumed`` say what this run did; ``out`` is the directory (None when the
     sweep ran in a temporary one, removed since).
     """

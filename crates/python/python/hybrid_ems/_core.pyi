@@ -82,7 +82,8 @@ def optimize(
     gear_state: bool = False,
     shift_cost_g: Optional[float] = None,
     adjacent_shifts: bool = False,
-) -> Tuple[str, bytes, List[str]]: ...
+    export_cost_matrix: bool = False,
+) -> Tuple[str, bytes, List[str], Optional[bytes]]: ...
 def simulate(
     vehicle: Vehicle,
     cycle: Cycle,
@@ -101,3 +102,13 @@ def derive(
     engine_off: bool = False,
     grid_j: float = 100.0,
 ) -> Tuple[str, str, List[str]]: ...
+def accelerate(
+    vehicle: Vehicle, dt_s: float = 0.1, top_speed_m_s: float = 45.0
+) -> Tuple[str, bytes, List[str]]: ...
+def sweep(
+    out: str,
+    path: Optional[str] = None,
+    text: Optional[str] = None,
+    origin: str = "dict",
+    shard: Optional[str] = None,
+) -> Tuple[int, int, int, int, List[str]]: ...

@@ -147,7 +147,10 @@ fn dp(o: &OptimizeOptions, v: &Vehicle, c: &Cycle, stop: &Stop) -> Result<Output
     let mut json = checks::finite("optimize", &run.result)?;
     warnings.extend(opt::soc_snap_note(&car, &run.result).map(|n| format!("note: {n}")));
     let csv = api::trajectory::trajectory_csv(&run.problem.cycle, &run.points, &run.soc);
-    warnings.extend(note(checks::undefined_per_distance(&mut json, run.result.distance_km)));
+    warnings.extend(note(checks::undefined_per_distance(
+        &mut json,
+        run.result.distance_km,
+    )));
     let s = o.dp_settings(&spec, &run.result.grid, &inputs(v, c));
     let mut out = Output::new(settings::wrap(&json, s)?, csv, warnings);
     if o.export_cost_matrix {
@@ -176,7 +179,10 @@ fn modes(o: &OptimizeOptions, v: &Vehicle, c: &Cycle, stop: &Stop) -> Result<Out
     let mut json = checks::finite("optimize", &r.run.result)?;
     let modes_json = checks::finite("optimize", &r.modes)?;
     let csv = api::trajectory::mode_csv(&r);
-    warnings.extend(note(checks::undefined_per_distance(&mut json, r.run.result.distance_km)));
+    warnings.extend(note(checks::undefined_per_distance(
+        &mut json,
+        r.run.result.distance_km,
+    )));
     if let serde_json::Value::Object(obj) = &mut json {
         obj.insert("modes".into(), modes_json);
     }
@@ -207,7 +213,10 @@ fn pmp(o: &OptimizeOptions, v: &Vehicle, c: &Cycle) -> Result<Output, String> {
     }
     let csv = rules::trajectory_csv(&found.run).into_bytes();
     let mut json = opt::pmp_json(&found, converged, seconds)?;
-    warnings.extend(note(checks::undefined_per_distance(&mut json, found.run.distance_km)));
+    warnings.extend(note(checks::undefined_per_distance(
+        &mut json,
+        found.run.distance_km,
+    )));
     let s = o.pmp_settings(&spec.toggles, soc_tol, s_max, &inputs(v, c));
     Ok(Output::new(settings::wrap(&json, s)?, csv, warnings))
 }
@@ -274,7 +283,10 @@ fn conventional(o: &api::SimulateOptions, v: &Vehicle, c: &Cycle) -> Result<Outp
     } else {
         api::simulate::CONVENTIONAL
     };
-    warnings.extend(note(checks::undefined_per_distance(&mut json, res.distance_km)));
+    warnings.extend(note(checks::undefined_per_distance(
+        &mut json,
+        res.distance_km,
+    )));
     let s = api::simulate::conventional_settings(how, &inputs(v, c));
     Ok(Output::new(settings::wrap(&json, s)?, csv, warnings))
 }
@@ -302,7 +314,10 @@ fn with_controller(
     checks::finite_points("simulate", &run.points)?;
     let mut json = checks::finite("simulate", &run)?;
     let csv = rules::trajectory_csv(&run).into_bytes();
-    warnings.extend(note(checks::undefined_per_distance(&mut json, run.distance_km)));
+    warnings.extend(note(checks::undefined_per_distance(
+        &mut json,
+        run.distance_km,
+    )));
     let s = o.settings(&t, source, &inputs(v, c));
     Ok(Output::new(settings::wrap(&json, s)?, csv, warnings))
 }

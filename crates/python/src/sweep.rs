@@ -36,14 +36,9 @@ pub fn sweep(
             Some(t) => ::sweep::Shard::parse(t)?,
             None => ::sweep::Shard::ALL,
         };
-        let o = ::sweep::run_until(
-            &s,
-            &dir,
-            shard,
-            &::sweep::PlainWriter,
-            &|_, _| {},
-            &|| stop.stopped(),
-        )
+        let o = ::sweep::run_until(&s, &dir, shard, &::sweep::PlainWriter, &|_, _| {}, &|| {
+            stop.stopped()
+        })
         .map_err(|e| e.to_string())?;
         let notes = o
             .unusable

@@ -45,7 +45,9 @@ pub enum SweepError {
     #[error("merge: {0}")]
     Merge(String),
     /// The run was asked to stop between designs (`run_until`).
-    #[error("stopped after {done} of {total} designs (the finished ones are kept; a rerun resumes)")]
+    #[error(
+        "stopped after {done} of {total} designs (the finished ones are kept; a rerun resumes)"
+    )]
     Stopped {
         /// Designs finished (now and before).
         done: usize,

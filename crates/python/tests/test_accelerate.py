@@ -49,8 +49,14 @@ def test_accelerate_equals_the_cli(tmp_path, vehicle, args, kwargs):
         else:
             assert t[name].dtype == np.float64 and t[name].tolist() == [float(c) for c in cells]
     assert t["time_s"][-1] == cli["steps"][-1]["time_s"]
+
+
+def test_to_pandas_holds_the_trajectory():
     pd = pytest.importorskip("pandas")
-    assert list(r.to_pandas().columns) == rows[0]
+    r = he.accelerate(he.Vehicle.preset("prius_ths"))
+    df = r.to_pandas()
+    assert list(df.columns) == list(r.trajectory) and len(df) == len(r.steps)
+    assert (df["engine_w"].to_numpy() == r.trajectory["engine_w"]).all()
 
 
 def test_a_run_that_never_reaches_100_km_h_has_no_0_100_numbers():

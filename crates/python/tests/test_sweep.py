@@ -73,7 +73,12 @@ def test_a_sweep_file_gives_the_cli_tables(tmp_path, monkeypatch):
     assert t["soc_min_hit"].dtype == bool and t["soc_min_hit"].tolist() == [x == "true" for x in col("soc_min_hit")]
     assert [row["fuel_g"] for row in r.rows] == [None if np.isnan(x) else x for x in fuel]
     assert r.settings["sweep_file"] == EXAMPLE and r.settings["program"]["name"] == "hybrid-ems sweep"
+
+
+def test_to_pandas_has_the_columns_pandas_reads_from_the_cli_file(tmp_path):
     pd = pytest.importorskip("pandas")
+    cli = cli_sweep([EXAMPLE], tmp_path / "cli")
+    r = he.sweep(json.loads((REPO / EXAMPLE).read_text()))
     df = r.to_pandas()
     assert list(df.columns) == list(pd.read_csv(cli / "results.csv").columns) and len(df) == 18
 

@@ -135,7 +135,7 @@ fn sweep_throughput(runs: usize) -> Result<(), String> {
     use rayon::prelude::*;
     let text = r#"{"name": "bench", "vehicle": "civic_ima_mt",
       "axes": [
-        {"name": "motor_power_w", "path": "/motor", "op": "motor_power",
+        {"name": "motor_rated_w", "path": "/motor", "op": "motor_power",
          "range": {"from": 5000, "to": 9500, "step": 500}},
         {"name": "modules", "path": "/battery", "op": "battery_modules", "base_modules": 20,
          "range": {"from": 20, "to": 38, "step": 2}, "scale_also": ["/motor/rated_voltage_v"]}],

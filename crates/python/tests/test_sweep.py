@@ -59,13 +59,12 @@ def test_a_sweep_file_gives_the_cli_tables(tmp_path, monkeypatch):
     head, body = cells[0], cells[1:]
     col = lambda name: [row[head.index(name)] for row in body]
     t = r.table
-    # The example's axis `motor_power_w` repeats a result column's name: `.1` as pandas reads it.
-    assert head.count("motor_power_w") == 2
-    assert list(t) == [h if i == head.index(h) else h + ".1" for i, h in enumerate(head)]
+    # Every column has its own name (an axis may not take a result column's).
+    assert len(set(head)) == len(head)
+    assert list(t) == head
     num = lambda cells: np.array([float(x) if x else np.nan for x in cells])
-    second = len(head) - 1 - head[::-1].index("motor_power_w")
-    assert np.array_equal(t["motor_power_w"], num(col("motor_power_w")))
-    assert np.array_equal(t["motor_power_w.1"], num(row[second] for row in body), equal_nan=True)
+    assert np.array_equal(t["motor_rated_w"], num(col("motor_rated_w")))
+    assert np.array_equal(t["motor_power_w"], num(col("motor_power_w")), equal_nan=True)
     assert t["design"].dtype == np.int64 and t["design"].tolist() == [int(x) for x in col("design")]
     fuel = num(col("fuel_g"))
     assert np.array_equal(t["fuel_g"], fuel, equal_nan=True)
@@ -154,7 +153,7 @@ import os, sys, time, hybrid_ems as he
 out = sys.argv[1]
 spec = {
     "name": "long", "vehicle": "civic_ima_mt",
-    "axes": [{"name": "motor_power_w", "path": "/motor", "op": "motor_power",
+    "axes": [{"name": "motor_rated_w", "path": "/motor", "op": "motor_power",
               "range": {"from": 8000, "to": 12000, "count": 40}}],
     "cycles": ["nedc"], "methods": [{"type": "dp", "grid_j": 100}],
 }

@@ -7,7 +7,7 @@
 //!   "name": "ima_sizing",
 //!   "vehicle": "civic_ima_mt",
 //!   "axes": [
-//!     {"name": "motor_power_w", "path": "/motor", "op": "motor_power",
+//!     {"name": "motor_rated_w", "path": "/motor", "op": "motor_power",
 //!      "range": {"from": 5000, "to": 30000, "step": 5000}, "added_mass_kg_per_unit": 0.006},
 //!     {"name": "modules", "path": "/battery", "op": "battery_modules", "base_modules": 20,
 //!      "values": [10, 20, 40], "added_mass_kg_per_unit": 1.445}

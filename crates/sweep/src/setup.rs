@@ -16,9 +16,11 @@ use std::path::{Path, PathBuf};
 pub const MAX_DESIGNS: usize = 1_000_000;
 
 /// Column names a row has already; an axis may not take one.
-pub const RESERVED: [&str; 8] = [
-    "design", "cycle", "method", "status", "reason", "fuel_g", "mass_kg", "seconds",
-];
+pub fn reserved() -> impl Iterator<Item = &'static str> {
+    std::iter::once("design")
+        .chain(crate::table::RESULT_COLUMNS)
+        .chain(crate::table::TIMING_COLUMNS)
+}
 
 /// The designs of a sweep.
 #[derive(Debug, Clone, PartialEq)]
@@ -174,8 +176,8 @@ impl Sweep {
             });
         }
         for (i, a) in axes.iter().enumerate() {
-            if !name_ok(&a.name, &[]) || RESERVED.contains(&a.name.as_str()) {
-                return Err(self.axis_error(i, format!("name `{}`: use 1 to 64 letters, digits or `_`, not one of the result columns ({})", a.name, RESERVED.join(", "))));
+            if !name_ok(&a.name, &[]) || reserved().any(|r| r == a.name) {
+                return Err(self.axis_error(i, format!("name `{}`: use 1 to 64 letters, digits or `_`, not one of the result columns ({})", a.name, reserved().collect::<Vec<_>>().join(", "))));
             }
             if axes[..i].iter().any(|b| b.name == a.name) {
                 return Err(self.axis_error(i, "two axes have this name".into()));

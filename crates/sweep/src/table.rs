@@ -10,38 +10,39 @@ fn opt<T: std::fmt::Display>(x: Option<T>) -> String {
     x.map(|v| v.to_string()).unwrap_or_default()
 }
 
+/// The columns after the axes and before the timings, in order.
+pub const RESULT_COLUMNS: [&str; 24] = [
+    "added_mass_kg",
+    "mass_kg",
+    "battery_energy_j",
+    "motor_power_w",
+    "cycle",
+    "method",
+    "status",
+    "reason",
+    "fuel_g",
+    "fuel_l_per_100km",
+    "fuel_corrected_g",
+    "distance_km",
+    "soc_start",
+    "soc_end",
+    "soc_min",
+    "soc_max",
+    "unmet_energy_j",
+    "battery_power_limit_steps",
+    "motor_torque_limit_steps",
+    "engine_wot_steps",
+    "soc_min_hit",
+    "soc_max_hit",
+    "fallback_steps",
+    "grid_states",
+];
+
 /// The CSV header for these axes.
 pub fn header(axes: &[String]) -> Vec<String> {
     let mut h = vec!["design".to_string()];
     h.extend(axes.iter().cloned());
-    for c in [
-        "added_mass_kg",
-        "mass_kg",
-        "battery_energy_j",
-        "motor_power_w",
-        "cycle",
-        "method",
-        "status",
-        "reason",
-        "fuel_g",
-        "fuel_l_per_100km",
-        "fuel_corrected_g",
-        "distance_km",
-        "soc_start",
-        "soc_end",
-        "soc_min",
-        "soc_max",
-        "unmet_energy_j",
-        "battery_power_limit_steps",
-        "motor_torque_limit_steps",
-        "engine_wot_steps",
-        "soc_min_hit",
-        "soc_max_hit",
-        "fallback_steps",
-        "grid_states",
-    ] {
-        h.push(c.to_string());
-    }
+    h.extend(RESULT_COLUMNS.iter().map(|s| (*s).to_string()));
     h.extend(TIMING_COLUMNS.iter().map(|s| (*s).to_string()));
     h
 }

@@ -27,7 +27,7 @@ const SWEEP: &str = r#"{
   "name": "test",
   "vehicle": "civic_ima_mt",
   "axes": [
-    {"name": "motor_power_w", "path": "/motor", "op": "motor_power", "values": [5000, 10000],
+    {"name": "motor_rated_w", "path": "/motor", "op": "motor_power", "values": [5000, 10000],
      "added_mass_kg_per_unit": 0.006},
     {"name": "modules", "path": "/battery", "op": "battery_modules", "base_modules": 20,
      "range": {"from": 20, "to": 40, "step": 10}, "added_mass_kg_per_unit": 1.445,
@@ -158,7 +158,7 @@ fn a_directory_with_foreign_files_is_refused_and_left_alone() {
 
 fn axis_error(axis_json: &str) -> String {
     let text = SWEEP.replace(
-        r#"{"name": "motor_power_w", "path": "/motor", "op": "motor_power", "values": [5000, 10000],
+        r#"{"name": "motor_rated_w", "path": "/motor", "op": "motor_power", "values": [5000, 10000],
      "added_mass_kg_per_unit": 0.006}"#,
         axis_json,
     );
@@ -259,4 +259,22 @@ fn added_mass_and_scaled_parts_reach_the_vehicle() {
     approx::assert_relative_eq!(v["motor"]["rated_voltage_v"].as_f64().unwrap(), 288.0);
     approx::assert_relative_eq!(v["battery"]["nominal_voltage_v"].as_f64().unwrap(), 288.0);
     approx::assert_relative_eq!(v["motor"]["max_torque_nm"][0].as_f64().unwrap(), 124.0);
+}
+
+#[test]
+fn an_axis_may_not_take_a_result_columns_name() {
+    for name in ["motor_power_w", "fuel_g", "design", "seconds", "soc_end"] {
+        let e = axis_error(&format!(
+            r#"{{"name": "{name}", "path": "/motor", "op": "motor_power", "values": [5000, 10000]}}"#
+        ));
+        assert!(
+            e.contains(&format!("name `{name}`")) && e.contains("not one of the result columns"),
+            "{e}"
+        );
+    }
+    let s = load(SWEEP).unwrap();
+    let axes: Vec<String> = s.file.axes.iter().map(|a| a.name.clone()).collect();
+    let head = sweep::table::header(&axes);
+    let unique: std::collections::BTreeSet<&String> = head.iter().collect();
+    assert_eq!(unique.len(), head.len(), "{head:?}");
 }

@@ -409,9 +409,8 @@ class SweepResult:
     ``rows`` holds the rows of ``results.jsonl`` (dicts), ``table`` the columns of
     ``results.csv`` as numpy arrays (numbers float64 with NaN for an empty cell; ``design``
     and the limit-step counts int64; ``soc_min_hit``/``soc_max_hit`` bool; ``cycle``,
-    ``method``, ``status``, ``reason`` str; an axis named like a result column, as
-    ``motor_power_w`` in sweeps/example.json, keeps the name and the result column becomes
-    ``motor_power_w.1``, as ``pandas.read_csv`` reads the file), ``settings`` its
+    ``method``, ``status``, ``reason`` str; every column has its own name, since an axis
+    may not take a result column's), ``settings`` its
     ``settings.json``. ``designs``,
     ``ran`` and ``resumed`` say what this run did; ``out`` is the directory (None when the
     sweep ran in a temporary one, removed since).

@@ -1,18 +1,7 @@
 //! `derive --kind ecms|a-ecms` and `optimize --method pmp` as a user meets them.
 
-use std::process::Command;
-
-fn xtask(args: &[&str]) -> (bool, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_xtask"))
-        .args(args)
-        .output()
-        .expect("xtask runs");
-    (
-        out.status.success(),
-        String::from_utf8_lossy(&out.stdout).into_owned(),
-        String::from_utf8_lossy(&out.stderr).into_owned(),
-    )
-}
+mod common;
+use common::xtask;
 
 /// This test's own temporary directory (removed at the test's end).
 fn dir(test: &str) -> std::path::PathBuf {

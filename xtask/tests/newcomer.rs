@@ -1,19 +1,8 @@
 //! What a newcomer meets first: the kinds list, each kind's fields (`kinds --schema`), the
 //! shipped example with tabulated maps, and the built-in cycles beyond the thesis's.
 
-use std::process::Command;
-
-fn xtask(args: &[&str]) -> (bool, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_xtask"))
-        .args(args)
-        .output()
-        .expect("xtask runs");
-    (
-        out.status.success(),
-        String::from_utf8_lossy(&out.stdout).into_owned(),
-        String::from_utf8_lossy(&out.stderr).into_owned(),
-    )
-}
+mod common;
+use common::xtask;
 
 #[test]
 fn kinds_columns_line_up_for_long_tags() {

@@ -7,7 +7,7 @@ use approx::assert_relative_eq;
 use components::{Battery, Engine, Motor, TabulatedMotor};
 use drivetrain::{LoadError, Powertrain, VehicleFile, LIBRARY};
 use serde_json::{json, Value};
-use std::path::PathBuf;
+use test_support::TempDir;
 
 /// A library part's JSON.
 fn library(name: &str) -> Value {
@@ -151,28 +151,16 @@ fn the_scaled_vehicle_assembles() {
     assert!(car.is_hybrid());
 }
 
-/// A fresh directory under the system's temporary one, removed when dropped.
-struct TempDir(PathBuf);
-
-impl TempDir {
-    fn new(name: &str) -> Self {
-        let d =
-            std::env::temp_dir().join(format!("hybrid-ems-parts-{}-{name}", std::process::id()));
-        let _ = std::fs::remove_dir_all(&d);
-        std::fs::create_dir_all(d.join("parts")).expect("temp dir");
-        Self(d)
-    }
-}
-
-impl Drop for TempDir {
-    fn drop(&mut self) {
-        let _ = std::fs::remove_dir_all(&self.0);
-    }
+/// A test's own directory with a `parts/` folder in it.
+fn parts_dir(name: &str) -> TempDir {
+    let d = TempDir::new(&format!("parts-{name}"));
+    std::fs::create_dir_all(d.0.join("parts")).expect("parts dir");
+    d
 }
 
 #[test]
 fn a_part_file_resolves_against_the_vehicle_files_directory() {
-    let dir = TempDir::new("relative");
+    let dir = parts_dir("relative");
     let motor = LIBRARY
         .iter()
         .find(|(n, _)| *n == "advisor/MC_INSIGHT_draft")
@@ -316,7 +304,7 @@ fn bad_scales_are_errors_naming_the_limit() {
 
 #[test]
 fn a_part_file_may_not_reference_another() {
-    let dir = TempDir::new("nested");
+    let dir = parts_dir("nested");
     std::fs::write(
         dir.0.join("parts/a.json"),
         r#"{"type": "tabulated_motor", "part": "b.json"}"#,
@@ -373,7 +361,7 @@ fn every_library_part_loads_in_its_slot() {
 
 #[test]
 fn a_body_part_file_is_read_as_the_body_with_set_over_it_and_no_scale() {
-    let dir = TempDir::new("body");
+    let dir = parts_dir("body");
     let inline = vehicle("advisor/MC_INSIGHT_draft");
     std::fs::write(dir.0.join("parts/body.json"), inline["body"].to_string()).expect("write");
     let path = dir.0.join("vehicle.json");

@@ -1,8 +1,8 @@
 //! Running one design: its vehicle assembled, every cycle × method driven, one row each.
 
-use crate::method::Plan;
+use crate::method::{Plan, Source};
 use crate::setup::{assemble, CyclePlan, Sweep};
-use drivetrain::{OperatingPoint, Powertrain};
+use drivetrain::{OperatingPoint, Powertrain, Toggles};
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 use std::time::Instant;
@@ -224,95 +224,139 @@ impl Sweep {
 /// Fills `row` with the result of method `m` on cycle `c`.
 fn drive(car: &Powertrain, c: &CyclePlan, m: &Plan, row: &mut Row) {
     match m {
-        Plan::Dp { model, spec, .. } => {
-            match problem::grid_size(car, &c.cycle, spec) {
-                Ok(size) if size.bytes > problem::MAX_GRID_BYTES => {
-                    row.status = Status::Error;
-                    row.reason = problem::ProblemError::TooBig { size }.to_string();
-                    return;
-                }
-                Ok(_) => {}
-                Err(e) => {
-                    row.status = Status::Error;
-                    row.reason = e.to_string();
-                    return;
-                }
-            }
-            match problem::optimize_named(car, &c.cycle, spec, model) {
-                Ok(run) => {
-                    let r = &run.result;
-                    row.status = Status::Ok;
-                    row.fuel_g = finite(r.fuel_g);
-                    row.fuel_corrected_g = finite(r.fuel_g);
-                    row.fuel_l_per_100km = finite(r.fuel_l_per_100km);
-                    row.distance_km = finite(r.distance_km);
-                    row.soc_start = finite(r.soc_start);
-                    row.soc_end = finite(r.soc_end);
-                    row.soc_min = finite(r.soc_min_reached);
-                    row.soc_max = finite(r.soc_max_reached);
-                    row.unmet_energy_j = finite(r.unmet_energy_j);
-                    row.limits = limits(car, &run.points, r.soc_min_reached, r.soc_max_reached);
-                    row.grid_states = Some(r.grid.n_x);
-                    row.cost_seconds = Some(r.cost_seconds);
-                    row.solve_seconds = Some(r.solve_seconds);
-                }
-                Err(e) => {
-                    row.status = match &e {
-                        problem::OptimizeError::Problem(problem::ProblemError::Infeasible {
-                            ..
-                        })
-                        | problem::OptimizeError::Solver { .. } => Status::Infeasible,
-                        problem::OptimizeError::Problem(_)
-                        | problem::OptimizeError::Reconstruct { .. } => Status::Error,
-                    };
-                    row.reason = e.to_string();
-                }
-            }
-        }
+        Plan::Dp { model, spec, .. } => drive_dp(car, c, spec, model, row),
         Plan::Controller {
             source,
             toggles,
             opts,
             ..
-        } => {
-            let run = Plan::controller(source)
-                .map_err(|e| (Status::Error, e))
-                .and_then(|mut ctl| {
-                    rules::simulate(car, &c.cycle, ctl.as_mut(), toggles, opts).map_err(|e| {
-                        let status = match e {
-                            rules::RulesError::Step { .. }
-                            | rules::RulesError::NoFeasiblePoint { .. } => Status::Infeasible,
-                            rules::RulesError::NotHybrid(_)
-                            | rules::RulesError::Cycle(_)
-                            | rules::RulesError::Parameter { .. }
-                            | rules::RulesError::Setting { .. }
-                            | rules::RulesError::Optimize(_)
-                            | rules::RulesError::Load { .. }
-                            | rules::RulesError::Derive(_) => Status::Error,
-                        };
-                        (status, e.to_string())
-                    })
-                });
-            match run {
-                Ok(r) => {
-                    row.status = Status::Ok;
-                    row.fuel_g = finite(r.fuel_g);
-                    row.fuel_corrected_g = finite(r.fuel_corrected_g);
-                    row.fuel_l_per_100km = finite(r.fuel_l_per_100km);
-                    row.distance_km = finite(r.distance_km);
-                    row.soc_start = finite(r.soc_start);
-                    row.soc_end = finite(r.soc_end);
-                    row.soc_min = finite(r.soc_min_reached);
-                    row.soc_max = finite(r.soc_max_reached);
-                    row.unmet_energy_j = finite(r.unmet_energy_j);
-                    row.limits = limits(car, &r.points, r.soc_min_reached, r.soc_max_reached);
-                    row.fallback_steps = Some(r.fallback_steps);
+        } => drive_controller(car, c, source, toggles, opts, row),
+    }
+}
+
+/// What a finished run gives a row, whichever method made it.
+struct Figures<'p> {
+    fuel_g: f64,
+    fuel_corrected_g: f64,
+    fuel_l_per_100km: f64,
+    distance_km: f64,
+    soc_start: f64,
+    soc_end: f64,
+    soc_min: f64,
+    soc_max: f64,
+    unmet_energy_j: f64,
+    points: &'p [OperatingPoint],
+}
+
+/// A row of a run that finished: its figures and the limits its points sit on.
+fn record_ok(car: &Powertrain, f: Figures<'_>, row: &mut Row) {
+    row.status = Status::Ok;
+    row.fuel_g = finite(f.fuel_g);
+    row.fuel_corrected_g = finite(f.fuel_corrected_g);
+    row.fuel_l_per_100km = finite(f.fuel_l_per_100km);
+    row.distance_km = finite(f.distance_km);
+    row.soc_start = finite(f.soc_start);
+    row.soc_end = finite(f.soc_end);
+    row.soc_min = finite(f.soc_min);
+    row.soc_max = finite(f.soc_max);
+    row.unmet_energy_j = finite(f.unmet_energy_j);
+    row.limits = limits(car, f.points, f.soc_min, f.soc_max);
+}
+
+fn drive_dp(car: &Powertrain, c: &CyclePlan, spec: &problem::Spec, model: &str, row: &mut Row) {
+    match problem::grid_size(car, &c.cycle, spec) {
+        Ok(size) if size.bytes > problem::MAX_GRID_BYTES => {
+            row.status = Status::Error;
+            row.reason = problem::ProblemError::TooBig { size }.to_string();
+            return;
+        }
+        Ok(_) => {}
+        Err(e) => {
+            row.status = Status::Error;
+            row.reason = e.to_string();
+            return;
+        }
+    }
+    match problem::optimize_named(car, &c.cycle, spec, model) {
+        Ok(run) => {
+            let r = &run.result;
+            let f = Figures {
+                fuel_g: r.fuel_g,
+                fuel_corrected_g: r.fuel_g,
+                fuel_l_per_100km: r.fuel_l_per_100km,
+                distance_km: r.distance_km,
+                soc_start: r.soc_start,
+                soc_end: r.soc_end,
+                soc_min: r.soc_min_reached,
+                soc_max: r.soc_max_reached,
+                unmet_energy_j: r.unmet_energy_j,
+                points: &run.points,
+            };
+            record_ok(car, f, row);
+            row.grid_states = Some(r.grid.n_x);
+            row.cost_seconds = Some(r.cost_seconds);
+            row.solve_seconds = Some(r.solve_seconds);
+        }
+        Err(e) => {
+            row.status = match &e {
+                problem::OptimizeError::Problem(problem::ProblemError::Infeasible { .. })
+                | problem::OptimizeError::Solver { .. } => Status::Infeasible,
+                problem::OptimizeError::Problem(_) | problem::OptimizeError::Reconstruct { .. } => {
+                    Status::Error
                 }
-                Err((status, reason)) => {
-                    row.status = status;
-                    row.reason = reason;
-                }
-            }
+            };
+            row.reason = e.to_string();
+        }
+    }
+}
+
+fn drive_controller(
+    car: &Powertrain,
+    c: &CyclePlan,
+    source: &Source,
+    toggles: &Toggles,
+    opts: &rules::SimOptions,
+    row: &mut Row,
+) {
+    let run = Plan::controller(source)
+        .map_err(|e| (Status::Error, e))
+        .and_then(|mut ctl| {
+            rules::simulate(car, &c.cycle, ctl.as_mut(), toggles, opts).map_err(|e| {
+                let status = match e {
+                    rules::RulesError::Step { .. } | rules::RulesError::NoFeasiblePoint { .. } => {
+                        Status::Infeasible
+                    }
+                    rules::RulesError::NotHybrid(_)
+                    | rules::RulesError::Cycle(_)
+                    | rules::RulesError::Parameter { .. }
+                    | rules::RulesError::Setting { .. }
+                    | rules::RulesError::Optimize(_)
+                    | rules::RulesError::Load { .. }
+                    | rules::RulesError::Derive(_) => Status::Error,
+                };
+                (status, e.to_string())
+            })
+        });
+    match run {
+        Ok(r) => {
+            let f = Figures {
+                fuel_g: r.fuel_g,
+                fuel_corrected_g: r.fuel_corrected_g,
+                fuel_l_per_100km: r.fuel_l_per_100km,
+                distance_km: r.distance_km,
+                soc_start: r.soc_start,
+                soc_end: r.soc_end,
+                soc_min: r.soc_min_reached,
+                soc_max: r.soc_max_reached,
+                unmet_energy_j: r.unmet_energy_j,
+                points: &r.points,
+            };
+            record_ok(car, f, row);
+            row.fallback_steps = Some(r.fallback_steps);
+        }
+        Err((status, reason)) => {
+            row.status = status;
+            row.reason = reason;
         }
     }
 }

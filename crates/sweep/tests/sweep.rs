@@ -1,26 +1,9 @@
 //! A sweep sharded and merged equals the unsharded run; a run stopped midway resumes with
 //! no duplicate rows; merge refuses duplicates and gaps; bad axes are named.
 
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use sweep::{PlainWriter, Shard, Sweep, SweepError};
-
-/// A fresh directory of this test's own under the system's temporary directory.
-struct TempDir(PathBuf);
-
-impl TempDir {
-    fn new(tag: &str) -> Self {
-        let p = std::env::temp_dir().join(format!("sweep-test-{tag}-{}", std::process::id()));
-        let _ = std::fs::remove_dir_all(&p);
-        std::fs::create_dir_all(&p).unwrap();
-        TempDir(p)
-    }
-}
-
-impl Drop for TempDir {
-    fn drop(&mut self) {
-        let _ = std::fs::remove_dir_all(&self.0);
-    }
-}
+use test_support::TempDir;
 
 /// Six designs (motor 5/10 kW × 20/30/40 modules) on NEDC, DP at 2000 J and a controller.
 const SWEEP: &str = r#"{

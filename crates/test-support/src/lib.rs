@@ -88,3 +88,24 @@ mod tests {
         let _ = locate(&workspace_root(), "no/such/file.json", true);
     }
 }
+
+/// A fresh directory of a test's own under the system's temporary directory, named by `tag`
+/// and the process id, emptied if an earlier run left it, removed when dropped.
+#[derive(Debug)]
+pub struct TempDir(pub PathBuf);
+
+impl TempDir {
+    /// Creates the directory (panics if it cannot: a test's setup failing).
+    pub fn new(tag: &str) -> Self {
+        let p = std::env::temp_dir().join(format!("hybrid-ems-{tag}-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&p);
+        std::fs::create_dir_all(&p).expect("temporary directory");
+        TempDir(p)
+    }
+}
+
+impl Drop for TempDir {
+    fn drop(&mut self) {
+        let _ = std::fs::remove_dir_all(&self.0);
+    }
+}

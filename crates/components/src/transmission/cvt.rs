@@ -106,11 +106,7 @@ impl Transmission for Cvt {
     }
 
     fn input_power_w(&self, wheel_w: f64, input_speed_rad_s: f64, _ratio: f64) -> f64 {
-        let secondary = if wheel_w >= 0.0 {
-            wheel_w / self.final_drive_efficiency
-        } else {
-            wheel_w * self.final_drive_efficiency
-        };
+        let secondary = super::upstream_w(wheel_w, self.final_drive_efficiency);
         let w = input_speed_rad_s.max(0.0);
         let pump = (self.pump_loss_torque_nm + self.pump_loss_torque_nm_per_rad_s * w) * w;
         // P_in = P_sec + pump + k·|P_in|, solved for P_in on the side its sign puts it.

@@ -68,12 +68,10 @@ impl Transmission for ManualTransmission {
     }
 
     fn input_power_w(&self, wheel_w: f64, _input_speed_rad_s: f64, _ratio: f64) -> f64 {
-        let eta = self.gearbox_efficiency * self.final_drive_efficiency;
-        if wheel_w >= 0.0 {
-            wheel_w / eta
-        } else {
-            wheel_w * eta
-        }
+        super::upstream_w(
+            wheel_w,
+            self.gearbox_efficiency * self.final_drive_efficiency,
+        )
     }
 
     fn input_inertia_kg_m2(&self, _ratio: f64) -> f64 {

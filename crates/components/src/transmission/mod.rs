@@ -14,6 +14,16 @@ pub use planetary::PlanetaryGear;
 pub use tabulated_cvt::TabulatedCvt;
 
 use crate::error::FieldError;
+
+/// The power before a stage of efficiency `eta` that puts `out_w` out after it: the loss
+/// adds to driving power and takes from braking power flowing back.
+pub(crate) fn upstream_w(out_w: f64, eta: f64) -> f64 {
+    if out_w >= 0.0 {
+        out_w / eta
+    } else {
+        out_w * eta
+    }
+}
 use crate::plausible::Warning;
 use crate::scale::{Scale, Scaled};
 

@@ -90,11 +90,7 @@ impl Transmission for PlanetaryGear {
     /// The power at the ring gear for `wheel_w` at the wheels (speed and ratio play no part:
     /// the final drive loses a constant share).
     fn input_power_w(&self, wheel_w: f64, _input_speed_rad_s: f64, _ratio: f64) -> f64 {
-        if wheel_w >= 0.0 {
-            wheel_w / self.final_drive_efficiency
-        } else {
-            wheel_w * self.final_drive_efficiency
-        }
+        super::upstream_w(wheel_w, self.final_drive_efficiency)
     }
 
     fn input_inertia_kg_m2(&self, _ratio: f64) -> f64 {

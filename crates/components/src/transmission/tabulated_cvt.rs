@@ -224,11 +224,7 @@ impl Transmission for TabulatedCvt {
     }
 
     fn input_power_w(&self, wheel_w: f64, input_speed_rad_s: f64, ratio: f64) -> f64 {
-        let secondary = if wheel_w >= 0.0 {
-            wheel_w / self.final_drive_efficiency
-        } else {
-            wheel_w * self.final_drive_efficiency
-        };
+        let secondary = super::upstream_w(wheel_w, self.final_drive_efficiency);
         let at = self.at(ratio, input_speed_rad_s);
         let w = input_speed_rad_s;
         if w <= 1e-9 {

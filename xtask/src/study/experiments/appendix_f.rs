@@ -144,7 +144,14 @@ pub fn table3(ctx: &Ctx) -> Result<Section, String> {
         }
     }
     free_speed_rows(&def, &mut fuel, &mut s)?;
-    figure(ctx, &bars, &mut s)?;
+    let chart = Chart {
+        file: "appendix_f_fuel_steps.svg",
+        title: "Appendix F, fuel economy on NEDC: each research step against its reference",
+        y_label: "fuel change [%]",
+        paper_label: "the paper's text",
+        caption: "Fuel change of each research step of Table 3 against its reference (the paper's lost figure 9, left)",
+    };
+    bar_chart(ctx, &chart, &bars, &mut s)?;
     accel(ctx, &def, &mut s)?;
     s.what = what(&def, &s.rows);
     notes(&mut s);
@@ -211,27 +218,37 @@ fn free_speed_rows(def: &Steps, fuel: &mut FuelCache, s: &mut Section) -> Result
     Ok(())
 }
 
-fn figure(ctx: &Ctx, bars: &[(String, f64, Option<f64>)], s: &mut Section) -> Result<(), String> {
-    let file = "appendix_f_fuel_steps.svg";
+/// Bars of ours against the paper's figure, one pair per `(label, ours, paper)`.
+struct Chart<'a> {
+    file: &'a str,
+    title: &'a str,
+    y_label: &'a str,
+    paper_label: &'a str,
+    caption: &'a str,
+}
+
+fn bar_chart(
+    ctx: &Ctx,
+    c: &Chart<'_>,
+    bars: &[(String, f64, Option<f64>)],
+    s: &mut Section,
+) -> Result<(), String> {
     let groups: Vec<String> = bars.iter().map(|b| b.0.clone()).collect();
     let series = vec![
         ("ours".to_string(), bars.iter().map(|b| Some(b.1)).collect()),
         (
-            "the paper's text".to_string(),
+            c.paper_label.to_string(),
             bars.iter().map(|b| b.2).collect(),
         ),
     ];
     bars::grouped(
-        &ctx.figures_dir.join(file),
-        "Appendix F, fuel economy on NEDC: each research step against its reference",
-        "fuel change [%]",
+        &ctx.figures_dir.join(c.file),
+        c.title,
+        c.y_label,
         &groups,
         &series,
     )?;
-    s.figures.push((
-        file.into(),
-        "Fuel change of each research step of Table 3 against its reference (the paper's lost figure 9, left)".into(),
-    ));
+    s.figures.push((c.file.into(), c.caption.into()));
     Ok(())
 }
 
@@ -304,23 +321,14 @@ fn accel_figures(
     bars: &[(String, f64, Option<f64>)],
     s: &mut Section,
 ) -> Result<(), String> {
-    let file = "appendix_f_accel_times.svg";
-    let groups: Vec<String> = bars.iter().map(|b| b.0.clone()).collect();
-    let series = vec![
-        ("ours".to_string(), bars.iter().map(|b| Some(b.1)).collect()),
-        ("catalogue".to_string(), bars.iter().map(|b| b.2).collect()),
-    ];
-    bars::grouped(
-        &ctx.figures_dir.join(file),
-        "Appendix F, 0–100 km/h at full throttle",
-        "0–100 km/h [s]",
-        &groups,
-        &series,
-    )?;
-    s.figures.push((
-        file.into(),
-        "0–100 km/h of the cars of steps 7–10 (the paper's lost figure 9, right; catalogue values from its Table 1)".into(),
-    ));
+    let chart = Chart {
+        file: "appendix_f_accel_times.svg",
+        title: "Appendix F, 0–100 km/h at full throttle",
+        y_label: "0–100 km/h [s]",
+        paper_label: "catalogue",
+        caption: "0–100 km/h of the cars of steps 7–10 (the paper's lost figure 9, right; catalogue values from its Table 1)",
+    };
+    bar_chart(ctx, &chart, bars, s)?;
     for (st, run) in todo.iter().zip(runs) {
         if !matches!(st.id.as_str(), "prius" | "ima") {
             continue;

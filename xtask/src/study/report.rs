@@ -3,7 +3,8 @@
 use super::saved::Saved;
 use super::Row;
 
-fn fmt(x: f64) -> String {
+/// A value to four significant digits or so.
+pub(crate) fn fmt(x: f64) -> String {
     if x.abs() >= 100.0 {
         format!("{x:.1}")
     } else if x.abs() >= 10.0 {

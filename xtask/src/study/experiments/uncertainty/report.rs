@@ -6,6 +6,8 @@ use super::super::super::{Ctx, Section};
 use super::factors::Factor;
 use super::{rows, Measured};
 use std::fmt::Write as _;
+// A value to four significant digits or so, as the study's tables write it.
+use crate::study::report::fmt as num;
 
 /// The chapters of the charts: title, file, whether an id belongs.
 /// Whether an id belongs to a chapter.
@@ -30,17 +32,6 @@ const CHAPTERS: [(&str, &str, Belongs); 4] = [
 
 fn pct(x: f64) -> String {
     format!("{x:+.1}")
-}
-
-/// A value to four significant digits or so.
-fn num(x: f64) -> String {
-    if x.abs() >= 100.0 {
-        format!("{x:.1}")
-    } else if x.abs() >= 10.0 {
-        format!("{x:.2}")
-    } else {
-        format!("{x:.3}")
-    }
 }
 
 fn span_text(m: &Measured, f: Factor) -> String {

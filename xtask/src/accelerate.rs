@@ -4,7 +4,6 @@
 //! speed (the paper's figure 11), written as one output directory the program owns.
 
 use crate::study::figures::{chart_svg, Series};
-use crate::study::{outdir, saved::Manifest};
 use performance::{AccelRun, End};
 use std::path::{Path, PathBuf};
 
@@ -60,12 +59,16 @@ pub fn power_figure(run: &AccelRun, title: &str) -> Result<String, String> {
 
 /// `accelerate --vehicle V [--out DIR] [--json] [--dt-s X] [--top-speed-m-s V]`.
 pub fn accelerate(a: &AccelerateArgs) -> Result<(), String> {
+    let out = match &a.out {
+        Some(given) => Some(check_out(given, &a.vehicle)?),
+        None => None,
+    };
     let car = crate::cmd_basic::load(&a.vehicle)?;
     let s = api::accelerate::options(a.dt_s, a.top_speed_m_s);
     let run = api::accelerate::run(&car, &a.vehicle, &s)?;
     let vehicle = crate::settings::vehicle(&a.vehicle);
     let result = api::accelerate::json(&run, &s, vehicle, crate::settings::program())?;
-    if let Some(out) = &a.out {
+    if let Some(out) = &out {
         let json = serde_json::to_string_pretty(&result).map_err(|e| e.to_string())?;
         let csv = run.csv().map_err(|e| e.to_string())?;
         let svg = power_figure(&run, &format!("{}: full throttle", car.name()))?;
@@ -117,26 +120,45 @@ fn print_summary(run: &AccelRun) {
     );
 }
 
+/// `accelerate`, as its messages and its manifest name it.
+const COMMAND: outputs::Command<'static> = outputs::Command {
+    name: "accelerate",
+    option: "--out",
+    force: Some("--force"),
+};
+
+/// The output directory `given`, resolved, and checked before the run against the vehicle
+/// file and its parts (an output directory is replaced whole, so it may hold no input).
+fn check_out(given: &Path, vehicle: &str) -> Result<PathBuf, String> {
+    let out = outputs::resolve_dir(given, COMMAND.option).map_err(|e| e.to_string())?;
+    let mut paths = crate::output::paths_of(&[api::inputs::vehicle("--vehicle", vehicle)]);
+    paths.output_dir(format!("--out {}", given.display()), &out);
+    paths.check().map_err(|e| e.to_string())?;
+    Ok(out)
+}
+
 /// Writes `files` (paths relative to `out`) as the whole of the output directory `out`:
 /// built beside it and swapped in, so an error or Ctrl-C leaves the old output whole.
 fn write_out(out: &Path, force: bool, files: &[(&str, &[u8])]) -> Result<(), String> {
-    let out = outdir::resolve(Some(out))?;
-    outdir::clean_stale(&out);
-    let existing = outdir::check(&out, force, false)?;
-    if matches!(existing, outdir::Existing::Forced) {
+    let text = |e: outputs::OutputError| e.to_string();
+    outputs::clean_beside(out);
+    let existing = outputs::check_replace(out, &COMMAND, force, &|_| false).map_err(text)?;
+    if matches!(existing, outputs::Existing::Forced(_)) {
         eprintln!(
             "accelerate: --force: {} will be replaced whole, files this program did not write included",
             out.display()
         );
     }
-    let tmp = outdir::temp_beside(&out)?;
-    // The manifest goes in first, so a killed run's leftover is recognisably ours.
-    Manifest::new(Vec::new(), Vec::new()).write(tmp.path())?;
+    let tmp = outputs::temp_beside(out).map_err(text)?;
     for (rel, bytes) in files {
         let path = tmp.path().join(rel);
+        let dir = path.parent().unwrap_or(tmp.path());
+        std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
         std::fs::write(&path, bytes).map_err(|e| format!("{}: {e}", path.display()))?;
     }
     let listed = files.iter().map(|(rel, _)| (*rel).to_string()).collect();
-    Manifest::new(Vec::new(), listed).write(tmp.path())?;
-    outdir::swap(tmp, &out)
+    outputs::Manifest::new(COMMAND.name, listed, serde_json::Value::Null)
+        .write(tmp.path())
+        .map_err(text)?;
+    outputs::swap(tmp, out).map_err(text)
 }

@@ -92,6 +92,17 @@ pub fn spec_from(a: &OptimizeArgs) -> Result<Spec, String> {
 }
 
 pub fn optimize(a: &OptimizeArgs) -> Result<(), String> {
+    let inputs = [
+        api::inputs::vehicle("--vehicle", &a.vehicle),
+        api::inputs::cycle("--cycle", &a.cycle),
+    ];
+    crate::output::check_files(
+        crate::output::paths_of(&inputs),
+        &[
+            ("--trajectory", a.trajectory.as_deref()),
+            ("--export-cost-matrix", a.export_cost_matrix.as_deref()),
+        ],
+    )?;
     if let Some(done) = crate::cmd_pmp::dispatch(a) {
         return done;
     }

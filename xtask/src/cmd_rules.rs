@@ -53,6 +53,18 @@ impl SimulateArgs {
 }
 
 pub fn simulate(a: &SimulateArgs) -> Result<(), String> {
+    let inputs = [
+        api::inputs::vehicle("--vehicle", &a.vehicle),
+        api::inputs::cycle("--cycle", &a.cycle),
+        a.controller
+            .as_deref()
+            .map(|c| api::inputs::controller("--controller", c))
+            .unwrap_or_default(),
+    ];
+    crate::output::check_files(
+        crate::output::paths_of(&inputs),
+        &[("--trajectory", a.trajectory.as_deref())],
+    )?;
     let Some(name) = &a.controller else {
         a.options().check_without_controller()?;
         return crate::cmd_basic::simulate(&a.vehicle, &a.cycle, a.json, a.trajectory.as_deref());
@@ -145,6 +157,14 @@ impl DeriveArgs {
 }
 
 pub fn derive(a: &DeriveArgs) -> Result<(), String> {
+    let inputs = [
+        api::inputs::vehicle("--vehicle", &a.vehicle),
+        api::inputs::cycle("--cycle", &a.cycle),
+    ];
+    crate::output::check_files(
+        crate::output::paths_of(&inputs),
+        &[("--out", a.out.as_deref())],
+    )?;
     let kind = a.options().kind()?;
     let car = load(&a.vehicle)?;
     let cycle = cycles::resolve(&a.cycle).map_err(|e| e.to_string())?;

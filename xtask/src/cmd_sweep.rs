@@ -54,19 +54,12 @@ pub enum SweepAction {
     },
 }
 
-/// Atomic writes through the xtask's registry of temporaries (removed on Ctrl-C).
-struct Atomic;
-
-impl sweep::Writer for Atomic {
-    fn write(&self, files: &[(&Path, &[u8])]) -> Result<(), String> {
-        crate::output::write_files(files)
-    }
-}
-
-/// A path the user typed, against the current directory; none: target/sweeps/NAME.
+/// A path the user typed, against the current directory (it must name a directory of its
+/// own, not `..`); none: target/sweeps/NAME.
 fn out_dir(given: Option<&Path>, name: &str) -> Result<PathBuf, String> {
     match given {
         Some(p) => {
+            outputs::resolve_dir(p, "--out").map_err(|e| e.to_string())?;
             let cwd = std::env::current_dir().map_err(|e| format!("current directory: {e}"))?;
             Ok(cwd.join(p))
         }
@@ -77,6 +70,26 @@ fn out_dir(given: Option<&Path>, name: &str) -> Result<PathBuf, String> {
     }
 }
 
+/// Refuses, before anything runs, an output directory that holds the sweep file or a file
+/// it names (the sweep never deletes, but its folder holds nothing but its own).
+fn check_paths(
+    file: &Path,
+    s: &sweep::Sweep,
+    given: Option<&Path>,
+    dir: &Path,
+) -> Result<(), String> {
+    let mut paths = outputs::RunPaths::new();
+    paths.input(format!("the sweep file {}", file.display()), file);
+    for (field, path) in &s.inputs {
+        paths.input(
+            format!("`{field}` of {} ({})", file.display(), path.display()),
+            path,
+        );
+    }
+    paths.output_dir_additive(format!("--out {}", given.unwrap_or(dir).display()), dir);
+    paths.check().map_err(|e| e.to_string())
+}
+
 pub fn sweep(a: &SweepArgs) -> Result<(), String> {
     if let Some(SweepAction::Merge { out, shards }) = &a.action {
         return merge(out, shards);
@@ -84,6 +97,7 @@ pub fn sweep(a: &SweepArgs) -> Result<(), String> {
     let file = a.file.as_deref().ok_or("sweep: give a sweep file")?;
     let s = sweep::Sweep::load(file).map_err(|e| e.to_string())?;
     let dir = out_dir(a.out.as_deref(), &s.file.name)?;
+    check_paths(file, &s, a.out.as_deref(), &dir)?;
     if a.slurm {
         return crate::slurm::write_job(a, file, &s, &dir);
     }
@@ -118,7 +132,8 @@ pub fn sweep(a: &SweepArgs) -> Result<(), String> {
             let _ = first.set(done);
         }
     };
-    let o = sweep::run(&s, &dir, shard, &Atomic, &on_done).map_err(|e| e.to_string())?;
+    let o =
+        sweep::run(&s, &dir, shard, &sweep::PlainWriter, &on_done).map_err(|e| e.to_string())?;
     progress.finish();
     for p in &o.unusable {
         eprintln!("note: {}", sweep::unusable_note(p));
@@ -147,11 +162,17 @@ fn test_hook_abort_after() -> Option<(usize, std::sync::OnceLock<usize>)> {
     Some((n, std::sync::OnceLock::new()))
 }
 
-fn merge(out: &Path, shards: &[PathBuf]) -> Result<(), String> {
+fn merge(given: &Path, shards: &[PathBuf]) -> Result<(), String> {
     let cwd = std::env::current_dir().map_err(|e| format!("current directory: {e}"))?;
+    let out = out_dir(Some(given), "")?;
+    let mut paths = outputs::RunPaths::new();
+    for s in shards {
+        paths.input_dir(format!("the shard {}", s.display()), s);
+    }
+    paths.output_dir_additive(format!("--out {}", given.display()), &out);
+    paths.check().map_err(|e| e.to_string())?;
     let shards: Vec<PathBuf> = shards.iter().map(|s| cwd.join(s)).collect();
-    let out = cwd.join(out);
-    let m = sweep::merge(&out, &shards, &Atomic).map_err(|e| e.to_string())?;
+    let m = sweep::merge(&out, &shards, &sweep::PlainWriter).map_err(|e| e.to_string())?;
     say!(
         "merged {} shards: {} designs, {} rows into {}",
         shards.len(),

@@ -146,6 +146,9 @@ pub fn project_root() -> PathBuf {
 fn main() -> ExitCode {
     let cli = Cli::parse();
     temps::install_signal_handler();
+    // What killed runs of this program left, wherever it is (their journals list it).
+    outputs::set_note_sink(|note| eprintln!("note: {note}"));
+    outputs::clean_journals();
     let result = match cli.command {
         Command::Study(a) => study::study(&a),
         Command::Bench { fine, runs } => cmd_bench::bench(fine, runs),

@@ -25,8 +25,11 @@ pub fn write_job(a: &SweepArgs, file: &Path, s: &sweep::Sweep, dir: &Path) -> Re
             a.cpus_per_task
         ));
     }
-    let marker = sweep::store::marker_for(s, "merged");
-    sweep::store::open(dir, &marker, &Atomic).map_err(|e| e.to_string())?;
+    let marker = sweep::store::Marker {
+        written_by: Some(outputs::Owner::new("sweep --slurm")),
+        ..sweep::store::marker_for(s, "merged")
+    };
+    sweep::store::open(dir, &marker, &sweep::PlainWriter).map_err(|e| e.to_string())?;
     let dir = absolute(dir)?;
     let program = std::env::current_exe().map_err(|e| format!("this program's path: {e}"))?;
     let sweep_file = absolute(file)?;
@@ -64,14 +67,6 @@ pub fn write_job(a: &SweepArgs, file: &Path, s: &sweep::Sweep, dir: &Path) -> Re
     let (array_id, merge_id) = submit_job(&slurm)?;
     say!("submitted array job {array_id} ({shards} tasks) and merge job {merge_id} (afterok)");
     Ok(())
-}
-
-struct Atomic;
-
-impl sweep::Writer for Atomic {
-    fn write(&self, files: &[(&Path, &[u8])]) -> Result<(), String> {
-        crate::output::write_files(files)
-    }
 }
 
 fn sbatch(args: &[&str]) -> Result<String, String> {

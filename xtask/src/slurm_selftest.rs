@@ -4,7 +4,8 @@
 //! The daemons it started are stopped by PID and its directory removed, also on Ctrl-C.
 //! Without root or the packages it skips, except with `CI=true`, where that is a failure.
 
-use crate::temps::{self, Temp};
+use crate::temps;
+use outputs::Temp;
 use std::io::Read;
 use std::path::{Path, PathBuf};
 use std::process::{Child, Command, Stdio};
@@ -220,8 +221,10 @@ pub fn run(keep: bool) -> Result<(), String> {
             return Ok(());
         }
     };
+    // Named as every temporary of this program, so a run killed with it is cleaned up by
+    // the next (its journal lists it).
     let dir = Temp::new(
-        std::env::temp_dir().join(format!("hybrid-ems-slurm-selftest-{}", std::process::id())),
+        std::env::temp_dir().join(outputs::name_for("slurm-selftest", outputs::Kind::Tmp)),
     );
     for sub in ["state", "spool"] {
         std::fs::create_dir_all(dir.path().join(sub)).map_err(|e| e.to_string())?;
@@ -232,7 +235,10 @@ pub fn run(keep: bool) -> Result<(), String> {
     };
     if keep {
         // Leave it: renamed out of the registry's reach.
-        let kept = dir.path().with_extension("kept");
+        let kept = std::env::temp_dir().join(format!(
+            "hybrid-ems-slurm-selftest-{}.kept",
+            std::process::id()
+        ));
         let _ = std::fs::rename(dir.path(), &kept);
         eprintln!("kept {}", kept.display());
     }

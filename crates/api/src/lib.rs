@@ -9,6 +9,7 @@
 pub mod accelerate;
 pub mod checks;
 pub mod derive;
+pub mod inputs;
 pub mod load;
 pub mod optimize;
 pub mod schema;

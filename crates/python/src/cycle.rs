@@ -15,9 +15,16 @@ pub struct Cycle {
     pub cycle: cycles::Cycle,
     /// What the `settings` of a result say about it.
     settings: serde_json::Value,
+    /// The trace file it was read from (absolute), for outputs to be checked against.
+    files: Vec<api::inputs::Input>,
 }
 
 impl Cycle {
+    /// The trace file it was read from, if any.
+    pub fn files(&self) -> &[api::inputs::Input] {
+        &self.files
+    }
+
     /// The settings of a result computed on this cycle.
     pub fn settings(&self) -> serde_json::Value {
         self.settings.clone()
@@ -67,6 +74,7 @@ impl Cycle {
         Ok(Self {
             cycle,
             settings: api::settings::cycle(name),
+            files: Vec::new(),
         })
     }
 
@@ -79,6 +87,7 @@ impl Cycle {
         Ok(Self {
             cycle,
             settings: serde_json::json!({"file": path.display().to_string(), "sha256": api::settings::sha256(&bytes)}),
+            files: crate::files::absolute(vec![(format!("cycle {}", path.display()), path)]),
         })
     }
 
@@ -89,6 +98,7 @@ impl Cycle {
         Ok(Self {
             cycle,
             settings: api::settings::cycle(name_or_path),
+            files: crate::files::absolute(api::inputs::cycle("cycle", name_or_path)),
         })
     }
 
@@ -101,6 +111,7 @@ impl Cycle {
         Ok(Self {
             cycle,
             settings: serde_json::json!({"dict": name, "sha256": api::settings::sha256(text.as_bytes())}),
+            files: Vec::new(),
         })
     }
 
@@ -136,6 +147,7 @@ impl Cycle {
         Ok(Self {
             cycle,
             settings: serde_json::json!({"arrays": name, "sha256": api::settings::sha256(text.as_bytes())}),
+            files: Vec::new(),
         })
     }
 

@@ -7,6 +7,7 @@
 mod accel;
 mod columns;
 mod cycle;
+mod files;
 mod interrupt;
 mod run;
 mod sweep;
@@ -107,5 +108,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(run::derive, m)?)?;
     m.add_function(wrap_pyfunction!(accel::accelerate, m)?)?;
     m.add_function(wrap_pyfunction!(sweep::sweep, m)?)?;
+    m.add_function(wrap_pyfunction!(files::check_outputs, m)?)?;
+    m.add_function(wrap_pyfunction!(files::write_files, m)?)?;
     Ok(())
 }

@@ -30,8 +30,10 @@ pub fn sweep(
             _ => return Err("give the sweep as a file or as a dict, not both".into()),
         }
         .map_err(|e| e.to_string())?;
+        ::outputs::clean_journals();
         let cwd = std::env::current_dir().map_err(|e| format!("current directory: {e}"))?;
         let dir = cwd.join(&out);
+        check_paths(path.as_deref(), &s, &out, &dir)?;
         let shard = match &shard {
             Some(t) => ::sweep::Shard::parse(t)?,
             None => ::sweep::Shard::ALL,
@@ -40,11 +42,33 @@ pub fn sweep(
             stop.stopped()
         })
         .map_err(|e| e.to_string())?;
-        let notes = o
-            .unusable
-            .iter()
-            .map(|p| format!("note: {}", ::sweep::unusable_note(p)))
-            .collect();
+        let mut notes: Vec<String> = crate::files::notes();
+        notes.extend(
+            o.unusable
+                .iter()
+                .map(|p| format!("note: {}", ::sweep::unusable_note(p))),
+        );
         Ok((o.designs, o.ran, o.resumed, o.rows, notes))
     })
+}
+
+/// Refuses, before anything runs, an `out` that holds the sweep file or a file it names (as
+/// the CLI does, `--out` in messages naming the same rule).
+fn check_paths(
+    file: Option<&Path>,
+    s: &::sweep::Sweep,
+    out: &Path,
+    dir: &Path,
+) -> Result<(), String> {
+    ::outputs::resolve_dir(out, "out=").map_err(|e| e.to_string())?;
+    let mut paths = ::outputs::RunPaths::new();
+    let origin = file.map_or_else(|| "the sweep dict".to_string(), |f| f.display().to_string());
+    if let Some(f) = file {
+        paths.input(format!("the sweep file {}", f.display()), f);
+    }
+    for (field, path) in &s.inputs {
+        paths.input(format!("`{field}` of {origin} ({})", path.display()), path);
+    }
+    paths.output_dir_additive(format!("out={}", out.display()), dir);
+    paths.check().map_err(|e| e.to_string())
 }

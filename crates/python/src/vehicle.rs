@@ -20,6 +20,8 @@ pub struct Vehicle {
     settings: serde_json::Value,
     /// The name warnings and assembly errors put first (the CLI's: the argument as given).
     given: String,
+    /// The files it was read from (absolute): the vehicle file and the part files it names.
+    files: Vec<api::inputs::Input>,
 }
 
 impl Vehicle {
@@ -37,6 +39,11 @@ impl Vehicle {
             .map(|w| format!("{}: {w}", self.given))
             .collect();
         Ok((car, lines))
+    }
+
+    /// The files it was read from, if any.
+    pub fn files(&self) -> &[api::inputs::Input] {
+        &self.files
     }
 
     /// How errors name it (the CLI's: the argument as given).
@@ -80,6 +87,7 @@ impl Vehicle {
             dir: None,
             settings: api::settings::vehicle(n),
             given: (*n).to_owned(),
+            files: Vec::new(),
         }
         .checked()
     }
@@ -106,6 +114,7 @@ impl Vehicle {
             settings: serde_json::json!({"file": shown, "sha256": api::settings::sha256(text.as_bytes())}),
             dir: Some(drivetrain::dir_of(&path).to_path_buf()),
             origin: shown.clone(),
+            files: crate::files::absolute(api::inputs::vehicle("vehicle", &shown)),
             given: shown,
             text,
         }
@@ -122,6 +131,7 @@ impl Vehicle {
             dir: None,
             origin: name.to_owned(),
             given: name.to_owned(),
+            files: Vec::new(),
             text,
         }
         .checked()

@@ -41,6 +41,10 @@ pub enum SweepError {
         /// What went wrong.
         detail: String,
     },
+    /// An output directory the sweep may not write (another command's folder, a user's
+    /// files), or a path of the run on another: the `outputs` crate's message.
+    #[error("{0}")]
+    Output(String),
     /// Shards that do not add up to one sweep.
     #[error("merge: {0}")]
     Merge(String),

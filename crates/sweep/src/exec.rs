@@ -223,6 +223,7 @@ pub fn merge(out: &Path, shards: &[PathBuf], w: &dyn Writer) -> Result<Merged, S
     }
     let merged = Marker {
         shard: "merged".into(),
+        written_by: Some(outputs::Owner::new("sweep merge")),
         ..m.clone()
     };
     if shards.iter().any(|s| same_dir(s, out)) {

@@ -66,6 +66,9 @@ pub struct Sweep {
     /// SHA-256 over everything that shapes the results (the sweep, the vehicle, cycle and
     /// controller files, the program version): shards and resumed runs must agree on it.
     pub fingerprint: String,
+    /// The files the sweep file names (vehicle, cycle traces, controllers), each with its
+    /// field (`cycles[1]`): what an output may not land on.
+    pub inputs: Vec<(String, PathBuf)>,
 }
 
 pub(crate) fn sha256(bytes: &[u8]) -> String {
@@ -142,6 +145,7 @@ impl Sweep {
             designs: Designs::List(Vec::new()),
             cycles: load_cycles(&file.cycles, dir).map_err(|(f, e)| field(&f, e))?,
             methods: method::plans(&file.methods, dir).map_err(|(f, e)| field(&f, e))?,
+            inputs: input_files(&file, dir),
             base,
             base_label,
             file,
@@ -320,6 +324,32 @@ impl Sweep {
     pub fn method_specs(&self) -> &[Method] {
         &self.file.methods
     }
+}
+
+/// The files `file` names, against `dir`: a vehicle that is no preset, cycles that are not
+/// built in, controllers that are not built in.
+fn input_files(file: &SweepFile, dir: &Path) -> Vec<(String, PathBuf)> {
+    let mut out = Vec::new();
+    if !PRESETS.iter().any(|(n, _)| *n == file.vehicle) {
+        out.push(("vehicle".to_string(), relative(dir, &file.vehicle)));
+    }
+    for (i, c) in file.cycles.iter().enumerate() {
+        if !cycles::builtin_names().contains(&c.as_str()) {
+            out.push((format!("cycles[{i}]"), relative(dir, c)));
+        }
+    }
+    for (i, m) in file.methods.iter().enumerate() {
+        if let Method::Controller(c) = m {
+            let name = c.controller.trim().to_ascii_lowercase().replace('_', "-");
+            if !rules::CONTROLLER_NAMES.contains(&name.as_str()) {
+                out.push((
+                    format!("methods[{i}].controller"),
+                    relative(dir, &c.controller),
+                ));
+            }
+        }
+    }
+    out
 }
 
 /// ` (axis `NAME`)` when a parse error at `path` lies inside an axis that has a name.

@@ -2,7 +2,7 @@
 //! finished design (what a killed run resumes from), and the tables built from them.
 //!
 //! ```text
-//! OUT/.hybrid-ems-sweep.json   marker: fingerprint, shard, design count, axes
+//! OUT/.hybrid-ems-sweep.json   marker: fingerprint, shard, design count, axes, who wrote it
 //! OUT/designs/0000017.json     the rows of design 17, written atomically when it finishes
 //! OUT/results.csv, results.jsonl, settings.json   written at the end, from designs/
 //! ```
@@ -15,36 +15,26 @@ use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
 /// The marker file in every output directory a sweep writes.
-pub const MARKER: &str = ".hybrid-ems-sweep.json";
+pub const MARKER: &str = outputs::SWEEP_MARKER;
 
-/// Writes files atomically (all or nothing); the xtask's writer also removes its
-/// temporaries on Ctrl-C.
+/// The commands that write a sweep's folder: a shard run, a merge, and the job directory of
+/// `--slurm` (which its merge job later writes into).
+pub const COMMANDS: [&str; 3] = ["sweep", "sweep merge", "sweep --slurm"];
+
+/// Writes files atomically (all or nothing).
 pub trait Writer: Sync {
     /// Writes every `(path, bytes)`, each replaced whole.
     fn write(&self, files: &[(&Path, &[u8])]) -> Result<(), String>;
 }
 
-/// Temporary beside the target, then rename (no signal handling).
+/// `outputs::write_files`: a temporary beside each target, registered and journaled (a
+/// front end's signal handler removes it; after a kill the next run does), then renamed.
 #[derive(Debug, Clone, Copy, Default)]
 pub struct PlainWriter;
 
 impl Writer for PlainWriter {
     fn write(&self, files: &[(&Path, &[u8])]) -> Result<(), String> {
-        let mut staged = Vec::new();
-        for (path, bytes) in files {
-            let name = path.file_name().map(|n| n.to_string_lossy().into_owned());
-            let tmp = path.with_file_name(format!(
-                ".{}.tmp-sweep-{}",
-                name.unwrap_or_default(),
-                std::process::id()
-            ));
-            std::fs::write(&tmp, bytes).map_err(|e| format!("{}: {e}", tmp.display()))?;
-            staged.push((tmp, *path));
-        }
-        for (tmp, path) in staged {
-            std::fs::rename(&tmp, path).map_err(|e| format!("{}: {e}", path.display()))?;
-        }
-        Ok(())
+        outputs::write_files(files).map_err(|e| e.to_string())
     }
 }
 
@@ -106,6 +96,36 @@ pub struct Marker {
     pub n_designs: usize,
     /// Axis names, in order (the CSV's columns).
     pub axes: Vec<String>,
+    /// The command that made the folder (none in markers of earlier versions).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub written_by: Option<outputs::Owner>,
+}
+
+impl Marker {
+    /// Whether `other` marks the same run: sweep, shard, designs and axes (whichever sweep
+    /// command wrote it).
+    pub fn same_run(&self, other: &Marker) -> bool {
+        (
+            &self.sweep,
+            &self.fingerprint,
+            &self.shard,
+            self.n_designs,
+            &self.axes,
+        ) == (
+            &other.sweep,
+            &other.fingerprint,
+            &other.shard,
+            other.n_designs,
+            &other.axes,
+        )
+    }
+
+    /// The command this marker is written by.
+    fn command(&self) -> &str {
+        self.written_by
+            .as_ref()
+            .map_or("sweep", |o| o.command.as_str())
+    }
 }
 
 fn store_err(path: &Path, detail: impl Into<String>) -> SweepError {
@@ -128,40 +148,34 @@ pub fn read_marker(dir: &Path) -> Result<Option<Marker>, SweepError> {
 }
 
 /// Prepares `dir` for `marker`: a new or empty directory gets the marker; one with the
-/// same marker is resumed; anything else is refused (nothing is ever deleted).
+/// same run's marker is resumed; anything else is refused, naming the file in the way and the
+/// command that wrote the folder (nothing is ever deleted).
 pub fn open(dir: &Path, marker: &Marker, w: &dyn Writer) -> Result<(), SweepError> {
-    match std::fs::metadata(dir) {
-        Ok(m) if !m.is_dir() => return Err(store_err(dir, "exists and is not a directory")),
-        Ok(_) => {}
-        Err(e) if e.kind() == std::io::ErrorKind::NotFound => {}
-        Err(e) => return Err(store_err(dir, e.to_string())),
-    }
-    let existing = read_marker(dir)?;
-    match existing {
-        Some(m) if m == *marker => {}
-        Some(m) if m.fingerprint != marker.fingerprint => {
+    let cmd = outputs::Command {
+        name: marker.command(),
+        option: "--out",
+        force: None,
+    };
+    let ours =
+        outputs::check_add(dir, &cmd, &COMMANDS).map_err(|e| SweepError::Output(e.to_string()))?;
+    if !ours {
+        std::fs::create_dir_all(dir).map_err(|e| store_err(dir, e.to_string()))?;
+        let bytes = serde_json::to_vec_pretty(marker).map_err(|e| store_err(dir, e.to_string()))?;
+        w.write(&[(&dir.join(MARKER), &bytes)])
+            .map_err(|e| store_err(dir, e))?;
+    } else {
+        let m = read_marker(dir)?.ok_or_else(|| store_err(dir, "no sweep marker"))?;
+        if m.fingerprint != marker.fingerprint {
             return Err(store_err(dir, format!(
                 "holds results of another sweep (`{}`, or this one before an edit of the sweep, vehicle, cycle or controller files, or another program version); choose a new --out",
                 m.sweep
-            )))
+            )));
         }
-        Some(m) => {
+        if !m.same_run(marker) {
             return Err(store_err(dir, format!(
-                "holds shard {} of this sweep, not {}; give each shard its own --out",
-                m.shard, marker.shard
-            )))
-        }
-        None => {
-            let non_empty = std::fs::read_dir(dir)
-                .map(|mut d| d.next().is_some())
-                .unwrap_or(false);
-            if non_empty {
-                return Err(store_err(dir, "holds files this program did not write (no sweep marker); choose a new or empty directory"));
-            }
-            std::fs::create_dir_all(dir).map_err(|e| store_err(dir, e.to_string()))?;
-            let bytes = serde_json::to_vec_pretty(marker).map_err(|e| store_err(dir, e.to_string()))?;
-            w.write(&[(&dir.join(MARKER), &bytes)])
-                .map_err(|e| store_err(dir, e))?;
+                "holds shard {} of this sweep (written by `{}`), not {}; give each shard its own --out",
+                m.shard, m.command(), marker.shard
+            )));
         }
     }
     let designs = dir.join("designs");
@@ -217,9 +231,15 @@ pub fn finished(
     Ok((done, unusable))
 }
 
-/// The marker a run of `sweep` in `shard` writes.
+/// The marker a run of `sweep` in `shard` writes (`merged`: written by `sweep merge`).
 pub fn marker_for(sweep: &Sweep, shard: &str) -> Marker {
+    let command = if shard == "merged" {
+        "sweep merge"
+    } else {
+        "sweep"
+    };
     Marker {
+        written_by: Some(outputs::Owner::new(command)),
         sweep: sweep.file.name.clone(),
         fingerprint: sweep.fingerprint.clone(),
         shard: shard.to_string(),

@@ -14,7 +14,7 @@ mod tornado;
 use clap::Args;
 use indicatif::{MultiProgress, ProgressBar, ProgressDrawTarget, ProgressStyle};
 use rayon::prelude::*;
-use saved::{Manifest, Saved};
+use saved::Saved;
 use serde::{Deserialize, Serialize};
 use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
@@ -341,23 +341,65 @@ fn run_all(chosen: &[&(&str, &str, Run)], ctx: &Ctx) -> Vec<Outcome> {
 /// earlier output's other sections (their files copied into `tmp`).
 fn merge(
     fresh: Vec<Saved>,
-    earlier: Option<&Manifest>,
+    earlier: Option<&[Saved]>,
     out: &Path,
     tmp: &Path,
 ) -> Result<Vec<Saved>, String> {
-    let Some(m) = earlier else {
+    let Some(kept) = earlier else {
         return Ok(fresh);
     };
     let mut all = Vec::new();
     for (id, _, _) in EXPERIMENTS {
         if let Some(s) = fresh.iter().find(|s| s.id == *id) {
             all.push(s.clone());
-        } else if let Some(s) = m.sections.iter().find(|s| s.id == *id) {
+        } else if let Some(s) = kept.iter().find(|s| s.id == *id) {
             s.copy_files(out, tmp)?;
             all.push(s.clone());
         }
     }
     Ok(all)
+}
+
+/// The output directory, checked (its paths against the repository's files the study reads,
+/// then whether the study may replace it), the temporary the new output is built in, and
+/// with `--only` the sections of the earlier output to keep.
+fn prepare(a: &StudyArgs) -> Result<(PathBuf, outputs::Temp, Option<Vec<Saved>>), String> {
+    let out = outdir::resolve(a.out.as_deref())?;
+    let root = crate::project_root();
+    let mut paths = outputs::RunPaths::new();
+    let shown = a.out.as_deref().unwrap_or(&out);
+    paths.output_dir(format!("--out {}", shown.display()), &out);
+    for dir in ["studies", "sweeps"] {
+        let path = root.join(dir);
+        paths.input_dir(
+            format!("the repository's {dir}/ ({})", path.display()),
+            &path,
+        );
+    }
+    paths.check().map_err(|e| e.to_string())?;
+    outputs::clean_beside(&out);
+    let existing = outdir::check(&out, a.force, a.out.is_none())?;
+    let earlier = match &existing {
+        outputs::Existing::Ours(m) => match saved::sections(m, &out) {
+            Ok(kept) => a.only.is_some().then_some(kept),
+            Err(_) if a.force => None,
+            Err(e) => return Err(e),
+        },
+        outputs::Existing::Forced(_) => {
+            eprintln!(
+                "study: --force: {} will be replaced whole, files this program did not write included",
+                out.display()
+            );
+            None
+        }
+        outputs::Existing::Nothing => None,
+    };
+    let tmp = outputs::temp_beside(&out).map_err(|e| e.to_string())?;
+    for sub in ["figures", "csv"] {
+        std::fs::create_dir_all(tmp.path().join(sub))
+            .map_err(|e| format!("{}: {e}", tmp.path().display()))?;
+    }
+    Ok((out, tmp, earlier))
 }
 
 /// Runs the study; returns the process's success.
@@ -368,28 +410,13 @@ fn merge(
 pub fn study(a: &StudyArgs) -> Result<(), String> {
     let started = Instant::now();
     let chosen = select(a.only.as_deref())?;
-    let out = outdir::resolve(a.out.as_deref())?;
-    outdir::clean_stale(&out);
-    let existing = outdir::check(&out, a.force, a.out.is_none())?;
-    if matches!(existing, outdir::Existing::Forced) {
-        eprintln!(
-            "study: --force: {} will be replaced whole, files this program did not write included",
-            out.display()
-        );
-    }
-    let tmp = outdir::temp_beside(&out)?;
-    // The manifest goes in first, so a killed run's leftover is recognisably ours.
-    Manifest::new(Vec::new(), Vec::new()).write(tmp.path())?;
+    let (out, tmp, earlier) = prepare(a)?;
     let mut ctx = Ctx {
         quick: a.quick,
         fine: a.fine,
         grid_j: if a.quick { 1000.0 } else { 100.0 },
         figures_dir: tmp.path().join("figures"),
         baseline: Vec::new(),
-    };
-    let earlier = match (&existing, &a.only) {
-        (outdir::Existing::Ours(m), Some(_)) => Some(m),
-        _ => None,
     };
     // The uncertainty experiment varies the others' thesis numbers: it runs after them, on
     // their fresh rows or, with --only, on those the earlier output keeps.
@@ -398,7 +425,7 @@ pub fn study(a: &StudyArgs) -> Result<(), String> {
     if !last.is_empty() {
         let fresh = results.iter().filter_map(|(_, _, r, _)| r.as_ref().ok());
         ctx.baseline = fresh.flat_map(|s| s.rows.iter().cloned()).collect();
-        for s in earlier.iter().flat_map(|m| m.sections.iter()) {
+        for s in earlier.iter().flatten() {
             if !results.iter().any(|(id, _, _, _)| *id == s.id) {
                 ctx.baseline.extend(s.rows.iter().cloned());
             }
@@ -417,7 +444,7 @@ pub fn study(a: &StudyArgs) -> Result<(), String> {
         }
         fresh.push(Saved::new(id, title, &run, *secs, res));
     }
-    let sections = merge(fresh, earlier, &out, tmp.path())?;
+    let sections = merge(fresh, earlier.as_deref(), &out, tmp.path())?;
     let rows: Vec<&Row> = sections.iter().flat_map(|s| s.rows.iter()).collect();
     // Rows in seconds are the optimiser's wall-clock times, which vary run to run: they go to
     // timings.json with the experiments' times, so two runs write byte-identical summaries.
@@ -439,12 +466,13 @@ pub fn study(a: &StudyArgs) -> Result<(), String> {
     std::fs::write(tmp.path().join("REPORT.md"), md).map_err(|e| e.to_string())?;
     // The manifest lists every file now in the output, whoever among the experiments and
     // the report wrote it: exactly what a later run may replace.
-    let mut files = Vec::new();
-    outdir::list_files(tmp.path(), Path::new(""), &mut files)
-        .map_err(|e| format!("{}: {e}", tmp.path().display()))?;
-    files.retain(|f| f != outdir::MANIFEST);
-    Manifest::new(sections.clone(), files).write(tmp.path())?;
-    outdir::swap(tmp, &out)?;
+    let mut files =
+        outputs::list_files(tmp.path()).map_err(|e| format!("{}: {e}", tmp.path().display()))?;
+    files.retain(|f| f != outputs::MANIFEST);
+    outputs::Manifest::new(outdir::COMMAND.name, files, saved::record(&sections))
+        .write(tmp.path())
+        .map_err(|e| e.to_string())?;
+    outputs::swap(tmp, &out).map_err(|e| e.to_string())?;
     say!("{}", report::summary_table(&rows));
     let failed: Vec<String> = results
         .iter()

@@ -1,61 +1,41 @@
 //! What the study keeps of each experiment in its output's manifest: enough to rebuild the
 //! report and summary when `--only` reruns some sections and keeps the others.
 
-use super::outdir::MANIFEST;
 use super::{Row, Section};
 use serde::{Deserialize, Serialize};
 use std::path::Path;
 
-/// The manifest: who wrote the directory, and every section with the files it owns.
-#[derive(Debug, Clone, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct Manifest {
-    /// Always `cargo xtask study` (hybrid-ems).
-    pub written_by: String,
-    /// Layout version of this file.
-    pub format: u32,
-    /// Every file the output holds besides the manifest, relative to it: what a later
-    /// run may replace.
-    pub files: Vec<String>,
-    /// Every section of the report, in report order.
-    pub sections: Vec<Saved>,
+/// What the study keeps in its manifest (`outputs::Manifest::record`): every section of the
+/// report, in report order.
+pub fn record(sections: &[Saved]) -> serde_json::Value {
+    serde_json::json!({ "sections": sections })
 }
 
-/// What the manifest's `written_by` says.
-pub const WRITTEN_BY: &str = "cargo xtask study (hybrid-ems)";
-
-impl Manifest {
-    /// A manifest of `sections` and `files`.
-    pub fn new(sections: Vec<Saved>, files: Vec<String>) -> Self {
-        Self {
-            written_by: WRITTEN_BY.into(),
-            format: 1,
-            files,
-            sections,
-        }
-    }
-
-    /// Whether every name it lists is a plain file name (no `/`, no `..`): a hand-edited
-    /// manifest must not lead a copy outside the output.
-    pub fn is_sane(&self) -> bool {
-        let plain = |n: &str| {
-            let mut c = Path::new(n).components();
-            matches!(
-                (c.next(), c.next()),
-                (Some(std::path::Component::Normal(_)), None)
-            )
-        };
-        self.written_by == WRITTEN_BY
-            && self
-                .sections
-                .iter()
-                .all(|s| s.figures.iter().all(|(n, _)| plain(n)) && s.csv.iter().all(|n| plain(n)))
-    }
-
-    /// Writes the manifest into `dir`.
-    pub fn write(&self, dir: &Path) -> Result<(), String> {
-        let text = serde_json::to_string_pretty(self).map_err(|e| e.to_string())?;
-        std::fs::write(dir.join(MANIFEST), text).map_err(|e| format!("{MANIFEST}: {e}"))
+/// The sections an earlier study's manifest keeps. Every file name they list must be a plain
+/// file name (no `/`, no `..`): a hand-edited manifest must not lead a copy outside the output.
+pub fn sections(m: &outputs::Manifest, out: &Path) -> Result<Vec<Saved>, String> {
+    let bad = |why: String| {
+        format!(
+            "{}: unreadable manifest ({why}); choose another --out, or pass --force to replace it whole",
+            out.join(outputs::MANIFEST).display()
+        )
+    };
+    let sections: Vec<Saved> = serde_json::from_value(m.record["sections"].clone())
+        .map_err(|e| bad(format!("sections: {e}")))?;
+    let plain = |n: &str| {
+        let mut c = Path::new(n).components();
+        matches!(
+            (c.next(), c.next()),
+            (Some(std::path::Component::Normal(_)), None)
+        )
+    };
+    let sane = sections
+        .iter()
+        .all(|s| s.figures.iter().all(|(n, _)| plain(n)) && s.csv.iter().all(|n| plain(n)));
+    if sane {
+        Ok(sections)
+    } else {
+        Err(bad("a section names a file outside its folder".into()))
     }
 }
 

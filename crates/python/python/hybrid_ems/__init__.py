@@ -25,7 +25,7 @@ import json
 import os
 import tempfile
 import warnings as _warnings
-from typing import Any, Dict, Iterable, List, Mapping, Optional, Union
+from typing import Any, Dict, Iterable, List, Mapping, Optional, Tuple, Union
 
 import numpy as np
 
@@ -66,21 +66,11 @@ def _warn(lines: Iterable[str], stacklevel: int = 3) -> None:
         _warnings.warn(line, HybridEmsWarning, stacklevel=stacklevel)
 
 
-def _write_atomic(path: Union[str, "os.PathLike[str]"], data: bytes) -> None:
-    """Writes ``data`` to ``path`` (against the current directory) whole or not at all: a
-    temporary beside it, renamed over it; an error or Ctrl-C removes the temporary."""
-    path = os.path.abspath(os.fspath(path))
-    fd, tmp = tempfile.mkstemp(dir=os.path.dirname(path), prefix=f".{os.path.basename(path)}.tmp-")
-    try:
-        with os.fdopen(fd, "wb") as f:
-            f.write(data)
-        os.replace(tmp, path)
-    except BaseException:
-        try:
-            os.unlink(tmp)
-        except FileNotFoundError:
-            pass
-        raise
+def _write(files: Iterable[Tuple[Union[str, "os.PathLike[str]"], bytes]]) -> None:
+    """Writes every ``(path, data)`` (against the current directory) as the CLI does: whole or
+    not at all (a temporary beside it, renamed over it; an error or Ctrl-C leaves the old
+    file), through symlinks and into FIFOs; notes on what killed runs left become warnings."""
+    _warn(_core.write_files([(os.fspath(p), d) for p, d in files]), stacklevel=4)
 
 
 def _csv_columns(data: bytes, text: Iterable[str]) -> Dict[str, np.ndarray]:
@@ -300,9 +290,9 @@ class Controller:
         return self._json
 
     def save(self, path: Union[str, "os.PathLike[str]"]) -> None:
-        """Writes the JSON, as ``derive --out``, for the CLI's ``--controller``."""
-        with open(path, "w", encoding="utf-8") as f:
-            f.write(self._json)
+        """Writes the JSON, as ``derive --out`` (whole or not at all), for the CLI's
+        ``--controller``."""
+        _write([(path, self._json.encode("utf-8"))])
 
     def __repr__(self) -> str:
         return f"Controller({self.to_dict().get('type')})"
@@ -516,6 +506,9 @@ def optimize(
     that path (the bytes ``--export-cost-matrix`` writes; one-state DP only). The GIL is
     released while it runs; Ctrl-C interrupts it.
     """
+    if export_cost_matrix is not None:
+        # Before anything runs: the file may not be one the vehicle or the cycle was read from.
+        _core.check_outputs(vehicle._v, cycle._c, [("export_cost_matrix=", os.fspath(export_cost_matrix))])
     text, csv, notes, cost = _core.optimize(
         vehicle._v, cycle._c, model, float(grid_j), eta_s, gear, engine_speed, engine_off,
         _set_list(set), best_effort, method, soc_tol, s_max_g_per_j, engine_state,
@@ -523,7 +516,7 @@ def optimize(
         export_cost_matrix is not None,
     )
     if export_cost_matrix is not None and cost is not None:
-        _write_atomic(export_cost_matrix, cost)
+        _write([(export_cost_matrix, cost)])
     _warn(notes)
     return OptimizeResult(text, csv)
 

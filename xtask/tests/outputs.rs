@@ -172,19 +172,22 @@ fn stale_temporaries_of_killed_runs_are_cleaned_and_an_old_output_put_back() {
     let tmp = dir.join(format!(".out.tmp-hybrid-ems-{dead}"));
     std::fs::create_dir_all(&tmp).unwrap();
     std::fs::copy(
-        dir.join("out/.hybrid-ems-study.json"),
-        tmp.join(".hybrid-ems-study.json"),
+        dir.join("out/.hybrid-ems.json"),
+        tmp.join(".hybrid-ems.json"),
     )
     .unwrap();
     let aside = dir.join(format!(".out.old-hybrid-ems-{dead}"));
     std::fs::rename(dir.join("out"), &aside).unwrap();
-    // Not ours (no manifest): must stay.
-    let foreign = dir.join(format!(".out.tmp-hybrid-ems-{}", dead - 1));
-    std::fs::create_dir_all(&foreign).unwrap();
+    // Without a manifest inside, a dead run's temporary goes too (issue 24: it is ours by its
+    // name and its dead owner); a live process's (this test's) stays.
+    let manifestless = dir.join(format!(".out.tmp-hybrid-ems-{}", dead - 1));
+    std::fs::create_dir_all(&manifestless).unwrap();
+    let live = dir.join(format!(".out.tmp-hybrid-ems-{}", std::process::id()));
+    std::fs::create_dir_all(&live).unwrap();
     let (ok, _, err) = xtask_in(&dir, &[&QUICK[..], &["--out", "out"]].concat());
     assert!(ok, "{err}");
     assert!(err.contains("put back"), "{err}");
-    assert!(!tmp.exists() && !aside.exists() && foreign.exists());
+    assert!(!tmp.exists() && !aside.exists() && !manifestless.exists() && live.exists());
     assert!(dir.join("out/REPORT.md").is_file());
 }
 

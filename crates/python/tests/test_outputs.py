@@ -59,10 +59,11 @@ def test_the_cost_matrix_is_written_into_a_fifo_not_over_it(tmp_path):
     fifo = tmp_path / "fifo"
     os.mkfifo(fifo)
     got = {}
-    reader = threading.Thread(target=lambda: got.setdefault("text", fifo.read_text()))
+    reader = threading.Thread(target=lambda: got.setdefault("text", fifo.read_text()), daemon=True)
     reader.start()
     he.optimize(he.Vehicle.preset("civic_ima_mt"), ECE, grid_j=1000, export_cost_matrix=fifo)
     reader.join(timeout=60)
+    assert "text" in got, "nothing was written into the FIFO"
     assert json.loads(got["text"])["cost"]
     assert stat.S_ISFIFO(os.stat(fifo).st_mode), "the FIFO must stay a FIFO"
 

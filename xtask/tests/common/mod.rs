@@ -5,27 +5,23 @@ use std::process::Command;
 /// Runs the built `xtask` with `args`: whether it succeeded, its stdout and its stderr.
 #[allow(dead_code)]
 pub fn xtask(args: &[&str]) -> (bool, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_xtask"))
-        .args(args)
-        .output()
-        .expect("xtask runs");
-    (
-        out.status.success(),
-        String::from_utf8_lossy(&out.stdout).into_owned(),
-        String::from_utf8_lossy(&out.stderr).into_owned(),
-    )
+    outcome(Command::new(env!("CARGO_BIN_EXE_xtask")).args(args))
 }
 
 /// Runs the built `xtask` in `dir` with `args`, its state directory (the journals of its
 /// temporaries) in `dir/state` so nothing reaches the user's: success, stdout, stderr.
 #[allow(dead_code)]
 pub fn xtask_at(dir: &std::path::Path, args: &[&str]) -> (bool, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_xtask"))
-        .args(args)
-        .current_dir(dir)
-        .env("XDG_STATE_HOME", dir.join("state"))
-        .output()
-        .expect("xtask runs");
+    outcome(
+        Command::new(env!("CARGO_BIN_EXE_xtask"))
+            .args(args)
+            .current_dir(dir)
+            .env("XDG_STATE_HOME", dir.join("state")),
+    )
+}
+
+fn outcome(cmd: &mut Command) -> (bool, String, String) {
+    let out = cmd.output().expect("xtask runs");
     (
         out.status.success(),
         String::from_utf8_lossy(&out.stdout).into_owned(),

@@ -4,7 +4,7 @@
 //! speed (the paper's figure 11), written as one output directory the program owns.
 
 use crate::study::figures::{chart_svg, Series};
-use performance::{AccelRun, End};
+use hybrid_ems::{defaults, AccelRun, AccelStep, Context};
 use std::path::{Path, PathBuf};
 
 /// `accelerate` options.
@@ -25,16 +25,16 @@ pub struct AccelerateArgs {
     #[arg(long)]
     json: bool,
     /// Time step (s).
-    #[arg(long, default_value_t = 0.1)]
+    #[arg(long, default_value_t = defaults::DT_S)]
     dt_s: f64,
     /// The run ends at this speed (m/s).
-    #[arg(long, default_value_t = 45.0)]
+    #[arg(long, default_value_t = defaults::TOP_SPEED_M_S)]
     top_speed_m_s: f64,
 }
 
 /// The power of each source against wheel speed (the paper's figure 11), as SVG text.
 pub fn power_figure(run: &AccelRun, title: &str) -> Result<String, String> {
-    let kw = |f: &dyn Fn(&performance::AccelStep) -> f64| -> Vec<(f64, f64)> {
+    let kw = |f: &dyn Fn(&AccelStep) -> f64| -> Vec<(f64, f64)> {
         run.steps
             .iter()
             .map(|s| (s.mean_speed_m_s, f(s) / 1e3))
@@ -63,21 +63,19 @@ pub fn accelerate(a: &AccelerateArgs) -> Result<(), String> {
         Some(given) => Some(check_out(given, &a.vehicle)?),
         None => None,
     };
-    let car = crate::cmd_basic::load(&a.vehicle)?;
-    let s = api::accelerate::options(a.dt_s, a.top_speed_m_s);
-    let run = api::accelerate::run(&car, &a.vehicle, &s)?;
-    let vehicle = crate::settings::vehicle(&a.vehicle);
-    let result = api::accelerate::json(&run, &s, vehicle, crate::settings::program())?;
+    let vehicle = crate::output::load_vehicle(&a.vehicle)?;
+    let settings = hybrid_ems::accel_settings(a.dt_s, a.top_speed_m_s);
+    let ctx = Context::new(crate::output::program());
+    let done = hybrid_ems::accelerate(&vehicle, &settings, &ctx).map_err(|e| e.to_string())?;
     if let Some(out) = &out {
-        let json = serde_json::to_string_pretty(&result).map_err(|e| e.to_string())?;
-        let csv = run.csv().map_err(|e| e.to_string())?;
-        let svg = power_figure(&run, &format!("{}: full throttle", car.name()))?;
+        let json = serde_json::to_string_pretty(&done.result).map_err(|e| e.to_string())?;
+        let svg = power_figure(&done.run, &format!("{}: full throttle", vehicle.name()))?;
         write_out(
             out,
             a.force,
             &[
                 ("accelerate.json", json.as_bytes()),
-                ("csv/accelerate.csv", &csv),
+                ("csv/accelerate.csv", &done.csv),
                 ("figures/accelerate_power.svg", svg.as_bytes()),
             ],
         )?;
@@ -85,39 +83,15 @@ pub fn accelerate(a: &AccelerateArgs) -> Result<(), String> {
     if a.json {
         say!(
             "{}",
-            serde_json::to_string_pretty(&result).map_err(|e| e.to_string())?
+            serde_json::to_string_pretty(&done.result).map_err(|e| e.to_string())?
         );
         return Ok(());
     }
-    print_summary(&run);
+    say!("{}", done.report);
     if let Some(out) = &a.out {
         say!("wrote {}", out.display());
     }
     Ok(())
-}
-
-fn print_summary(run: &AccelRun) {
-    say!("{} (model V, dt {} s)", run.vehicle, run.settings.dt_s);
-    match (run.time_0_100_s, run.distance_0_100_m) {
-        (Some(t), Some(x)) => say!("0-100 km/h: {t:.2} s, {x:.0} m"),
-        _ => say!("0-100 km/h: not reached"),
-    }
-    let v = run.top_speed_m_s;
-    let why = match run.end {
-        End::Reached => "the speed asked for".to_string(),
-        End::TopSpeed { accel_m_s2 } => {
-            format!("the car's top speed (acceleration {accel_m_s2:.3} m/s²)")
-        }
-        End::TimeLimit => format!("the time limit of {} s", run.settings.time_limit_s),
-    };
-    say!("top speed reached: {v:.2} m/s ({:.1} km/h), {why}", v * 3.6);
-    let l = &run.engine_load;
-    say!(
-        "engine torque / full-load torque: mean {:.4}, least {:.4}; within 1 % of full load {:.1} % of the time",
-        l.mean_share,
-        l.min_share,
-        l.at_full_load_time_share * 100.0
-    );
 }
 
 /// `accelerate`, as its messages and its manifest name it.
@@ -131,7 +105,7 @@ const COMMAND: outputs::Command<'static> = outputs::Command {
 /// file and its parts (an output directory is replaced whole, so it may hold no input).
 fn check_out(given: &Path, vehicle: &str) -> Result<PathBuf, String> {
     let out = outputs::resolve_dir(given, COMMAND.option).map_err(|e| e.to_string())?;
-    let mut paths = crate::output::paths_of(&[api::inputs::vehicle("--vehicle", vehicle)]);
+    let mut paths = crate::output::paths_of(&[hybrid_ems::vehicle_inputs("--vehicle", vehicle)]);
     paths.output_dir(format!("--out {}", given.display()), &out);
     paths.check().map_err(|e| e.to_string())?;
     Ok(out)

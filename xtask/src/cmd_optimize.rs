@@ -1,19 +1,20 @@
-//! `cargo xtask optimize`: the DP optimum of a hybrid on a cycle, for any model I–XI.
+//! `cargo xtask optimize`: the optimum of a hybrid on a cycle, for any model I–XI: the DP on
+//! the energy grid (with the engine and the gear as states on request) or PMP. The options
+//! are parsed here and handed to `hybrid_ems` flat; this file renders what comes back.
 
-use crate::cmd_basic::load;
-use crate::output::{trajectory_csv, write_files};
+use crate::output::{check_files, paths_of, write_files};
 use clap::Args;
-use problem::{GearMode, Spec};
+use hybrid_ems::{defaults, Context, Cycle, Method, ModeFlags, Note, OptimizeFlags};
 use std::path::PathBuf;
 
-/// Options shared by `optimize` (and the study's runs).
+/// The options of `optimize`.
 #[derive(Debug, Args)]
 pub struct OptimizeArgs {
     /// Preset name or vehicle JSON file.
-    #[arg(long, default_value = "civic_ima_mt")]
+    #[arg(long, default_value = defaults::VEHICLE)]
     pub vehicle: String,
     /// Built-in cycle name or trace file.
-    #[arg(long, default_value = "nedc")]
+    #[arg(long, default_value = defaults::CYCLE)]
     pub cycle: String,
     /// Thesis model (tables 5.1-5.3): I no battery/motor losses, no drag, no auxiliaries;
     /// II + battery losses; III + motor losses (not battery); IV both; IV+drag + engine drag;
@@ -21,21 +22,21 @@ pub struct OptimizeArgs {
     /// battery+motor efficiency (--eta-s); VII conventional driving (no idle stop, BER,
     /// charging); VIII V with idle stop only (no BER, no charging); IX V without charging;
     /// X V without BER; XI = V.
-    #[arg(long, default_value = "V", verbatim_doc_comment)]
+    #[arg(long, default_value = defaults::MODEL, verbatim_doc_comment)]
     pub model: String,
     /// Constant efficiency of battery + motor (model VI), in [0, 1].
     #[arg(long)]
     pub eta_s: Option<f64>,
     /// Energy grid step in J (control step in W over 1 s).
-    #[arg(long, default_value_t = 100.0)]
+    #[arg(long, default_value_t = defaults::GRID_J)]
     pub grid_j: f64,
     /// Gear choice: `cycle` (prescribed) or `optimal` (lowest fuel per step and control).
-    #[arg(long, default_value = "cycle")]
+    #[arg(long, default_value = defaults::GEAR)]
     pub gear: String,
     /// Engine speed where the layout leaves it free (a power split): `ool` (on Ω, the fit
     /// of the optimal operating line, the paper's control) or `optimal` (the cheapest
     /// feasible speed per step and control).
-    #[arg(long, default_value = "ool")]
+    #[arg(long, default_value = defaults::ENGINE_SPEED)]
     pub engine_speed: String,
     /// Switch the engine off (not idling) in motor-only and braking modes (thesis §6.3).
     #[arg(long)]
@@ -57,18 +58,63 @@ pub struct OptimizeArgs {
     /// motor give and report the shortfall instead of failing.
     #[arg(long)]
     pub best_effort: bool,
-    /// Engine and gear as DP states (`cmd_modes`).
+    /// Engine and gear as DP states.
     #[command(flatten)]
-    pub modes: crate::cmd_modes::ModeArgs,
-    /// `--method` and the PMP options (`cmd_pmp`).
+    pub modes: ModeArgs,
+    /// `--method` and the PMP options.
     #[command(flatten)]
-    pub pmp: crate::cmd_pmp::PmpArgs,
+    pub pmp: PmpArgs,
+}
+
+/// The engine and gear as DP states (beyond the thesis).
+#[derive(Debug, Args, Default)]
+pub struct ModeArgs {
+    /// Carry the engine's on/off state in the DP, with a cost per start.
+    #[arg(long)]
+    pub engine_state: bool,
+    /// Cost of an engine start in g of fuel (default: 10 s of the engine's idle fuel, the
+    /// fuel of a warm restart; 0.77 g for the Civic IMA).
+    #[arg(long, requires = "engine_state")]
+    pub start_cost_g: Option<f64>,
+    /// Least time the engine runs once started, in s (whole steps).
+    #[arg(long, requires = "engine_state")]
+    pub min_on_s: Option<usize>,
+    /// Least time the engine stays off once stopped, in s (whole steps).
+    #[arg(long, requires = "engine_state")]
+    pub min_off_s: Option<usize>,
+    /// Carry the gear in the DP, with a cost per shift (implies --gear optimal: every
+    /// gear the step allows).
+    #[arg(long)]
+    pub gear_state: bool,
+    /// Cost of a gear shift in g of fuel equivalent (default 0.5).
+    #[arg(long, requires = "gear_state")]
+    pub shift_cost_g: Option<f64>,
+    /// Shifts of at most one gear per step.
+    #[arg(long, requires = "gear_state")]
+    pub adjacent_shifts: bool,
+}
+
+/// The options only PMP takes.
+#[derive(Debug, Args)]
+pub struct PmpArgs {
+    /// `dp` (the default: dynamic programming on the energy grid) or `pmp` (Pontryagin's
+    /// minimum principle: the constant costate found by shooting so the run ends at its
+    /// starting SOC; machine powers chosen continuously, no grid).
+    #[arg(long, default_value = defaults::METHOD)]
+    pub method: String,
+    /// PMP: |SOC end − SOC start| the shooting accepts (default 0.002).
+    #[arg(long)]
+    pub soc_tol: Option<f64>,
+    /// PMP: upper end of the costate bracket [0, s_max] in g/J (default 1e-3).
+    #[arg(long)]
+    pub s_max_g_per_j: Option<f64>,
 }
 
 impl OptimizeArgs {
-    /// The options as the shared layer (`api`) takes them.
-    pub fn options(&self) -> api::OptimizeOptions {
-        api::OptimizeOptions {
+    /// The options as `hybrid_ems` takes them from a command line.
+    fn flags(&self) -> OptimizeFlags {
+        let m = &self.modes;
+        OptimizeFlags {
             model: self.model.clone(),
             eta_s: self.eta_s,
             grid_j: self.grid_j,
@@ -77,7 +123,15 @@ impl OptimizeArgs {
             engine_off: self.engine_off,
             set: self.set.clone(),
             best_effort: self.best_effort,
-            modes: self.modes.options(),
+            modes: ModeFlags {
+                engine_state: m.engine_state,
+                start_cost_g: m.start_cost_g,
+                min_on_s: m.min_on_s,
+                min_off_s: m.min_off_s,
+                gear_state: m.gear_state,
+                shift_cost_g: m.shift_cost_g,
+                adjacent_shifts: m.adjacent_shifts,
+            },
             method: self.pmp.method.clone(),
             soc_tol: self.pmp.soc_tol,
             s_max_g_per_j: self.pmp.s_max_g_per_j,
@@ -86,147 +140,63 @@ impl OptimizeArgs {
     }
 }
 
-/// The problem spec the arguments describe; every nonsensical value is an error.
-pub fn spec_from(a: &OptimizeArgs) -> Result<Spec, String> {
-    a.options().spec()
-}
-
 pub fn optimize(a: &OptimizeArgs) -> Result<(), String> {
     let inputs = [
-        api::inputs::vehicle("--vehicle", &a.vehicle),
-        api::inputs::cycle("--cycle", &a.cycle),
+        hybrid_ems::vehicle_inputs("--vehicle", &a.vehicle),
+        hybrid_ems::cycle_inputs("--cycle", &a.cycle),
     ];
-    crate::output::check_files(
-        crate::output::paths_of(&inputs),
+    check_files(
+        paths_of(&inputs),
         &[
             ("--trajectory", a.trajectory.as_deref()),
             ("--export-cost-matrix", a.export_cost_matrix.as_deref()),
         ],
     )?;
-    if let Some(done) = crate::cmd_pmp::dispatch(a) {
-        return done;
+    let request = a.flags().request().map_err(|e| e.to_string())?;
+    let vehicle = crate::output::load_vehicle(&a.vehicle)?;
+    request.check_vehicle(&vehicle).map_err(|e| e.to_string())?;
+    let cycle = Cycle::load(&a.cycle).map_err(|e| e.to_string())?;
+    let plan = hybrid_ems::plan(&vehicle, &cycle, &request).map_err(|e| e.to_string())?;
+    for note in plan.notes() {
+        eprintln!("{note}");
     }
-    let spec = spec_from(a)?;
-    if a.modes.active() {
-        return crate::cmd_modes::optimize(a, spec);
+    // The one-state DP's grids that take seconds show their progress.
+    let big = matches!(request.method, Method::Dp(_))
+        && plan.grid_size().is_some_and(|s| s.seconds > 5.0);
+    let progress = crate::output::Progress::new("solving", "steps", big);
+    let report = |k: usize, n: usize| progress.tick(k, n);
+    let ctx = Context::new(crate::output::program()).with_progress(&report);
+    let n_plan = plan.notes().len();
+    let out = plan.run(&ctx).map_err(|e| e.to_string())?;
+    progress.finish();
+    // The undefined-per-distance note goes with the JSON (the text says "undefined").
+    let notes = out.notes[n_plan..]
+        .iter()
+        .filter(|n| a.json || **n != Note::UndefinedPerDistance);
+    let (before, after): (Vec<&Note>, Vec<&Note>) =
+        notes.partition(|n| !matches!(n, Note::UndefinedPerDistance));
+    for note in before {
+        eprintln!("{note}");
     }
-    let car = load(&a.vehicle)?;
-    api::optimize::check_freedoms(&car, &spec)?;
-    let cycle = cycles::resolve(&a.cycle).map_err(|e| e.to_string())?;
-    let label = a.options().label(&spec);
-    let size = announce_grid(&car, &cycle, &spec)?;
-    // Progress for the grids that take seconds: a bar on a terminal, plain lines elsewhere.
-    let big = size.seconds > 5.0;
-    let terminal = std::io::IsTerminal::is_terminal(&std::io::stderr());
-    let bar = indicatif::ProgressBar::new(cycle.n_steps() as u64);
-    if big && terminal {
-        bar.set_style(
-            indicatif::ProgressStyle::with_template(
-                "solving {bar:40} {pos}/{len} steps {elapsed}/{eta}",
-            )
-            .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
-        );
-    } else {
-        bar.set_draw_target(indicatif::ProgressDrawTarget::hidden());
-    }
-    let started = std::time::Instant::now();
-    let printed = std::sync::atomic::AtomicUsize::new(0);
-    let n_t = cycle.n_steps().max(1);
-    let tick = |k: usize| {
-        bar.set_position(k as u64);
-        let tenth = k * 10 / n_t;
-        if big
-            && !terminal
-            && printed.fetch_max(tenth, std::sync::atomic::Ordering::Relaxed) < tenth
-        {
-            eprintln!(
-                "solving: {} % ({k}/{n_t} steps) after {:.0} s",
-                tenth * 10,
-                started.elapsed().as_secs_f64()
-            );
-        }
-    };
-    let run = problem::optimize_with_progress(&car, &cycle, &spec, &label, Some(&tick))
-        .map_err(|e| e.to_string())?;
-    bar.finish_and_clear();
-    crate::checks::finite_points("optimize", &run.points)?;
-    let mut json = crate::checks::finite("optimize", &run.result)?;
-    say_soc_snap(&car, &run.result);
     // Both files are staged first and renamed together: never a new one beside an old one.
-    let mut files: Vec<(&std::path::Path, Vec<u8>)> = Vec::new();
+    let mut files: Vec<(&std::path::Path, &[u8])> = Vec::new();
     if let Some(path) = &a.trajectory {
-        files.push((
-            path,
-            trajectory_csv(&run.problem.cycle, &run.points, &run.soc),
-        ));
+        files.push((path, &out.trajectory_csv));
     }
-    if let Some(path) = &a.export_cost_matrix {
-        files.push((path, api::optimize::cost_matrix_json(&run.problem)?));
+    if let (Some(path), Some(bytes)) = (&a.export_cost_matrix, &out.cost_matrix_json) {
+        files.push((path, bytes));
     }
-    let refs: Vec<(&std::path::Path, &[u8])> =
-        files.iter().map(|(p, b)| (*p, b.as_slice())).collect();
-    write_files(&refs)?;
-    let r = &run.result;
-    let optimal = matches!(spec.gear, GearMode::Optimal);
+    write_files(&files)?;
+    for note in after {
+        eprintln!("{note}");
+    }
     if a.json {
-        if let Some(note) = crate::checks::undefined_per_distance(&mut json, r.distance_km) {
-            eprintln!("note: {note}");
-        }
-        let inputs = api::optimize::Inputs::given(&a.vehicle, &a.cycle);
-        let s = a.options().dp_settings(&spec, &r.grid, &inputs);
-        let v = crate::settings::wrap(&json, s)?;
         say!(
             "{}",
-            serde_json::to_string_pretty(&v).map_err(|e| e.to_string())?
+            serde_json::to_string_pretty(&out.result).map_err(|e| e.to_string())?
         );
     } else {
-        let model = crate::settings::effective_model(&a.model, &spec.toggles, optimal);
-        say!(
-            "{} on {}, {}: {:.1} g, {} over {:.3} km; SOC {:.3} -> {:.3} (min {:.3}, max {:.3})",
-            r.vehicle,
-            r.cycle,
-            model,
-            r.fuel_g,
-            crate::checks::per_100km(r.fuel_l_per_100km, r.distance_km, 3),
-            r.distance_km,
-            r.soc_start,
-            r.soc_end,
-            r.soc_min_reached,
-            r.soc_max_reached
-        );
-        say!(
-            "  grid {} states x {} controls x {} steps ({} J); cost matrix {:.3} s, solve {:.3} s; mean efficiency battery {:.3}, motor {:.3}",
-            r.grid.n_x, r.grid.n_u, r.grid.n_t, r.grid.step_j, r.cost_seconds, r.solve_seconds, r.mean_battery_efficiency, r.mean_motor_efficiency
-        );
-        let modes: Vec<String> = r
-            .detail
-            .mode_seconds
-            .iter()
-            .map(|(m, s)| format!("{m} {s} s"))
-            .collect();
-        say!("  modes: {}", modes.join(", "));
+        say!("{}", out.report);
     }
     Ok(())
-}
-
-/// Says so when the grid cannot hold the battery's start SOC exactly and the DP ran from
-/// (and back to) the nearest node instead.
-fn say_soc_snap(car: &drivetrain::Powertrain, r: &problem::DpResult) {
-    if let Some(note) = api::optimize::soc_snap_note(car, r) {
-        eprintln!("note: {note}");
-    }
-}
-
-/// Says up front what a grid that takes long or much memory will need; a grid past the
-/// limit is refused here, before anything is allocated.
-pub fn announce_grid(
-    car: &drivetrain::Powertrain,
-    cycle: &cycles::Cycle,
-    spec: &Spec,
-) -> Result<problem::GridSize, String> {
-    let size = api::optimize::check_grid(car, cycle, spec)?;
-    if let Some(note) = api::optimize::grid_note(&size) {
-        eprintln!("grid: {note}");
-    }
-    Ok(size)
 }

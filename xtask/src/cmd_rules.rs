@@ -1,9 +1,8 @@
 //! `simulate` (conventional or rule-based) and `derive` (rules from the DP optimum).
 
-use crate::cmd_basic::load;
-use crate::output::write_atomic;
+use crate::output::{check_files, load_vehicle, paths_of, program, write_atomic};
 use clap::Args;
-use drivetrain::Toggles;
+use hybrid_ems::{defaults, Context, ControllerChoice, Cycle, DeriveFlags, SimulateFlags};
 use std::path::PathBuf;
 
 /// Options of `simulate`.
@@ -20,11 +19,11 @@ pub struct SimulateArgs {
     #[arg(long)]
     pub controller: Option<String>,
     /// Drive the cycle this many times back to back, the SOC carried over.
-    #[arg(long, default_value_t = 1)]
+    #[arg(long, default_value_t = defaults::REPEAT)]
     pub repeat: usize,
     /// Thesis model for the hybrid's losses and modes (I, ..., V, VII, ..., XI; what each
     /// is: `cargo xtask optimize --help`).
-    #[arg(long, default_value = "V")]
+    #[arg(long, default_value = defaults::MODEL)]
     pub model: String,
     /// Switch the engine off in motor-only and braking modes (thesis §6.3).
     #[arg(long)]
@@ -41,9 +40,10 @@ pub struct SimulateArgs {
 }
 
 impl SimulateArgs {
-    /// The options as the shared layer (`api`) takes them.
-    fn options(&self) -> api::SimulateOptions {
-        api::SimulateOptions {
+    /// The options as `hybrid_ems` takes them from a command line.
+    fn flags(&self) -> SimulateFlags {
+        SimulateFlags {
+            controller: self.controller.clone().map(ControllerChoice::Named),
             repeat: self.repeat,
             model: self.model.clone(),
             engine_off: self.engine_off,
@@ -54,64 +54,37 @@ impl SimulateArgs {
 
 pub fn simulate(a: &SimulateArgs) -> Result<(), String> {
     let inputs = [
-        api::inputs::vehicle("--vehicle", &a.vehicle),
-        api::inputs::cycle("--cycle", &a.cycle),
+        hybrid_ems::vehicle_inputs("--vehicle", &a.vehicle),
+        hybrid_ems::cycle_inputs("--cycle", &a.cycle),
         a.controller
             .as_deref()
-            .map(|c| api::inputs::controller("--controller", c))
+            .map(|c| hybrid_ems::controller_inputs("--controller", c))
             .unwrap_or_default(),
     ];
-    crate::output::check_files(
-        crate::output::paths_of(&inputs),
+    check_files(
+        paths_of(&inputs),
         &[("--trajectory", a.trajectory.as_deref())],
     )?;
-    let Some(name) = &a.controller else {
-        a.options().check_without_controller()?;
-        return crate::cmd_basic::simulate(&a.vehicle, &a.cycle, a.json, a.trajectory.as_deref());
-    };
-    a.options().check_repeat()?;
-    let car = load(&a.vehicle)?;
-    let cycle = cycles::resolve(&a.cycle).map_err(|e| e.to_string())?;
-    let (t, opts) = a.options().with_controller()?;
-    let mut controller = rules::controller_by_name_or_path(name).map_err(|e| e.to_string())?;
-    let run =
-        rules::simulate(&car, &cycle, controller.as_mut(), &t, &opts).map_err(|e| e.to_string())?;
-    crate::checks::finite_points("simulate", &run.points)?;
-    let mut json = crate::checks::finite("simulate", &run)?;
+    let flags = a.flags();
+    flags.check_early().map_err(|e| e.to_string())?;
+    let vehicle = load_vehicle(&a.vehicle)?;
+    let cycle = Cycle::load(&a.cycle).map_err(|e| e.to_string())?;
+    let request = flags.request().map_err(|e| e.to_string())?;
+    let ctx = Context::new(program());
+    let out = hybrid_ems::simulate(&vehicle, &cycle, &request, &ctx).map_err(|e| e.to_string())?;
     if let Some(path) = &a.trajectory {
-        write_atomic(path, rules::trajectory_csv(&run).as_bytes())?;
+        write_atomic(path, &out.trajectory_csv)?;
     }
-    let km = run.distance_km;
     if a.json {
-        if let Some(note) = crate::checks::undefined_per_distance(&mut json, km) {
-            eprintln!("note: {note}");
+        for note in &out.notes {
+            eprintln!("{note}");
         }
-        let inputs = api::optimize::Inputs::given(&a.vehicle, &a.cycle);
-        let controller = api::simulate::controller_settings(name);
-        let s = a.options().settings(&t, controller, &inputs);
-        let v = crate::settings::wrap(&json, s)?;
         say!(
             "{}",
-            serde_json::to_string_pretty(&v).map_err(|e| e.to_string())?
+            serde_json::to_string_pretty(&out.result).map_err(|e| e.to_string())?
         );
     } else {
-        let per = |x| crate::checks::per_100km(x, km, 3);
-        say!(
-            "{} on {} with {}, {}: {:.1} g, {} raw; SOC {:.3} -> {:.3} (min {:.3}, max {:.3}); SOC-corrected {:.1} g, {}",
-            run.vehicle, run.cycle, run.controller, crate::settings::effective_model(&a.model, &t, false), run.fuel_g, per(run.fuel_l_per_100km), run.soc_start, run.soc_end, run.soc_min_reached, run.soc_max_reached, run.fuel_corrected_g, per(run.fuel_corrected_l_per_100km)
-        );
-        let modes: Vec<String> = run
-            .mode_seconds
-            .iter()
-            .map(|(m, s)| format!("{m} {s} s"))
-            .collect();
-        say!("  modes: {}", modes.join(", "));
-        say!(
-            "  fallbacks: {} steps {:?}; correction priced at {:.3e} g/J",
-            run.fallback_steps,
-            run.fallbacks,
-            run.charge_point.fuel_g_per_j
-        );
+        say!("{}", out.report);
     }
     Ok(())
 }
@@ -120,24 +93,24 @@ pub fn simulate(a: &SimulateArgs) -> Result<(), String> {
 #[derive(Debug, Args)]
 pub struct DeriveArgs {
     /// Preset name or vehicle JSON file.
-    #[arg(long, default_value = "civic_ima_mt")]
+    #[arg(long, default_value = defaults::VEHICLE)]
     pub vehicle: String,
     /// Training cycle.
-    #[arg(long, default_value = "nedc")]
+    #[arg(long, default_value = defaults::CYCLE)]
     pub cycle: String,
     /// `torque-split` or `power-split` (rules read off the DP optimum), or `ecms` or
     /// `a-ecms` (the equivalence factor s, s₀ for A-ECMS, set to the DP costate: its
     /// marginal price of stored energy on the training cycle).
-    #[arg(long, default_value = "torque-split")]
+    #[arg(long, default_value = defaults::DERIVE_KIND)]
     pub kind: String,
     /// Thesis model the DP optimum and the rules use.
-    #[arg(long, default_value = "V")]
+    #[arg(long, default_value = defaults::MODEL)]
     pub model: String,
     /// Switch the engine off in motor-only and braking modes (thesis §6.3).
     #[arg(long)]
     pub engine_off: bool,
     /// DP grid step in J.
-    #[arg(long, default_value_t = 100.0)]
+    #[arg(long, default_value_t = defaults::GRID_J)]
     pub grid_j: f64,
     /// Where to write the controller JSON.
     #[arg(long)]
@@ -145,9 +118,9 @@ pub struct DeriveArgs {
 }
 
 impl DeriveArgs {
-    /// The options as the shared layer (`api`) takes them.
-    fn options(&self) -> api::DeriveOptions {
-        api::DeriveOptions {
+    /// The options as `hybrid_ems` takes them from a command line.
+    fn flags(&self) -> DeriveFlags {
+        DeriveFlags {
             kind: self.kind.clone(),
             model: self.model.clone(),
             engine_off: self.engine_off,
@@ -158,56 +131,30 @@ impl DeriveArgs {
 
 pub fn derive(a: &DeriveArgs) -> Result<(), String> {
     let inputs = [
-        api::inputs::vehicle("--vehicle", &a.vehicle),
-        api::inputs::cycle("--cycle", &a.cycle),
+        hybrid_ems::vehicle_inputs("--vehicle", &a.vehicle),
+        hybrid_ems::cycle_inputs("--cycle", &a.cycle),
     ];
-    crate::output::check_files(
-        crate::output::paths_of(&inputs),
-        &[("--out", a.out.as_deref())],
-    )?;
-    let kind = a.options().kind()?;
-    let car = load(&a.vehicle)?;
-    let cycle = cycles::resolve(&a.cycle).map_err(|e| e.to_string())?;
-    let (t, spec) = a.options().spec()?;
-    crate::cmd_optimize::announce_grid(&car, &cycle, &spec)?;
-    let dp = problem::optimize_named(&car, &cycle, &spec, &a.model).map_err(|e| e.to_string())?;
-    let kind = match kind {
-        api::DeriveKind::Rules(k) => k,
-        api::DeriveKind::Ecms(adaptive) => return derive_ecms(a, &car, &t, &dp, adaptive),
+    check_files(paths_of(&inputs), &[("--out", a.out.as_deref())])?;
+    let flags = a.flags();
+    flags.kind().map_err(|e| e.to_string())?;
+    let vehicle = load_vehicle(&a.vehicle)?;
+    let cycle = Cycle::load(&a.cycle).map_err(|e| e.to_string())?;
+    let request = flags.request().map_err(|e| e.to_string())?;
+    let dp = request.dp_request();
+    let plan = hybrid_ems::derive_plan(&vehicle, &cycle, &dp).map_err(|e| e.to_string())?;
+    for note in plan.notes() {
+        eprintln!("{note}");
+    }
+    let ctx = Context::new(program());
+    let solved = plan.run(&ctx).map_err(|e| e.to_string())?.solved;
+    let Some(run) = solved.dp() else {
+        return Err("derive: the DP gave no one-state run".into());
     };
-    let d = rules::derive(
-        &car,
-        &cycle,
-        &dp,
-        kind,
-        &t,
-        &rules::DeriveOptions::default(),
-    )
-    .map_err(|e| e.to_string())?;
-    crate::checks::finite("derive", &d.controller)?;
+    let d = hybrid_ems::derive_from(&vehicle, &cycle, request.kind, &dp.toggles(), run)
+        .map_err(|e| e.to_string())?;
     say!("{}", d.report);
     if let Some(out) = &a.out {
-        let json = serde_json::to_string_pretty(&d.controller).map_err(|e| e.to_string())?;
-        write_atomic(out, json.as_bytes())?;
-        eprintln!("wrote {}", out.display());
-    }
-    Ok(())
-}
-
-/// `derive --kind ecms|a-ecms`: s (s₀) from the DP costate on the training cycle, the
-/// controller run forward there against the DP, and written like the other kinds.
-fn derive_ecms(
-    a: &DeriveArgs,
-    car: &drivetrain::Powertrain,
-    t: &Toggles,
-    dp: &problem::Run,
-    adaptive: bool,
-) -> Result<(), String> {
-    let (controller, report) = api::derive::ecms(car, t, dp, adaptive)?;
-    say!("{report}");
-    if let Some(out) = &a.out {
-        let json = serde_json::to_string_pretty(&controller).map_err(|e| e.to_string())?;
-        write_atomic(out, json.as_bytes())?;
+        write_atomic(out, d.controller_json.as_bytes())?;
         eprintln!("wrote {}", out.display());
     }
     Ok(())

@@ -2,7 +2,9 @@
 //! the Slurm job array that runs it on a cluster.
 
 use clap::{Args, Subcommand};
+use hybrid_ems::{Context, Shard, SlurmJob, Sweep};
 use std::path::{Path, PathBuf};
+use std::process::Command;
 use std::time::Instant;
 
 /// `sweep FILE …` or `sweep merge …`.
@@ -72,15 +74,10 @@ fn out_dir(given: Option<&Path>, name: &str) -> Result<PathBuf, String> {
 
 /// Refuses, before anything runs, an output directory that holds the sweep file or a file
 /// it names (the sweep never deletes, but its folder holds nothing but its own).
-fn check_paths(
-    file: &Path,
-    s: &sweep::Sweep,
-    given: Option<&Path>,
-    dir: &Path,
-) -> Result<(), String> {
+fn check_paths(file: &Path, s: &Sweep, given: Option<&Path>, dir: &Path) -> Result<(), String> {
     let mut paths = outputs::RunPaths::new();
     paths.input(format!("the sweep file {}", file.display()), file);
-    for (field, path) in &s.inputs {
+    for (field, path) in s.inputs() {
         paths.input(
             format!("`{field}` of {} ({})", file.display(), path.display()),
             path,
@@ -95,24 +92,24 @@ pub fn sweep(a: &SweepArgs) -> Result<(), String> {
         return merge(out, shards);
     }
     let file = a.file.as_deref().ok_or("sweep: give a sweep file")?;
-    let s = sweep::Sweep::load(file).map_err(|e| e.to_string())?;
-    let dir = out_dir(a.out.as_deref(), &s.file.name)?;
+    let s = Sweep::load(file).map_err(|e| e.to_string())?;
+    let dir = out_dir(a.out.as_deref(), s.name())?;
     check_paths(file, &s, a.out.as_deref(), &dir)?;
     if a.slurm {
-        return crate::slurm::write_job(a, file, &s, &dir);
+        return write_job(a, file, &s, &dir);
     }
     let shard = match &a.shard {
-        Some(t) => sweep::Shard::parse(t)?,
-        None => sweep::Shard::ALL,
+        Some(t) => Shard::parse(t)?,
+        None => Shard::ALL,
     };
-    let per = s.cycles.len() * s.methods.len();
+    let per = s.n_cycles() * s.n_methods();
     eprintln!(
         "sweep {}: {} designs x {} cycles x {} methods{}; into {}",
-        s.file.name,
+        s.name(),
         s.n_designs(),
-        s.cycles.len(),
-        s.methods.len(),
-        if shard == sweep::Shard::ALL {
+        s.n_cycles(),
+        s.n_methods(),
+        if shard == Shard::ALL {
             String::new()
         } else {
             format!(", shard {shard}")
@@ -132,11 +129,11 @@ pub fn sweep(a: &SweepArgs) -> Result<(), String> {
             let _ = first.set(done);
         }
     };
-    let o =
-        sweep::run(&s, &dir, shard, &sweep::PlainWriter, &on_done).map_err(|e| e.to_string())?;
+    let ctx = Context::new(crate::output::program()).with_progress(&on_done);
+    let o = hybrid_ems::run_sweep(&s, &dir, shard, &ctx).map_err(|e| e.to_string())?;
     progress.finish();
-    for p in &o.unusable {
-        eprintln!("note: {}", sweep::unusable_note(p));
+    for note in &o.notes {
+        eprintln!("{note}");
     }
     let secs = started.elapsed().as_secs_f64();
     say!(
@@ -172,7 +169,7 @@ fn merge(given: &Path, shards: &[PathBuf]) -> Result<(), String> {
     paths.output_dir_additive(format!("--out {}", given.display()), &out);
     paths.check().map_err(|e| e.to_string())?;
     let shards: Vec<PathBuf> = shards.iter().map(|s| cwd.join(s)).collect();
-    let m = sweep::merge(&out, &shards, &sweep::PlainWriter).map_err(|e| e.to_string())?;
+    let m = hybrid_ems::merge_sweeps(&out, &shards).map_err(|e| e.to_string())?;
     say!(
         "merged {} shards: {} designs, {} rows into {}",
         shards.len(),
@@ -231,4 +228,90 @@ impl Progress {
     fn finish(&self) {
         self.bar.finish_and_clear();
     }
+}
+
+/// The job's scripts of `sweep FILE --slurm` in `DIR/slurm/`, the sbatch line, and with
+/// `--submit` the submission.
+fn absolute(p: &Path) -> Result<std::path::PathBuf, String> {
+    p.canonicalize()
+        .map_err(|e| format!("{}: {e}", p.display()))
+}
+
+/// Writes `DIR/slurm/{array,merge}.sbatch` and `submit.sh`; submits with `--submit`.
+fn write_job(a: &SweepArgs, file: &Path, s: &Sweep, dir: &Path) -> Result<(), String> {
+    let n = s.n_designs();
+    let shards = a.array_size.unwrap_or(n.min(100));
+    if shards == 0 || shards > n.max(1) {
+        return Err(format!(
+            "--array-size {shards}: must be 1 to the number of designs ({n})"
+        ));
+    }
+    if a.cpus_per_task == 0 || a.cpus_per_task > 1024 {
+        return Err(format!(
+            "--cpus-per-task {}: must be 1 to 1024",
+            a.cpus_per_task
+        ));
+    }
+    let program = std::env::current_exe().map_err(|e| format!("this program's path: {e}"))?;
+    let sweep_file = absolute(file)?;
+    let job = SlurmJob {
+        program,
+        sweep_file,
+        dir: dir.to_path_buf(),
+        shards,
+        cpus_per_task: a.cpus_per_task,
+        partition: a.partition.clone(),
+        time: a.time.clone(),
+    };
+    let scripts = hybrid_ems::slurm_job(s, &job).map_err(|e| e.to_string())?;
+    let dir = scripts.dir.clone();
+    let slurm = dir.join("slurm");
+    std::fs::create_dir_all(&slurm).map_err(|e| format!("{}: {e}", slurm.display()))?;
+    let line = &scripts.submit_line;
+    crate::output::write_files(&[
+        (&slurm.join("array.sbatch"), scripts.array.as_bytes()),
+        (&slurm.join("merge.sbatch"), scripts.merge.as_bytes()),
+        (&slurm.join("submit.sh"), scripts.submit_script().as_bytes()),
+    ])?;
+    eprintln!(
+        "sweep {}: {n} designs in {shards} array tasks of {} core(s); results in {}",
+        s.name(),
+        a.cpus_per_task,
+        dir.join("results.csv").display()
+    );
+    if !a.submit {
+        say!("{line}");
+        return Ok(());
+    }
+    let (array_id, merge_id) = submit_job(&slurm)?;
+    say!("submitted array job {array_id} ({shards} tasks) and merge job {merge_id} (afterok)");
+    Ok(())
+}
+
+fn sbatch(args: &[&str]) -> Result<String, String> {
+    let out = Command::new("sbatch")
+        .arg("--parsable")
+        .args(args)
+        .output()
+        .map_err(|e| format!("sbatch: {e} (is Slurm installed here?)"))?;
+    if !out.status.success() {
+        return Err(format!(
+            "sbatch {}: {}",
+            args.join(" "),
+            String::from_utf8_lossy(&out.stderr).trim()
+        ));
+    }
+    let text = String::from_utf8_lossy(&out.stdout);
+    // `--parsable` prints `ID` or `ID;CLUSTER`.
+    Ok(text.trim().split(';').next().unwrap_or("").to_string())
+}
+
+/// Submits the array, then the merge depending on it; returns both job ids.
+fn submit_job(slurm: &Path) -> Result<(String, String), String> {
+    let array = slurm.join("array.sbatch").display().to_string();
+    let merge = slurm.join("merge.sbatch").display().to_string();
+    let id = sbatch(&[&array])?;
+    let dep = format!("--dependency=afterok:{id}");
+    let merge_id = sbatch(&[&dep, &merge])?;
+    Ok((id, merge_id))
 }

@@ -1,12 +1,12 @@
 //! `cargo xtask kinds`: every registered kind, and `--schema KIND` (the field table, or a JSON
 //! Schema with `--json`); the tables of the vehicle file itself (`vehicle`, `body`) are
-//! registered in `api::schema`.
+//! registered in `hybrid_ems`'s schema.
 
-use components::schema::schemas_for;
+use hybrid_ems::SchemaLookup;
 
 /// `kinds [--json]`: every kind with its role and summary, columns sized to the longest entry.
 pub fn kinds(json: bool) -> Result<(), String> {
-    let kinds = components::kinds();
+    let kinds = hybrid_ems::kinds();
     if json {
         say!(
             "{}",
@@ -26,82 +26,26 @@ pub fn kinds(json: bool) -> Result<(), String> {
 
 /// `kinds --schema TAG [--json]`.
 pub fn schema(tag: &str, json: bool) -> Result<(), String> {
-    let found = schemas_for(tag);
-    if found.is_empty() {
-        let Some(k) = components::kinds()
-            .into_iter()
-            .find(|k| k.tag == tag || format!("{}/{}", k.role, k.tag) == tag)
-        else {
-            let mut known: Vec<&str> = components::kinds().iter().map(|k| k.tag).collect();
-            known.sort_unstable();
-            known.dedup();
-            return Err(format!(
-                "no kind `{tag}`; known: vehicle, body, {}",
-                known.join(", ")
-            ));
-        };
-        // Registered without a field table (the layouts and the controllers live in other
-        // crates): say where it is described rather than fail.
-        say!("{} `{}`: {}", k.role, k.tag, k.summary);
-        say!(
-            "  no field table registered; {}",
-            if k.role == "controller" {
-                "its JSON is described in crates/rules/README.md, and `cargo xtask derive` writes one"
-            } else {
-                "see the vehicles/*.json presets"
-            }
-        );
-        return Ok(());
-    }
+    let found = hybrid_ems::schema(tag).map_err(|e| e.to_string())?;
+    let tables = match &found {
+        SchemaLookup::Unregistered { kind, described } => {
+            // Registered without a field table: say where it is described rather than fail.
+            say!("{} `{}`: {}", kind.role, kind.tag, kind.summary);
+            say!("  no field table registered; {described}");
+            return Ok(());
+        }
+        SchemaLookup::Tables(tables) => tables,
+    };
     if json {
-        let all: Vec<serde_json::Value> = found.iter().map(|s| s.json_schema()).collect();
-        let v = if all.len() == 1 {
-            all.into_iter().next().unwrap_or_default()
-        } else {
-            serde_json::Value::Array(all)
-        };
+        let v = found.json().unwrap_or_default();
         say!(
             "{}",
             serde_json::to_string_pretty(&v).map_err(|e| e.to_string())?
         );
     } else {
-        for s in found {
-            say!("{}", s.text());
+        for s in tables {
+            say!("{}", s.text);
         }
     }
     Ok(())
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-    use components::schema::Presence as P;
-    use std::collections::BTreeSet;
-
-    /// The vehicle and body tables name exactly what a preset serializes to.
-    #[test]
-    fn vehicle_and_body_tables_match_the_file() {
-        for (name, text) in drivetrain::PRESETS {
-            let v = drivetrain::VehicleFile::from_json(name, text).expect("preset");
-            let out = serde_json::to_value(&v).expect("serializes");
-            for (table, value) in [("vehicle", &out), ("body", &out["body"])] {
-                let names: BTreeSet<&str> = schemas_for(table)[0]
-                    .fields
-                    .iter()
-                    .map(|f| f.name)
-                    .collect();
-                for key in value.as_object().expect("object").keys() {
-                    assert!(
-                        names.contains(key.as_str()),
-                        "{table}: `{key}` not in the table"
-                    );
-                }
-                for f in schemas_for(table)[0].fields {
-                    if f.presence == P::Required {
-                        assert!(value.get(f.name).is_some(), "{table}.{}", f.name);
-                    }
-                }
-            }
-        }
-    }
 }

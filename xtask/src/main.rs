@@ -10,10 +10,7 @@ macro_rules! say {
 mod accelerate;
 mod cmd_basic;
 mod cmd_bench;
-mod cmd_bench_modes;
-mod cmd_modes;
 mod cmd_optimize;
-mod cmd_pmp;
 mod cmd_rules;
 mod cmd_sweep;
 mod ecvt;
@@ -21,13 +18,18 @@ mod fuzz;
 mod kinds;
 mod output;
 mod parts;
-mod slurm;
 mod slurm_selftest;
 mod study;
 mod temps;
 
-// Shared with the Python package (`crates/python`), so both give the same results and messages.
-use api::{checks, settings, warnings};
+/// What made a study run (the study's, until it moves to `crates/study`).
+mod settings {
+    /// The settings of a study run.
+    pub fn study(quick: bool, fine: bool, only: Option<&str>, grid_j: f64) -> serde_json::Value {
+        hybrid_ems::study_settings(quick, fine, only, grid_j, &crate::output::program())
+    }
+}
+
 use clap::{Parser, Subcommand};
 use std::path::PathBuf;
 use std::process::ExitCode;

@@ -276,14 +276,13 @@ fn cluster(tools: &[PathBuf], d: &mut Daemons, dir: &Path) -> Result<(usize, usi
         Ok(s.is_ok_and(|o| String::from_utf8_lossy(&o.stdout).trim() == "idle"))
     })?;
     let sweep_file = crate::project_root().join("sweeps").join("example.json");
-    let s = sweep::Sweep::load(&sweep_file).map_err(|e| e.to_string())?;
+    let s = hybrid_ems::Sweep::load(&sweep_file).map_err(|e| e.to_string())?;
     let local = dir.join("local");
-    sweep::run(
+    hybrid_ems::run_sweep(
         &s,
         &local,
-        sweep::Shard::ALL,
-        &sweep::PlainWriter,
-        &|_, _| {},
+        hybrid_ems::Shard::ALL,
+        &hybrid_ems::Context::default(),
     )
     .map_err(|e| e.to_string())?;
     let job = dir.join("job");
@@ -327,7 +326,7 @@ fn cluster(tools: &[PathBuf], d: &mut Daemons, dir: &Path) -> Result<(usize, usi
     let read = |p: &Path| -> Result<Vec<Vec<String>>, String> {
         let t = std::fs::read_to_string(p.join("results.csv"))
             .map_err(|e| format!("{}: {e}", p.display()))?;
-        sweep::table::without_timings(&t)
+        hybrid_ems::sweep_rows_without_timings(&t).map_err(|e| e.to_string())
     };
     let (a, b) = (read(&local)?, read(&job)?);
     if a != b {

@@ -8,15 +8,6 @@ use crate::vehicle::Vehicle;
 use pyo3::prelude::*;
 use std::path::PathBuf;
 
-/// `files` with their paths made absolute (against the current directory now, as the CLI
-/// resolves them; a later `os.chdir` does not move them).
-pub fn absolute(files: Vec<api::inputs::Input>) -> Vec<api::inputs::Input> {
-    files
-        .into_iter()
-        .map(|(shown, p)| (shown, std::path::absolute(&p).unwrap_or(p)))
-        .collect()
-}
-
 /// Refuses an output that lands on a file `vehicle` or `cycle` was read from, or on another
 /// output; `outputs` are `(how messages name it, path)`, e.g. `("export_cost_matrix=", p)`.
 #[pyfunction]
@@ -26,7 +17,7 @@ pub fn check_outputs(
     outputs: Vec<(String, PathBuf)>,
 ) -> PyResult<()> {
     let mut paths = ::outputs::RunPaths::new();
-    for (shown, path) in vehicle.files().iter().chain(cycle.files()) {
+    for (shown, path) in vehicle.files().iter().chain(&cycle.files()) {
         paths.input(shown.clone(), path);
     }
     for (name, path) in &outputs {

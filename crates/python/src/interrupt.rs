@@ -4,42 +4,33 @@
 //! instead. Python runs signal handlers only on its main thread, and only when that thread
 //! asks, so the work runs on a worker thread while the calling (main) thread, GIL released,
 //! waits for it and every [`POLL`] takes the GIL for a moment to run the handlers
-//! (`PyErr_CheckSignals`). When one raises (KeyboardInterrupt), it sets a flag that the DP
-//! solver's progress hook reads after every step: the hook then unwinds out of the solver
-//! with [`std::panic::resume_unwind`] (which runs no panic hook, so nothing is printed), every
-//! buffer is dropped on the way, and the caller gets the KeyboardInterrupt. Work without a
-//! hook (building the cost matrix, a forward simulation, PMP's shooting) runs to its end first;
-//! a sweep reads the flag ([`Stop::stopped`]) before each design and stops between designs.
+//! (`PyErr_CheckSignals`). When one raises (KeyboardInterrupt), it sets the flag of the
+//! `hybrid_ems::Context` the work runs in ([`Stop::context`]): the DP solver leaves after its
+//! current step (every buffer dropped on the way), a sweep stops before its next design, and
+//! the caller gets the KeyboardInterrupt. Work without such a point (building the cost matrix,
+//! a forward simulation, PMP's shooting) runs to its end first.
 
 use crate::err;
 use pyo3::prelude::*;
-use std::panic::{catch_unwind, resume_unwind, AssertUnwindSafe};
+use std::panic::{catch_unwind, AssertUnwindSafe};
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::mpsc::{channel, RecvTimeoutError};
+use std::sync::Arc;
 use std::time::Duration;
 
 /// How often the waiting thread looks for a signal.
 const POLL: Duration = Duration::from_millis(50);
 
-/// The unwinding payload of an interrupted solve.
-struct Interrupted;
-
-/// The flag the work reads; [`Stop::check`] is the progress hook.
+/// The flag the work reads: through [`Stop::context`] for `hybrid_ems`'s jobs (the DP
+/// leaves after its current step, a sweep stops before its next design).
 #[derive(Debug)]
-pub struct Stop(AtomicBool);
+pub struct Stop(Arc<AtomicBool>);
 
 impl Stop {
-    /// Leaves the computation at once if Ctrl-C was pressed (a DP progress callback).
-    pub fn check(&self) {
-        if self.0.load(Ordering::Relaxed) {
-            resume_unwind(Box::new(Interrupted));
-        }
-    }
-
-    /// Whether Ctrl-C was pressed (for work that stops between items, as a sweep does
-    /// between designs, instead of unwinding).
-    pub fn stopped(&self) -> bool {
-        self.0.load(Ordering::Relaxed)
+    /// The context `hybrid_ems`'s jobs run in: results name the Python package, Ctrl-C
+    /// cancels.
+    pub fn context(&self) -> hybrid_ems::Context<'static> {
+        hybrid_ems::Context::new(crate::program()).with_cancel(Arc::clone(&self.0))
     }
 }
 
@@ -49,7 +40,7 @@ pub fn run<T: Send>(
     py: Python<'_>,
     work: impl FnOnce(&Stop) -> Result<T, String> + Send,
 ) -> PyResult<T> {
-    let stop = Stop(AtomicBool::new(false));
+    let stop = Stop(Arc::new(AtomicBool::new(false)));
     let (done_tx, done_rx) = channel::<()>();
     let (outcome, signal) = py.detach(move || {
         std::thread::scope(|s| {
@@ -91,8 +82,6 @@ fn panic_message(payload: &(dyn std::any::Any + Send)) -> String {
         (*s).to_owned()
     } else if let Some(s) = payload.downcast_ref::<String>() {
         s.clone()
-    } else if payload.is::<Interrupted>() {
-        "interrupted".to_owned()
     } else {
         "panic".to_owned()
     }

@@ -1,8 +1,9 @@
 //! `hybrid_ems._core`: the native half of the Python package `hybrid_ems` (the other half,
 //! `python/hybrid_ems/__init__.py`, turns what this returns into numpy arrays and result
-//! objects). It runs what `cargo xtask` runs, through the same shared layer (`api`), so the
+//! objects). It runs what `cargo xtask` runs, through the same library (`hybrid_ems`), so the
 //! results and the error messages are the CLI's; results cross as JSON text and the per-step
-//! CSV bytes of `--trajectory`.
+//! CSV bytes of `--trajectory`. It depends on the project's crates only through `hybrid_ems`
+//! (and `outputs`, the file-writing rules).
 
 mod accel;
 mod columns;
@@ -34,61 +35,44 @@ pub(crate) fn to_json(v: &impl serde::Serialize) -> PyResult<String> {
 }
 
 /// What made a result computed from Python.
-pub(crate) fn program() -> serde_json::Value {
-    serde_json::json!({"name": "hybrid-ems python", "version": env!("CARGO_PKG_VERSION")})
+pub(crate) fn program() -> hybrid_ems::Program {
+    hybrid_ems::Program::named("hybrid-ems python")
 }
 
 /// Every registered kind as JSON: `[{tag, role, summary}, ...]`, as `cargo xtask kinds --json`.
 #[pyfunction]
 fn kinds() -> PyResult<String> {
-    to_json(&components::kinds())
+    to_json(&hybrid_ems::kinds())
 }
 
 /// The JSON Schema of one kind (or `vehicle`, `body`), as `cargo xtask kinds --schema KIND --json`.
 #[pyfunction]
 fn schema(kind: &str) -> PyResult<String> {
-    let found = components::schema::schemas_for(kind);
-    if found.is_empty() {
-        let registered = components::kinds()
-            .into_iter()
-            .find(|k| k.tag == kind || format!("{}/{}", k.role, k.tag) == kind);
-        return Err(err(match registered {
-            Some(k) => format!("{} `{}`: no field table registered", k.role, k.tag),
-            None => {
-                let mut known: Vec<&str> = components::kinds().iter().map(|k| k.tag).collect();
-                known.sort_unstable();
-                known.dedup();
-                format!(
-                    "no kind `{kind}`; known: vehicle, body, {}",
-                    known.join(", ")
-                )
-            }
-        }));
-    }
-    let all: Vec<serde_json::Value> = found.iter().map(|s| s.json_schema()).collect();
-    match <[serde_json::Value; 1]>::try_from(all) {
-        Ok([one]) => to_json(&one),
-        Err(all) => to_json(&all),
+    match hybrid_ems::schema(kind).map_err(|e| err(e.to_string()))? {
+        hybrid_ems::SchemaLookup::Unregistered { kind: k, .. } => Err(err(format!(
+            "{} `{}`: no field table registered",
+            k.role, k.tag
+        ))),
+        found => to_json(&found.json().unwrap_or_default()),
     }
 }
 
 /// The preset vehicle names.
 #[pyfunction]
 fn presets() -> Vec<&'static str> {
-    drivetrain::PRESETS.iter().map(|(n, _)| *n).collect()
+    hybrid_ems::presets()
 }
 
 /// The built-in cycles' summaries as JSON, as `cargo xtask cycles --json`.
 #[pyfunction]
 fn cycles_json() -> PyResult<String> {
-    let s = cycles::builtin_summaries().map_err(|e| err(e.to_string()))?;
-    to_json(&s)
+    to_json(&hybrid_ems::cycles().map_err(|e| err(e.to_string()))?)
 }
 
 /// The built-in controller names `simulate` takes.
 #[pyfunction]
 fn controller_names() -> Vec<&'static str> {
-    rules::CONTROLLER_NAMES.to_vec()
+    hybrid_ems::controllers()
 }
 
 #[pymodule]

@@ -1,23 +1,17 @@
-//! `optimize`, `simulate` and `derive`: the CLI's steps in the CLI's order (`xtask/src/cmd_*.rs`),
-//! through the shared layer, on a worker thread with the GIL released ([`crate::interrupt`]).
-//! Each returns the result's JSON (what `--json` prints, with `settings`), the per-step CSV
-//! (what `--trajectory` writes) and the warnings the CLI prints on stderr.
+//! `optimize`, `simulate` and `derive`: the options as keywords, handed to `hybrid_ems` flat
+//! (its `*Flags`, the CLI's too, so the checks and their order are the CLI's), on a worker
+//! thread with the GIL released ([`crate::interrupt`]). Each returns the result's JSON (what
+//! `--json` prints, with `settings`), the per-step CSV (what `--trajectory` writes) and the
+//! warnings the CLI prints on stderr.
 
 use crate::cycle::Cycle;
-use crate::interrupt::{self, Stop};
+use crate::interrupt;
 use crate::vehicle::Vehicle;
-use api::optimize::{self as opt, Inputs, Method};
-use api::{checks, settings, OptimizeOptions};
+use hybrid_ems::{
+    defaults, ControllerChoice, DeriveFlags, ModeFlags, OptimizeFlags, SimulateFlags,
+};
 use pyo3::prelude::*;
 use pyo3::types::PyBytes;
-
-/// A run's result JSON, per-step CSV and warnings (and the cost matrix when asked for).
-struct Output {
-    json: serde_json::Value,
-    csv: Vec<u8>,
-    warnings: Vec<String>,
-    cost_matrix: Option<Vec<u8>>,
-}
 
 type Returned<'py> = (String, Bound<'py, PyBytes>, Vec<String>);
 type Optimized<'py> = (
@@ -27,53 +21,23 @@ type Optimized<'py> = (
     Option<Bound<'py, PyBytes>>,
 );
 
-impl Output {
-    fn new(json: serde_json::Value, csv: Vec<u8>, warnings: Vec<String>) -> Self {
-        Self {
-            json,
-            csv,
-            warnings,
-            cost_matrix: None,
-        }
-    }
-
-    fn into_py(self, py: Python<'_>) -> PyResult<Returned<'_>> {
-        Ok((
-            crate::to_json(&self.json)?,
-            PyBytes::new(py, &self.csv),
-            self.warnings,
-        ))
-    }
-
-    fn into_optimized(self, py: Python<'_>) -> PyResult<Optimized<'_>> {
-        let cost = self.cost_matrix.as_deref().map(|b| PyBytes::new(py, b));
-        let (json, csv, warnings) = self.into_py(py)?;
-        Ok((json, csv, warnings, cost))
-    }
-}
-
-fn inputs(v: &Vehicle, c: &Cycle) -> Inputs {
-    Inputs {
-        vehicle: v.settings(),
-        cycle: c.settings(),
-        program: crate::program(),
-    }
-}
-
 fn text(e: impl std::fmt::Display) -> String {
     e.to_string()
 }
 
-/// A note the CLI prints on stderr as `note: ...`, as one of a run's warnings.
-fn note(n: Option<&str>) -> Option<String> {
-    n.map(|n| format!("note: {n}"))
+/// The vehicle's warnings, then the job's notes: what the CLI prints on stderr, in its order.
+fn warnings(v: &Vehicle, notes: &[hybrid_ems::Note]) -> Vec<String> {
+    let mut out = v.warning_lines();
+    out.extend(notes.iter().map(ToString::to_string));
+    out
 }
 
 /// The DP optimum (or `method="pmp"`) of `vehicle` on `cycle`; options as `cargo xtask optimize`.
 #[pyfunction]
-#[pyo3(signature = (vehicle, cycle, model = "V".to_owned(), grid_j = opt::GRID_J, eta_s = None,
-    gear = "cycle".to_owned(), engine_speed = "ool".to_owned(), engine_off = false, set = Vec::new(),
-    best_effort = false, method = "dp".to_owned(), soc_tol = None, s_max_g_per_j = None,
+#[pyo3(signature = (vehicle, cycle, model = defaults::MODEL.to_owned(), grid_j = defaults::GRID_J,
+    eta_s = None, gear = defaults::GEAR.to_owned(), engine_speed = defaults::ENGINE_SPEED.to_owned(),
+    engine_off = false, set = Vec::new(), best_effort = false, method = defaults::METHOD.to_owned(),
+    soc_tol = None, s_max_g_per_j = None,
     engine_state = false, start_cost_g = None, min_on_s = None, min_off_s = None,
     gear_state = false, shift_cost_g = None, adjacent_shifts = false, export_cost_matrix = false))]
 #[allow(clippy::too_many_arguments)]
@@ -101,7 +65,7 @@ pub fn optimize<'py>(
     adjacent_shifts: bool,
     export_cost_matrix: bool,
 ) -> PyResult<Optimized<'py>> {
-    let o = OptimizeOptions {
+    let flags = OptimizeFlags {
         model,
         eta_s,
         grid_j,
@@ -110,7 +74,7 @@ pub fn optimize<'py>(
         engine_off,
         set,
         best_effort,
-        modes: api::ModeOptions {
+        modes: ModeFlags {
             engine_state,
             start_cost_g,
             min_on_s,
@@ -125,107 +89,25 @@ pub fn optimize<'py>(
         export_cost_matrix,
     };
     let (v, c) = (vehicle.get(), cycle.get());
-    interrupt::run(py, |stop| match o.method()? {
-        Method::Pmp => pmp(&o, v, c),
-        Method::Dp if o.modes.active() => modes(&o, v, c, stop),
-        Method::Dp => dp(&o, v, c, stop),
-    })?
-    .into_optimized(py)
-}
-
-fn dp(o: &OptimizeOptions, v: &Vehicle, c: &Cycle, stop: &Stop) -> Result<Output, String> {
-    let spec = o.spec()?;
-    let (car, mut warnings) = v.assemble()?;
-    opt::check_freedoms(&car, &spec)?;
-    let label = o.label(&spec);
-    let size = opt::check_grid(&car, &c.cycle, &spec)?;
-    warnings.extend(opt::grid_note(&size).map(|n| format!("grid: {n}")));
-    let hook = |_: usize| stop.check();
-    let run = problem::optimize_with_progress(&car, &c.cycle, &spec, &label, Some(&hook))
-        .map_err(text)?;
-    checks::finite_points("optimize", &run.points)?;
-    let mut json = checks::finite("optimize", &run.result)?;
-    warnings.extend(opt::soc_snap_note(&car, &run.result).map(|n| format!("note: {n}")));
-    let csv = api::trajectory::trajectory_csv(&run.problem.cycle, &run.points, &run.soc);
-    warnings.extend(note(checks::undefined_per_distance(
-        &mut json,
-        run.result.distance_km,
-    )));
-    let s = o.dp_settings(&spec, &run.result.grid, &inputs(v, c));
-    let mut out = Output::new(settings::wrap(&json, s)?, csv, warnings);
-    if o.export_cost_matrix {
-        out.cost_matrix = Some(opt::cost_matrix_json(&run.problem)?);
-    }
-    Ok(out)
-}
-
-fn modes(o: &OptimizeOptions, v: &Vehicle, c: &Cycle, stop: &Stop) -> Result<Output, String> {
-    if o.export_cost_matrix {
-        return Err(opt::EXPORT_WITH_MODES.into());
-    }
-    let mut spec = o.spec()?;
-    if o.modes.gear_state {
-        spec.gear = problem::GearMode::Optimal;
-    }
-    let (car, mut warnings) = v.assemble()?;
-    let label = o.label(&spec);
-    let size = opt::check_grid(&car, &c.cycle, &spec)?;
-    warnings.extend(opt::grid_note(&size).map(|n| format!("grid: {n}")));
-    let mspec = o.modes.spec(&car);
-    let hook = |_: usize| stop.check();
-    let r = problem::optimize_modes(&car, &c.cycle, &spec, &mspec, &label, Some(&hook))
-        .map_err(text)?;
-    checks::finite_points("optimize", &r.run.points)?;
-    let mut json = checks::finite("optimize", &r.run.result)?;
-    let modes_json = checks::finite("optimize", &r.modes)?;
-    let csv = api::trajectory::mode_csv(&r);
-    warnings.extend(note(checks::undefined_per_distance(
-        &mut json,
-        r.run.result.distance_km,
-    )));
-    if let serde_json::Value::Object(obj) = &mut json {
-        obj.insert("modes".into(), modes_json);
-    }
-    let s = o.modes_settings(&spec, &mspec, &r.run.result.grid, &inputs(v, c));
-    Ok(Output::new(settings::wrap(&json, s)?, csv, warnings))
-}
-
-fn pmp(o: &OptimizeOptions, v: &Vehicle, c: &Cycle) -> Result<Output, String> {
-    let (soc_tol, s_max) = o.pmp_params()?;
-    let spec = o.spec()?;
-    let (car, mut warnings) = v.assemble()?;
-    let layout = car.layout(&spec.toggles, drivetrain::GearMode::Cycle);
-    let opts = rules::SimOptions {
-        best_effort: o.best_effort,
-        ..Default::default()
-    };
-    let prep = rules::Prepared::new(&car, layout.as_ref(), &c.cycle, &opts).map_err(text)?;
-    let started = std::time::Instant::now();
-    let found = rules::pmp(&prep, s_max, soc_tol).map_err(text)?;
-    let seconds = started.elapsed().as_secs_f64();
-    checks::finite_points("optimize --method pmp", &found.run.points)?;
-    let converged = found.run.delta_soc.abs() <= soc_tol;
-    if !converged {
-        warnings.push(format!(
-            "warning: {}",
-            opt::pmp_unconverged(found.run.delta_soc, soc_tol, s_max)
-        ));
-    }
-    let csv = rules::trajectory_csv(&found.run).into_bytes();
-    let mut json = opt::pmp_json(&found, converged, seconds)?;
-    warnings.extend(note(checks::undefined_per_distance(
-        &mut json,
-        found.run.distance_km,
-    )));
-    let s = o.pmp_settings(&spec.toggles, soc_tol, s_max, &inputs(v, c));
-    Ok(Output::new(settings::wrap(&json, s)?, csv, warnings))
+    let out = interrupt::run(py, |stop| {
+        let request = flags.request().map_err(text)?;
+        hybrid_ems::optimize(v.get(), c.get(), &request, &stop.context()).map_err(text)
+    })?;
+    let cost = out.cost_matrix_json.as_deref().map(|b| PyBytes::new(py, b));
+    Ok((
+        crate::to_json(&out.result)?,
+        PyBytes::new(py, &out.trajectory_csv),
+        warnings(v, &out.notes),
+        cost,
+    ))
 }
 
 /// A forward run: a conventional car (or a hybrid with its battery idle) without a
 /// controller, else under `controller` (a built-in name or a file) or `controller_json`.
 #[pyfunction]
-#[pyo3(signature = (vehicle, cycle, controller = None, controller_json = None, repeat = 1,
-    model = "V".to_owned(), engine_off = false, best_effort = false))]
+#[pyo3(signature = (vehicle, cycle, controller = None, controller_json = None,
+    repeat = defaults::REPEAT, model = defaults::MODEL.to_owned(), engine_off = false,
+    best_effort = false))]
 #[allow(clippy::too_many_arguments)]
 pub fn simulate<'py>(
     py: Python<'py>,
@@ -238,96 +120,39 @@ pub fn simulate<'py>(
     engine_off: bool,
     best_effort: bool,
 ) -> PyResult<Returned<'py>> {
-    let o = api::SimulateOptions {
+    let (v, c) = (vehicle.get(), cycle.get());
+    let controller = match (controller, controller_json) {
+        (None, None) => None,
+        (Some(name), None) => Some(ControllerChoice::Named(name)),
+        (None, Some(json)) => Some(ControllerChoice::Json(json)),
+        (Some(_), Some(_)) => {
+            return Err(crate::err("give controller or controller_json, not both"))
+        }
+    };
+    let flags = SimulateFlags {
+        controller,
         repeat,
         model,
         engine_off,
         best_effort,
     };
-    let (v, c) = (vehicle.get(), cycle.get());
-    let given = match (controller, controller_json) {
-        (None, None) => None,
-        (Some(name), None) => Some(Given::Name(name)),
-        (None, Some(json)) => Some(Given::Json(json)),
-        (Some(_), Some(_)) => {
-            return Err(crate::err("give controller or controller_json, not both"))
-        }
-    };
-    interrupt::run(py, |_| match &given {
-        None => conventional(&o, v, c),
-        Some(g) => with_controller(&o, v, c, g),
-    })?
-    .into_py(py)
-}
-
-/// A controller as Python gave it.
-enum Given {
-    /// A built-in name or a file path, as the CLI's `--controller`.
-    Name(String),
-    /// JSON text (a dict, or what `derive` returned).
-    Json(String),
-}
-
-fn conventional(o: &api::SimulateOptions, v: &Vehicle, c: &Cycle) -> Result<Output, String> {
-    o.check_without_controller()?;
-    let (car, mut warnings) = v.assemble()?;
-    let t = drivetrain::Toggles::CONVENTIONAL;
-    let (res, points) = drivetrain::simulate_conventional(&car, &c.cycle, &t).map_err(text)?;
-    checks::finite_points("simulate", &points)?;
-    let mut json = checks::finite("simulate", &res)?;
-    let soc = vec![f64::NAN; points.len() + 1];
-    let prepared = car.prepare_cycle(&c.cycle).map_err(text)?;
-    let csv = api::trajectory::trajectory_csv(&prepared, &points, &soc);
-    let how = if car.is_hybrid() {
-        api::simulate::NO_CONTROLLER
-    } else {
-        api::simulate::CONVENTIONAL
-    };
-    warnings.extend(note(checks::undefined_per_distance(
-        &mut json,
-        res.distance_km,
-    )));
-    let s = api::simulate::conventional_settings(how, &inputs(v, c));
-    Ok(Output::new(settings::wrap(&json, s)?, csv, warnings))
-}
-
-fn with_controller(
-    o: &api::SimulateOptions,
-    v: &Vehicle,
-    c: &Cycle,
-    given: &Given,
-) -> Result<Output, String> {
-    o.check_repeat()?;
-    let (car, mut warnings) = v.assemble()?;
-    let (t, opts) = o.with_controller()?;
-    let (mut controller, source) = match given {
-        Given::Name(name) => (
-            rules::controller_by_name_or_path(name).map_err(text)?,
-            api::simulate::controller_settings(name),
-        ),
-        Given::Json(json) => (
-            rules::controller_from_json(json).map_err(text)?,
-            serde_json::json!({"json": settings::sha256(json.as_bytes())}),
-        ),
-    };
-    let run = rules::simulate(&car, &c.cycle, controller.as_mut(), &t, &opts).map_err(text)?;
-    checks::finite_points("simulate", &run.points)?;
-    let mut json = checks::finite("simulate", &run)?;
-    let csv = rules::trajectory_csv(&run).into_bytes();
-    warnings.extend(note(checks::undefined_per_distance(
-        &mut json,
-        run.distance_km,
-    )));
-    let s = o.settings(&t, source, &inputs(v, c));
-    Ok(Output::new(settings::wrap(&json, s)?, csv, warnings))
+    let out = interrupt::run(py, |stop| {
+        let request = flags.request().map_err(text)?;
+        hybrid_ems::simulate(v.get(), c.get(), &request, &stop.context()).map_err(text)
+    })?;
+    Ok((
+        crate::to_json(&out.result)?,
+        PyBytes::new(py, &out.trajectory_csv),
+        warnings(v, &out.notes),
+    ))
 }
 
 /// A controller from the DP optimum of `cycle`, as `cargo xtask derive`: its JSON (what
 /// `--out` writes), the report (what the CLI prints: the rules' table, or for ECMS the DP
 /// against the controller on the training cycle), and the warnings.
 #[pyfunction]
-#[pyo3(signature = (vehicle, cycle, kind = "torque-split".to_owned(), model = "V".to_owned(),
-    engine_off = false, grid_j = opt::GRID_J))]
+#[pyo3(signature = (vehicle, cycle, kind = defaults::DERIVE_KIND.to_owned(),
+    model = defaults::MODEL.to_owned(), engine_off = false, grid_j = defaults::GRID_J))]
 pub fn derive<'py>(
     py: Python<'py>,
     vehicle: &Bound<'py, Vehicle>,
@@ -337,34 +162,16 @@ pub fn derive<'py>(
     engine_off: bool,
     grid_j: f64,
 ) -> PyResult<(String, String, Vec<String>)> {
-    let o = api::DeriveOptions {
+    let flags = DeriveFlags {
         kind,
         model,
         engine_off,
         grid_j,
     };
     let (v, c) = (vehicle.get(), cycle.get());
-    interrupt::run(py, |stop| {
-        let kind = o.kind()?;
-        let (car, mut warnings) = v.assemble()?;
-        let (t, spec) = o.spec()?;
-        let size = opt::check_grid(&car, &c.cycle, &spec)?;
-        warnings.extend(opt::grid_note(&size).map(|n| format!("grid: {n}")));
-        let hook = |_: usize| stop.check();
-        let dp = problem::optimize_with_progress(&car, &c.cycle, &spec, &o.model, Some(&hook))
-            .map_err(text)?;
-        let (json, report) = match kind {
-            api::DeriveKind::Rules(k) => {
-                let d =
-                    rules::derive(&car, &c.cycle, &dp, k, &t, &Default::default()).map_err(text)?;
-                checks::finite("derive", &d.controller)?;
-                (serde_json::to_string_pretty(&d.controller), d.report)
-            }
-            api::DeriveKind::Ecms(adaptive) => {
-                let (controller, report) = api::derive::ecms(&car, &t, &dp, adaptive)?;
-                (serde_json::to_string_pretty(&controller), report)
-            }
-        };
-        Ok((json.map_err(text)?, report, warnings))
-    })
+    let out = interrupt::run(py, |stop| {
+        let request = flags.request().map_err(text)?;
+        hybrid_ems::derive(v.get(), c.get(), &request, &stop.context()).map_err(text)
+    })?;
+    Ok((out.controller_json, out.report, warnings(v, &out.notes)))
 }

@@ -4,6 +4,7 @@
 //! released; Ctrl-C stops it between designs (the finished ones stay, a rerun resumes).
 
 use crate::interrupt;
+use hybrid_ems::{Shard, Sweep};
 use pyo3::prelude::*;
 use std::path::{Path, PathBuf};
 
@@ -25,8 +26,8 @@ pub fn sweep(
 ) -> PyResult<Done> {
     interrupt::run(py, |stop| {
         let s = match (&path, &text) {
-            (Some(p), None) => ::sweep::Sweep::load(p),
-            (None, Some(t)) => ::sweep::Sweep::from_json(&origin, t, Path::new("")),
+            (Some(p), None) => Sweep::load(p),
+            (None, Some(t)) => Sweep::from_json(&origin, t, Path::new("")),
             _ => return Err("give the sweep as a file or as a dict, not both".into()),
         }
         .map_err(|e| e.to_string())?;
@@ -35,38 +36,27 @@ pub fn sweep(
         let dir = cwd.join(&out);
         check_paths(path.as_deref(), &s, &out, &dir)?;
         let shard = match &shard {
-            Some(t) => ::sweep::Shard::parse(t)?,
-            None => ::sweep::Shard::ALL,
+            Some(t) => Shard::parse(t)?,
+            None => Shard::ALL,
         };
-        let o = ::sweep::run_until(&s, &dir, shard, &::sweep::PlainWriter, &|_, _| {}, &|| {
-            stop.stopped()
-        })
-        .map_err(|e| e.to_string())?;
+        let o =
+            hybrid_ems::run_sweep(&s, &dir, shard, &stop.context()).map_err(|e| e.to_string())?;
         let mut notes: Vec<String> = crate::files::notes();
-        notes.extend(
-            o.unusable
-                .iter()
-                .map(|p| format!("note: {}", ::sweep::unusable_note(p))),
-        );
+        notes.extend(o.notes.iter().map(ToString::to_string));
         Ok((o.designs, o.ran, o.resumed, o.rows, notes))
     })
 }
 
 /// Refuses, before anything runs, an `out` that holds the sweep file or a file it names (as
 /// the CLI does, `--out` in messages naming the same rule).
-fn check_paths(
-    file: Option<&Path>,
-    s: &::sweep::Sweep,
-    out: &Path,
-    dir: &Path,
-) -> Result<(), String> {
+fn check_paths(file: Option<&Path>, s: &Sweep, out: &Path, dir: &Path) -> Result<(), String> {
     ::outputs::resolve_dir(out, "out=").map_err(|e| e.to_string())?;
     let mut paths = ::outputs::RunPaths::new();
     let origin = file.map_or_else(|| "the sweep dict".to_string(), |f| f.display().to_string());
     if let Some(f) = file {
         paths.input(format!("the sweep file {}", f.display()), f);
     }
-    for (field, path) in &s.inputs {
+    for (field, path) in s.inputs() {
         paths.input(format!("`{field}` of {origin} ({})", path.display()), path);
     }
     paths.output_dir_additive(format!("out={}", out.display()), dir);

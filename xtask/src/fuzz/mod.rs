@@ -5,13 +5,15 @@
 //! shrinks to its fewest mutations; cargo fuzz would need a nightly toolchain.
 
 mod mutate;
-mod targets;
+
+// The loaders and what each promises are the library's; the mutation and the runner are here.
+use hybrid_ems::fuzz as targets;
 
 use proptest::prelude::*;
 use proptest::test_runner::{Config, RngAlgorithm, TestCaseError, TestRng, TestRunner};
 use std::time::{Duration, Instant};
 
-pub use targets::Target;
+pub use hybrid_ems::fuzz::Target;
 
 /// Longest a single case may take.
 const CASE_LIMIT: Duration = Duration::from_secs(1);

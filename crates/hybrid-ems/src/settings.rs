@@ -1,7 +1,8 @@
-//! What produced a result: the `settings` object every JSON result of xtask carries (vehicle
-//! file and its hash, cycle, model and every toggle, options, grid, program version), and the
-//! effective model in words for the text output.
+//! What produced a result: the `settings` object every JSON result carries (vehicle file and
+//! its hash, cycle, model and every toggle, options, grid, program version), and the effective
+//! model in words for the text output.
 
+use crate::{Program, Result};
 use drivetrain::{Toggles, PRESETS};
 use serde_json::{json, Map, Value};
 use sha2::{Digest, Sha256};
@@ -37,11 +38,6 @@ pub fn cycle(given: &str) -> Value {
         Ok(bytes) => json!({"file": given, "sha256": sha256(&bytes)}),
         Err(_) => json!({"file": given}),
     }
-}
-
-/// The program that produced a result.
-pub fn program() -> Value {
-    json!({"name": "hybrid-ems xtask", "version": env!("CARGO_PKG_VERSION")})
 }
 
 /// The toggles that differ from the named model's, as `(name, value)`.
@@ -100,8 +96,8 @@ pub fn model(model: &str, t: &Toggles, optimal_gears: bool) -> Map<String, Value
 }
 
 /// `result` (a serialized library result) with `settings` added at its top level.
-pub fn wrap(result: &impl serde::Serialize, settings: Map<String, Value>) -> Result<Value, String> {
-    let mut v = serde_json::to_value(result).map_err(|e| e.to_string())?;
+pub fn wrap(result: &impl serde::Serialize, settings: Map<String, Value>) -> Result<Value> {
+    let mut v = serde_json::to_value(result)?;
     let Value::Object(obj) = &mut v else {
         return Ok(json!({"settings": settings, "result": v}));
     };
@@ -111,7 +107,7 @@ pub fn wrap(result: &impl serde::Serialize, settings: Map<String, Value>) -> Res
 
 /// The settings of a study run: its options, every preset and built-in cycle with the hash
 /// of its data, and the program. Deterministic, so two runs write the same `summary.json`.
-pub fn study(quick: bool, fine: bool, only: Option<&str>, grid_j: f64) -> Value {
+pub fn study(quick: bool, fine: bool, only: Option<&str>, grid_j: f64, program: &Program) -> Value {
     let presets: Map<String, Value> = PRESETS
         .iter()
         .map(|(n, text)| ((*n).to_owned(), json!(sha256(text.as_bytes()))))
@@ -124,7 +120,7 @@ pub fn study(quick: bool, fine: bool, only: Option<&str>, grid_j: f64) -> Value 
         "grid_j": grid_j,
         "vehicles_sha256": presets,
         "cycles": cycles::builtin_names(),
-        "program": program(),
+        "program": program.record(),
     })
 }
 

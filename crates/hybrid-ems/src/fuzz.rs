@@ -1,8 +1,21 @@
-//! The loaders under fuzz, each with its valid seed files and what it must do with a mutant:
-//! refuse it with a message, or accept it and then give only finite results.
+//! `cargo xtask fuzz`'s targets: every loader with its valid seed files and what it must do
+//! with a mutant: refuse it with a message, or accept it and then, used as the commands use it
+//! (assembled, driven over a cycle), give only finite results. The mutation and the runner are
+//! the command's; what a loader promises is the library's.
 
 use drivetrain::{Powertrain, Toggles, VehicleFile};
 use std::sync::OnceLock;
+
+/// The result checks, their errors as text (a broken promise, reported by the fuzzer).
+fn finite<T: serde::Serialize>(what: &str, result: &T) -> Result<(), String> {
+    crate::checks::finite(what, result)
+        .map(|_| ())
+        .map_err(|e| e.to_string())
+}
+
+fn finite_points(what: &str, points: &[drivetrain::OperatingPoint]) -> Result<(), String> {
+    crate::checks::finite_points(what, points).map_err(|e| e.to_string())
+}
 
 /// A loader: its name, valid files to mutate, and the check of one mutant (`Ok(true)`:
 /// accepted and used, `Ok(false)`: refused with a message, `Err`: a broken promise).
@@ -67,14 +80,14 @@ fn drive(car: &Powertrain, cycle: &cycles::Cycle) -> Result<(), String> {
         let t = Toggles::model("V").ok_or("model V")?;
         if let Ok(run) = rules::simulate(car, cycle, c.as_mut(), &t, &rules::SimOptions::default())
         {
-            crate::checks::finite_points("simulate", &run.points)?;
-            crate::checks::finite("simulate", &run)?;
+            finite_points("simulate", &run.points)?;
+            finite("simulate", &run)?;
         }
     } else if let Ok((res, points)) =
         drivetrain::simulate_conventional(car, cycle, &Toggles::CONVENTIONAL)
     {
-        crate::checks::finite_points("simulate", &points)?;
-        crate::checks::finite("simulate", &res)?;
+        finite_points("simulate", &points)?;
+        finite("simulate", &res)?;
     }
     Ok(())
 }
@@ -169,7 +182,7 @@ fn check_controller(bytes: &[u8]) -> Result<bool, String> {
             let t = Toggles::model("V").ok_or("model V")?;
             let opts = rules::SimOptions::default();
             if let Ok(run) = rules::simulate(civic(), ece(), c.as_mut(), &t, &opts) {
-                crate::checks::finite("simulate", &run)?;
+                finite("simulate", &run)?;
             }
             Ok(true)
         }

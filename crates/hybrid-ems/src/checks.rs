@@ -2,6 +2,7 @@
 //! infinite (an error that names where it arose), and l/100 km over no distance is said to
 //! be undefined rather than printed as a number.
 
+use crate::{Error, Note, Result};
 use serde::Serialize;
 use serde_json::Value;
 
@@ -33,26 +34,27 @@ fn first_null(v: &Value, path: &str) -> Option<String> {
     }
 }
 
-/// Serializes `result`, refusing it if any number in it is NaN or infinite.
-pub fn finite<T: Serialize>(what: &str, result: &T) -> Result<Value, String> {
-    let v = serde_json::to_value(result).map_err(|e| e.to_string())?;
+/// Serializes `result` (`what` names the job in the error), refusing it if any number in
+/// it is NaN or infinite.
+pub fn finite<T: Serialize>(what: &str, result: &T) -> Result<Value> {
+    let v = serde_json::to_value(result)?;
     match first_null(&v, "") {
         None => Ok(v),
         Some(p) => Err(non_finite(what, &p)),
     }
 }
 
-fn non_finite(what: &str, place: &str) -> String {
-    format!(
+fn non_finite(what: &str, place: &str) -> Error {
+    Error::NonFinite(format!(
         "{what}: {place} is not a finite number (NaN or infinite): some input lies beyond \
          what the models can compute; check the vehicle's values against their ranges"
-    )
+    ))
 }
 
-/// The first step whose operating point holds a number that is not finite.
-pub fn finite_points(what: &str, points: &[drivetrain::OperatingPoint]) -> Result<(), String> {
+/// Refuses the first step whose operating point holds a number that is not finite.
+pub fn finite_points(what: &str, points: &[drivetrain::OperatingPoint]) -> Result<()> {
     for (k, p) in points.iter().enumerate() {
-        let v = serde_json::to_value(p).map_err(|e| e.to_string())?;
+        let v = serde_json::to_value(p)?;
         if let Some(field) = first_null(&v, "") {
             return Err(non_finite(what, &format!("t = {k} s: {field}")));
         }
@@ -69,15 +71,10 @@ pub fn per_100km(x: f64, distance_km: f64, decimals: usize) -> String {
     }
 }
 
-/// What is said (after `note: `) when a JSON result's consumption per distance is undefined.
-pub const UNDEFINED_PER_DISTANCE: &str =
-    "the trace drives no distance: l/100 km is undefined (null in the JSON)";
-
-/// For JSON output over no distance: every `*_l_per_100km` field becomes `null` (undefined,
-/// not zero), and the note to say so is returned ([`UNDEFINED_PER_DISTANCE`]; the CLI
-/// prints it on stderr, the Python package warns).
+/// For a result over no distance: every `*_l_per_100km` field becomes `null` (undefined,
+/// not zero), and the note to say so is returned.
 #[must_use = "the note must reach the user"]
-pub fn undefined_per_distance(v: &mut Value, distance_km: f64) -> Option<&'static str> {
+pub fn undefined_per_distance(v: &mut Value, distance_km: f64) -> Option<Note> {
     fn clear(v: &mut Value) {
         match v {
             Value::Object(m) => {
@@ -95,7 +92,7 @@ pub fn undefined_per_distance(v: &mut Value, distance_km: f64) -> Option<&'stati
     }
     (distance_km < MIN_DISTANCE_KM).then(|| {
         clear(v);
-        UNDEFINED_PER_DISTANCE
+        Note::UndefinedPerDistance
     })
 }
 
@@ -120,7 +117,7 @@ mod tests {
                 distance_km: 1.0,
                 phases: vec![Phase { fuel_g: 1.0 }, Phase { fuel_g: bad }],
             };
-            let e = finite("simulate", &r).unwrap_err();
+            let e = finite("simulate", &r).unwrap_err().to_string();
             assert!(
                 e.starts_with("simulate: phases[1].fuel_g is not a finite number"),
                 "{e}"
@@ -140,7 +137,7 @@ mod tests {
         let mut v = serde_json::json!({"fuel_l_per_100km": 0.0, "phases": {"a": {"fuel_corrected_l_per_100km": 1e8}}});
         assert_eq!(
             undefined_per_distance(&mut v, 0.0),
-            Some(UNDEFINED_PER_DISTANCE)
+            Some(Note::UndefinedPerDistance)
         );
         assert!(
             v["fuel_l_per_100km"].is_null()

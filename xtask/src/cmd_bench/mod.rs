@@ -1,7 +1,9 @@
 //! `cargo xtask bench`: the optimiser's speed and memory on the thesis's problem.
 
-use crate::cmd_basic::load;
+mod modes;
+
 use drivetrain::Toggles;
+use hybrid_ems::bench::{cycles, dp, drivetrain, load, performance, problem, rules, sweep};
 use problem::{GearMode, Spec};
 use std::time::Instant;
 
@@ -225,7 +227,7 @@ pub fn bench(fine: bool, runs: usize) -> Result<(), String> {
             say!("peak resident memory after the 10 J runs: {mb:.0} MB");
         }
     }
-    crate::cmd_bench_modes::bench(runs)?;
+    modes::bench(runs)?;
     forward(runs)?;
     full_throttle(runs)?;
     online(runs)

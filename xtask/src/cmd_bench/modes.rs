@@ -2,9 +2,9 @@
 //! SOC-dependent battery: NEDC, model V, 100 J, time of the solve (min over runs), the
 //! state·control·step throughput and each entry's own peak memory.
 
-use crate::cmd_basic::load;
-use crate::cmd_bench::peak_rss_mb;
+use super::peak_rss_mb;
 use drivetrain::Toggles;
+use hybrid_ems::bench::{cycles, drivetrain, load, problem};
 use problem::{EngineState, GearMode, GearState, ModeSpec, Spec};
 use std::time::Instant;
 

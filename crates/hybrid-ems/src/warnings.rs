@@ -1,15 +1,46 @@
 //! Plausibility warnings after a vehicle or component file is loaded: printed on stderr as
 //! `warning: FILE: PATH: why`, once per load, outside every hot loop. Warnings never stop a run.
 
-use components::plausible::{self, Warning};
+use components::plausible::{self, Warning as Found};
 use drivetrain::{Body, Powertrain, VehicleFile};
+use std::fmt;
+
+/// A plausible-but-odd value of a loaded file. Display is `FILE: PATH: why`, what the CLI
+/// prints after `warning: ` (and the Python package warns with).
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct Warning {
+    /// The file as the user named it (`odd.json`, a preset's name).
+    pub file: String,
+    /// The JSON path of the value, e.g. `body.mass_kg`.
+    pub path: String,
+    /// The likely mistake, in words.
+    pub message: String,
+}
+
+impl fmt::Display for Warning {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "{}: {}: {}", self.file, self.path, self.message)
+    }
+}
+
+/// `found` as warnings on `file`.
+pub(crate) fn on(file: &str, found: Vec<Found>) -> Vec<Warning> {
+    found
+        .into_iter()
+        .map(|w| Warning {
+            file: file.to_owned(),
+            path: w.path,
+            message: w.message,
+        })
+        .collect()
+}
 
 /// Warnings on the body: the usual slips are a unit off by 1000 or a percentage.
-fn body(b: &Body) -> Vec<Warning> {
+fn body(b: &Body) -> Vec<Found> {
     let mut out = Vec::new();
     let mut warn = |path: &str, ok: bool, message: String| {
         if !ok {
-            out.push(Warning {
+            out.push(Found {
                 path: format!("body.{path}"),
                 message,
             });
@@ -49,11 +80,11 @@ fn body(b: &Body) -> Vec<Warning> {
 }
 
 /// Every warning on an assembled car; `battery_capacity_ah` from the file when it has one.
-pub fn car(
+pub(crate) fn car(
     car: &Powertrain,
     battery_capacity_ah: Option<f64>,
     rated_voltage_v: Option<f64>,
-) -> Vec<Warning> {
+) -> Vec<Found> {
     let mut out = body(car.body());
     out.extend(
         plausible::engine(car.engine())
@@ -75,7 +106,7 @@ pub fn car(
     }
     let layout = car.layout(&drivetrain::Toggles::default(), drivetrain::GearMode::Cycle);
     if car.motor().is_some() && !layout.machine_slots().contains(&"motor") {
-        out.push(Warning {
+        out.push(Found {
             path: "motor".into(),
             message:
                 "no battery feeds it: the motor turns idle with the shaft (only its inertia counts)"
@@ -93,7 +124,7 @@ pub fn car(
 }
 
 /// What [`car`] needs from the file before assembly consumes it.
-pub fn facts(v: &VehicleFile) -> (Option<f64>, Option<f64>) {
+pub(crate) fn facts(v: &VehicleFile) -> (Option<f64>, Option<f64>) {
     let ah = v
         .battery
         .as_ref()
@@ -103,11 +134,11 @@ pub fn facts(v: &VehicleFile) -> (Option<f64>, Option<f64>) {
 }
 
 /// The scale factors of the vehicle's part references that are plausible but odd.
-pub fn parts(v: &VehicleFile) -> Vec<Warning> {
+pub(crate) fn parts(v: &VehicleFile) -> Vec<Found> {
     v.parts
         .iter()
         .flat_map(|p| {
-            p.warnings.iter().map(|w| Warning {
+            p.warnings.iter().map(|w| Found {
                 path: format!("{}.scale", p.slot),
                 message: format!("part {}: {w}", p.part),
             })
@@ -115,16 +146,9 @@ pub fn parts(v: &VehicleFile) -> Vec<Warning> {
         .collect()
 }
 
-/// Prints each warning on stderr, naming the file.
-pub fn print(file: &str, warnings: &[Warning]) {
-    for w in warnings {
-        eprintln!("warning: {file}: {w}");
-    }
-}
-
 /// Warnings on a file `validate` accepted: a vehicle (assembled) or one engine, motor, battery
 /// or transmission.
-pub fn of_file(file: &str, text: &str, dir: &std::path::Path) -> Vec<Warning> {
+pub(crate) fn of_file(file: &str, text: &str, dir: &std::path::Path) -> Vec<Found> {
     let Ok(value) = serde_json::from_str::<serde_json::Value>(text) else {
         return Vec::new();
     };

@@ -4,9 +4,9 @@
 //! Load a [`Vehicle`] (a preset, a file with its part references, JSON text) and a
 //! [`Cycle`] (built in, a trace file, arrays), then run a job on them with a typed request:
 //! [`optimize`] (the DP on the energy grid, with engine and gear states, SOC-dependent, or
-//! PMP), [`simulate`] (conventional, or under a [`Controller`]), [`derive`] (a controller
+//! PMP), [`simulate`] (conventional, or under a [`Controller`]), [`derive()`] (a controller
 //! from the DP optimum), [`accelerate`], [`run_sweep`]; or look things up: [`kinds`],
-//! [`schema`], [`presets`], [`cycles`], [`controllers`], [`library_parts`], [`validate`],
+//! [`schema`], [`presets`], [`cycles()`], [`controllers`], [`library_parts`], [`validate`],
 //! [`engine_facts`]. Each outcome carries the typed run and what the CLI prints and writes:
 //! the result JSON with its `settings` (what made it), the per-step CSV, the text report and
 //! the notes. Every error is an [`Error`] whose message is the CLI's.

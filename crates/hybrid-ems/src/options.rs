@@ -476,8 +476,12 @@ mod tests {
     #[test]
     fn overrides_are_checked_in_the_clis_order() {
         let set = |xs: &[&str]| xs.iter().map(|s| s.to_string()).collect::<Vec<_>>();
+        // As the CLI: each override is read in turn (an unknown name is refused first), then
+        // a toggle given both ways.
+        let e = parse_overrides(&set(&["ber=on", "ber=off"]), false).unwrap_err();
+        assert_eq!(e.to_string(), "--set ber is given both on and off");
         let e = parse_overrides(&set(&["foo=on", "foo=off"]), false).unwrap_err();
-        assert_eq!(e.to_string(), "--set foo is given both on and off");
+        assert_eq!(e.to_string(), "--set foo=on: unknown toggle `foo`");
         let e = parse_overrides(&set(&["foo=on"]), false).unwrap_err();
         assert_eq!(e.to_string(), "--set foo=on: unknown toggle `foo`");
         let ok = parse_overrides(&set(&["ber=false", "auxiliaries=on"]), false).unwrap();

@@ -73,11 +73,13 @@ impl Plan {
 }
 
 /// One chunk of the step: `out.len()` a multiple of [`BLOCK`], `src` starting at the
-/// chunk's first source and long enough for the largest offset.
-pub(crate) fn chunk_min(src: &[f64], out: &mut [f64], plan: &Plan) {
+/// chunk's first source and long enough for the largest offset. With `onto`, the minima
+/// start from `out`'s values (other controls' minima, which also sharpen the pruning)
+/// instead of `+∞`.
+pub(crate) fn chunk_min(src: &[f64], out: &mut [f64], plan: &Plan, onto: bool) {
     // Too few controls to be worth bounding (standstill steps).
     if plan.offs.len() < 2 * BLOCK {
-        return block_min(src, out, &plan.offs);
+        return block_min(src, out, &plan.offs, onto);
     }
     let n_blocks = out.len() / BLOCK;
     let bounds = Bounds::new(src, n_blocks, plan.max_off());
@@ -87,9 +89,9 @@ pub(crate) fn chunk_min(src: &[f64], out: &mut [f64], plan: &Plan) {
         let o = &mut out[b0 * BLOCK..b1 * BLOCK];
         if backoff > 0 {
             backoff -= 1;
-            block_min(&src[b0 * BLOCK..], o, &plan.offs);
+            block_min(&src[b0 * BLOCK..], o, &plan.offs, onto);
         } else {
-            let updates = pruned(src, o, b0, plan, &bounds);
+            let updates = pruned(src, o, b0, plan, &bounds, onto);
             if 2 * updates > (b1 - b0) * plan.offs.len() {
                 backoff = BACKOFF;
             }
@@ -97,15 +99,15 @@ pub(crate) fn chunk_min(src: &[f64], out: &mut [f64], plan: &Plan) {
     }
 }
 
-/// `out[i] = min over (off, c) of src[i + off] + c`, `out.len()` a multiple of
-/// [`BLOCK`] and `src` long enough for the largest offset.
+/// `out[i] = min over (off, c) of src[i + off] + c` (and of `out[i]` itself with `onto`),
+/// `out.len()` a multiple of [`BLOCK`] and `src` long enough for the largest offset.
 ///
 /// Each block of outputs stays in registers while all controls stream past; the
 /// compare-and-select compiles to `addpd` + `minpd` with plain SSE2.
-pub(crate) fn block_min(src: &[f64], out: &mut [f64], offs: &[(usize, f64)]) {
+pub(crate) fn block_min(src: &[f64], out: &mut [f64], offs: &[(usize, f64)], onto: bool) {
     for (b, ob) in out.chunks_exact_mut(BLOCK).enumerate() {
         let base = b * BLOCK;
-        let mut acc = [INF; BLOCK];
+        let mut acc = start(ob, onto);
         for &(off, c) in offs {
             update(&mut acc, &src[base + off..], c);
         }
@@ -123,6 +125,16 @@ fn update(acc: &mut [f64; BLOCK], s: &[f64], c: f64) {
     for t in 0..BLOCK {
         let v = s[t] + c;
         acc[t] = if acc[t] < v { acc[t] } else { v };
+    }
+}
+
+/// A block's minima before any control: `+∞`, or `out`'s values with `onto`.
+#[inline(always)]
+fn start(ob: &[f64], onto: bool) -> [f64; BLOCK] {
+    if onto {
+        ob.try_into().expect("BLOCK elements")
+    } else {
+        [INF; BLOCK]
     }
 }
 
@@ -170,22 +182,32 @@ impl Bounds {
 
 /// Pruned form of [`block_min`] for the blocks from `b0` on that make up `out`;
 /// returns the number of control updates done.
-fn pruned(src: &[f64], out: &mut [f64], b0: usize, plan: &Plan, bounds: &Bounds) -> usize {
+fn pruned(
+    src: &[f64],
+    out: &mut [f64],
+    b0: usize,
+    plan: &Plan,
+    bounds: &Bounds,
+    onto: bool,
+) -> usize {
     let (offs, groups) = (&plan.offs, &plan.groups);
     let mut updates = 0;
     for (b, ob) in (b0..).zip(out.chunks_exact_mut(BLOCK)) {
         let base = b * BLOCK;
         let group_bound = |g: &Group| bounds.m32[b + g.q] + g.cmin;
         let bound = |i: usize| bounds.m16[base + offs[i].0] + offs[i].1;
-        let mut acc = [INF; BLOCK];
-        // Seed with the most promising control so that the bound bites at once. The
-        // threshold stays +inf while any lane is +inf: then every control is tried.
+        let mut acc = start(ob, onto);
+        // Seed with the most promising control so that the bound bites at once (unless
+        // the block starts from other minima). The threshold stays +inf while any lane is
+        // +inf: then every control is tried.
         let mut seed = usize::MAX;
-        let mut amax = INF;
-        if let Some(g) = groups
-            .iter()
-            .min_by(|a, b| group_bound(a).total_cmp(&group_bound(b)))
-        {
+        let mut amax = hmax(&acc);
+        if let (false, Some(g)) = (
+            onto,
+            groups
+                .iter()
+                .min_by(|a, b| group_bound(a).total_cmp(&group_bound(b))),
+        ) {
             let i = (g.start..g.end)
                 .min_by(|&i, &j| bound(i).total_cmp(&bound(j)))
                 .expect("groups are not empty");
@@ -273,13 +295,20 @@ mod tests {
             let (src, offs, n_out) = case(seed);
             let plan = Plan::new(offs.iter().copied());
             let mut plain = vec![0.0; n_out];
-            block_min(&src, &mut plain, &plan.offs);
+            block_min(&src, &mut plain, &plan.offs, false);
             let mut fast = vec![0.0; n_out];
-            chunk_min(&src, &mut fast, &plan);
+            chunk_min(&src, &mut fast, &plan, false);
+            // Onto other minima: half the controls first, then the rest onto them.
+            let half = Plan::new(offs.iter().copied().step_by(2));
+            let rest = Plan::new(offs.iter().copied().skip(1).step_by(2));
+            let mut onto = vec![0.0; n_out];
+            chunk_min(&src, &mut onto, &half, false);
+            chunk_min(&src, &mut onto, &rest, true);
             for i in 0..n_out {
                 let def = offs.iter().map(|&(o, c)| src[i + o] + c).fold(INF, f64::min);
                 prop_assert_eq!(plain[i].to_bits(), def.to_bits(), "plain at {}", i);
                 prop_assert_eq!(fast[i].to_bits(), def.to_bits(), "pruned at {}", i);
+                prop_assert_eq!(onto[i].to_bits(), def.to_bits(), "onto at {}", i);
             }
         }
     }

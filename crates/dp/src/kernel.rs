@@ -1,5 +1,6 @@
 //! One DP step, `J_{k+1}[y] = min_j (J_k[y − u_j] + c)` over a range of destination
-//! states, for the matrix cost (vectorised) and the state-dependent cost (plain).
+//! states, for the matrix cost (the convex kernel where the row allows it, else the
+//! vectorised reference) and the state-dependent cost (plain).
 //!
 //! Only minima are computed here, never argmins: the minimum of a set of floats is
 //! exact and independent of evaluation order, so any split of the destination range
@@ -11,12 +12,60 @@
 use rayon::prelude::*;
 
 use crate::block::{chunk_min, Plan, BLOCK};
+use crate::convex::{envelope_min, shape, Scratch, Shape};
 use crate::cost::{CostMatrix, StateCost};
 use crate::error::{invalid, DpError};
 use crate::grid::Span;
 use crate::layer::Layer;
 
 const INF: f64 = f64::INFINITY;
+
+thread_local! {
+    /// The convex kernel's buffers, one set per thread, reused from step to step.
+    static SCRATCH: std::cell::RefCell<Scratch> = std::cell::RefCell::default();
+}
+
+/// Which step kernel the matrix solvers run. Both give the same results, bit for bit.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Kernel {
+    /// The exact convex min-plus convolution on the rows whose finite costs split into a few
+    /// convex runs of consecutive shifts (linear in the states), the reference elsewhere.
+    #[default]
+    Convex,
+    /// The vectorised add-and-min over every feasible control with exact pruning: the
+    /// kernel before the convex one, kept as the reference and for benchmarks.
+    Reference,
+}
+
+/// How the forward pass of a solve stepped, counted per step and per convex piece.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct KernelStats {
+    /// Forward steps.
+    pub steps: u64,
+    /// Forward steps that took the convex kernel.
+    pub fast_steps: u64,
+    /// Convex pieces (maximal convex runs of consecutive shifts) of the steps' cost rows.
+    pub pieces: u64,
+    /// Pieces convolved by the convex kernel; the others' controls were added directly.
+    pub fast_pieces: u64,
+}
+
+impl KernelStats {
+    pub(crate) fn add(&mut self, p: Path) {
+        self.steps += 1;
+        self.fast_steps += u64::from(p.fast);
+        self.pieces += p.pieces as u64;
+        self.fast_pieces += p.fast_pieces as u64;
+    }
+}
+
+/// How one step was taken (see [`KernelStats`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub(crate) struct Path {
+    pub fast: bool,
+    pub pieces: usize,
+    pub fast_pieces: usize,
+}
 
 /// One step of either cost form, as the solver driver sees it.
 pub(crate) trait Stepper: Sync {
@@ -35,7 +84,7 @@ pub(crate) trait Stepper: Sync {
         src: &Layer,
         dst: Span,
         out: &mut Layer,
-    ) -> Result<(), DpError>;
+    ) -> Result<Path, DpError>;
     /// Cost of one move, computed exactly as inside `relax`.
     fn edge(&self, k: usize, x: usize, j: usize) -> f64;
 }
@@ -51,6 +100,7 @@ pub(crate) fn chunk_len(n: usize) -> usize {
 pub(crate) struct MatrixStepper<'a> {
     pub u: &'a [i64],
     pub cost: &'a CostMatrix,
+    pub kernel: Kernel,
 }
 
 impl Stepper for MatrixStepper<'_> {
@@ -70,9 +120,16 @@ impl Stepper for MatrixStepper<'_> {
         src: &Layer,
         dst: Span,
         out: &mut Layer,
-    ) -> Result<(), DpError> {
-        relax_row(self.u, self.cost.row(k), ctl, src, dst, out);
-        Ok(())
+    ) -> Result<Path, DpError> {
+        Ok(relax_row(
+            self.u,
+            self.cost.row(k),
+            ctl,
+            src,
+            dst,
+            out,
+            self.kernel,
+        ))
     }
 
     fn edge(&self, k: usize, _x: usize, j: usize) -> f64 {
@@ -81,8 +138,85 @@ impl Stepper for MatrixStepper<'_> {
 }
 
 /// The matrix step for one cost row: `J_{k+1}` on `dst` from `src` with the controls `ctl`
-/// (non-empty, ascending, finite in `row`), under the conditions of [`Stepper::relax`].
+/// (non-empty, ascending, finite in `row`), under the conditions of [`Stepper::relax`], by
+/// `kernel`.
 pub(crate) fn relax_row(
+    u: &[i64],
+    row: &[f64],
+    ctl: &[usize],
+    src: &Layer,
+    dst: Span,
+    out: &mut Layer,
+    kernel: Kernel,
+) -> Path {
+    if kernel == Kernel::Convex {
+        if let Some(s) = shape(u, row, ctl) {
+            relax_convex(u, row, &s, src, dst, out);
+            return Path {
+                fast: true,
+                pieces: s.n_pieces,
+                fast_pieces: s.runs.len(),
+            };
+        }
+    }
+    relax_reference(u, row, ctl, src, dst, out);
+    Path {
+        fast: false,
+        pieces: crate::convex::count_pieces(u, row, ctl),
+        fast_pieces: 0,
+    }
+}
+
+/// Destination states per task of the convex kernel: a few per thread, each paying the
+/// run's width in extra sources. Depends on the sizes only.
+fn convex_chunk_len(n_pad: usize, width: usize) -> usize {
+    let quarter = n_pad.div_ceil(4).div_ceil(BLOCK) * BLOCK;
+    quarter.max((16 * width).div_ceil(BLOCK) * BLOCK).max(2048)
+}
+
+/// The convex kernel (`convex` module notes): the short runs' controls by the vectorised
+/// add-and-min, then each long run's envelope, the minimum of all.
+fn relax_convex(u: &[i64], row: &[f64], s: &Shape, src: &Layer, dst: Span, out: &mut Layer) {
+    let n_out = dst.len();
+    let n_pad = n_out.div_ceil(BLOCK) * BLOCK;
+    let (buf, off) = src.raw();
+    let direct = s.direct.last().map(|&last| {
+        let dmax = u[last];
+        let base = (off as i64 + dst.lo as i64 - src.lo as i64 - dmax) as usize;
+        let plan = Plan::new(s.direct.iter().map(|&j| ((dmax - u[j]) as usize, row[j])));
+        (base, plan)
+    });
+    let (jv, jlo) = (src.vals(), src.lo as i64);
+    let width = s.runs.iter().map(|r| r.len).max().unwrap_or(0);
+    let cl = convex_chunk_len(n_pad, width);
+    let chunk = |i: usize, o: &mut [f64]| {
+        o.fill(INF);
+        let rows = o.len().min(n_out - i * cl);
+        let y0 = (dst.lo + i * cl) as i64;
+        SCRATCH.with_borrow_mut(|sc| {
+            for r in &s.runs {
+                let c = &row[r.j0..r.j0 + r.len];
+                envelope_min(c, r.dlo, jv, jlo, y0, &mut o[..rows], sc);
+            }
+        });
+        // The runs' minima bound the direct controls' candidates from the start.
+        if let Some((base, plan)) = &direct {
+            chunk_min(&buf[base + i * cl..], o, plan, true);
+        }
+    };
+    let o = out.reset(dst, n_pad - n_out);
+    if n_pad <= cl {
+        chunk(0, o);
+    } else {
+        o.par_chunks_mut(cl)
+            .enumerate()
+            .for_each(|(i, o)| chunk(i, o));
+    }
+    out.clear_extra();
+}
+
+/// The reference matrix step: every control of `ctl`, vectorised and exactly pruned.
+pub(crate) fn relax_reference(
     u: &[i64],
     row: &[f64],
     ctl: &[usize],
@@ -102,11 +236,11 @@ pub(crate) fn relax_row(
     let o = out.reset(dst, n_pad - n_out);
     let cl = chunk_len(n_pad);
     if n_pad <= cl {
-        chunk_min(src, o, &plan);
+        chunk_min(src, o, &plan, false);
     } else {
         o.par_chunks_mut(cl)
             .enumerate()
-            .for_each(|(i, o)| chunk_min(&src[i * cl..], o, &plan));
+            .for_each(|(i, o)| chunk_min(&src[i * cl..], o, &plan, false));
     }
     out.clear_extra();
 }
@@ -134,7 +268,7 @@ impl<C: StateCost> Stepper for StateStepper<'_, C> {
         src: &Layer,
         dst: Span,
         out: &mut Layer,
-    ) -> Result<(), DpError> {
+    ) -> Result<Path, DpError> {
         let n_out = dst.len();
         let cl = chunk_len(n_out);
         let (s, vals) = (src.span(), src.vals());
@@ -177,7 +311,7 @@ impl<C: StateCost> Stepper for StateStepper<'_, C> {
                 .collect();
             results.into_iter().collect::<Result<(), DpError>>()?;
         }
-        Ok(())
+        Ok(Path::default())
     }
 
     fn edge(&self, k: usize, x: usize, j: usize) -> f64 {

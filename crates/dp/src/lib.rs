@@ -50,6 +50,7 @@
 mod block;
 mod brute;
 mod brute_modes;
+mod convex;
 mod cost;
 mod error;
 mod grid;
@@ -68,11 +69,12 @@ pub use brute_modes::brute_force_modes;
 pub use cost::{CostMatrix, StateCost, StateCostFn};
 pub use error::DpError;
 pub use grid::{End, Grid};
+pub use kernel::{Kernel, KernelStats};
 pub use modes::{ModeCost, ModeGraph, ModeSolution, Transition};
 pub use multi::{solve_modes, solve_modes_with_progress};
 pub use reach::{end_costs, EndCosts};
 pub use segmented::SegmentedCost;
 pub use solver::{
     solve, solve_segmented, solve_state_dependent, solve_state_dependent_with_progress,
-    solve_with_progress, Solution,
+    solve_with_kernel, solve_with_progress, Solution,
 };

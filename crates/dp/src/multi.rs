@@ -17,7 +17,7 @@ use rayon::prelude::*;
 
 use crate::error::{invalid, DpError};
 use crate::grid::{target_windows, Grid, Span};
-use crate::kernel::relax_row;
+use crate::kernel::{relax_row, Kernel};
 use crate::layer::Layer;
 use crate::modes::{ModeCost, ModeGraph, ModeSolution};
 
@@ -161,7 +161,15 @@ impl<'a> Problem<'a> {
                 *o = if *o < v { *o } else { v };
             }
         }
-        relax_row(u, row, &ctl, &slot.entry, dst, &mut slot.layer);
+        relax_row(
+            u,
+            row,
+            &ctl,
+            &slot.entry,
+            dst,
+            &mut slot.layer,
+            Kernel::Convex,
+        );
         slot.layer.trim()
     }
 

@@ -4,7 +4,7 @@
 use crate::cost::CostMatrix;
 use crate::error::{invalid, DpError};
 use crate::grid::{target_windows, Grid, Span};
-use crate::kernel::{MatrixStepper, Stepper};
+use crate::kernel::{Kernel, MatrixStepper, Stepper};
 use crate::layer::Layer;
 
 /// The minimal cost of reaching each end state: `costs[i]` for state `lo + i`, `+∞` for a
@@ -47,6 +47,7 @@ pub fn end_costs(grid: &Grid, cost: &CostMatrix) -> Result<EndCosts, DpError> {
     let st = MatrixStepper {
         u: &grid.u_steps,
         cost,
+        kernel: Kernel::Convex,
     };
     rayon::scope(|_| forward(grid, n_steps, &st))
 }

@@ -15,7 +15,7 @@ use rayon::prelude::*;
 use crate::cost::StateCost;
 use crate::error::{invalid, DpError};
 use crate::grid::Span;
-use crate::kernel::{chunk_len, Stepper};
+use crate::kernel::{chunk_len, Path, Stepper};
 use crate::layer::Layer;
 
 const INF: f64 = f64::INFINITY;
@@ -152,7 +152,7 @@ impl Stepper for SegmentStepper<'_> {
         src: &Layer,
         dst: Span,
         out: &mut Layer,
-    ) -> Result<(), DpError> {
+    ) -> Result<Path, DpError> {
         let o = out.reset(dst, 0);
         o.fill(INF);
         let c = self.cost;
@@ -214,7 +214,7 @@ impl Stepper for SegmentStepper<'_> {
             }
         }
         out.clear_extra();
-        Ok(())
+        Ok(Path::default())
     }
 
     fn edge(&self, k: usize, x: usize, j: usize) -> f64 {

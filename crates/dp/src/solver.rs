@@ -15,7 +15,7 @@
 use crate::cost::{CostMatrix, StateCost};
 use crate::error::{invalid, DpError};
 use crate::grid::{target_windows, Grid, Span};
-use crate::kernel::{MatrixStepper, StateStepper, Stepper};
+use crate::kernel::{Kernel, KernelStats, MatrixStepper, StateStepper, Stepper};
 use crate::layer::Layer;
 use crate::segmented::{SegmentStepper, SegmentedCost};
 
@@ -58,6 +58,25 @@ pub fn solve_with_progress(
     cost: &CostMatrix,
     progress: &(dyn Fn(usize) + Sync),
 ) -> Result<Solution, DpError> {
+    solve_matrix(grid, cost, Kernel::Convex, progress).map(|(s, _)| s)
+}
+
+/// [`solve`] on the step kernel `kernel`, with how its forward pass stepped: the same
+/// result, bit for bit, on either kernel (for benchmarks and tests).
+pub fn solve_with_kernel(
+    grid: &Grid,
+    cost: &CostMatrix,
+    kernel: Kernel,
+) -> Result<(Solution, KernelStats), DpError> {
+    solve_matrix(grid, cost, kernel, &|_| {})
+}
+
+fn solve_matrix(
+    grid: &Grid,
+    cost: &CostMatrix,
+    kernel: Kernel,
+    progress: &(dyn Fn(usize) + Sync),
+) -> Result<(Solution, KernelStats), DpError> {
     grid.validate(cost.n_steps())?;
     if cost.n_controls() != grid.n_controls() {
         return Err(invalid(format!(
@@ -69,6 +88,7 @@ pub fn solve_with_progress(
     let stepper = MatrixStepper {
         u: &grid.u_steps,
         cost,
+        kernel,
     };
     run(grid, cost.n_steps(), &stepper, progress, None)
 }
@@ -92,7 +112,7 @@ pub fn solve_state_dependent_with_progress(
         u: &grid.u_steps,
         cost,
     };
-    run(grid, cost.n_steps(), &stepper, progress, None)
+    run(grid, cost.n_steps(), &stepper, progress, None).map(|(s, _)| s)
 }
 
 /// Solves the problem with a [`SegmentedCost`] (affine in a state weight per segment)
@@ -112,7 +132,7 @@ pub fn solve_segmented(grid: &Grid, cost: &SegmentedCost) -> Result<Solution, Dp
         u: &grid.u_steps,
         cost,
     };
-    run(grid, cost.n_steps(), &stepper, &|_| {}, None)
+    run(grid, cost.n_steps(), &stepper, &|_| {}, None).map(|(s, _)| s)
 }
 
 fn infeasible(from_step: usize, n_steps: usize) -> DpError {
@@ -135,7 +155,7 @@ fn run<S: Stepper>(
     st: &S,
     progress: &(dyn Fn(usize) + Sync),
     stride: Option<usize>,
-) -> Result<Solution, DpError> {
+) -> Result<(Solution, KernelStats), DpError> {
     grid.validate(n_steps)?;
     rayon::scope(|_| run_in_pool(grid, n_steps, st, progress, stride))
 }
@@ -146,7 +166,7 @@ fn run_in_pool<S: Stepper>(
     st: &S,
     progress: &(dyn Fn(usize) + Sync),
     stride: Option<usize>,
-) -> Result<Solution, DpError> {
+) -> Result<(Solution, KernelStats), DpError> {
     let (n, u) = (grid.n_states, st.u_steps());
     let targets = target_windows(grid, n_steps);
     if !targets[0].is_some_and(|h| h.contains(grid.x0)) {
@@ -168,6 +188,7 @@ fn run_in_pool<S: Stepper>(
     let mut checkpoints: Vec<(usize, Vec<f64>)> = Vec::new();
     let mut ctl = Vec::new();
     let mut next = Layer::new(margin);
+    let mut stats = KernelStats::default();
     for k in 0..n_steps {
         st.controls(k, &mut ctl);
         let dst = shifts(u, &ctl)
@@ -181,9 +202,9 @@ fn run_in_pool<S: Stepper>(
                 || st.relax(k, &ctl, &layer, dst, &mut next),
             );
             checkpoints.push(snap);
-            res?;
+            stats.add(res?);
         } else {
-            st.relax(k, &ctl, &layer, dst, &mut next)?;
+            stats.add(st.relax(k, &ctl, &layer, dst, &mut next)?);
         }
         if !next.trim() {
             return Err(infeasible(k + 1, n_steps));
@@ -247,11 +268,12 @@ fn run_in_pool<S: Stepper>(
             states[i] = x;
         }
     }
-    Ok(Solution {
+    let sol = Solution {
         total_cost,
         states,
         controls,
-    })
+    };
+    Ok((sol, stats))
 }
 
 #[cfg(test)]
@@ -289,12 +311,13 @@ mod tests {
         #[test]
         fn checkpoint_stride_is_invisible(seed in any::<u64>(), stride in 2usize..9) {
             let (grid, cost) = random_problem(seed);
-            let st = MatrixStepper { u: &grid.u_steps, cost: &cost };
-            let full = run(&grid, cost.n_steps(), &st, &|_| {}, Some(1));
-            let strided = run(&grid, cost.n_steps(), &st, &|_| {}, Some(stride));
-            prop_assert_eq!(&full, &strided);
+            let st = MatrixStepper { u: &grid.u_steps, cost: &cost, kernel: Kernel::Convex };
+            let m = |s| run(&grid, cost.n_steps(), &st, &|_| {}, Some(s)).map(|r| r.0);
+            let full = m(1);
+            prop_assert_eq!(&full, &m(stride));
             let sd = StateStepper { u: &grid.u_steps, cost: &cost };
-            prop_assert_eq!(&full, &run(&grid, cost.n_steps(), &sd, &|_| {}, Some(stride)));
+            let strided = run(&grid, cost.n_steps(), &sd, &|_| {}, Some(stride)).map(|r| r.0);
+            prop_assert_eq!(&full, &strided);
         }
     }
 

@@ -103,6 +103,51 @@ pub fn synthetic_nedc_like(
     (grid, cost)
 }
 
+/// Like [`synthetic_nedc_like`] but shaped as the real problem's rows are for the convex
+/// kernel: no noise, so a driving row is convex in the control (a parabola, exactly convex
+/// in its stored values at these curvatures), and on about a third of the driving steps the
+/// controls below a random one cost nothing (electric driving), a concave kink that splits
+/// the row into two convex runs. Deterministic for a given `seed`.
+pub fn synthetic_nedc_convex(
+    n_states: usize,
+    n_controls: usize,
+    n_steps: usize,
+    seed: u64,
+) -> (Grid, CostMatrix) {
+    let (grid, noisy) = synthetic_nedc_like(n_states, n_controls, n_steps, seed);
+    let m = n_controls;
+    let mut rng = SplitMix64::new(seed ^ 0xC0_4E);
+    let mut data = Vec::with_capacity(n_steps * m);
+    for k in 0..n_steps {
+        let row = noisy.row(k);
+        let fin: Vec<usize> = (0..m).filter(|&j| row[j].is_finite()).collect();
+        let moving = fin.len() > 2 * (m / 100).max(1) + 1;
+        if !moving {
+            data.extend_from_slice(row);
+            continue;
+        }
+        let (lo, hi) = (fin[0], fin[fin.len() - 1]);
+        let j0 = rng.range(lo, hi) as f64;
+        let a = 0.1 + 0.5 * rng.next_f64();
+        let b = 0.5 + 8.0 * rng.next_f64();
+        let electric = if rng.next_f64() < 0.35 {
+            rng.range(lo, (lo + hi) / 2)
+        } else {
+            lo
+        };
+        data.extend((0..m).map(|j| {
+            let z = (j as f64 - j0) / m as f64;
+            match j {
+                j if j < lo || j > hi => f64::INFINITY,
+                j if j < electric => 0.0,
+                _ => a + b * z * z,
+            }
+        }));
+    }
+    let cost = CostMatrix::new(n_steps, m, data).expect("synthetic costs are valid");
+    (grid, cost)
+}
+
 /// Like [`synthetic_nedc_like`] but with every control feasible at every step: the worst
 /// case, `n_states · n_controls · n_steps` add-and-compare.
 pub fn synthetic_dense(
@@ -155,6 +200,11 @@ pub fn synthetic_linear(n_states: usize, n_controls: usize, n_steps: usize) -> (
 /// controls (213 at 100 J).
 pub fn nedc_like_for_grid_step(grid_step_j: usize, seed: u64) -> (Grid, CostMatrix) {
     synthetic_nedc_like(1_550_000 / grid_step_j, 21_300 / grid_step_j, 1180, seed)
+}
+
+/// [`synthetic_nedc_convex`] on the grid of [`nedc_like_for_grid_step`].
+pub fn nedc_convex_for_grid_step(grid_step_j: usize, seed: u64) -> (Grid, CostMatrix) {
+    synthetic_nedc_convex(1_550_000 / grid_step_j, 21_300 / grid_step_j, 1180, seed)
 }
 
 /// A small random multi-mode problem (1–3 modes over 1–2 cost classes, random transitions

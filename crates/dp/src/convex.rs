@@ -23,14 +23,16 @@
 //!
 //! **Rows that are not convex** are split into maximal convex runs of consecutive shifts (a
 //! run's end is the next one's start, so a run is never shorter than it need be). Runs of at
-//! least [`MIN_RUN`] controls are convolved this way, the others' controls join the vectorised
-//! add-and-min of the reference kernel, and the pointwise minimum is taken: minima of exact
-//! values, so again bit-identical. A row that splits into more than [`MAX_RUNS`] long runs, or
+//! least `min_run` controls ([`MIN_RUN`] by default) are convolved this way, the others'
+//! controls are added onto the runs' minima by the vectorised add-and-min of the reference
+//! kernel: minima of exact values, so again bit-identical. A row that splits into more than [`MAX_RUNS`] long runs, or
 //! whose costs are too large for exact differences, takes the reference kernel.
 
 const INF: f64 = f64::INFINITY;
 
-/// Shortest convex run convolved by the envelope; shorter runs' controls are added directly.
+/// Shortest convex run convolved by the envelope by default; shorter runs' controls are added
+/// directly. A run costs about as much as 13 controls added directly (measured on the Civic
+/// IMA's NEDC rows: 16 is about the fastest).
 pub(crate) const MIN_RUN: usize = 16;
 /// Most long runs a row may have for the fast path.
 pub(crate) const MAX_RUNS: usize = 8;
@@ -112,7 +114,7 @@ pub(crate) fn count_pieces(u: &[i64], row: &[f64], ctl: &[usize]) -> usize {
 }
 
 /// How the fast path steps a row; `None` where it does not apply (module notes).
-pub(crate) fn shape(u: &[i64], row: &[f64], ctl: &[usize]) -> Option<Shape> {
+pub(crate) fn shape(u: &[i64], row: &[f64], ctl: &[usize], min_run: usize) -> Option<Shape> {
     if ctl.iter().any(|&j| row[j] > MAX_COST) {
         return None;
     }
@@ -123,7 +125,7 @@ pub(crate) fn shape(u: &[i64], row: &[f64], ctl: &[usize]) -> Option<Shape> {
     };
     let mut covered_to = None;
     for &(a, b) in &pieces {
-        if b + 1 - a >= MIN_RUN {
+        if b + 1 - a >= min_run.max(1) {
             s.runs.push(Run {
                 j0: ctl[a],
                 dlo: u[ctl[a]],
@@ -432,6 +434,83 @@ mod tests {
         (jv, c, dlo, jlo, n_out)
     }
 
+    /// Costs and cost-to-come half an ulp apart (0.5 + 2^-53 against 2^-54, ...): rounded
+    /// differences tie and only the exact remainders decide, and the decision shows in the
+    /// rounded sums. Every value is a multiple of 2^-54 below 4, so convexity is checked in
+    /// integers, independently of [`less`].
+    fn ulp_case(seed: u64) -> (Vec<f64>, Vec<f64>) {
+        let mut r = SplitMix64::new(seed);
+        let e = |k: i32| (2f64).powi(k);
+        let set = [
+            0.0,
+            e(-54),
+            e(-53),
+            3.0 * e(-54),
+            0.5,
+            0.5 + e(-53),
+            0.5 + e(-52),
+            1.0,
+            1.5,
+        ];
+        let pick = |r: &mut SplitMix64| set[r.range(0, set.len() - 1)];
+        let whole = |v: f64| (v * e(54)) as i128;
+        let c = loop {
+            let c: Vec<f64> = (0..r.range(1, 4)).map(|_| pick(&mut r)).collect();
+            let convex = c
+                .windows(3)
+                .all(|p| whole(p[2]) - whole(p[1]) >= whole(p[1]) - whole(p[0]));
+            if convex {
+                break c;
+            }
+        };
+        let jv = (0..r.range(1, 6))
+            .map(|_| {
+                if r.next_f64() < 0.15 {
+                    INF
+                } else {
+                    pick(&mut r)
+                }
+            })
+            .collect();
+        (jv, c)
+    }
+
+    fn definition(c: &[f64], dlo: i64, jv: &[f64], y: i64) -> f64 {
+        let mut want = INF;
+        for (k, &cv) in c.iter().enumerate() {
+            let x = y - dlo - k as i64;
+            if x >= 0 && x < jv.len() as i64 {
+                want = want.min(jv[x as usize] + cv);
+            }
+        }
+        want
+    }
+
+    #[test]
+    fn envelope_decides_half_ulp_ties_exactly() {
+        let mut tied = 0;
+        for seed in 0..40_000 {
+            let (jv, c) = ulp_case(seed);
+            let mut out = vec![INF; jv.len() + c.len()];
+            envelope_min(&c, 0, &jv, 0, 0, &mut out, &mut Scratch::default());
+            for (y, &o) in out.iter().enumerate() {
+                let want = definition(&c, 0, &jv, y as i64);
+                assert_eq!(o.to_bits(), want.to_bits(), "seed {seed}, row {y}");
+            }
+            // Cases where a rounded comparison of adjacent differences ties and is wrong.
+            tied += usize::from(jv.windows(2).any(|p| {
+                c.windows(2).any(|q| {
+                    let (dj, dc) = (diff(p[1], p[0]), diff(q[1], q[0]));
+                    dj.hi == dc.hi && dj.lo != dc.lo
+                })
+            }));
+        }
+        assert!(
+            tied > 400,
+            "only {tied} cases with tied rounded differences"
+        );
+    }
+
     proptest! {
         #![proptest_config(ProptestConfig::with_cases(3000))]
 
@@ -443,15 +522,8 @@ mod tests {
             let mut out = vec![INF; n_out];
             envelope_min(&c, dlo, &jv, jlo, y0, &mut out, &mut Scratch::default());
             for (i, &o) in out.iter().enumerate() {
-                let y = y0 + i as i64;
-                let mut want = INF;
-                for (k, &cv) in c.iter().enumerate() {
-                    let x = y - dlo - k as i64;
-                    if x >= jlo && x < jlo + jv.len() as i64 {
-                        want = want.min(jv[(x - jlo) as usize] + cv);
-                    }
-                }
-                prop_assert_eq!(o.to_bits(), want.to_bits(), "row {}", y);
+                let want = definition(&c, dlo + jlo, &jv, y0 + i as i64);
+                prop_assert_eq!(o.to_bits(), want.to_bits(), "row {}", y0 + i as i64);
             }
         }
     }

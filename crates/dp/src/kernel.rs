@@ -25,16 +25,30 @@ thread_local! {
     static SCRATCH: std::cell::RefCell<Scratch> = std::cell::RefCell::default();
 }
 
-/// Which step kernel the matrix solvers run. Both give the same results, bit for bit.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+/// Which step kernel the matrix solvers run. Every kernel gives the same results, bit for
+/// bit (the `convex` module notes say why).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Kernel {
-    /// The exact convex min-plus convolution on the rows whose finite costs split into a few
-    /// convex runs of consecutive shifts (linear in the states), the reference elsewhere.
-    #[default]
-    Convex,
+    /// The exact convex min-plus convolution (linear in the states) on each convex run of at
+    /// least `min_run` consecutive controls of a row, the other controls added directly; a
+    /// row of more than a few such runs takes the reference. [`Kernel::default`] has the
+    /// fastest `min_run` on the thesis's problem; small values exercise the convolution on
+    /// small problems (tests).
+    Convex {
+        /// Shortest convex run convolved rather than added directly (at least 1).
+        min_run: usize,
+    },
     /// The vectorised add-and-min over every feasible control with exact pruning: the
     /// kernel before the convex one, kept as the reference and for benchmarks.
     Reference,
+}
+
+impl Default for Kernel {
+    fn default() -> Self {
+        Kernel::Convex {
+            min_run: crate::convex::MIN_RUN,
+        }
+    }
 }
 
 /// How the forward pass of a solve stepped, counted per step and per convex piece.
@@ -149,8 +163,8 @@ pub(crate) fn relax_row(
     out: &mut Layer,
     kernel: Kernel,
 ) -> Path {
-    if kernel == Kernel::Convex {
-        if let Some(s) = shape(u, row, ctl) {
+    if let Kernel::Convex { min_run } = kernel {
+        if let Some(s) = shape(u, row, ctl, min_run) {
             relax_convex(u, row, &s, src, dst, out);
             return Path {
                 fast: true,

@@ -71,7 +71,7 @@ pub use error::DpError;
 pub use grid::{End, Grid};
 pub use kernel::{Kernel, KernelStats};
 pub use modes::{ModeCost, ModeGraph, ModeSolution, Transition};
-pub use multi::{solve_modes, solve_modes_with_progress};
+pub use multi::{solve_modes, solve_modes_with_kernel, solve_modes_with_progress};
 pub use reach::{end_costs, EndCosts};
 pub use segmented::SegmentedCost;
 pub use solver::{

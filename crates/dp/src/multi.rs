@@ -17,7 +17,7 @@ use rayon::prelude::*;
 
 use crate::error::{invalid, DpError};
 use crate::grid::{target_windows, Grid, Span};
-use crate::kernel::{relax_row, Kernel};
+use crate::kernel::{relax_row, Kernel, KernelStats, Path};
 use crate::layer::Layer;
 use crate::modes::{ModeCost, ModeGraph, ModeSolution};
 
@@ -34,6 +34,8 @@ struct Slot {
     live: bool,
     layer: Layer,
     entry: Layer,
+    /// How the step into this layer went.
+    path: Option<Path>,
 }
 
 /// Solves a multi-mode problem: minimises transition plus move costs over paths that start
@@ -68,8 +70,29 @@ pub fn solve_modes_with_progress(
             grid.n_controls()
         )));
     }
-    let p = Problem::new(grid, modes, cost);
-    rayon::scope(|_| p.run(progress, None))
+    let p = Problem::new(grid, modes, cost, Kernel::default());
+    rayon::scope(|_| p.run(progress, None)).map(|(s, _)| s)
+}
+
+/// [`solve_modes`] on the step kernel `kernel`, with how its forward pass stepped (each
+/// mode's step counts as a step): the same result, bit for bit, on any kernel.
+pub fn solve_modes_with_kernel(
+    grid: &Grid,
+    modes: &ModeGraph,
+    cost: &ModeCost,
+    kernel: Kernel,
+) -> Result<(ModeSolution, KernelStats), DpError> {
+    grid.validate(cost.n_steps())?;
+    modes.validate(cost.n_classes())?;
+    if cost.n_controls() != grid.n_controls() {
+        return Err(invalid(format!(
+            "mode cost has {} controls, u_steps has {}",
+            cost.n_controls(),
+            grid.n_controls()
+        )));
+    }
+    let p = Problem::new(grid, modes, cost, kernel);
+    rayon::scope(|_| p.run(&|_| {}, None))
 }
 
 struct Problem<'a> {
@@ -78,6 +101,7 @@ struct Problem<'a> {
     cost: &'a ModeCost,
     incoming: Vec<Vec<(usize, f64)>>,
     margin: usize,
+    kernel: Kernel,
 }
 
 /// The finite controls of `row`, ascending.
@@ -91,7 +115,7 @@ fn hull(a: Option<Span>, b: Span) -> Span {
 }
 
 impl<'a> Problem<'a> {
-    fn new(grid: &'a Grid, modes: &'a ModeGraph, cost: &'a ModeCost) -> Self {
+    fn new(grid: &'a Grid, modes: &'a ModeGraph, cost: &'a ModeCost, kernel: Kernel) -> Self {
         let u = &grid.u_steps;
         Problem {
             grid,
@@ -99,6 +123,7 @@ impl<'a> Problem<'a> {
             cost,
             incoming: modes.incoming(),
             margin: (u[u.len() - 1] - u[0]) as usize,
+            kernel,
         }
     }
 
@@ -108,6 +133,7 @@ impl<'a> Problem<'a> {
             live: false,
             layer: l.clone(),
             entry: l,
+            path: None,
         };
         vec![s; self.modes.n_modes()]
     }
@@ -161,21 +187,22 @@ impl<'a> Problem<'a> {
                 *o = if *o < v { *o } else { v };
             }
         }
-        relax_row(
+        slot.path = Some(relax_row(
             u,
             row,
             &ctl,
             &slot.entry,
             dst,
             &mut slot.layer,
-            Kernel::Convex,
-        );
+            self.kernel,
+        ));
         slot.layer.trim()
     }
 
     /// All modes one step on, in parallel; `clip` gives each time index's window.
     fn step_all(&self, k: usize, prev: &[Slot], next: &mut [Slot], clip: Span) {
         next.par_iter_mut().enumerate().for_each(|(m, slot)| {
+            slot.path = None;
             slot.live = self.step_mode(k, m, prev, clip, slot);
         });
     }
@@ -184,7 +211,7 @@ impl<'a> Problem<'a> {
         &self,
         progress: &(dyn Fn(usize) + Sync),
         stride: Option<usize>,
-    ) -> Result<ModeSolution, DpError> {
+    ) -> Result<(ModeSolution, KernelStats), DpError> {
         let (grid, n_steps, n_modes) = (self.grid, self.cost.n_steps(), self.modes.n_modes());
         let infeasible = |from_step| DpError::Infeasible { from_step, n_steps };
         let targets = target_windows(grid, n_steps);
@@ -205,12 +232,16 @@ impl<'a> Problem<'a> {
         let mut next = self.slots();
         let mut hulls = vec![Span::new(grid.x0, grid.x0)];
         let mut checkpoints: Vec<Checkpoint> = Vec::new();
+        let mut stats = KernelStats::default();
         for k in 0..n_steps {
             if k % stride == 0 {
                 checkpoints.push(snapshot(&cur));
             }
             let clip = targets[k + 1].ok_or_else(|| infeasible(k + 1))?;
             self.step_all(k, &cur, &mut next, clip);
+            for p in next.iter().filter_map(|s| s.path) {
+                stats.add(p);
+            }
             std::mem::swap(&mut cur, &mut next);
             let h = live_hull(&cur).ok_or_else(|| infeasible(k + 1))?;
             hulls.push(h);
@@ -240,12 +271,13 @@ impl<'a> Problem<'a> {
                 (modes[i], states[i], controls[i]) = (m, x, j);
             }
         }
-        Ok(ModeSolution {
+        let sol = ModeSolution {
             total_cost,
             states,
             modes,
             controls,
-        })
+        };
+        Ok((sol, stats))
     }
 
     /// The layers of time indices `s0..=e` on the cone of states leading to `y_e`.
@@ -347,7 +379,7 @@ mod tests {
         #[test]
         fn checkpoint_stride_is_invisible(seed in any::<u64>(), stride in 2usize..9) {
             let (grid, modes, cost) = random_mode_problem(seed);
-            let p = Problem::new(&grid, &modes, &cost);
+            let p = Problem::new(&grid, &modes, &cost, Kernel::Convex { min_run: 1 });
             let full = p.run(&|_| {}, Some(1));
             prop_assert_eq!(&full, &p.run(&|_| {}, Some(stride)));
         }

@@ -35,6 +35,10 @@ impl EndCosts {
 /// As [`solve`](crate::solve): [`DpError::InvalidGrid`] for a malformed grid or cost width,
 /// [`DpError::Infeasible`] when no end state is reachable.
 pub fn end_costs(grid: &Grid, cost: &CostMatrix) -> Result<EndCosts, DpError> {
+    end_costs_with(grid, cost, Kernel::default())
+}
+
+fn end_costs_with(grid: &Grid, cost: &CostMatrix, kernel: Kernel) -> Result<EndCosts, DpError> {
     let n_steps = cost.n_steps();
     grid.validate(n_steps)?;
     if cost.n_controls() != grid.n_controls() {
@@ -47,7 +51,7 @@ pub fn end_costs(grid: &Grid, cost: &CostMatrix) -> Result<EndCosts, DpError> {
     let st = MatrixStepper {
         u: &grid.u_steps,
         cost,
-        kernel: Kernel::Convex,
+        kernel,
     };
     rayon::scope(|_| forward(grid, n_steps, &st))
 }
@@ -110,6 +114,8 @@ mod tests {
             .unwrap();
             let grid = Grid::new(n, x0, End::Window(0, n - 1), u_steps);
             let all = end_costs(&grid, &cost);
+            let convex = end_costs_with(&grid, &cost, Kernel::Convex { min_run: 1 });
+            assert_eq!(all, convex, "seed {seed}");
             for x in 0..n {
                 let exact = Grid {
                     end: End::Exact(x),

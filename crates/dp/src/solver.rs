@@ -58,7 +58,7 @@ pub fn solve_with_progress(
     cost: &CostMatrix,
     progress: &(dyn Fn(usize) + Sync),
 ) -> Result<Solution, DpError> {
-    solve_matrix(grid, cost, Kernel::Convex, progress).map(|(s, _)| s)
+    solve_matrix(grid, cost, Kernel::default(), progress).map(|(s, _)| s)
 }
 
 /// [`solve`] on the step kernel `kernel`, with how its forward pass stepped: the same
@@ -307,14 +307,17 @@ mod tests {
 
     proptest! {
         /// Backtracking from checkpoints gives the same answer, bit for bit, whatever
-        /// the checkpoint interval (the default one is 1 on such small problems).
+        /// the checkpoint interval (the default one is 1 on such small problems) and kernel.
         #[test]
         fn checkpoint_stride_is_invisible(seed in any::<u64>(), stride in 2usize..9) {
             let (grid, cost) = random_problem(seed);
-            let st = MatrixStepper { u: &grid.u_steps, cost: &cost, kernel: Kernel::Convex };
-            let m = |s| run(&grid, cost.n_steps(), &st, &|_| {}, Some(s)).map(|r| r.0);
-            let full = m(1);
-            prop_assert_eq!(&full, &m(stride));
+            let m = |kernel, s| {
+                let st = MatrixStepper { u: &grid.u_steps, cost: &cost, kernel };
+                run(&grid, cost.n_steps(), &st, &|_| {}, Some(s)).map(|r| r.0)
+            };
+            let full = m(Kernel::Reference, 1);
+            prop_assert_eq!(&full, &m(Kernel::Reference, stride));
+            prop_assert_eq!(&full, &m(Kernel::Convex { min_run: 1 }, stride));
             let sd = StateStepper { u: &grid.u_steps, cost: &cost };
             let strided = run(&grid, cost.n_steps(), &sd, &|_| {}, Some(stride)).map(|r| r.0);
             prop_assert_eq!(&full, &strided);

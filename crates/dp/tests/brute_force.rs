@@ -2,41 +2,37 @@
 
 mod common;
 
-use common::{check_path, close, small_problem};
+use common::{check_path, counted, small_problem};
 use dp::{brute_force, solve, solve_with_progress, CostMatrix, DpError, End, Grid};
 use proptest::prelude::*;
 
-proptest! {
-    #![proptest_config(ProptestConfig::with_cases(2000))]
-
-    #[test]
-    fn matches_brute_force((grid, cost) in small_problem()) {
-        let dp = solve(&grid, &cost);
-        let bf = brute_force(&grid, &cost);
-        match (&dp, &bf) {
-            (Ok(d), Ok(b)) => {
-                prop_assert!(close(d.total_cost, b.total_cost), "{} vs {}", d.total_cost, b.total_cost);
-                let recomputed = check_path(&grid, &cost, d);
-                prop_assert_eq!(recomputed, d.total_cost);
-            }
-            (Err(e1), Err(e2)) => prop_assert_eq!(e1, e2),
-            _ => prop_assert!(false, "solver {:?} but brute force {:?}", dp, bf),
-        }
-    }
-}
-
-/// Enough of the random problems are feasible for the comparison above to bite.
+/// The optimum bit for bit (both sum the move costs in step order), the path feasible at
+/// that cost, or the same error. A case counts where a path exists.
 #[test]
-fn random_problems_are_often_feasible() {
-    use proptest::strategy::ValueTree;
-    let mut runner = proptest::test_runner::TestRunner::deterministic();
-    let feasible = (0..500)
-        .filter(|_| {
-            let (g, c) = small_problem().new_tree(&mut runner).unwrap().current();
-            brute_force(&g, &c).is_ok()
-        })
-        .count();
-    assert!(feasible > 100, "only {feasible} of 500 feasible");
+fn matches_brute_force() {
+    counted(
+        "brute force",
+        2000,
+        0.2,
+        small_problem(),
+        |(grid, cost)| match (solve(&grid, &cost), brute_force(&grid, &cost)) {
+            (Ok(d), Ok(b)) => {
+                prop_assert_eq!(d.total_cost.to_bits(), b.total_cost.to_bits());
+                prop_assert_eq!(
+                    check_path(&grid, &cost, &d).to_bits(),
+                    d.total_cost.to_bits()
+                );
+                Ok(true)
+            }
+            (Err(e1), Err(e2)) => {
+                prop_assert_eq!(e1, e2);
+                Ok(false)
+            }
+            (dp, bf) => Err(TestCaseError::fail(format!(
+                "solver {dp:?} but brute force {bf:?}"
+            ))),
+        },
+    );
 }
 
 #[test]
@@ -205,18 +201,24 @@ fn many_controls() -> impl Strategy<Value = (Grid, CostMatrix)> {
         })
 }
 
-proptest! {
-    #![proptest_config(ProptestConfig::with_cases(64))]
-
-    #[test]
-    fn many_controls_match_reference_dp((grid, cost) in many_controls()) {
-        match (solve(&grid, &cost), reference_dp(&grid, &cost)) {
+/// A case counts where a path exists.
+#[test]
+fn many_controls_match_reference_dp() {
+    counted(
+        "many controls",
+        64,
+        0.3,
+        many_controls(),
+        |(grid, cost)| match (solve(&grid, &cost), reference_dp(&grid, &cost)) {
             (Ok(sol), Some(best)) => {
                 prop_assert_eq!(sol.total_cost.to_bits(), best.to_bits());
                 prop_assert_eq!(check_path(&grid, &cost, &sol), best);
+                Ok(true)
             }
-            (Err(DpError::Infeasible { .. }), None) => {}
-            (got, want) => prop_assert!(false, "solver {:?}, reference {:?}", got, want),
-        }
-    }
+            (Err(DpError::Infeasible { .. }), None) => Ok(false),
+            (got, want) => Err(TestCaseError::fail(format!(
+                "solver {got:?}, reference {want:?}"
+            ))),
+        },
+    );
 }

@@ -1,6 +1,9 @@
-//! Results are bit-identical on thread pools of 1 and 2 threads and across runs.
+//! Results are bit-identical on thread pools of 1 and 2 threads and across runs, on either
+//! step kernel.
 
-use dp::{solve, solve_state_dependent, DpError, End, Grid, Solution, StateCostFn};
+use dp::bench_support::{synthetic_nedc_convex, synthetic_nedc_like};
+use dp::StateCostFn;
+use dp::{solve, solve_state_dependent, solve_with_kernel, DpError, End, Kernel, Solution};
 
 fn on_pool<T: Send>(threads: usize, f: impl FnOnce() -> T + Send) -> T {
     rayon::ThreadPoolBuilder::new()
@@ -18,13 +21,21 @@ fn same(a: &Solution, b: &Solution) {
 
 #[test]
 fn matrix_solve_is_thread_count_independent() {
-    // 5000 states: the window is split into several chunks once it has grown.
-    let (grid, cost) = dp::bench_support::synthetic_nedc_like(5000, 101, 100, 11);
-    let one = on_pool(1, || solve(&grid, &cost)).unwrap();
-    let two = on_pool(2, || solve(&grid, &cost)).unwrap();
-    same(&one, &two);
-    same(&one, &on_pool(2, || solve(&grid, &cost)).unwrap());
-    same(&one, &on_pool(3, || solve(&grid, &cost)).unwrap());
+    // 5000 states: the window is split into several chunks once it has grown. The noisy
+    // rows take the reference kernel, the convex ones the convex kernel (checked).
+    for (grid, cost) in [
+        synthetic_nedc_like(5000, 101, 100, 11),
+        synthetic_nedc_convex(9000, 101, 100, 11),
+    ] {
+        let one = on_pool(1, || solve(&grid, &cost)).unwrap();
+        let two = on_pool(2, || solve(&grid, &cost)).unwrap();
+        same(&one, &two);
+        same(&one, &on_pool(2, || solve(&grid, &cost)).unwrap());
+        same(&one, &on_pool(3, || solve(&grid, &cost)).unwrap());
+    }
+    let (grid, cost) = synthetic_nedc_convex(9000, 101, 100, 11);
+    let (_, stats) = solve_with_kernel(&grid, &cost, Kernel::default()).unwrap();
+    assert!(stats.fast_steps * 2 > stats.steps, "{stats:?}");
 }
 
 #[test]
@@ -59,12 +70,16 @@ fn state_dependent_solve_and_errors_are_thread_count_independent() {
     assert_eq!(e1, e2);
 }
 
+/// The same problem built twice is the same problem, and repeated solves on either kernel
+/// give the same solution, bit for bit.
 #[test]
-fn unchanged_grid_step_gives_unchanged_answer() {
-    let make = || dp::bench_support::synthetic_nedc_like(3000, 61, 90, 4);
+fn repeated_solves_are_identical_on_either_kernel() {
+    let make = || synthetic_nedc_convex(3000, 61, 90, 4);
     let (g1, c1) = make();
     let (g2, c2) = make();
     assert_eq!((&g1, &c1), (&g2, &c2));
-    same(&solve(&g1, &c1).unwrap(), &solve(&g2, &c2).unwrap());
-    let _ = Grid::new(1, 0, End::Exact(0), vec![0]);
+    let first = solve(&g1, &c1).unwrap();
+    for kernel in [Kernel::default(), Kernel::Reference, Kernel::default()] {
+        same(&first, &solve_with_kernel(&g2, &c2, kernel).unwrap().0);
+    }
 }

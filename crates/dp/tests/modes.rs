@@ -6,6 +6,10 @@ use dp::{brute_force_modes, solve, solve_modes, CostMatrix, End, Grid};
 use dp::{DpError, ModeCost, ModeGraph, ModeSolution, Transition};
 use proptest::prelude::*;
 
+mod common;
+
+use common::counted;
+
 /// The cost of a path recomputed from its modes and controls, as the solver adds it.
 fn path_cost(grid: &Grid, modes: &ModeGraph, cost: &ModeCost, s: &ModeSolution) -> f64 {
     assert!(modes.start.contains(&s.modes[0]));
@@ -25,23 +29,35 @@ fn path_cost(grid: &Grid, modes: &ModeGraph, cost: &ModeCost, s: &ModeSolution) 
     acc
 }
 
-proptest! {
-    #![proptest_config(ProptestConfig::with_cases(3000))]
-
-    #[test]
-    fn matches_brute_force(seed in any::<u64>()) {
+/// A case counts where a path exists.
+#[test]
+fn matches_brute_force() {
+    counted("modes brute force", 3000, 0.3, any::<u64>(), |seed| {
         let (grid, modes, cost) = random_mode_problem(seed);
         let dp = solve_modes(&grid, &modes, &cost);
         let bf = brute_force_modes(&grid, &modes, &cost);
         match (&dp, &bf) {
             (Ok(d), Ok(b)) => {
                 prop_assert_eq!(d.total_cost.to_bits(), b.total_cost.to_bits());
-                prop_assert_eq!(path_cost(&grid, &modes, &cost, d).to_bits(), d.total_cost.to_bits());
+                prop_assert_eq!(
+                    path_cost(&grid, &modes, &cost, d).to_bits(),
+                    d.total_cost.to_bits()
+                );
+                Ok(true)
             }
-            (Err(e1), Err(e2)) => prop_assert_eq!(e1, e2),
-            _ => prop_assert!(false, "solver {:?} but brute force {:?}", dp, bf),
+            (Err(e1), Err(e2)) => {
+                prop_assert_eq!(e1, e2);
+                Ok(false)
+            }
+            _ => Err(TestCaseError::fail(format!(
+                "solver {dp:?} but brute force {bf:?}"
+            ))),
         }
-    }
+    });
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(3000))]
 
     /// One mode kept at no cost is the one-mode problem, bit for bit and path for path.
     #[test]

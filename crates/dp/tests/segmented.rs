@@ -1,16 +1,20 @@
 //! The vectorised segmented step against the scalar state-dependent solver (bit for bit)
 //! and against exhaustive enumeration.
 
+mod common;
+
+use common::counted;
 use dp::bench_support::SplitMix64;
 use dp::{brute_force_state_dependent, solve_segmented, solve_state_dependent};
 use dp::{End, Grid, SegmentedCost};
 use proptest::prelude::*;
 
-/// Costs interpolated between two tables per segment, as the SOC-dependent battery's are.
-fn problem(seed: u64, n_max: usize, steps_max: usize) -> (Grid, SegmentedCost) {
+/// Costs interpolated between two tables per segment, as the SOC-dependent battery's are;
+/// shifts within `±reach_max`.
+fn problem(seed: u64, n_max: usize, reach_max: usize, steps_max: usize) -> (Grid, SegmentedCost) {
     let mut r = SplitMix64::new(seed);
     let n = r.range(1, n_max);
-    let u_max = r.range(0, 40.min(n - 1)) as i64;
+    let u_max = r.range(0, reach_max.min(n - 1)) as i64;
     let u: Vec<i64> = (-u_max..=u_max).filter(|_| r.next_f64() < 0.7).collect();
     let u = if u.is_empty() { vec![0] } else { u };
     let n_seg = r.range(1, 4.min(n));
@@ -53,28 +57,46 @@ fn problem(seed: u64, n_max: usize, steps_max: usize) -> (Grid, SegmentedCost) {
     (grid, cost)
 }
 
-proptest! {
-    #![proptest_config(ProptestConfig::with_cases(1500))]
+/// A case counts where a path exists (an error, the same from both, says less).
+#[test]
+fn same_as_the_scalar_path_bit_for_bit() {
+    counted("segmented vs scalar", 1500, 0.4, any::<u64>(), |seed| {
+        let (grid, cost) = problem(seed, 300, 40, 25);
+        let (fast, scalar) = (
+            solve_segmented(&grid, &cost),
+            solve_state_dependent(&grid, &cost),
+        );
+        prop_assert_eq!(&fast, &scalar);
+        Ok(fast.is_ok())
+    });
+}
 
-    #[test]
-    fn same_as_the_scalar_path_bit_for_bit(seed in any::<u64>()) {
-        let (grid, cost) = problem(seed, 300, 25);
-        prop_assert_eq!(solve_segmented(&grid, &cost), solve_state_dependent(&grid, &cost));
-    }
-
-    #[test]
-    fn matches_brute_force(seed in any::<u64>()) {
-        let (mut grid, cost) = problem(seed, 8, 5);
-        grid.u_steps.retain(|u| u.abs() <= 1);
-        if grid.u_steps.len() != cost.n_controls() {
-            return Ok(());
-        }
-        match (solve_segmented(&grid, &cost), brute_force_state_dependent(&grid, &cost)) {
-            (Ok(a), Ok(b)) => prop_assert_eq!(a.total_cost.to_bits(), b.total_cost.to_bits()),
-            (Err(a), Err(b)) => prop_assert_eq!(a, b),
-            (a, b) => prop_assert!(false, "{:?} vs {:?}", a, b),
-        }
-    }
+/// Moves of at most one cell keep the enumeration small; a case counts where a path exists.
+#[test]
+fn matches_brute_force() {
+    counted(
+        "segmented vs brute force",
+        1500,
+        0.3,
+        any::<u64>(),
+        |seed| {
+            let (grid, cost) = problem(seed, 8, 1, 5);
+            match (
+                solve_segmented(&grid, &cost),
+                brute_force_state_dependent(&grid, &cost),
+            ) {
+                (Ok(a), Ok(b)) => {
+                    prop_assert_eq!(a.total_cost.to_bits(), b.total_cost.to_bits());
+                    Ok(true)
+                }
+                (Err(a), Err(b)) => {
+                    prop_assert_eq!(a, b);
+                    Ok(false)
+                }
+                (a, b) => Err(TestCaseError::fail(format!("{a:?} vs {b:?}"))),
+            }
+        },
+    );
 }
 
 #[test]

@@ -3,10 +3,9 @@
 
 mod common;
 
-use common::{check_path, close, small_problem};
+use common::{check_path, counted, small_problem};
 use dp::{
-    brute_force_state_dependent, solve, solve_state_dependent, CostMatrix, End, Grid, StateCost,
-    StateCostFn,
+    brute_force_state_dependent, solve, solve_state_dependent, End, Grid, StateCost, StateCostFn,
 };
 use proptest::prelude::*;
 
@@ -56,20 +55,36 @@ proptest! {
         let f = StateCostFn::new(cost.n_steps(), |k, _x, j| cost.get(k, j));
         prop_assert_eq!(solve(&grid, &cost), solve_state_dependent(&grid, &f));
     }
+}
 
-    #[test]
-    fn matches_brute_force((grid, cost) in table_problem()) {
-        let dp = solve_state_dependent(&grid, &cost);
-        let bf = brute_force_state_dependent(&grid, &cost);
-        match (&dp, &bf) {
-            (Ok(d), Ok(b)) => {
-                prop_assert!(close(d.total_cost, b.total_cost));
-                prop_assert_eq!(check_path(&grid, &cost, d), d.total_cost);
+/// The optimum bit for bit, the path feasible at that cost, or the same error; a case
+/// counts where a path exists.
+#[test]
+fn matches_brute_force() {
+    counted(
+        "state-dependent brute force",
+        1000,
+        0.2,
+        table_problem(),
+        |(grid, cost)| {
+            let dp = solve_state_dependent(&grid, &cost);
+            let bf = brute_force_state_dependent(&grid, &cost);
+            match (&dp, &bf) {
+                (Ok(d), Ok(b)) => {
+                    prop_assert_eq!(d.total_cost.to_bits(), b.total_cost.to_bits());
+                    prop_assert_eq!(check_path(&grid, &cost, d), d.total_cost);
+                    Ok(true)
+                }
+                (Err(e1), Err(e2)) => {
+                    prop_assert_eq!(e1, e2);
+                    Ok(false)
+                }
+                _ => Err(TestCaseError::fail(format!(
+                    "solver {dp:?} but brute force {bf:?}"
+                ))),
             }
-            (Err(e1), Err(e2)) => prop_assert_eq!(e1, e2),
-            _ => prop_assert!(false, "solver {:?} but brute force {:?}", dp, bf),
-        }
-    }
+        },
+    );
 }
 
 /// Staying costs the state's index, moving 0.5: the optimum dives to 0, rests there
@@ -98,5 +113,4 @@ fn medium_state_dependent_matches_matrix() {
     let c = solve_state_dependent(&grid, &f).unwrap();
     assert_eq!(check_path(&grid, &f, &c), c.total_cost);
     assert!(c.total_cost >= a.total_cost);
-    let _ = CostMatrix::new(0, 0, vec![]).unwrap();
 }

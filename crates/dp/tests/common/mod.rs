@@ -98,3 +98,109 @@ pub fn check_path(grid: &Grid, cost: &impl StateCost, sol: &Solution) -> f64 {
 pub fn close(a: f64, b: f64) -> bool {
     approx::relative_eq!(a, b, max_relative = 1e-12, epsilon = 1e-12)
 }
+
+/// Runs `check` on `cases` values of `strategy` (shrinking on failure, as `proptest!`) and
+/// fails unless at least `min_share` of them were really checked: `check` returns whether
+/// its case was (a case it cannot judge returns `Ok(false)`). Returns the number checked.
+pub fn counted<S: Strategy>(
+    name: &str,
+    cases: u32,
+    min_share: f64,
+    strategy: S,
+    check: impl Fn(S::Value) -> Result<bool, TestCaseError>,
+) -> u32 {
+    let checked = std::cell::Cell::new(0u32);
+    let mut runner = proptest::test_runner::TestRunner::new(ProptestConfig::with_cases(cases));
+    let result = runner.run(&strategy, |v| {
+        if check(v)? {
+            checked.set(checked.get() + 1);
+        }
+        Ok(())
+    });
+    if let Err(e) = result {
+        panic!("{name}: {e}");
+    }
+    let n = checked.get();
+    eprintln!("{name}: {n} of {cases} cases checked");
+    assert!(
+        f64::from(n) >= min_share * f64::from(cases),
+        "{name}: only {n} of {cases} cases were checked (at least {:.0} % needed)",
+        100.0 * min_share
+    );
+    n
+}
+
+/// Whether state `y` is on the grid and within the bounds of time index `k`.
+pub fn allowed(grid: &Grid, k: usize, y: i64) -> bool {
+    (0..grid.n_states as i64).contains(&y)
+        && match &grid.bounds {
+            Some(b) => (b[k].0 as i64..=b[k].1 as i64).contains(&y),
+            None => true,
+        }
+}
+
+/// The cost-to-come of every time index by the textbook recursion over every state and
+/// control (`+∞` where no path of finite cost arrives).
+pub fn textbook_layers(grid: &Grid, cost: &CostMatrix) -> Vec<Vec<f64>> {
+    let n = grid.n_states;
+    let mut j = vec![f64::INFINITY; n];
+    if allowed(grid, 0, grid.x0 as i64) {
+        j[grid.x0] = 0.0;
+    }
+    let mut layers = vec![j];
+    for k in 0..cost.n_steps() {
+        let mut next = vec![f64::INFINITY; n];
+        for (x, &jx) in layers[k].iter().enumerate() {
+            for (c, &d) in grid.u_steps.iter().enumerate() {
+                let y = x as i64 + d;
+                if allowed(grid, k + 1, y) {
+                    let v = jx + cost.get(k, c);
+                    if v < next[y as usize] {
+                        next[y as usize] = v;
+                    }
+                }
+            }
+        }
+        layers.push(next);
+    }
+    layers
+}
+
+/// The solution the solver's documented tie rule picks, built from the textbook layers:
+/// the lowest end state of minimal cost, then going back at each step the smallest control
+/// index whose predecessor's cost-to-come plus move cost equals the node's. `None` when no
+/// path of finite cost exists.
+pub fn tie_rule_solution(grid: &Grid, cost: &CostMatrix) -> Option<Solution> {
+    let layers = textbook_layers(grid, cost);
+    let n_steps = cost.n_steps();
+    let (lo, hi) = grid.end.range();
+    let mut best: Option<(usize, f64)> = None;
+    for (y, &v) in layers[n_steps].iter().enumerate().take(hi + 1).skip(lo) {
+        if v < best.map_or(f64::INFINITY, |b| b.1) {
+            best = Some((y, v));
+        }
+    }
+    let (end, total_cost) = best?;
+    let mut states = vec![0; n_steps + 1];
+    let mut controls = vec![0; n_steps];
+    states[n_steps] = end;
+    for i in (0..n_steps).rev() {
+        let y = states[i + 1];
+        let target = layers[i + 1][y];
+        let (j, x) = (0..grid.n_controls())
+            .find_map(|j| {
+                let x = y as i64 - grid.u_steps[j];
+                let ok = allowed(grid, i, x)
+                    && layers[i][x as usize] < f64::INFINITY
+                    && layers[i][x as usize] + cost.get(i, j) == target;
+                ok.then_some((j, x as usize))
+            })
+            .expect("an optimal node has an optimal predecessor");
+        (controls[i], states[i]) = (j, x);
+    }
+    Some(Solution {
+        total_cost,
+        states,
+        controls,
+    })
+}

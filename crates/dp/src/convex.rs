@@ -31,9 +31,9 @@
 const INF: f64 = f64::INFINITY;
 
 /// Shortest convex run convolved by the envelope by default; shorter runs' controls are added
-/// directly. A run costs about as much as 13 controls added directly (measured on the Civic
-/// IMA's NEDC rows: 16 is about the fastest).
-pub(crate) const MIN_RUN: usize = 16;
+/// directly. On the Civic IMA's NEDC problem at 100 J, 6 to 8 take the fewest instructions
+/// (3, 4, 6, 8, 12 and 16 tried: within 5 % of each other) and time the same within noise.
+pub(crate) const MIN_RUN: usize = 8;
 /// Most long runs a row may have for the fast path.
 pub(crate) const MAX_RUNS: usize = 8;
 /// Largest finite cost the fast path accepts: differences and sums of such values (and of
@@ -292,6 +292,23 @@ fn build(c: &[f64], js: &[f64], base: i64, sc: &mut Scratch) {
             // The common case, one compare pair per source: `J[i] − J[i − 1]` strictly between
             // the differences around the pointer (rounding is monotone, so this is exact; a
             // `+∞` on either side fails it).
+            let inside = |h: f64| (lo_b < h) & (h < hi_b);
+            // Eight at a time while all pass (one branch for eight), then one at a time.
+            while let Some(s) = js.get(i..i + 8) {
+                let ok = inside(s[0] - jprev)
+                    & inside(s[1] - s[0])
+                    & inside(s[2] - s[1])
+                    & inside(s[3] - s[2])
+                    & inside(s[4] - s[3])
+                    & inside(s[5] - s[4])
+                    & inside(s[6] - s[5])
+                    & inside(s[7] - s[6]);
+                if !ok {
+                    break;
+                }
+                jprev = s[7];
+                i += 8;
+            }
             while i < n {
                 let h = js[i] - jprev;
                 if !(lo_b < h && h < hi_b) {

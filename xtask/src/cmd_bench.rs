@@ -1,11 +1,14 @@
-//! `cargo xtask bench`: the optimiser's speed and memory on the thesis's problem.
+//! `cargo xtask bench`: the optimiser's speed and memory on the thesis's problem, as text or
+//! (`--json`) one object of figures with the settings that made them (`cmd_bench_report`).
 
 use crate::cmd_basic::load;
+use crate::cmd_bench_report::Report;
 use drivetrain::Toggles;
-use problem::{GearMode, Spec};
+use serde_json::{json, Map, Value};
 use std::time::Instant;
 
-fn median(mut v: Vec<f64>) -> f64 {
+/// The median (NaN of nothing).
+pub fn median(mut v: Vec<f64>) -> f64 {
     v.sort_by(f64::total_cmp);
     let n = v.len();
     if n == 0 {
@@ -26,51 +29,9 @@ pub fn peak_rss_mb() -> Option<f64> {
     Some(kb / 1024.0)
 }
 
-fn one(grid_j: f64, runs: usize) -> Result<(), String> {
-    one_of("civic_ima_mt", grid_j, runs)
-}
-
-fn one_of(vehicle: &str, grid_j: f64, runs: usize) -> Result<(), String> {
-    let car = load(vehicle)?;
-    let nedc = cycles::by_name("nedc").map_err(|e| e.to_string())?;
-    let spec = Spec {
-        toggles: Toggles::model("V").unwrap_or_default(),
-        grid_j,
-        gear: GearMode::Cycle,
-        best_effort: false,
-    };
-    let mut build = Vec::new();
-    let mut solve = Vec::new();
-    let mut last = None;
-    for _ in 0..runs {
-        let t = Instant::now();
-        let p = problem::build(&car, &nedc, &spec).map_err(|e| e.to_string())?;
-        build.push(t.elapsed().as_secs_f64());
-        let t = Instant::now();
-        let sol = dp::solve(&p.grid, &p.cost).map_err(|e| e.to_string())?;
-        solve.push(t.elapsed().as_secs_f64());
-        last = Some((p, sol));
-    }
-    let Some((p, sol)) = last else {
-        return Err("no runs".into());
-    };
-    let (nx, nu, nt) = (p.grid.n_states, p.grid.u_steps.len(), p.cost.n_steps());
-    let ms = median(solve.clone());
-    let ops = nx as f64 * nu as f64 * nt as f64;
-    say!(
-        "{vehicle}, NEDC model V, {grid_j} J: {nx} states x {nu} controls x {nt} steps; cost matrix median {:.4} s, solve (incl. backtracking) median {:.4} s, min {:.4} s over {runs} runs; {:.2e} state-control-steps/s; fuel {:.3} g",
-        median(build),
-        ms,
-        solve.iter().copied().fold(f64::INFINITY, f64::min),
-        ops / ms,
-        sol.total_cost
-    );
-    Ok(())
-}
-
 /// The forward simulation of NEDC under the thesis's power split: on a prepared cycle (step
 /// demands computed once, as the derivation reuses them) and one-shot (all included).
-fn forward(runs: usize) -> Result<(), String> {
+fn forward(r: &Report, runs: usize) -> Result<(), String> {
     let car = load("civic_ima_mt")?;
     let nedc = cycles::by_name("nedc").map_err(|e| e.to_string())?;
     let t = Toggles::model("V").unwrap_or_default();
@@ -91,17 +52,17 @@ fn forward(runs: usize) -> Result<(), String> {
         rules::simulate(&car, &nedc, c.as_mut(), &t, &opts).map_err(|e| e.to_string())?;
         once_s.push(t0.elapsed().as_secs_f64());
     }
-    say!(
+    r.line(&format!(
         "forward simulation of NEDC (power split): {:.3} ms median on a prepared cycle ({:.0} ns/step), {:.3} ms one-shot incl. step demands and charging optimum ({n} runs)",
         median(loop_s.clone()) * 1e3,
         median(loop_s) * 1e9 / nedc.n_steps() as f64,
         median(once_s) * 1e3
-    );
+    ));
     Ok(())
 }
 
 /// Full-throttle runs to 45 m/s (crates/performance) of the cars the paper compares.
-fn full_throttle(runs: usize) -> Result<(), String> {
+fn full_throttle(r: &Report, runs: usize) -> Result<(), String> {
     for name in [
         "prius_ths",
         "civic_ima_cvt",
@@ -114,24 +75,28 @@ fn full_throttle(runs: usize) -> Result<(), String> {
         let mut steps = 0;
         for _ in 0..runs {
             let t0 = Instant::now();
-            let r = performance::accelerate(&car, &s).map_err(|e| e.to_string())?;
+            let run = performance::accelerate(&car, &s).map_err(|e| e.to_string())?;
             t.push(t0.elapsed().as_secs_f64());
-            steps = r.steps.len();
+            steps = run.steps.len();
         }
-        say!(
+        r.line(&format!(
             "full-throttle run of {name} to {} m/s: {:.1} ms median ({steps} steps of {} s, {runs} runs)",
             s.top_speed_m_s,
             median(t) * 1e3,
             s.dt_s
-        );
+        ));
     }
     Ok(())
 }
 
+/// What the sweep entry runs (also in the settings).
+const SWEEP_DESIGNS: &str =
+    "100 designs (motor 5-9.5 kW x 20-38 modules) x NEDC, DP model V at 100 J";
+
 /// 100 designs (motor 5–9.5 kW × 20–38 modules, every one valid) × NEDC, DP model V at
 /// 100 J, on every core: the sweep's throughput. The machine may be shared, so the minimum
-/// over runs is the figure.
-fn sweep_throughput(runs: usize) -> Result<(), String> {
+/// over runs is the figure (`sweep_100_designs_s`).
+fn sweep_throughput(r: &mut Report, runs: usize) -> Result<(), String> {
     use rayon::prelude::*;
     let text = r#"{"name": "bench", "vehicle": "civic_ima_mt",
       "axes": [
@@ -161,18 +126,20 @@ fn sweep_throughput(runs: usize) -> Result<(), String> {
         }
     }
     let best = walls.iter().copied().fold(f64::INFINITY, f64::min);
-    say!(
+    r.line(&format!(
         "sweep: {n} designs x NEDC, DP model V at 100 J on {cores} cores: min {best:.2} s, median {:.2} s over {runs} runs; {:.2} designs per core-second ({:.3} core-s per design)",
         median(walls.clone()),
         n as f64 / (best * cores as f64),
         best * cores as f64 / n as f64
-    );
+    ));
+    r.set("sweep_100_designs_s", best);
+    r.set("sweep_core_s_per_design", best * cores as f64 / n as f64);
     Ok(())
 }
 
 /// The online controllers deciding a whole NEDC on a prepared cycle (step models built once,
 /// as in a car whose models are compiled in): the target is 20 ms a cycle.
-fn online(runs: usize) -> Result<(), String> {
+fn online(r: &Report, runs: usize) -> Result<(), String> {
     let car = load("civic_ima_mt")?;
     let nedc = cycles::by_name("nedc").map_err(|e| e.to_string())?;
     let t = Toggles::model("V").unwrap_or_default();
@@ -202,31 +169,66 @@ fn online(runs: usize) -> Result<(), String> {
             times.push(t0.elapsed().as_secs_f64());
         }
         let min = times.iter().copied().fold(f64::INFINITY, f64::min);
-        say!(
+        r.line(&format!(
             "online controller {name} deciding a whole NEDC: {:.2} ms median, {:.2} ms min ({n} runs; target 20 ms)",
             median(times) * 1e3,
             min * 1e3
-        );
+        ));
     }
     Ok(())
 }
 
-pub fn bench(fine: bool, runs: usize) -> Result<(), String> {
-    let runs = runs.max(1);
-    sweep_throughput(runs.min(3))?;
-    one(100.0, runs)?;
-    if let Some(mb) = peak_rss_mb() {
-        say!("peak resident memory after the 100 J runs: {mb:.0} MB");
-    }
-    one_of("prius_ths", 100.0, runs)?;
+/// What made the figures, beside the machine facts [`Report::finish`] adds.
+fn settings(fine: bool, runs: usize) -> Map<String, Value> {
+    let mut grids = vec![json!({"vehicle": "civic_ima_mt", "grid_j": 100, "runs": runs})];
+    grids.push(json!({"vehicle": "prius_ths", "grid_j": 100, "runs": runs}));
     if fine {
-        one(10.0, 1.max(runs / 5))?;
+        grids.push(json!({"vehicle": "civic_ima_mt", "grid_j": 10, "runs": fine_runs(runs)}));
+    }
+    let s = json!({
+        "command": format!("cargo xtask bench{} --runs {runs} --json", if fine { " --fine" } else { "" }),
+        "cycle": crate::settings::cycle("nedc"),
+        "model": "V",
+        "gear": "cycle",
+        "dp": grids,
+        "sweep": {"designs": SWEEP_DESIGNS, "runs": runs.min(3)},
+        "statistic": "seconds are the minimum over the runs (the machine may be shared); the \
+                      reference kernel is timed in the same runs, alternating with the convex one",
+    });
+    match s {
+        Value::Object(m) => m,
+        _ => Map::new(),
+    }
+}
+
+fn fine_runs(runs: usize) -> usize {
+    1.max(runs / 5)
+}
+
+pub fn bench(fine: bool, runs: usize, json: bool) -> Result<(), String> {
+    let runs = runs.max(1);
+    let mut r = Report::new(json);
+    sweep_throughput(&mut r, runs.min(3))?;
+    crate::cmd_bench_dp::entry(&mut r, "civic_ima_mt", 100.0, runs, "dp_100j")?;
+    if let Some(mb) = peak_rss_mb() {
+        r.line(&format!(
+            "peak resident memory after the 100 J runs: {mb:.0} MB"
+        ));
+        r.set("peak_rss_after_100j_mb", mb);
+    }
+    crate::cmd_bench_dp::entry(&mut r, "prius_ths", 100.0, runs, "prius_100j")?;
+    if fine {
+        crate::cmd_bench_dp::entry(&mut r, "civic_ima_mt", 10.0, fine_runs(runs), "dp_10j")?;
         if let Some(mb) = peak_rss_mb() {
-            say!("peak resident memory after the 10 J runs: {mb:.0} MB");
+            r.line(&format!(
+                "peak resident memory after the 10 J runs: {mb:.0} MB"
+            ));
+            r.set("peak_rss_after_10j_mb", mb);
         }
     }
-    crate::cmd_bench_modes::bench(runs)?;
-    forward(runs)?;
-    full_throttle(runs)?;
-    online(runs)
+    crate::cmd_bench_modes::bench(&mut r, runs)?;
+    forward(&r, runs)?;
+    full_throttle(&r, runs)?;
+    online(&r, runs)?;
+    r.finish(settings(fine, runs))
 }

@@ -4,6 +4,7 @@
 
 use crate::cmd_basic::load;
 use crate::cmd_bench::peak_rss_mb;
+use crate::cmd_bench_report::Report;
 use drivetrain::Toggles;
 use problem::{EngineState, GearMode, GearState, ModeSpec, Spec};
 use std::time::Instant;
@@ -33,7 +34,13 @@ fn peak(reset: bool) -> String {
     }
 }
 
-fn mode_entry(name: &str, gear: GearMode, m: ModeSpec, runs: usize) -> Result<(), String> {
+fn mode_entry(
+    rep: &mut Report,
+    (name, key): (&str, &str),
+    gear: GearMode,
+    m: ModeSpec,
+    runs: usize,
+) -> Result<(), String> {
     let car = load("civic_ima_mt")?;
     let nedc = cycles::by_name("nedc").map_err(|e| e.to_string())?;
     let reset = reset_peak();
@@ -50,14 +57,16 @@ fn mode_entry(name: &str, gear: GearMode, m: ModeSpec, runs: usize) -> Result<()
     let r = last.ok_or("no runs")?;
     let g = r.run.result.grid;
     let n = r.modes.n_modes as f64 * g.n_x as f64 * g.n_u as f64 * g.n_t as f64;
-    say!(
+    rep.line(&format!(
         "NEDC model V + engine off, 100 J, {name}: {} modes x {} states x {} controls x {} steps; solve min {solve:.3} s, whole optimize (costs, solve, points) min {total:.3} s over {runs} runs; {:.2e} mode-state-control-steps/s; fuel {:.2} g, {} starts, {} shifts; {}",
         r.modes.n_modes, g.n_x, g.n_u, g.n_t, n / solve, r.modes.fuel_g, r.modes.engine_starts, r.modes.gear_shifts, peak(reset)
-    );
+    ));
+    rep.set(&format!("{key}_solve_s"), solve);
+    rep.set(&format!("{key}_optimize_s"), total);
     Ok(())
 }
 
-fn soc_entry(runs: usize) -> Result<(), String> {
+fn soc_entry(rep: &mut Report, runs: usize) -> Result<(), String> {
     let car = load("civic_ima_mt")?;
     let nedc = cycles::by_name("nedc").map_err(|e| e.to_string())?;
     let reset = reset_peak();
@@ -77,17 +86,18 @@ fn soc_entry(runs: usize) -> Result<(), String> {
     let r = last.ok_or("no runs")?;
     let g = r.result.grid;
     let n = g.n_x as f64 * g.n_u as f64 * g.n_t as f64;
-    say!(
+    rep.line(&format!(
         "NEDC model V, 100 J, SOC-dependent battery (6 SOC nodes, as the study): solve min {solve:.3} s over {runs} runs; {:.2e} state-control-steps/s; fuel {:.2} g; {}",
         n / solve,
         r.result.fuel_g,
         peak(reset)
-    );
+    ));
+    rep.set("soc_dependent_100j_solve_s", solve);
     Ok(())
 }
 
 /// The three targets of the mode DP and the SOC-dependent battery.
-pub fn bench(runs: usize) -> Result<(), String> {
+pub fn bench(rep: &mut Report, runs: usize) -> Result<(), String> {
     let runs = runs.clamp(1, 5);
     let engine = EngineState {
         start_cost_g: 0.77,
@@ -102,16 +112,16 @@ pub fn bench(runs: usize) -> Result<(), String> {
         engine: Some(engine),
         gear: None,
     };
-    mode_entry("energy x engine state", GearMode::Cycle, e, runs)?;
+    let names = ("energy x engine state", "modes_engine_100j");
+    mode_entry(rep, names, GearMode::Cycle, e, runs)?;
     let eg = ModeSpec {
         engine: Some(engine),
         gear: Some(gear),
     };
-    mode_entry(
+    let names = (
         "energy x engine x 5 gears, ±1 shifts",
-        GearMode::Optimal,
-        eg,
-        runs,
-    )?;
-    soc_entry(runs)
+        "modes_engine_gears_100j",
+    );
+    mode_entry(rep, names, GearMode::Optimal, eg, runs)?;
+    soc_entry(rep, runs)
 }

@@ -10,7 +10,9 @@ macro_rules! say {
 mod accelerate;
 mod cmd_basic;
 mod cmd_bench;
+mod cmd_bench_dp;
 mod cmd_bench_modes;
+mod cmd_bench_report;
 mod cmd_modes;
 mod cmd_optimize;
 mod cmd_pmp;
@@ -56,6 +58,10 @@ enum Command {
         /// Runs to take the median of.
         #[arg(long, default_value_t = 9)]
         runs: usize,
+        /// Print one JSON object of the figures and the settings that made them on stdout
+        /// (the text lines go to stderr).
+        #[arg(long)]
+        json: bool,
     },
     /// List every registered component kind, or the fields of one (--schema).
     Kinds {
@@ -148,7 +154,7 @@ fn main() -> ExitCode {
     temps::install_signal_handler();
     let result = match cli.command {
         Command::Study(a) => study::study(&a),
-        Command::Bench { fine, runs } => cmd_bench::bench(fine, runs),
+        Command::Bench { fine, runs, json } => cmd_bench::bench(fine, runs, json),
         Command::Kinds {
             json,
             schema,

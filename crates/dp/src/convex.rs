@@ -25,8 +25,9 @@
 //! run's end is the next one's start, so a run is never shorter than it need be). Runs of at
 //! least `min_run` controls ([`MIN_RUN`] by default) are convolved this way, the others'
 //! controls are added onto the runs' minima by the vectorised add-and-min of the reference
-//! kernel: minima of exact values, so again bit-identical. A row that splits into more than [`MAX_RUNS`] long runs, or
-//! whose costs are too large for exact differences, takes the reference kernel.
+//! kernel: minima of exact values, so again bit-identical. Of more than [`MAX_RUNS`] long
+//! runs the longest are convolved; a row with no long run, or whose costs are too large for
+//! exact differences, takes the reference kernel.
 
 const INF: f64 = f64::INFINITY;
 
@@ -34,8 +35,9 @@ const INF: f64 = f64::INFINITY;
 /// directly. On the Civic IMA's NEDC problem at 100 J, 6 to 8 take the fewest instructions
 /// (3, 4, 6, 8, 12 and 16 tried: within 5 % of each other) and time the same within noise.
 pub(crate) const MIN_RUN: usize = 8;
-/// Most long runs a row may have for the fast path.
-pub(crate) const MAX_RUNS: usize = 8;
+/// Most runs of a row convolved by the envelope (the longest); the others' controls are
+/// added directly.
+pub(crate) const MAX_RUNS: usize = 16;
 /// Largest finite cost the fast path accepts: differences and sums of such values (and of
 /// cost-to-come built from them over any plausible number of steps) stay far from overflow.
 const MAX_COST: f64 = 1e250;
@@ -113,38 +115,45 @@ pub(crate) fn count_pieces(u: &[i64], row: &[f64], ctl: &[usize]) -> usize {
     pieces(u, row, ctl).len()
 }
 
-/// How the fast path steps a row; `None` where it does not apply (module notes).
+/// How the fast path steps a row: its longest convex runs of at least `min_run` controls
+/// (at most [`MAX_RUNS`]) by the envelope, every other control directly; `None` where no run
+/// is that long or the costs are too large (module notes).
 pub(crate) fn shape(u: &[i64], row: &[f64], ctl: &[usize], min_run: usize) -> Option<Shape> {
     if ctl.iter().any(|&j| row[j] > MAX_COST) {
         return None;
     }
     let pieces = pieces(u, row, ctl);
-    let mut s = Shape {
-        n_pieces: pieces.len(),
-        ..Shape::default()
-    };
-    let mut covered_to = None;
-    for &(a, b) in &pieces {
-        if b + 1 - a >= min_run.max(1) {
-            s.runs.push(Run {
+    let mut long: Vec<(usize, usize)> = pieces
+        .iter()
+        .copied()
+        .filter(|&(a, b)| b + 1 - a >= min_run.max(1))
+        .collect();
+    if long.is_empty() {
+        return None;
+    }
+    // The longest first (the earlier of equals), then back in the row's order.
+    long.sort_by_key(|&(a, b)| (std::cmp::Reverse(b - a), a));
+    long.truncate(MAX_RUNS);
+    long.sort_unstable();
+    let mut covered = vec![false; ctl.len()];
+    for &(a, b) in &long {
+        covered[a..=b].fill(true);
+    }
+    Some(Shape {
+        runs: long
+            .iter()
+            .map(|&(a, b)| Run {
                 j0: ctl[a],
                 dlo: u[ctl[a]],
                 len: b + 1 - a,
-            });
-            // A short run's last control is this run's first: not needed directly.
-            if s.direct.last() == Some(&ctl[a]) {
-                s.direct.pop();
-            }
-            covered_to = Some(ctl[b]);
-        } else {
-            for &j in &ctl[a..=b] {
-                if covered_to.is_none_or(|c| j > c) && s.direct.last() != Some(&j) {
-                    s.direct.push(j);
-                }
-            }
-        }
-    }
-    (!s.runs.is_empty() && s.runs.len() <= MAX_RUNS).then_some(s)
+            })
+            .collect(),
+        direct: (0..ctl.len())
+            .filter(|&i| !covered[i])
+            .map(|i| ctl[i])
+            .collect(),
+        n_pieces: pieces.len(),
+    })
 }
 
 /// A stretch of the envelope: sources `i0..i0 + len` winning one row each from row `r0` on

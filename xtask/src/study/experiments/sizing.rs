@@ -36,18 +36,6 @@ fn sweep_text(ctx: &Ctx) -> Result<(String, String), String> {
     Ok((v.to_string(), how))
 }
 
-/// The non-dominated points (lower x and lower y both better), by rising x.
-fn pareto(mut pts: Vec<(f64, f64)>) -> Vec<(f64, f64)> {
-    pts.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.total_cmp(&b.1)));
-    let mut front: Vec<(f64, f64)> = Vec::new();
-    for p in pts {
-        if front.last().is_none_or(|l| p.1 < l.1) {
-            front.push(p);
-        }
-    }
-    front
-}
-
 /// Cell edges around sorted centre values.
 fn edges(c: &[f64]) -> Vec<f64> {
     let half = |i: usize| {
@@ -181,7 +169,7 @@ pub fn sizing(ctx: &Ctx) -> Result<Section, String> {
     ));
     // Pareto front: fuel against added mass.
     let pts: Vec<(f64, f64)> = ok.iter().map(|r| (r.added_mass_kg, fuel(r))).collect();
-    let front = pareto(pts.clone());
+    let front = sweep::pareto_front(&pts);
     let labels: Vec<String> = front
         .iter()
         .map(|(m, f)| {

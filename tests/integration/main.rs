@@ -2,7 +2,10 @@
 
 mod appendix_f;
 mod best_effort;
+mod conventional;
 mod dp_problem;
+mod dp_reevaluated;
+mod ecvt;
 mod gearboxes;
 mod kinds;
 mod power_split;

@@ -35,7 +35,7 @@ fn step(k: usize, v: f64, a: f64) -> cycles::Step {
 }
 
 /// Kinematics, torques and the electrical balance of one point, to 1e-9 of its scale.
-fn check(p: &OperatingPoint) {
+pub(crate) fn check(p: &OperatingPoint) {
     let m = p.machine("motor").expect("EM2");
     let g = p.machine("generator").expect("EM1");
     let w_r = m.speed_rad_s;

@@ -3,7 +3,8 @@
 mod common;
 
 use approx::assert_relative_eq;
-use drivetrain::{ClutchState, GearMode, OperatingPoint, Powertrain, Query, Toggles};
+use components::{EngineLimit, MotorLimit};
+use drivetrain::{ClutchState, GearMode, Infeasible, OperatingPoint, Powertrain, Query, Toggles};
 
 /// Checks one point's balances; returns nothing, panics with the step on a violation.
 fn check_point(car: &Powertrain, p: &OperatingPoint) {
@@ -118,16 +119,50 @@ fn hybrid_balances_at_every_step() {
     }
 }
 
+/// ADVISOR's measured Insight maps cover less than the presets' models: the fuel map starts
+/// at 7.6 N·m and the motor converts only its map's electrical range at each speed. Every
+/// feasible point balances, and every other step is infeasible for exactly those reasons
+/// (measured NEDC steps feasible at −3 / 0 / +2 kW: 1061 / 808 / 745 of 1180, against all
+/// 1180 for the presets).
 #[test]
-fn measured_map_hybrid_balances_wherever_feasible() {
-    // Every feasible point passes `check_point`; the shares (0.88 / 0.60 / 0.51 measured) are
-    // lower than the presets' because the Insight map has no torque below 7.6 N·m.
+fn measured_map_hybrid_balances_wherever_feasible_and_is_infeasible_only_outside_its_maps() {
     for name in common::HYBRID_MEASURED_MAPS {
-        let share = run(name, &[-3000.0, 0.0, 2000.0]);
-        assert!(
-            share.iter().all(|s| *s > 0.4),
-            "{name}: feasible shares {share:?}"
-        );
+        let car = common::car(name);
+        let nedc = common::nedc(&car);
+        let layout = car.layout(&Toggles::model("V").unwrap(), GearMode::Cycle);
+        let q = Query {
+            engine_on: Some(true),
+            ..Query::at_soc(car.battery().unwrap().soc_initial)
+        };
+        for ps in [-3000.0, 0.0, 2000.0] {
+            let mut feasible = 0;
+            for k in 0..nedc.n_steps() {
+                match layout.step(&nedc, k).best(ps, &q) {
+                    Ok(p) => {
+                        assert_eq!(p.battery_internal_w, ps);
+                        check_point(&car, &p);
+                        feasible += 1;
+                    }
+                    Err(Infeasible::Engine {
+                        limit:
+                            EngineLimit::OutsideMap {
+                                torque_nm, min_nm, ..
+                            },
+                        ..
+                    }) => assert!(torque_nm < min_nm, "{name} step {k}: {torque_nm} N·m"),
+                    Err(Infeasible::Motor {
+                        limit: MotorLimit::ElectricalPower { .. },
+                        ..
+                    }) => {}
+                    Err(e) => panic!("{name} step {k} at {ps} W: {e}"),
+                }
+            }
+            // The balance is checked on most steps, not on a handful.
+            assert!(
+                feasible * 2 > nedc.n_steps(),
+                "{name} at {ps} W: {feasible} feasible"
+            );
+        }
     }
 }
 

@@ -10,7 +10,7 @@ use rules::{
 
 #[test]
 #[cfg_attr(debug_assertions, ignore = "DP at 100 J: run with --release")]
-fn derived_torque_split_is_within_two_percent_of_dp_on_nedc_and_ftp() {
+fn derived_torque_split_is_within_two_percent_of_dp_on_nedc_both_ways_and_on_ftp_corrected() {
     let car = common::civic();
     let t = common::model_v();
     let nedc = common::cycle("nedc");
@@ -60,8 +60,17 @@ fn derived_torque_split_is_within_two_percent_of_dp_on_nedc_and_ftp() {
         r.delta_soc
     );
     assert!(gap < 0.02, "FTP SOC-corrected gap {gap:.4}");
-    // Measured without any price of energy the FTP gap is larger (about 3 %): see README.
-    assert!(same < 0.04, "FTP gap at same end SOC {same:.4}");
+    // Against the DP ending at the same SOC the 2 % target is missed on FTP-75 (measured
+    // +2.8 %): REPORT.md's 6.2 section lists it against `studies/targets.json`. What holds
+    // by the method: no run beats the DP ending where it ends by more than the grid's error,
+    // to first order half a grid step of power at every step priced at the DP's marginal
+    // price of stored energy (1.1 % at 100 J on FTP-75).
+    let price = rules::equivalence_from_dp(&dp_ftp).unwrap();
+    let grid_error = 0.5 * 100.0 * price * ftp.n_steps() as f64 / dp_ftp.result.fuel_g;
+    assert!(
+        same > -grid_error,
+        "FTP: {same:.4} below the DP at the same end SOC"
+    );
 }
 
 #[test]

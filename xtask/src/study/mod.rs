@@ -9,6 +9,7 @@ pub(crate) mod outdir;
 mod plots;
 mod report;
 pub(crate) mod saved;
+mod targets;
 mod tornado;
 
 use clap::Args;

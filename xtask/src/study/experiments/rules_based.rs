@@ -1,7 +1,7 @@
 //! Rule-based controllers (§6.1, §6.2) and the robustness table.
 
 use super::super::plots;
-use super::super::{Ctx, Row, Section};
+use super::super::{targets, Ctx, Row, Section};
 use super::{car, cycle, dp, dp_with, toggles};
 use drivetrain::{Powertrain, Toggles};
 
@@ -215,6 +215,17 @@ pub fn torque_split_62(ctx: &Ctx) -> Result<Section, String> {
         (r.fuel_corrected_g / dp_run.result.fuel_g - 1.0) * 100.0,
         Some((4.61 / 4.57 - 1.0) * 100.0),
     ));
+    // The targets table's gaps at the same end SOC (no price of energy involved).
+    let same_soc = |dp: &problem::Run, r: &rules::RuleRun| -> Result<f64, String> {
+        let at = rules::dp_fuel_by_end_soc(dp)
+            .and_then(|e| e.at(r.soc_end))
+            .map_err(|e| e.to_string())?;
+        Ok((r.fuel_g / at - 1.0) * 100.0)
+    };
+    let mut measured = vec![(
+        "6.2/torque_split/nedc_vs_dp_same_soc".to_string(),
+        same_soc(&dp_run, &r)?,
+    )];
     let r5 = rule_run(&car, &nedc, rules_c, &t, 5)?;
     s.rows.push(Row::other(
         "6.2/torque_split/5x_nedc/soc_min",
@@ -251,7 +262,13 @@ pub fn torque_split_62(ctx: &Ctx) -> Result<Section, String> {
             (rf.fuel_corrected_g / dp_ftp.result.fuel_g - 1.0) * 100.0,
             Some(0.0),
         ));
+        measured.push((
+            "6.2/torque_split/ftp_vs_dp_same_soc".to_string(),
+            same_soc(&dp_ftp, &rf)?,
+        ));
     }
+    measured.extend(s.rows.iter().map(|r| (r.id.clone(), r.ours)));
+    s.notes.extend(targets::note("6.2", &measured)?);
     plots::soc(
         &ctx.figures_dir,
         "soc_dp_vs_rules.svg",

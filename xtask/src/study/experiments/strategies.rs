@@ -2,7 +2,7 @@
 //! each measured against the DP two ways (the thesis's SOC correction, and exactly: the DP
 //! re-solved to end at the SOC the run ended at).
 
-use super::super::{bars, Ctx, Row, Section};
+use super::super::{bars, targets, Ctx, Row, Section};
 use super::{car, cycle, dp_with, toggles};
 use drivetrain::{OperatingPoint, Powertrain};
 use rayon::prelude::*;
@@ -91,14 +91,15 @@ fn cycles_for(ctx: &Ctx) -> &'static [&'static str] {
     }
 }
 
-/// Every method on one cycle: the DP, then each controller against it.
+/// Every method on one cycle: the DP, then each controller against it; and, for the targets
+/// table only, ECMS at this cycle's own DP costate: its SOC-corrected gap to the DP.
 fn one_cycle(
     car: &Powertrain,
     entry: &Entry,
     name: &str,
     (s_nedc, nedc): (f64, &problem::Run),
     grid: f64,
-) -> Result<Vec<Outcome>, String> {
+) -> Result<(Vec<Outcome>, f64), String> {
     let t = toggles("V")?;
     let best_effort = name == "us06";
     let cyc = cycle(name)?;
@@ -135,6 +136,17 @@ fn one_cycle(
     let pmp = rules::pmp(&prep, PMP_S_MAX, PMP_SOC_TOL).map_err(|e| format!("PMP: {e}"))?;
     let mut runs: Vec<(String, String, rules::RuleRun)> =
         vec![("pmp".into(), "PMP (costate shot per cycle)".into(), pmp.run)];
+    let mut own = rules::Ecms {
+        equivalence_g_per_j: end
+            .price(rules::COSTATE_DELTA_SOC)
+            .map_err(|e| e.to_string())?,
+    };
+    let own_gap = prep
+        .run(&mut own)
+        .map_err(|e| e.to_string())?
+        .fuel_corrected_g
+        / dp_g
+        - 1.0;
     let mut ecms = rules::Ecms {
         equivalence_g_per_j: s_nedc,
     };
@@ -174,7 +186,7 @@ fn one_cycle(
             fallbacks: r.fallback_steps,
         });
     }
-    Ok(out)
+    Ok((out, own_gap))
 }
 
 /// The figure's bars: one group per (vehicle, cycle), one series per method.
@@ -206,7 +218,7 @@ fn one_vehicle(
     ctx: &Ctx,
     entry: &Entry,
     grid: f64,
-    s: &mut Section,
+    (s, measured): (&mut Section, &mut Vec<(String, f64)>),
     fig: &mut Figure,
 ) -> Result<(), String> {
     let car = car(entry.preset)?;
@@ -217,7 +229,7 @@ fn one_vehicle(
         entry.preset,
         rules::COSTATE_DELTA_SOC
     ));
-    let results: Vec<(&str, Result<Vec<Outcome>, String>)> = cycles_for(ctx)
+    let results: Vec<(&str, Result<(Vec<Outcome>, f64), String>)> = cycles_for(ctx)
         .par_iter()
         .map(|name| (*name, one_cycle(&car, entry, name, (s_nedc, &nedc), grid)))
         .collect();
@@ -227,7 +239,16 @@ fn one_vehicle(
     let mut same_engine_use = true;
     for (name, res) in results {
         let outcomes = match res {
-            Ok(o) => o,
+            Ok((o, own_gap)) => {
+                measured.push((
+                    format!(
+                        "strategies/{}/{name}/ecms_own_costate/vs_dp_corrected",
+                        entry.preset
+                    ),
+                    own_gap * 100.0,
+                ));
+                o
+            }
             Err(e) => {
                 s.notes
                     .push(format!("{} on {name}: not run: {e}", entry.preset));
@@ -273,9 +294,12 @@ pub fn strategies(ctx: &Ctx) -> Result<Section, String> {
         ..Section::default()
     };
     let mut fig = Figure::default();
+    let mut measured = Vec::new();
     for entry in VEHICLES.iter().filter(|e| e.by_default || ctx.fine) {
-        one_vehicle(ctx, entry, grid, &mut s, &mut fig)?;
+        one_vehicle(ctx, entry, grid, (&mut s, &mut measured), &mut fig)?;
     }
+    measured.extend(s.rows.iter().map(|r| (r.id.clone(), r.ours)));
+    s.notes.extend(targets::note("strategies", &measured)?);
     let skipped: Vec<&str> = VEHICLES
         .iter()
         .filter(|e| !(e.by_default || ctx.fine))

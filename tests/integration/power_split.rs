@@ -172,17 +172,45 @@ fn each_limit_is_named() {
     }
     // Battery power beyond its limit.
     let cruise = layout.step_of(step(4, 15.0, 0.0), None);
+    // The message names the power asked, the SOC and the limit.
     match cruise.at(-40_000.0, true, soc) {
-        Err(e @ (Infeasible::BatteryPower { .. } | Infeasible::Battery { .. })) => {
-            assert!(e.to_string().contains("W"), "{e}");
+        Err(
+            e @ Infeasible::Battery {
+                limit: components::BatteryLimit::PastMaxPower { limit_w, .. },
+                ..
+            },
+        ) => {
+            let msg = e.to_string();
+            for must in [
+                "battery internal power -40000 W".to_string(),
+                "SOC 0.600".to_string(),
+                format!("maximum-power point ({limit_w:.0} W)"),
+            ] {
+                assert!(msg.contains(&must), "{msg} lacks {must}");
+            }
         }
         other => panic!("expected the battery's limit, got {other:?}"),
     }
-    // More than engine and battery give together.
+    // More than engine and battery give together: EM2 would need more torque than it has,
+    // and the message names the torque asked, the speed and the limit.
     let hard = layout.step_of(step(5, 20.0, 3.0), None);
     match hard.at(0.0, true, soc) {
-        Err(e @ (Infeasible::SplitShort { .. } | Infeasible::Motor { .. })) => {
-            assert!(!e.to_string().is_empty());
+        Err(
+            e @ Infeasible::Motor {
+                slot: "motor",
+                limit:
+                    components::MotorLimit::TorqueAbove {
+                        torque_nm,
+                        max_nm,
+                        speed_rad_s,
+                    },
+                ..
+            },
+        ) => {
+            assert!(torque_nm > max_nm);
+            let must =
+                format!("motor torque {torque_nm:.1} N·m at {speed_rad_s:.1} rad/s exceeds its {max_nm:.1} N·m");
+            assert_eq!(e.to_string(), must);
         }
         other => panic!("expected a shortfall, got {other:?}"),
     }

@@ -193,25 +193,62 @@ fn validate_says_ok_or_names_the_problem() {
     );
 }
 
+/// Each nonsense option is an error that names the option, what it got and what it takes.
 #[test]
 fn nonsense_options_are_errors_not_defaults() {
-    for args in [
-        &["optimize", "--model", "XII"][..],
-        &["optimize", "--model", "VI"][..],
-        &["optimize", "--model", "V", "--eta-s", "0.5"][..],
-        &["optimize", "--model", "VI", "--eta-s", "1.5"][..],
-        &["optimize", "--grid-j", "-5"][..],
-        &["optimize", "--gear", "sixth"][..],
-        &["optimize", "--set", "warp_drive=on"][..],
-        &["optimize", "--vehicle", "civic_1.3_conventional"][..],
-        &["optimize", "--cycle", "no_such_cycle"][..],
+    for (args, must) in [
+        (
+            &["optimize", "--model", "XII"][..],
+            &["--model", "`XII`", "known: I, II"][..],
+        ),
+        (
+            &["optimize", "--model", "VI"][..],
+            &["--model VI needs --eta-s", "[0, 1]"][..],
+        ),
+        (
+            &["optimize", "--model", "V", "--eta-s", "0.5"][..],
+            &["--eta-s only applies to --model VI"][..],
+        ),
+        (
+            &["optimize", "--model", "VI", "--eta-s", "1.5"][..],
+            &["--eta-s", "[0, 1]", "got 1.5"][..],
+        ),
+        (
+            &["optimize", "--grid-j=-5"][..],
+            &["--grid-j", ">= 1", "got -5"][..],
+        ),
+        // Spelled apart, clap takes -5 for an option of its own and says so.
+        (
+            &["optimize", "--grid-j", "-5"][..],
+            &["unexpected argument '-5'"][..],
+        ),
+        (
+            &["optimize", "--gear", "sixth"][..],
+            &["--gear", "`cycle` or `optimal`", "`sixth`"][..],
+        ),
+        (
+            &["optimize", "--set", "warp_drive=on"][..],
+            &["--set warp_drive=on", "unknown toggle `warp_drive`"][..],
+        ),
+        (
+            &["optimize", "--vehicle", "civic_1.3_conventional"][..],
+            &["no motor and battery", "use `simulate`"][..],
+        ),
+        (
+            &["optimize", "--cycle", "no_such_cycle"][..],
+            &[
+                "'no_such_cycle'",
+                "built-in cycle (nedc,",
+                "nor an existing file",
+            ][..],
+        ),
     ] {
         let (ok, _, err) = xtask(args);
         assert!(!ok, "{args:?} should fail");
-        assert!(
-            !err.is_empty() && !err.contains("panicked"),
-            "{args:?}: {err}"
-        );
+        assert!(!err.contains("panicked"), "{args:?}: {err}");
+        for m in must {
+            assert!(err.contains(m), "{args:?}: the error lacks {m:?}: {err}");
+        }
     }
 }
 

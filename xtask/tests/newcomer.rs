@@ -116,8 +116,25 @@ fn example_with_tabulated_maps_validates_and_optimizes() {
     ]);
     assert!(ok, "{err}");
     let r: serde_json::Value = serde_json::from_str(&out).unwrap();
+    // What the command prints is the library's optimum of the same file, bit for bit, and
+    // its l/100 km the grams over the engine's fuel density and the distance it reports.
+    let car =
+        drivetrain::Powertrain::assemble(drivetrain::VehicleFile::resolve(file).unwrap()).unwrap();
+    let spec = problem::Spec {
+        toggles: drivetrain::Toggles::model("V").unwrap(),
+        grid_j: 1000.0,
+        gear: problem::GearMode::Cycle,
+        best_effort: false,
+    };
+    let lib = problem::optimize(&car, &cycles::by_name("nedc").unwrap(), &spec).unwrap();
+    assert_eq!(r["fuel_g"].as_f64(), Some(lib.result.fuel_g));
     let l = r["fuel_l_per_100km"].as_f64().unwrap();
-    assert!(l.is_finite() && l > 2.0 && l < 8.0, "{l}");
+    assert_eq!(l, lib.result.fuel_l_per_100km);
+    let by_hand = lib.result.fuel_g
+        / (car.engine().fuel_density_kg_l * 1000.0)
+        / (r["distance_km"].as_f64().unwrap() / 100.0);
+    approx::assert_relative_eq!(l, by_hand, max_relative = 1e-12);
+    assert_eq!(r["soc_end"], r["soc_start"], "charge-sustaining");
 }
 
 #[test]

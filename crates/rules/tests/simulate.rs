@@ -50,8 +50,12 @@ fn power_split_reaches_every_mode_on_nedc() {
     assert_eq!(total, r.points.len());
 }
 
+/// The study's `6.1/power_split/*` rows by hand from the run's own steps: each step burns
+/// what the engine map gives at its speed and torque, the run what its steps burn, l/100 km
+/// is that over the fuel's density and the trace's distance. (Thesis: 4.42 raw, 4.62
+/// SOC-corrected; ours 4.24 / 4.80, REPORT.md §6.1 says why.)
 #[test]
-fn power_split_fuel_on_nedc_is_plausible() {
+fn power_split_on_nedc_burns_what_its_steps_burn_and_discharges() {
     let r = run(
         &mut PowerSplit::default(),
         "nedc",
@@ -59,11 +63,34 @@ fn power_split_fuel_on_nedc_is_plausible() {
         &SimOptions::default(),
     );
     assert_feasible(&r);
-    // Thesis: 4.42 raw, 4.62 SOC-corrected.
-    assert!(
-        r.fuel_l_per_100km > 3.8 && r.fuel_l_per_100km < 5.2,
-        "{}",
-        r.fuel_l_per_100km
+    let car = common::civic();
+    let e = car.engine();
+    let mut grams = 0.0;
+    for p in &r.points {
+        let by_map = if p.engine_on && p.engine_w > 0.0 {
+            e.fuel_rate_g_s(p.engine_speed_rad_s, p.engine_torque_nm)
+                .unwrap()
+        } else {
+            p.fuel_g_s
+        };
+        approx::assert_relative_eq!(p.fuel_g_s, by_map, max_relative = 1e-12);
+        assert!(
+            p.engine_on || p.fuel_g_s == 0.0,
+            "k {}: off but burning",
+            p.k
+        );
+        grams += by_map;
+    }
+    approx::assert_relative_eq!(grams, r.fuel_g, max_relative = 1e-12);
+    let nedc = common::cycle("nedc");
+    let metres: f64 = nedc
+        .steps()
+        .map(|s| (s.v_start_m_s + s.v_end_m_s) / 2.0)
+        .sum();
+    approx::assert_relative_eq!(
+        r.fuel_l_per_100km,
+        grams / (e.fuel_density_kg_l * 1000.0) / (metres / 1e5),
+        max_relative = 1e-9
     );
     assert!(
         r.delta_soc < 0.0,

@@ -68,8 +68,12 @@ fn loss_is_i_squared_r() {
     }
 }
 
+/// A consistency check, not a validation: the preset's resistances were set so that ±10 kW
+/// at the terminals gives the thesis's −12.351 / +8.736 kW internal at SOC 0.5 (SPEC §1);
+/// this checks the battery model still reproduces the figures it was set from. The
+/// validation against measured data is [`preset_battery_against_nrels_insight_pack`].
 #[test]
-fn civic_preset_matches_thesis_section_4_3() {
+fn civic_preset_reproduces_the_internal_powers_it_was_set_from() {
     // ±10 kW at the terminals is −12.351 / +8.736 kW internal at SOC 0.5 (SPEC §1).
     let b = civic();
     assert_abs_diff_eq!(
@@ -121,4 +125,69 @@ fn discharge_beyond_the_discriminant_is_an_error() {
         }
         other => panic!("expected PastMaxPower, got {other:?}"),
     }
+}
+
+/// Internal power (W, < 0 discharging) of a V_oc–R cell at terminal power `p` (> 0 charging).
+fn internal_by_hand(voc: f64, r: f64, p: f64) -> f64 {
+    if p >= 0.0 {
+        // p = V i + R i², the current i into the store.
+        voc * (-voc + (voc * voc + 4.0 * r * p).sqrt()) / (2.0 * r)
+    } else {
+        // −p = V i − R i², the current i out of the store.
+        -voc * (voc - (voc * voc + 4.0 * r * p).sqrt()) / (2.0 * r)
+    }
+}
+
+/// A validation: NREL measured the Honda Insight's pack (ADVISOR's ESS_NIMH6, 20 modules of
+/// 6 Panasonic cells, 25 °C), the same 120-cell, 144 V NiMH technology as the Civic IMA's
+/// and a source the thesis names for its figure 2.11; nothing in the preset was set from
+/// this file. Inside the SOC window the open-circuit voltage agrees within 3 % (the preset's
+/// curve was read off a plotted figure; measured at most 2.6 %), and so does the internal
+/// power of charging at 10 kW within 1 % (measured within 0.4 %: the charge resistances
+/// agree within 9 %, and the I²R loss is an eighth of the power). Discharging does not agree:
+/// NREL's discharge resistance is 25–32 % above the preset's, so 10 kW out of the Insight's
+/// pack takes 15.2–17.2 kW from the store against the preset's 12.3–12.7 kW (19–26 % more).
+/// That difference is printed, not asserted, and named in README.md ("Data").
+#[test]
+fn preset_battery_against_nrels_insight_pack() {
+    let Some(path) = test_support::shared("data/advisor/ESS_NIMH6.json") else {
+        return;
+    };
+    let v: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap();
+    let n = v["modules_in_insight_pack"].as_f64().unwrap();
+    let row = |key: &str| -> Vec<f64> {
+        // Rows are temperatures (0 °C a copy of 25 °C); the last is the measured one.
+        let rows = v[key]["values"].as_array().unwrap();
+        serde_json::from_value(rows.last().unwrap().clone()).unwrap()
+    };
+    let socs: Vec<f64> = serde_json::from_value(v["soc_breakpoints"]["values"].clone()).unwrap();
+    let (voc, r_dis, r_chg) = (row("voc"), row("r_dis"), row("r_chg"));
+    let b = civic();
+    let mut worst_voc: f64 = 0.0;
+    for (i, &soc) in socs.iter().enumerate() {
+        if !(b.soc_min - 1e-9..=b.soc_max + 1e-9).contains(&soc) {
+            continue;
+        }
+        let (pack_voc, pack_chg, pack_dis) = (n * voc[i], n * r_chg[i], n * r_dis[i]);
+        let dv = b.voc_v.eval(soc) / pack_voc - 1.0;
+        worst_voc = worst_voc.max(dv.abs());
+        assert!(dv.abs() < 0.03, "V_oc at SOC {soc}: {:+.1} %", dv * 100.0);
+        let ours_chg = b.internal_from_terminal(10_000.0, soc).unwrap();
+        let nrel_chg = internal_by_hand(pack_voc, pack_chg, 10_000.0);
+        // The hand formula is the preset's own model: it reproduces it exactly.
+        let same = internal_by_hand(b.voc_v.eval(soc), b.r_charge_ohm.eval(soc), 10_000.0);
+        approx::assert_relative_eq!(same, ours_chg, max_relative = 1e-9);
+        assert_relative_eq!(ours_chg, nrel_chg, max_relative = 0.01);
+        let ours_dis = b.internal_from_terminal(-10_000.0, soc).unwrap();
+        let nrel_dis = internal_by_hand(pack_voc, pack_dis, -10_000.0);
+        eprintln!(
+            "SOC {soc:.1}: V_oc {:+.1} %; +10 kW stores {ours_chg:.0} W (NREL's pack {nrel_chg:.0} W); −10 kW takes {:.0} W (NREL's pack {:.0} W, {:+.0} %)",
+            dv * 100.0,
+            -ours_dis,
+            -nrel_dis,
+            (ours_dis / nrel_dis - 1.0) * 100.0
+        );
+    }
+    assert!(worst_voc > 0.0, "the SOC window holds breakpoints");
 }

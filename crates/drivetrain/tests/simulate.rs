@@ -2,7 +2,7 @@
 
 mod common;
 
-use approx::assert_relative_eq;
+use approx::{assert_abs_diff_eq, assert_relative_eq};
 use drivetrain::{simulate_conventional, SimResult, Toggles};
 
 fn conventional(name: &str) -> SimResult {
@@ -65,15 +65,25 @@ fn phases_add_up_to_the_cycle() {
     assert_eq!(r.mode_seconds.values().sum::<usize>(), 1180);
 }
 
+/// A consistency check, not a validation: the Willans engine was calibrated on this very
+/// car (`vehicles/jazz_1.4_mt.json`: table 3.1's Jazz on NEDC, with the thesis's idle fuel,
+/// sweet spot and OOL fuel at 10 kW), so this checks that the assembled model still gives
+/// the figures it was fitted to. Within 0.1 l/100 km: the thesis states one decimal (±0.05)
+/// and a fit of four targets with the Willans line's few parameters leaves residuals of that
+/// order (measured −0.07 / +0.06). The thesis's other conventional cars, which nothing was
+/// fitted to, are the validation, and they miss: the Civic 1.3 and 1.6 come out 13–20 %
+/// below table 3.1 / 3.2 (REPORT.md §3.1, §3.2 and the uncertainty section say why).
 #[test]
-fn jazz_matches_thesis_table_3_1() {
+fn jazz_reproduces_the_table_3_1_figures_it_was_calibrated_on() {
     // Table 3.1, Jazz 1.4 MT on NEDC: 7.0 (ECE) / 5.0 (EUDC) l/100 km.
     let r = conventional("jazz_1.4_mt");
     let (ece, eudc) = (r.phases["ece"], r.phases["eudc"]);
-    assert_relative_eq!(ece.fuel_l_per_100km, 7.0, max_relative = 0.03);
-    assert_relative_eq!(eudc.fuel_l_per_100km, 5.0, max_relative = 0.03);
+    assert_abs_diff_eq!(ece.fuel_l_per_100km, 7.0, epsilon = 0.1);
+    assert_abs_diff_eq!(eudc.fuel_l_per_100km, 5.0, epsilon = 0.1);
 }
 
+/// A validation: the body parameters and the cycle are the thesis's, and nothing was tuned
+/// to its drive energy, which our road-load and inertia model reproduces to +0.6 / −0.2 %.
 #[test]
 fn civic_ima_traction_energy_matches_the_thesis() {
     // SPEC §4: NEDC drive energy of the Civic IMA +3990 / −720 kJ.

@@ -22,67 +22,62 @@ fn trace(speeds_m_s: &[f64]) -> cycles::Cycle {
     cycles::load_str(&csv, "short.csv", &Default::default()).unwrap()
 }
 
-/// Cheapest total cost over every sequence of (control, class) with `cost[k][class][u]`
-/// (infinite where infeasible), `switch(a, b)` the cost of class a then b, ending with the
-/// controls summing to zero: (total, the sequence of classes).
+/// The depth-first enumeration: every step's class and control, the cheapest complete
+/// sequence whose controls sum to zero kept.
+struct Search<'a> {
+    /// `cost[k][class][u]`, infinite where infeasible.
+    cost: &'a [Vec<Vec<f64>>],
+    /// Each control in grid steps (the battery energy it moves per step).
+    units: &'a [i64],
+    /// The cost of class `a` at one step and `b` at the next.
+    switch: &'a dyn Fn(usize, usize) -> f64,
+    best: f64,
+    best_path: Vec<usize>,
+}
+
+impl Search<'_> {
+    fn go(&mut self, k: usize, offset: i64, total: f64, path: &mut Vec<usize>) {
+        if k == self.cost.len() {
+            if offset == 0 && total < self.best {
+                self.best = total;
+                self.best_path = path.clone();
+            }
+            return;
+        }
+        let most = self.units.iter().map(|u| u.abs()).max().unwrap_or(0);
+        if offset.abs() > most * (self.cost.len() - k) as i64 {
+            return; // the end cannot be reached from here
+        }
+        for c in 0..self.cost[k].len() {
+            let sw = path.last().map_or(0.0, |&p| (self.switch)(p, c));
+            for j in 0..self.units.len() {
+                let fuel = self.cost[k][c][j];
+                if fuel.is_finite() {
+                    path.push(c);
+                    self.go(k + 1, offset + self.units[j], total + fuel + sw, path);
+                    path.pop();
+                }
+            }
+        }
+    }
+}
+
+/// Cheapest total over every sequence of (class, control) whose controls sum to zero:
+/// (total, the classes of that sequence).
 fn enumerate(
     cost: &[Vec<Vec<f64>>],
-    controls_units: &[i64],
+    units: &[i64],
     switch: &dyn Fn(usize, usize) -> f64,
 ) -> (f64, Vec<usize>) {
-    struct Best {
-        total: f64,
-        classes: Vec<usize>,
-    }
-    fn go(
-        k: usize,
-        (offset, total): (i64, f64),
-        path: &mut Vec<usize>,
-        ctx: (&[Vec<Vec<f64>>], &[i64], &dyn Fn(usize, usize) -> f64),
-        best: &mut Best,
-    ) {
-        let (cost, units, switch) = ctx;
-        if k == cost.len() {
-            if offset == 0 && total < best.total {
-                best.total = total;
-                best.classes = path.clone();
-            }
-            return;
-        }
-        let reach = units.iter().map(|u| u.abs()).max().unwrap_or(0) * (cost.len() - k) as i64;
-        if offset.abs() > reach {
-            return;
-        }
-        for (c, row) in cost[k].iter().enumerate() {
-            let sw = path.last().map_or(0.0, |&p| switch(p, c));
-            for (j, fuel) in row.iter().enumerate() {
-                if !fuel.is_finite() {
-                    continue;
-                }
-                path.push(c);
-                go(
-                    k + 1,
-                    (offset + units[j], total + fuel + sw),
-                    path,
-                    ctx,
-                    best,
-                );
-                path.pop();
-            }
-        }
-    }
-    let mut best = Best {
-        total: f64::INFINITY,
-        classes: Vec::new(),
+    let mut s = Search {
+        cost,
+        units,
+        switch,
+        best: f64::INFINITY,
+        best_path: Vec::new(),
     };
-    go(
-        0,
-        (0, 0.0),
-        &mut Vec::new(),
-        (cost, controls_units, switch),
-        &mut best,
-    );
-    (best.total, best.classes)
+    s.go(0, 0, 0.0, &mut Vec::new());
+    (s.best, s.best_path)
 }
 
 /// `fuel(k, class, u, relaxed)` for every step, class and control: plain first, relaxed only
@@ -160,7 +155,7 @@ fn engine_state_optimum_is_the_cheapest_enumerated_sequence() {
         let units: Vec<i64> = p
             .controls_w
             .iter()
-            .map(|u| (u * 1.0 / GRID_J).round() as i64)
+            .map(|u| (u / GRID_J).round() as i64)
             .collect();
         let prepared = &p.cycle;
         let fuel = |k: usize, class: usize, u: f64, relaxed: bool| {

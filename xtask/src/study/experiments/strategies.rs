@@ -91,6 +91,9 @@ fn cycles_for(ctx: &Ctx) -> &'static [&'static str] {
     }
 }
 
+/// Every method on one cycle, and the SOC-corrected gap of ECMS at the cycle's own costate.
+type CycleOutcome = Result<(Vec<Outcome>, f64), String>;
+
 /// Every method on one cycle: the DP, then each controller against it; and, for the targets
 /// table only, ECMS at this cycle's own DP costate: its SOC-corrected gap to the DP.
 fn one_cycle(
@@ -99,7 +102,7 @@ fn one_cycle(
     name: &str,
     (s_nedc, nedc): (f64, &problem::Run),
     grid: f64,
-) -> Result<(Vec<Outcome>, f64), String> {
+) -> CycleOutcome {
     let t = toggles("V")?;
     let best_effort = name == "us06";
     let cyc = cycle(name)?;
@@ -229,7 +232,7 @@ fn one_vehicle(
         entry.preset,
         rules::COSTATE_DELTA_SOC
     ));
-    let results: Vec<(&str, Result<(Vec<Outcome>, f64), String>)> = cycles_for(ctx)
+    let results: Vec<(&str, CycleOutcome)> = cycles_for(ctx)
         .par_iter()
         .map(|name| (*name, one_cycle(&car, entry, name, (s_nedc, &nedc), grid)))
         .collect();

@@ -140,7 +140,10 @@ impl OptimizeOptions {
         match (self.eta_s, is_vi) {
             (Some(e), true) => {
                 if !(0.0..=1.0).contains(&e) {
-                    return Err(format!("--eta-s: must be in [0, 1], got {e}"));
+                    return Err(format!(
+                        "--eta-s: must be in [0, 1], got {}",
+                        interp::Shown(e)
+                    ));
                 }
                 t.constant_eta_s = Some(e);
             }
@@ -157,12 +160,7 @@ impl OptimizeOptions {
             t.engine_off_unloaded = true;
         }
         apply_set(&mut t, &self.set, self.engine_off)?;
-        if !(self.grid_j.is_finite() && self.grid_j >= 1.0) {
-            return Err(format!(
-                "--grid-j: must be a number >= 1, got {}",
-                self.grid_j
-            ));
-        }
+        check_grid_j(self.grid_j)?;
         let gear = match self.gear.as_str() {
             "cycle" => GearMode::Cycle,
             "optimal" => GearMode::Optimal,
@@ -198,12 +196,16 @@ impl OptimizeOptions {
         self.refuse_dp_options()?;
         let soc_tol = self.soc_tol.unwrap_or(SOC_TOL);
         if !(soc_tol.is_finite() && (1e-6..=0.1).contains(&soc_tol)) {
-            return Err(format!("--soc-tol: must be in [1e-6, 0.1], got {soc_tol}"));
+            return Err(format!(
+                "--soc-tol: must be in [1e-6, 0.1], got {}",
+                interp::Shown(soc_tol)
+            ));
         }
         let s_max = self.s_max_g_per_j.unwrap_or(S_MAX_G_PER_J);
         if !(s_max.is_finite() && s_max > 0.0 && s_max <= 1e-2) {
             return Err(format!(
-                "--s-max-g-per-j: must be in (0, 0.01] g/J, got {s_max}"
+                "--s-max-g-per-j: must be in (0, 0.01] g/J, got {}",
+                interp::Shown(s_max)
             ));
         }
         Ok((soc_tol, s_max))
@@ -379,6 +381,17 @@ fn apply_set(t: &mut Toggles, set: &[String], engine_off: bool) -> Result<(), St
             _ => return Err(format!("--set {s}: unknown toggle `{name}`")),
         };
         *field = on;
+    }
+    Ok(())
+}
+
+/// Refuses a `--grid-j` below 1 J or not a number.
+pub fn check_grid_j(grid_j: f64) -> Result<(), String> {
+    if !(grid_j.is_finite() && grid_j >= 1.0) {
+        return Err(format!(
+            "--grid-j: must be a number >= 1, got {}",
+            interp::Shown(grid_j)
+        ));
     }
     Ok(())
 }

@@ -165,12 +165,7 @@ impl DeriveOptions {
     /// The toggles and the DP spec (checked after the vehicle and the cycle are loaded).
     pub fn spec(&self) -> Result<(Toggles, problem::Spec), String> {
         let t = rule_toggles(&self.model, self.engine_off)?;
-        if !(self.grid_j.is_finite() && self.grid_j >= 1.0) {
-            return Err(format!(
-                "--grid-j: must be a number >= 1, got {}",
-                self.grid_j
-            ));
-        }
+        crate::optimize::check_grid_j(self.grid_j)?;
         let spec = problem::Spec {
             toggles: t,
             grid_j: self.grid_j,

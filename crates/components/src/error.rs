@@ -23,7 +23,7 @@ impl FieldError {
         Self {
             path: path.into(),
             rule: rule.into(),
-            value: value.to_string(),
+            value: interp::Shown::tidy(&value.to_string()),
         }
     }
 

@@ -302,7 +302,7 @@ impl Cycle {
             .iter()
             .position(|v| !v.is_finite() || *v < 0.0)
         {
-            let v = self.speed_m_s[k];
+            let v = interp::Shown(self.speed_m_s[k]);
             return Err(invalid(
                 Location::Element(k),
                 format!("speed_m_s is {v} (speeds must be finite and at least 0)"),
@@ -345,7 +345,10 @@ impl Cycle {
             return Err(invalid(Location::Whole, rule));
         }
         if !self.soak_s.is_finite() || self.soak_s < 0.0 {
-            let rule = format!("soak_s is {} (must be finite and at least 0)", self.soak_s);
+            let rule = format!(
+                "soak_s is {} (must be finite and at least 0)",
+                interp::Shown(self.soak_s)
+            );
             return Err(invalid(Location::Whole, rule));
         }
         Ok(())

@@ -1,6 +1,7 @@
 //! Errors of this crate: every message names where (file and line, or cycle and step) and
 //! which rule was broken.
 
+use interp::Shown;
 use std::fmt;
 
 /// Where in its source a problem sits.
@@ -115,7 +116,7 @@ pub enum CycleError {
         text: String,
     },
     /// A number is infinite or NaN.
-    #[error("{place}: {column} is {value} (values must be finite)")]
+    #[error("{place}: {column} is {} (values must be finite)", Shown(*.value))]
     NonFinite {
         /// The row.
         place: Place,
@@ -126,7 +127,7 @@ pub enum CycleError {
     },
     /// Time does not increase from one row to the next.
     #[error(
-        "{place}: time {time_s} s is not after the previous {previous_s} s (time must increase)"
+        "{place}: time {} s is not after the previous {} s (time must increase)", Shown(*.time_s), Shown(*.previous_s)
     )]
     TimeNotIncreasing {
         /// The row.
@@ -137,7 +138,7 @@ pub enum CycleError {
         previous_s: f64,
     },
     /// A speed is below zero.
-    #[error("{place}: speed {value} {unit} is negative (speed must be at least 0)")]
+    #[error("{place}: speed {} {unit} is negative (speed must be at least 0)", Shown(*.value))]
     NegativeSpeed {
         /// The row.
         place: Place,
@@ -147,7 +148,7 @@ pub enum CycleError {
         unit: &'static str,
     },
     /// The trace is too short to be a cycle.
-    #[error("{place}: the trace lasts {duration_s} s (a cycle needs at least 2 s)")]
+    #[error("{place}: the trace lasts {} s (a cycle needs at least 2 s)", Shown(*.duration_s))]
     TooShort {
         /// The last row, or the file.
         place: Place,
@@ -155,7 +156,7 @@ pub enum CycleError {
         duration_s: f64,
     },
     /// The trace lasts longer than any drive worth resampling to 1 s.
-    #[error("{place}: the trace lasts {duration_s} s (at most {max_s} s is accepted; is time in seconds?)")]
+    #[error("{place}: the trace lasts {} s (at most {} s is accepted; is time in seconds?)", Shown(*.duration_s), Shown(*.max_s))]
     TooLong {
         /// The last row.
         place: Place,
@@ -189,8 +190,8 @@ pub enum CycleError {
     },
     /// An acceleration no car on a test cycle reaches.
     #[error(
-        "{place}: acceleration {accel_m_s2:.3} m/s² exceeds the plausible {max_m_s2} m/s² \
-         (a unit mix-up or a glitch in the trace? set allow_implausible_accel to accept it)"
+        "{place}: acceleration {} m/s² exceeds the plausible {} m/s² \
+         (a unit mix-up or a glitch in the trace? set allow_implausible_accel to accept it)", Shown::fixed(*.accel_m_s2, 3), Shown(*.max_m_s2)
     )]
     ImplausibleAccel {
         /// The row ending the step.
@@ -201,7 +202,7 @@ pub enum CycleError {
         max_m_s2: f64,
     },
     /// A value beyond what roads and cars have (it would give nonsense, not an error, later).
-    #[error("{place}: {what} {value} is outside the plausible range {range}")]
+    #[error("{place}: {what} {} is outside the plausible range {range}", Shown(*.value))]
     Implausible {
         /// The row or step.
         place: Place,

@@ -77,19 +77,20 @@ impl GearSchedule {
         }
         for (i, (&up, &down)) in upshift_m_s.iter().zip(&downshift_m_s).enumerate() {
             let (lo, hi) = (i + 1, i + 2);
+            let (up_s, down_s) = (interp::Shown(up), interp::Shown(down));
             if !up.is_finite() || up <= 0.0 {
                 return bad(format!(
-                    "upshift {lo}->{hi} at {up} m/s (must be finite and above 0)"
+                    "upshift {lo}->{hi} at {up_s} m/s (must be finite and above 0)"
                 ));
             }
             if !down.is_finite() || down < 0.0 {
                 return bad(format!(
-                    "downshift {hi}->{lo} at {down} m/s (must be finite and at least 0)"
+                    "downshift {hi}->{lo} at {down_s} m/s (must be finite and at least 0)"
                 ));
             }
             if down >= up {
                 return bad(format!(
-                    "downshift {hi}->{lo} at {down} m/s is not below upshift {lo}->{hi} at {up} m/s"
+                    "downshift {hi}->{lo} at {down_s} m/s is not below upshift {lo}->{hi} at {up_s} m/s"
                 ));
             }
         }
@@ -99,9 +100,9 @@ impl GearSchedule {
                     "{name} speeds must rise with the gear, but gear change {} is at {} m/s \
                      and gear change {} at {} m/s",
                     i + 1,
-                    list[i],
+                    interp::Shown(list[i]),
                     i + 2,
-                    list[i + 1]
+                    interp::Shown(list[i + 1])
                 ));
             }
         }

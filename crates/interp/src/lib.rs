@@ -4,6 +4,9 @@
 //!
 //! Breakpoints are sorted ascending; a cell `i` spans `[xs[i], xs[i+1]]`.
 //!
+//! Also [`Shown`], how every crate echoes a number in a message (the one formatting rule
+//! that the crates below `api` share, which is why it sits at the bottom with this).
+//!
 //! ```
 //! let xs = [0.0, 1.0, 3.0];
 //! let ys = [10.0, 20.0, 0.0];
@@ -12,6 +15,10 @@
 //! assert_eq!(interp::lerp(ys[i], ys[i + 1], f), 10.0);
 //! assert_eq!(interp::cell_clamped(&xs, -1.0), (0, 0.0));
 //! ```
+
+mod shown;
+
+pub use shown::Shown;
 
 /// Index `i` of the cell `[xs[i], xs[i+1]]` holding `x`, or `None` outside `[xs[0], xs[n-1]]`
 /// (and for NaN).

@@ -105,7 +105,7 @@ impl AccelSettings {
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum AccelError {
     /// A setting outside its range.
-    #[error("{field} = {value}: {rule}")]
+    #[error("{field} = {}: {rule}", interp::Shown(*.value))]
     Setting {
         /// The setting.
         field: &'static str,

@@ -39,7 +39,7 @@ pub enum ProblemError {
     #[error("{0} has no motor and battery: there is nothing to optimise (use `simulate`)")]
     NotHybrid(String),
     /// A setting that makes no sense.
-    #[error("{field}: {rule}, got {value}")]
+    #[error("{field}: {rule}, got {}", interp::Shown(*.value))]
     Setting {
         /// Which setting.
         field: &'static str,

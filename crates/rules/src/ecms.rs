@@ -106,7 +106,10 @@ fn check_factor(kind: &'static str, field: &str, s: f64) -> Result<(), RulesErro
         Err(RulesError::Parameter {
             kind,
             field: field.to_string(),
-            rule: format!("must be a price of stored energy in [0, 0.01] g/J, got {s}"),
+            rule: format!(
+                "must be a price of stored energy in [0, 0.01] g/J, got {}",
+                interp::Shown(s)
+            ),
         })
     }
 }

@@ -42,7 +42,7 @@ pub enum RulesError {
         rule: String,
     },
     /// A simulation option out of range.
-    #[error("{field}: {rule}, got {value}")]
+    #[error("{field}: {rule}, got {}", interp::Shown(*.value))]
     Setting {
         /// Which option.
         field: &'static str,

@@ -115,7 +115,7 @@ impl Controller for Ths {
                 Err(RulesError::Parameter {
                     kind: "ths",
                     field: field.to_string(),
-                    rule: format!("must be in [{lo}, {hi}] {unit}, got {v}"),
+                    rule: format!("must be in [{lo}, {hi}] {unit}, got {}", interp::Shown(v)),
                 })
             }
         };

@@ -1,5 +1,6 @@
 //! An axis's values (a list or a range) and what one value does to the vehicle's JSON.
 
+use interp::Shown;
 use crate::file::{Axis, Op, Range};
 use crate::scale;
 use serde_json::Value;
@@ -25,7 +26,7 @@ pub fn values(a: &Axis) -> Result<Vec<f64>, String> {
         ));
     }
     for (i, x) in v.iter().enumerate() {
-        check_value(a, *x).map_err(|e| format!("values[{i}] = {x}: {e}"))?;
+        check_value(a, *x).map_err(|e| format!("values[{i}] = {}: {e}", Shown(*x)))?;
     }
     Ok(v)
 }
@@ -34,28 +35,40 @@ fn expand(r: &Range) -> Result<Vec<f64>, String> {
     if !(r.from.is_finite() && r.to.is_finite()) {
         return Err(format!(
             "range: from and to must be finite, got {} and {}",
-            r.from, r.to
+            Shown(r.from),
+            Shown(r.to)
         ));
     }
     if r.to < r.from {
-        return Err(format!("range: to ({}) is below from ({})", r.to, r.from));
+        return Err(format!(
+            "range: to ({}) is below from ({})",
+            Shown(r.to),
+            Shown(r.from)
+        ));
     }
     let n = match (r.step, r.count) {
         (Some(step), None) => {
             if !(step.is_finite() && step > 0.0) {
-                return Err(format!("range: step must be a positive number, got {step}"));
+                return Err(format!(
+                    "range: step must be a positive number, got {}",
+                    Shown(step)
+                ));
             }
             let n = (r.to - r.from) / step;
             let whole = n.round();
             if (n - whole).abs() > 1e-9 * whole.max(1.0) {
                 return Err(format!(
-                    "range: ({} − {}) / {step} = {n} is not a whole number of steps",
-                    r.to, r.from
+                    "range: ({} − {}) / {} = {} is not a whole number of steps",
+                    Shown(r.to),
+                    Shown(r.from),
+                    Shown(step),
+                    Shown(n)
                 ));
             }
             if whole >= MAX_AXIS_VALUES as f64 {
                 return Err(format!(
-                    "range: {whole} steps; at most {MAX_AXIS_VALUES} values are allowed"
+                    "range: {} steps; at most {MAX_AXIS_VALUES} values are allowed",
+                    Shown(whole)
                 ));
             }
             whole as usize + 1
@@ -207,7 +220,8 @@ pub fn apply(a: &Axis, x: f64, base_x: f64, vehicle: &mut Value) -> Result<f64, 
     };
     if !per_unit.is_finite() {
         return Err(format!(
-            "added_mass_kg_per_unit must be finite, got {per_unit}"
+            "added_mass_kg_per_unit must be finite, got {}",
+            Shown(per_unit)
         ));
     }
     let added = (x - base_x) * per_unit;

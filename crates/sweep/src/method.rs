@@ -88,7 +88,12 @@ fn toggles(m: &DpMethod) -> Result<Toggles, String> {
     let is_vi = m.model.trim().eq_ignore_ascii_case("VI");
     match (m.eta_s, is_vi) {
         (Some(e), true) if (0.0..=1.0).contains(&e) => t.constant_eta_s = Some(e),
-        (Some(e), true) => return Err(format!("eta_s: must be in [0, 1], got {e}")),
+        (Some(e), true) => {
+            return Err(format!(
+                "eta_s: must be in [0, 1], got {}",
+                interp::Shown(e)
+            ))
+        }
         (Some(_), false) => return Err("eta_s: only model VI takes it".into()),
         (None, true) => return Err("eta_s: model VI needs it".into()),
         (None, false) => {}
@@ -119,7 +124,10 @@ fn toggles(m: &DpMethod) -> Result<Toggles, String> {
 
 fn dp(m: &DpMethod) -> Result<Plan, String> {
     if !(m.grid_j.is_finite() && (1.0..=1e6).contains(&m.grid_j)) {
-        return Err(format!("grid_j: must be 1 to 1e6 J, got {}", m.grid_j));
+        return Err(format!(
+            "grid_j: must be 1 to 1e6 J, got {}",
+            interp::Shown(m.grid_j)
+        ));
     }
     let gear = match m.gear.as_str() {
         "cycle" => GearMode::Cycle,

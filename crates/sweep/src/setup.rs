@@ -214,7 +214,7 @@ impl Sweep {
                 let mut v = self.base.clone();
                 axis::apply(a, x, self.base_values[i], &mut v)
                     .and_then(|_| parts_valid(&self.base_label, &v))
-                    .map_err(|e| self.axis_error(i, format!("value {x}: {e}")))?;
+                    .map_err(|e| self.axis_error(i, format!("value {}: {e}", interp::Shown(x))))?;
             }
         }
         Ok(())
@@ -251,7 +251,10 @@ impl Sweep {
                     .get(&a.name)
                     .ok_or_else(|| field(format!("no value for axis `{}`", a.name)))?;
                 axis::check_value(a, x)
-                    .map_err(|e| self.axis_error(i, format!("designs[{d}] = {x}: {e}")))?;
+                    .map_err(|e| {
+                        let x = interp::Shown(x);
+                        self.axis_error(i, format!("designs[{d}] = {x}: {e}"))
+                    })?;
                 row.push(x);
             }
             out.push(row);
@@ -297,7 +300,7 @@ impl Sweep {
         let mut added = 0.0;
         for (i, (a, x)) in self.file.axes.iter().zip(values).enumerate() {
             added += axis::apply(a, *x, self.base_values[i], &mut v)
-                .map_err(|e| format!("axis `{}` = {x}: {e}", a.name))?;
+                .map_err(|e| format!("axis `{}` = {}: {e}", a.name, interp::Shown(*x)))?;
         }
         Ok((v, added))
     }

@@ -1,0 +1,53 @@
+//! How a number is shown in a message: the value a user gave, echoed so that it can be read.
+
+use std::fmt;
+
+/// A number as a message shows it: as Rust writes it (the shortest text that reads back as
+/// the same double, `0.25`, `745`) where that is short, in scientific notation otherwise
+/// (`1e300` rather than 301 digits, `1e-320` rather than 320 zeros).
+///
+/// ```
+/// use interp::Shown;
+/// assert_eq!(Shown(745.0).to_string(), "745");
+/// assert_eq!(Shown(0.0125).to_string(), "0.0125");
+/// assert_eq!(Shown(1e300).to_string(), "1e300");
+/// assert_eq!(Shown(-2.5e-9).to_string(), "-2.5e-9");
+/// assert_eq!(Shown(f64::NAN).to_string(), "NaN");
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Shown(pub f64);
+
+/// Magnitudes written out in full: below them a number has many leading zeros, from the
+/// upper one on many trailing digits.
+const PLAIN: std::ops::Range<f64> = 1e-4..1e15;
+
+impl fmt::Display for Shown {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let x = self.0;
+        if x == 0.0 || !x.is_finite() || PLAIN.contains(&x.abs()) {
+            write!(f, "{x}")
+        } else {
+            write!(f, "{x:e}")
+        }
+    }
+}
+
+impl Shown {
+    /// `x` with `decimals` decimals where that is short (`35.000`), else as [`Shown`].
+    pub fn fixed(x: f64, decimals: usize) -> String {
+        if x.abs() < PLAIN.end {
+            format!("{x:.decimals$}")
+        } else {
+            Shown(x).to_string()
+        }
+    }
+
+    /// `text` as [`Shown`] writes it if it is a number written out longer than that, else
+    /// unchanged: for messages that receive a value already turned into text.
+    pub fn tidy(text: &str) -> String {
+        match text.parse::<f64>() {
+            Ok(x) if text.len() > 21 => Shown(x).to_string(),
+            _ => text.to_string(),
+        }
+    }
+}

@@ -66,13 +66,12 @@ pub fn simulate(
     crate::checks::finite_points("simulate", &points)?;
     let mut json = crate::checks::finite("simulate", &res)?;
     if let Some(path) = trajectory {
-        let soc = vec![f64::NAN; points.len() + 1];
         write_atomic(
             path,
             &trajectory_csv(
                 &car.prepare_cycle(&cyc).map_err(|e| e.to_string())?,
                 &points,
-                &soc,
+                None,
             ),
         )?;
     }

@@ -146,7 +146,7 @@ pub fn optimize(a: &OptimizeArgs) -> Result<(), String> {
     if let Some(path) = &a.trajectory {
         files.push((
             path,
-            trajectory_csv(&run.problem.cycle, &run.points, &run.soc),
+            trajectory_csv(&run.problem.cycle, &run.points, Some(&run.soc)),
         ));
     }
     if let Some(path) = &a.export_cost_matrix {

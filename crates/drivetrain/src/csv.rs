@@ -27,15 +27,16 @@ pub fn trajectory_header(slots: &[&str]) -> String {
     h
 }
 
-/// One row for step `k` (mean speed `speed_m_s`, SOC at the step's end `soc`), with the mode
-/// column written as `mode` (callers may mark fallbacks in it); machines in `slots` order
-/// (zeros for a slot the point does not have); no line end.
+/// One row for step `k` (mean speed `speed_m_s`, SOC at the step's end `soc`, an empty cell
+/// where the run has none: no battery, or one left idle), with the mode column written as
+/// `mode` (callers may mark fallbacks in it); machines in `slots` order (zeros for a slot the
+/// point does not have); no line end.
 pub fn trajectory_row(
     k: usize,
     speed_m_s: f64,
     p: &OperatingPoint,
     mode: &str,
-    soc: f64,
+    soc: Option<f64>,
     slots: &[&str],
 ) -> String {
     use std::fmt::Write;
@@ -55,6 +56,7 @@ pub fn trajectory_row(
         });
         let _ = write!(row, ",{w},{t},{mech},{eta}");
     }
+    let soc = soc.map(|s| s.to_string()).unwrap_or_default();
     let _ = write!(
         row,
         ",{},{},{soc},{}",

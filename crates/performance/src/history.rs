@@ -51,8 +51,9 @@ pub struct AccelStep {
     pub battery_internal_w: f64,
     /// Battery terminal power.
     pub battery_terminal_w: f64,
-    /// SOC at the end of the step.
-    pub soc: f64,
+    /// SOC at the end of the step (`None` without a battery: `null` in JSON, an empty cell in
+    /// the CSV).
+    pub soc: Option<f64>,
     /// Gear (0: gearless).
     pub gear: u8,
     /// Transmission ratio (engine over ring speed for a power split).
@@ -190,7 +191,8 @@ impl AccelRun {
                     [m.mech_w, m.electrical_w, m.speed_rad_s, m.torque_nm].map(|x| x.to_string()),
                 );
             }
-            row.extend([s.battery_internal_w, s.battery_terminal_w, s.soc].map(|x| x.to_string()));
+            row.extend([s.battery_internal_w, s.battery_terminal_w].map(|x| x.to_string()));
+            row.push(s.soc.map(|x| x.to_string()).unwrap_or_default());
             row.push(s.gear.to_string());
             row.push(s.ratio.to_string());
             row.push(s.clutch.to_string());

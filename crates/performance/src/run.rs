@@ -95,7 +95,7 @@ pub fn accelerate_on(
         steps.push(record(
             car,
             &found,
-            (t, v, x, soc),
+            (t, v, x, battery.map(|_| soc)),
             s.dt_s,
             range.0,
             soc_bound,
@@ -155,7 +155,7 @@ fn window(
 fn record(
     car: &Powertrain,
     f: &Found,
-    (t, v, x, soc): (f64, f64, f64, f64),
+    (t, v, x, soc): (f64, f64, f64, Option<f64>),
     dt_s: f64,
     internal_lo_w: f64,
     soc_bound: bool,

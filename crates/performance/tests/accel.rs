@@ -150,13 +150,14 @@ fn no_step_exceeds_a_limit() {
                         && p <= b.max_charge_power_w * (1.0 + 1e-9),
                     "{at}: battery {p} W"
                 );
+                let soc = s.soc.expect("a car with a battery has an SOC");
                 assert!(
-                    s.soc >= soc_lo - 1e-9 && s.soc <= soc_hi + 1e-9,
-                    "{at}: SOC {}",
-                    s.soc
+                    soc >= soc_lo - 1e-9 && soc <= soc_hi + 1e-9,
+                    "{at}: SOC {soc}"
                 );
             } else {
                 assert_eq!(s.battery_internal_w, 0.0, "{at}");
+                assert_eq!(s.soc, None, "{at}");
             }
         }
     }

@@ -1,5 +1,6 @@
 //! The per-step CSV (the bytes `--trajectory` writes) as columns: numbers as f64 bytes for
-//! `numpy.frombuffer`, the text columns (modes, clutch state, fallbacks) as lists of strings.
+//! `numpy.frombuffer` (an empty cell NaN), the text columns (modes, clutch state, fallbacks)
+//! as lists of strings.
 
 use crate::err;
 use pyo3::prelude::*;
@@ -37,9 +38,15 @@ pub fn columns<'py>(py: Python<'py>, csv: &[u8]) -> PyResult<Vec<(String, Bound<
             } else {
                 let mut bytes = Vec::with_capacity(8 * col.len());
                 for cell in col {
-                    let x: f64 = cell
-                        .parse()
-                        .map_err(|_| err(format!("trajectory: {name}: `{cell}` is no number")))?;
+                    // An empty cell is a value the run does not have (the SOC of a car
+                    // without battery): NaN in numpy, as pandas reads it.
+                    let x: f64 = if cell.is_empty() {
+                        f64::NAN
+                    } else {
+                        cell.parse().map_err(|_| {
+                            err(format!("trajectory: {name}: `{cell}` is no number"))
+                        })?
+                    };
                     bytes.extend_from_slice(&x.to_le_bytes());
                 }
                 PyBytes::new(py, &bytes).into_any()

@@ -146,7 +146,7 @@ fn dp(o: &OptimizeOptions, v: &Vehicle, c: &Cycle, stop: &Stop) -> Result<Output
     checks::finite_points("optimize", &run.points)?;
     let mut json = checks::finite("optimize", &run.result)?;
     warnings.extend(opt::soc_snap_note(&car, &run.result).map(|n| format!("note: {n}")));
-    let csv = api::trajectory::trajectory_csv(&run.problem.cycle, &run.points, &run.soc);
+    let csv = api::trajectory::trajectory_csv(&run.problem.cycle, &run.points, Some(&run.soc));
     warnings.extend(note(checks::undefined_per_distance(
         &mut json,
         run.result.distance_km,
@@ -275,9 +275,8 @@ fn conventional(o: &api::SimulateOptions, v: &Vehicle, c: &Cycle) -> Result<Outp
     let (res, points) = drivetrain::simulate_conventional(&car, &c.cycle, &t).map_err(text)?;
     checks::finite_points("simulate", &points)?;
     let mut json = checks::finite("simulate", &res)?;
-    let soc = vec![f64::NAN; points.len() + 1];
     let prepared = car.prepare_cycle(&c.cycle).map_err(text)?;
-    let csv = api::trajectory::trajectory_csv(&prepared, &points, &soc);
+    let csv = api::trajectory::trajectory_csv(&prepared, &points, None);
     let how = if car.is_hybrid() {
         api::simulate::NO_CONTROLLER
     } else {

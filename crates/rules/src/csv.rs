@@ -14,14 +14,14 @@ pub fn trajectory_csv(run: &RuleRun) -> String {
         drivetrain::trajectory_header(slots)
     );
     let labels = run.mode_labels();
-    for (k, p) in run.points.iter().enumerate() {
+    for (k, (p, speed_m_s)) in run.points.iter().zip(&run.speed_m_s).enumerate() {
         let note = run.notes.get(k);
         let row = drivetrain::trajectory_row(
             k,
-            run.speed_m_s.get(k).copied().unwrap_or(f64::NAN),
+            *speed_m_s,
             p,
             &labels[k],
-            run.soc.get(k + 1).copied().unwrap_or(f64::NAN),
+            run.soc.get(k + 1).copied(),
             slots,
         );
         let _ = writeln!(

@@ -202,8 +202,13 @@ pub(crate) fn describe(title: &str, regions: &[Region], axis: Axis) -> String {
     let mut out = format!("{title}\n  standstill: IS (engine off)\n  braking ({sym} < 0): BER, motor takes what it can\n");
     let mut from: Option<f64> = None;
     for r in regions {
-        let lo = from.map_or("-inf".to_string(), scale);
-        let hi = r.below.map_or("inf".to_string(), scale);
+        // A region open at an end says so in words: no infinity in a report.
+        let range = match (from, r.below) {
+            (Some(lo), Some(hi)) => format!("{} <= {sym} < {} {unit}", scale(lo), scale(hi)),
+            (None, Some(hi)) => format!("{sym} < {} {unit} (no lower limit)", scale(hi)),
+            (Some(lo), None) => format!("{sym} >= {} {unit} (no upper limit)", scale(lo)),
+            (None, None) => format!("any {sym} (no limit)"),
+        };
         let law = match r.mode {
             RegionMode::MotorOnly => "P_em = P_v".to_string(),
             RegionMode::Engine => "P_em = 0".to_string(),
@@ -215,11 +220,7 @@ pub(crate) fn describe(title: &str, regions: &[Region], axis: Axis) -> String {
                 format!("{q} = {:.3} {sym} {:+.1} {unit}", r.slope, r.intercept)
             }
         };
-        let _ = writeln!(
-            out,
-            "  {lo} <= {sym} < {hi} {unit}: {:<2} {law}",
-            r.mode.name()
-        );
+        let _ = writeln!(out, "  {range}: {:<2} {law}", r.mode.name());
         from = r.below;
     }
     out

@@ -331,7 +331,8 @@ class _Result:
 
     @property
     def trajectory(self) -> Dict[str, np.ndarray]:
-        """Per-step columns keyed as the ``--trajectory`` CSV's (``soc`` is at each step's end)."""
+        """Per-step columns keyed as the ``--trajectory`` CSV's (``soc`` is at each step's end,
+        NaN where the CSV's cell is empty: no battery, or a hybrid driven with its battery idle)."""
         if self._traj is None:
             self._traj = self._columns()
         return dict(self._traj)
@@ -378,7 +379,7 @@ class AccelerateResult(_Result):
     ``time_0_100_s``, ``distance_0_100_m`` (None where 100 km/h is not reached),
     ``top_speed_m_s``, ``end``, ``engine_load``, ``steps``, ``machine_slots``, ``settings``.
     ``trajectory`` holds the columns of its per-step CSV (``csv/accelerate.csv`` of ``--out``):
-    ``time_s``, ``speed_m_s``, ``engine_w``, ``motor_w``, ``soc``, ...; ``clutch``,
+    ``time_s``, ``speed_m_s``, ``engine_w``, ``motor_w``, ``soc`` (NaN without a battery), ...; ``clutch``,
     ``limits`` and ``next_limit`` are text."""
 
     _TEXT = ("clutch", "limits", "next_limit")

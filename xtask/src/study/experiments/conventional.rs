@@ -33,11 +33,10 @@ fn conventional(
         r.fuel_l_per_100km,
         Some(thesis[2]),
     ));
-    let soc = vec![f64::NAN; points.len() + 1];
     let prepared = car.prepare_cycle(&nedc).map_err(|e| e.to_string())?;
     sec.csv.push((
         format!("{}.csv", ids.replace('/', "_")),
-        trajectory_csv(&prepared, &points, &soc),
+        trajectory_csv(&prepared, &points, None),
     ));
     Ok(())
 }

@@ -52,7 +52,7 @@ pub fn components_55(ctx: &Ctx) -> Result<Section, String> {
         s.figures.push((file, format!("Power split of the DP optimum, model {m}: engine and motor power against the drive power at the gearbox input")));
         s.csv.push((
             format!("dp_nedc_model_{}.csv", m.replace('+', "_")),
-            trajectory_csv(&r.problem.cycle, &r.points, &r.soc),
+            trajectory_csv(&r.problem.cycle, &r.points, Some(&r.soc)),
         ));
         if m == "II" || m == "III" || m == "IV" {
             s.rows.push(Row::other(
@@ -215,7 +215,7 @@ pub fn modes_56(ctx: &Ctx) -> Result<Section, String> {
             .push(Row::fuel("5.6/ftp/V", r.result.fuel_l_per_100km, Some(4.8)));
         s.csv.push((
             "dp_ftp75_model_V.csv".into(),
-            trajectory_csv(&r.problem.cycle, &r.points, &r.soc),
+            trajectory_csv(&r.problem.cycle, &r.points, Some(&r.soc)),
         ));
     }
     s.notes.push("Our auxiliaries draw on the battery, so idle stop alone (VIII: no BER, no CH) cannot hold the SOC and DP does not use it: VIII equals VII. The thesis counts idle stop as free (its saving equals idle fuel × idle time).".into());

@@ -145,6 +145,12 @@ impl Powertrain {
         self.architecture.assemble(&self.parts, t, gear)
     }
 
+    /// The layout's kind: its tag in the vehicle file's `architecture` (`parallel`, `cvt`,
+    /// `power_split`), what a controller derived on this car records.
+    pub fn layout_kind(&self) -> &'static str {
+        self.architecture.typetag_name()
+    }
+
     /// The cycle as this vehicle drives it (gears filled in for a stepped gearbox); the
     /// same under every model.
     pub fn prepare_cycle(

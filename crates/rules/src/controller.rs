@@ -3,7 +3,27 @@
 
 use crate::context::{Context, Decision};
 use crate::error::RulesError;
-use drivetrain::StepModel;
+use drivetrain::{Freedoms, Layout, Powertrain, StepModel};
+
+/// What a controller may ask of a layout before it drives it: the layout's kind and what it
+/// leaves free, as the layout itself reports them (no controller names a layout's parts).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct LayoutFacts {
+    /// The layout's kind, its tag in the vehicle file (`parallel`, `cvt`, `power_split`).
+    pub kind: &'static str,
+    /// What the layout leaves free beyond the battery power.
+    pub freedoms: Freedoms,
+}
+
+impl LayoutFacts {
+    /// The facts of `layout`, the car `car` under some model.
+    pub fn of(car: &Powertrain, layout: &dyn Layout) -> Self {
+        Self {
+            kind: car.layout_kind(),
+            freedoms: layout.freedoms(),
+        }
+    }
+}
 
 /// A rule-based energy-management controller.
 ///
@@ -28,6 +48,13 @@ pub trait Controller: Send + Sync + std::fmt::Debug {
     fn reset(&mut self) {}
     /// Checks the parameters; the simulator refuses a controller that fails.
     fn validate(&self) -> Result<(), RulesError> {
+        Ok(())
+    }
+    /// Whether this controller can drive a layout with these facts; the error says why not
+    /// (what the controller needs and what the layout lacks), and the simulator refuses the
+    /// run. Every layout by default.
+    fn fits(&self, layout: &LayoutFacts) -> Result<(), String> {
+        let _ = layout;
         Ok(())
     }
     /// A copy behind a new box.

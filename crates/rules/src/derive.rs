@@ -39,11 +39,19 @@ impl RuleKind {
         }
     }
 
-    /// The controller with these regions.
-    pub fn controller(self, regions: Vec<Region>) -> Box<dyn Controller> {
+    /// The controller with these regions, derived on layout kind `derived_on` (see
+    /// [`Powertrain::layout_kind`](drivetrain::Powertrain::layout_kind)).
+    pub fn controller(self, regions: Vec<Region>, derived_on: &str) -> Box<dyn Controller> {
+        let derived_on = Some(derived_on.to_string());
         match self {
-            RuleKind::PowerSplit => Box::new(PowerSplit { regions }),
-            RuleKind::TorqueSplit => Box::new(TorqueSplit { regions }),
+            RuleKind::PowerSplit => Box::new(PowerSplit {
+                regions,
+                derived_on,
+            }),
+            RuleKind::TorqueSplit => Box::new(TorqueSplit {
+                regions,
+                derived_on,
+            }),
         }
     }
 
@@ -271,6 +279,7 @@ pub fn derive(
         _ => segment(&counts, opts.max_regions.max(1), opts.region_penalty_steps),
     };
     let initial_regions = fit_laws(&segs, width, &samples);
+    let on = prep.car().layout_kind();
     let dp_fuel = dp.result.fuel_g;
     let fit_of = |regs: &[Region], run: &RuleRun| -> Result<Fit, RulesError> {
         let same = dp_fuel_at_end_soc(dp, run.soc_end)?;
@@ -287,7 +296,7 @@ pub fn derive(
             gap_to_dp: run.fuel_corrected_g / dp_fuel - 1.0,
         })
     };
-    let initial_run = prep.run(kind.controller(initial_regions.clone()).as_mut())?;
+    let initial_run = prep.run(kind.controller(initial_regions.clone(), on).as_mut())?;
     let initial_fit = fit_of(&initial_regions, &initial_run)?;
     let price = match opts.price {
         Price::ChargingOptimum => prep.charge_point().fuel_g_per_j,
@@ -306,10 +315,10 @@ pub fn derive(
     } else {
         (initial_regions.clone(), 0)
     };
-    let run = prep.run(kind.controller(final_regions.clone()).as_mut())?;
+    let run = prep.run(kind.controller(final_regions.clone(), on).as_mut())?;
     let fit = fit_of(&final_regions, &run)?;
-    let controller = kind.controller(final_regions);
-    let initial = kind.controller(initial_regions);
+    let controller = kind.controller(final_regions, on);
+    let initial = kind.controller(initial_regions, on);
     let report = report(
         kind,
         cycle,
@@ -368,7 +377,7 @@ fn refine(
         let Some(regs) = with_params(initial, p) else {
             return Ok(f64::INFINITY);
         };
-        let run = prep.run(kind.controller(regs).as_mut())?;
+        let run = prep.run(kind.controller(regs, prep.car().layout_kind()).as_mut())?;
         let excess_j = (run.delta_soc.abs() - tol).max(0.0) * e_cap;
         Ok(run.fuel_g - price * run.delta_energy_j + 10.0 * price * excess_j)
     };

@@ -41,6 +41,16 @@ pub enum RulesError {
         /// The rule broken.
         rule: String,
     },
+    /// The controller cannot drive the vehicle's layout.
+    #[error("controller {controller} cannot drive {vehicle}: {reason}")]
+    Mismatch {
+        /// The controller's kind tag.
+        controller: &'static str,
+        /// The vehicle's name.
+        vehicle: String,
+        /// What the controller needs that the layout lacks.
+        reason: String,
+    },
     /// A simulation option out of range.
     #[error("{field}: {rule}, got {}", interp::Shown(*.value))]
     Setting {

@@ -177,6 +177,23 @@ impl Controller for HondaIma {
         }
         Ok(())
     }
+    fn fits(&self, layout: &crate::LayoutFacts) -> Result<(), String> {
+        if layout.freedoms.gears && !layout.freedoms.engine_speed {
+            return Ok(());
+        }
+        Err(format!(
+            "Honda's IMA strategy assists and recovers by gear (none below gear {}) with the \
+             motor on the engine's shaft, so it needs a stepped gearbox with engine and motor \
+             on one shaft; the `{}` layout has {}",
+            self.min_gear,
+            layout.kind,
+            if layout.freedoms.engine_speed {
+                "an engine speed free of the road speed"
+            } else {
+                "no stepped gearbox"
+            }
+        ))
+    }
     fn clone_box(&self) -> Box<dyn Controller> {
         Box::new(self.clone())
     }

@@ -56,7 +56,7 @@ mod torque_split;
 
 pub use compare::{dp_energy_price, dp_fuel_at_end_soc, dp_fuel_by_end_soc, DpEndFuel};
 pub use context::{Context, Decision};
-pub use controller::Controller;
+pub use controller::{Controller, LayoutFacts};
 pub use correction::{
     charging_curve, charging_optimum, charging_optimum_exhaustive, soc_correction_g, ChargePoint,
 };

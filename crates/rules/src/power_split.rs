@@ -33,6 +33,11 @@ use serde::{Deserialize, Serialize};
 pub struct PowerSplit {
     /// Regions of the driving range (P_v ≥ 0) in increasing P_v; laws in W.
     pub regions: Vec<Region>,
+    /// The layout kind (`architecture.type`) the rules were derived on, which `derive`
+    /// writes: their regions and laws hold on that drive line only, so a run on another
+    /// layout is refused. Left out (hand-written or built-in rules), any layout.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub derived_on: Option<String>,
 }
 
 impl Default for PowerSplit {
@@ -44,6 +49,7 @@ impl Default for PowerSplit {
                 Region::new(RegionMode::Engine, Some(25_000.0)),
                 Region::with_law(RegionMode::Assist, None, 0.66, -0.66 * 25_000.0),
             ],
+            derived_on: None,
         }
     }
 }
@@ -55,6 +61,9 @@ impl Controller for PowerSplit {
     }
     fn validate(&self) -> Result<(), RulesError> {
         regions::validate("power_split", &self.regions)
+    }
+    fn fits(&self, layout: &crate::LayoutFacts) -> Result<(), String> {
+        regions::fits(self.derived_on.as_deref(), layout)
     }
     fn clone_box(&self) -> Box<dyn Controller> {
         Box::new(self.clone())

@@ -193,6 +193,19 @@ pub(crate) fn decide(regions: &[Region], axis: Axis, ctx: &Context) -> Decision 
 }
 
 /// A listing like the thesis's: one line per region.
+/// Rules derived on layout kind `derived_on` drive that kind only.
+pub(crate) fn fits(derived_on: Option<&str>, layout: &crate::LayoutFacts) -> Result<(), String> {
+    match derived_on {
+        Some(kind) if kind != layout.kind => Err(format!(
+            "these rules were derived on a `{kind}` layout, and their regions and laws hold on \
+             that drive line only; this car's layout is `{}` (derive rules on it: `cargo xtask \
+             derive --vehicle ...`)",
+            layout.kind
+        )),
+        _ => Ok(()),
+    }
+}
+
 pub(crate) fn describe(title: &str, regions: &[Region], axis: Axis) -> String {
     let (sym, unit) = (axis.symbol(), axis.unit());
     let scale = |x: f64| match axis {

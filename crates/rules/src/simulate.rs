@@ -2,7 +2,7 @@
 //! battery model, every decision made feasible, fuel raw and SOC-corrected.
 
 use crate::context::Context;
-use crate::controller::Controller;
+use crate::controller::{Controller, LayoutFacts};
 use crate::correction::{soc_correction_g, ChargePoint};
 use crate::error::RulesError;
 use crate::fallback::{Fallback, Resolver};
@@ -139,6 +139,7 @@ pub struct Prepared<'a> {
     steps: Box<dyn Steps + 'a>,
     views: Vec<StepView>,
     slots: &'static [&'static str],
+    facts: LayoutFacts,
     charge: ChargePoint,
     soc0: f64,
     best_effort: bool,
@@ -193,6 +194,7 @@ impl<'a> Prepared<'a> {
             steps,
             views,
             slots: layout.machine_slots(),
+            facts: LayoutFacts::of(car, layout),
             soc0,
             best_effort: opts.best_effort,
         })
@@ -233,9 +235,17 @@ impl<'a> Prepared<'a> {
             .collect()
     }
 
-    /// One forward run of `controller` (reset first).
+    /// One forward run of `controller` (reset first); a controller that cannot drive this
+    /// layout ([`Controller::fits`]) is refused.
     pub fn run(&self, controller: &mut dyn Controller) -> Result<RuleRun, RulesError> {
         controller.validate()?;
+        controller
+            .fits(&self.facts)
+            .map_err(|reason| RulesError::Mismatch {
+                controller: controller.tag(),
+                vehicle: self.car.name().to_string(),
+                reason,
+            })?;
         controller.reset();
         let car = self.car;
         let batt = car

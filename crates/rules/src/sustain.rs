@@ -138,6 +138,9 @@ impl Controller for ChargeSustaining {
             .validate()
             .map_err(|e| err("inner", &e.to_string()))
     }
+    fn fits(&self, layout: &crate::LayoutFacts) -> Result<(), String> {
+        self.inner.fits(layout)
+    }
     fn clone_box(&self) -> Box<dyn Controller> {
         Box::new(self.clone())
     }

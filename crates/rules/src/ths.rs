@@ -131,6 +131,17 @@ impl Controller for Ths {
         check("soc_target", self.soc_target, 0.0, 1.0, "")?;
         check("charge_w_per_soc", self.charge_w_per_soc, 0.0, 1e7, "W")
     }
+    fn fits(&self, layout: &crate::LayoutFacts) -> Result<(), String> {
+        if layout.freedoms.engine_speed {
+            return Ok(());
+        }
+        Err(format!(
+            "the THS strategy sets the engine's power and leaves its speed to the power split's \
+             generator, so it needs a layout whose engine speed is free of the road speed; the \
+             `{}` layout ties the engine to the wheels (use the car's own strategy or derive one)",
+            layout.kind
+        ))
+    }
     fn clone_box(&self) -> Box<dyn Controller> {
         Box::new(self.clone())
     }

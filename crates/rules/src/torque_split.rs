@@ -34,6 +34,11 @@ use serde::{Deserialize, Serialize};
 pub struct TorqueSplit {
     /// Regions of the driving range (T_mt ≥ 0) in increasing T_mt; laws in N·m.
     pub regions: Vec<Region>,
+    /// The layout kind (`architecture.type`) the rules were derived on, which `derive`
+    /// writes: their regions and laws hold on that drive line only, so a run on another
+    /// layout is refused. Left out (hand-written or built-in rules), any layout.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub derived_on: Option<String>,
 }
 
 impl Default for TorqueSplit {
@@ -45,6 +50,7 @@ impl Default for TorqueSplit {
                 Region::new(RegionMode::Engine, Some(95.0)),
                 Region::with_law(RegionMode::Assist, None, 0.93, -92.3),
             ],
+            derived_on: None,
         }
     }
 }
@@ -56,6 +62,9 @@ impl Controller for TorqueSplit {
     }
     fn validate(&self) -> Result<(), RulesError> {
         regions::validate("torque_split", &self.regions)
+    }
+    fn fits(&self, layout: &crate::LayoutFacts) -> Result<(), String> {
+        regions::fits(self.derived_on.as_deref(), layout)
     }
     fn clone_box(&self) -> Box<dyn Controller> {
         Box::new(self.clone())

@@ -1,8 +1,8 @@
 //! An axis's values (a list or a range) and what one value does to the vehicle's JSON.
 
-use interp::Shown;
 use crate::file::{Axis, Op, Range};
 use crate::scale;
+use interp::Shown;
 use serde_json::Value;
 
 /// Most values one axis may have.

@@ -329,6 +329,7 @@ fn drive_controller(
                     rules::RulesError::NotHybrid(_)
                     | rules::RulesError::Cycle(_)
                     | rules::RulesError::Parameter { .. }
+                    | rules::RulesError::Mismatch { .. }
                     | rules::RulesError::Setting { .. }
                     | rules::RulesError::Optimize(_)
                     | rules::RulesError::Load { .. }

@@ -250,11 +250,10 @@ impl Sweep {
                 let x = *map
                     .get(&a.name)
                     .ok_or_else(|| field(format!("no value for axis `{}`", a.name)))?;
-                axis::check_value(a, x)
-                    .map_err(|e| {
-                        let x = interp::Shown(x);
-                        self.axis_error(i, format!("designs[{d}] = {x}: {e}"))
-                    })?;
+                axis::check_value(a, x).map_err(|e| {
+                    let x = interp::Shown(x);
+                    self.axis_error(i, format!("designs[{d}] = {x}: {e}"))
+                })?;
                 row.push(x);
             }
             out.push(row);

@@ -137,5 +137,11 @@ pub fn optimize(a: &OptimizeArgs, mut spec: Spec) -> Result<(), String> {
         res.cost_seconds,
         res.solve_seconds
     );
+    if spec.best_effort {
+        say!(
+            "{}",
+            api::checks::best_effort_line(&res.unmet_steps, res.unmet_energy_j)
+        );
+    }
     Ok(())
 }

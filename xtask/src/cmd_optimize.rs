@@ -194,6 +194,12 @@ pub fn optimize(a: &OptimizeArgs) -> Result<(), String> {
             .map(|(m, s)| format!("{m} {s} s"))
             .collect();
         say!("  modes: {}", modes.join(", "));
+        if spec.best_effort {
+            say!(
+                "{}",
+                api::checks::best_effort_line(&r.unmet_steps, r.unmet_energy_j)
+            );
+        }
     }
     Ok(())
 }

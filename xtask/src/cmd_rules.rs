@@ -100,6 +100,12 @@ pub fn simulate(a: &SimulateArgs) -> Result<(), String> {
             run.fallbacks,
             run.charge_point.fuel_g_per_j
         );
+        if a.best_effort {
+            say!(
+                "{}",
+                api::checks::best_effort_line(&run.unmet_steps(), run.unmet_energy_j)
+            );
+        }
     }
     Ok(())
 }

@@ -69,6 +69,25 @@ pub fn per_100km(x: f64, distance_km: f64, decimals: usize) -> String {
     }
 }
 
+/// The text output's line on a best-effort run: the steps the car could not follow (their
+/// times, the first ten) and the energy it did not deliver, or that it followed every step.
+pub fn best_effort_line(unmet_steps: &[usize], unmet_energy_j: f64) -> String {
+    if unmet_steps.is_empty() {
+        return "  best effort: every step followed the trace".into();
+    }
+    let shown: Vec<String> = unmet_steps.iter().take(10).map(|k| k.to_string()).collect();
+    let more = match unmet_steps.len() {
+        n if n > 10 => format!(" and {} more", n - 10),
+        _ => String::new(),
+    };
+    format!(
+        "  best effort: {} steps beyond the car (t = {}{more} s), {:.1} kJ asked of the sources but not delivered",
+        unmet_steps.len(),
+        shown.join(", "),
+        unmet_energy_j / 1e3
+    )
+}
+
 /// What is said (after `note: `) when a JSON result's consumption per distance is undefined.
 pub const UNDEFINED_PER_DISTANCE: &str =
     "the trace drives no distance: l/100 km is undefined (null in the JSON)";

@@ -33,6 +33,24 @@ fn body(b: &Body) -> Vec<Warning> {
             b.frontal_area_m2
         ),
     );
+    // A motorcycle with its rider shows about 0.6 m², a small car 1.5 m²; 0 is a car
+    // without air drag, which the road-load warning below covers.
+    warn(
+        "frontal_area_m2",
+        b.frontal_area_m2 == 0.0 || b.frontal_area_m2 >= 0.5,
+        format!(
+            "{} m² is below any road vehicle's frontal area (cars about 2 m², a motorcycle \
+             with rider 0.6 m²): a unit off, or the drag area c_d·A given?",
+            b.frontal_area_m2
+        ),
+    );
+    warn(
+        "rolling_resistance",
+        b.rolling_resistance > 0.0 || b.drag_coefficient * b.frontal_area_m2 > 0.0,
+        "no rolling resistance and no air drag: the car meets no road load on level \
+         ground, and coasts for ever"
+            .to_string(),
+    );
     warn("rolling_resistance", b.rolling_resistance <= 0.05,
         format!("{} is far above a tyre's c_r (0.007-0.015): per cent given where a fraction is expected?", b.rolling_resistance));
     warn("wheel_radius_m", (0.15..=1.5).contains(&b.wheel_radius_m),

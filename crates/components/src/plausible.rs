@@ -196,6 +196,10 @@ pub fn battery(b: &BatteryModel, capacity_ah: Option<f64>) -> Vec<Warning> {
     if !(0.7..=1.4).contains(&r) {
         out.push(Warning::new("open_circuit_voltage_v", format!("{voc_mid:.1} V in the middle of the SOC window against a nominal {} V: per cell given where the pack is expected?", b.nominal_voltage_v)));
     }
+    let (socs, volts) = (b.voc_v.xs(), b.voc_v.ys());
+    if let Some(i) = volts.windows(2).position(|w| w[1] < w[0]) {
+        out.push(Warning::new("open_circuit_voltage_v", format!("falls from {} V at SOC {} to {} V at SOC {}: a cell's open-circuit voltage rises with its charge (the list reversed, or given from full to empty?)", volts[i], socs[i], volts[i + 1], socs[i + 1])));
+    }
     let r_mid = b.r_discharge_ohm.eval(0.5 * (b.soc_min + b.soc_max));
     if r_mid > 10.0 {
         out.push(Warning::new("discharge_resistance_ohm", format!("{r_mid} Ω is far above a traction pack's (0.01-1 Ω): mΩ given where Ω is expected?")));

@@ -86,6 +86,20 @@ pub enum CycleError {
         /// The names present.
         found: String,
     },
+    /// Two columns hold the same quantity, and which one the trace means is unknown.
+    #[error(
+        "{place}: two {what} columns, '{first}' and '{second}' (keep the one the trace means)"
+    )]
+    TwoColumns {
+        /// The header.
+        place: Place,
+        /// "time", "speed", "gear" or "grade".
+        what: &'static str,
+        /// The first column's name.
+        first: String,
+        /// The second column's name.
+        second: String,
+    },
     /// The speed column's name carries no unit and none was given.
     #[error(
         "{place}: speed column '{column}' names no unit (call it speed_m_s, speed_kmh or \

@@ -128,8 +128,8 @@ pub fn load(path: &Path, opts: &LoadOptions) -> Result<Cycle, CycleError> {
 /// Accepted headers (any case, punctuation ignored): time `time`, `t`, `time_s`, `cycSecs`,
 /// `time_seconds`; speed `speed_m_s`, `cycMps`, `speed_kmh`, `speed_mph`, `speed [km/h]`,
 /// or a bare `speed` / `v` with [`LoadOptions::speed_unit`]; `gear` (0 = neutral); `grade`
-/// (rise/run) or `grade_percent`. The first speed column found is used, others are
-/// ignored. CSV may be separated by `,`, `;` or tabs, with `#` comment lines; a UTF-8
+/// (rise/run) or `grade_percent`. Two columns of one kind (`speed_m_s` and `speed_kmh`) are
+/// an error. CSV may be separated by `,`, `;` or tabs, with `#` comment lines; a UTF-8
 /// byte-order mark, CRLF line endings and blank lines are fine. JSON holds columns
 /// (`{"time": [0, 1, 2], "speed_kmh": [0, 3.6, 7.2]}`, optionally with a `"name"`), rows
 /// (`[{"t": 0, "speed_kmh": 0}, ...]`) or a serialized [`Cycle`].
@@ -223,9 +223,25 @@ fn check_accel(
     }
 }
 
-/// The column whose header satisfies `is`.
-fn find(t: &Table, is: impl Fn(&str) -> bool) -> Option<usize> {
-    t.headers.iter().position(|h| is(h))
+/// The column whose header satisfies `is`; two such columns are an error, since which one
+/// the trace means cannot be known (`speed_m_s` and `speed_kmh` side by side).
+fn find(
+    t: &Table,
+    origin: &str,
+    what: &'static str,
+    is: impl Fn(&str) -> bool,
+) -> Result<Option<usize>, CycleError> {
+    let mut found = t.headers.iter().enumerate().filter(|(_, h)| is(h));
+    let first = found.next();
+    if let (Some((_, a)), Some((_, b))) = (first, found.next()) {
+        return Err(CycleError::TwoColumns {
+            place: Place::new(origin, t.header_at),
+            what,
+            first: a.clone(),
+            second: b.clone(),
+        });
+    }
+    Ok(first.map(|(i, _)| i))
 }
 
 fn missing_column(t: &Table, origin: &str, what: &'static str, expected: &str) -> CycleError {
@@ -290,9 +306,9 @@ fn from_table(
     origin: &str,
     opts: &LoadOptions,
 ) -> Result<Cycle, CycleError> {
-    let time_col = find(t, columns::is_time)
+    let time_col = find(t, origin, "time", columns::is_time)?
         .ok_or_else(|| missing_column(t, origin, "time", columns::TIME_HINT))?;
-    let speed_col = find(t, |h| columns::speed_unit(h).is_some())
+    let speed_col = find(t, origin, "speed", |h| columns::speed_unit(h).is_some())?
         .ok_or_else(|| missing_column(t, origin, "speed", columns::SPEED_HINT))?;
     let header = t
         .headers
@@ -308,8 +324,8 @@ fn from_table(
             })
         }
     };
-    let gear_col = find(t, columns::is_gear);
-    let grade_col = find(t, |h| columns::grade_scale(h).is_some());
+    let gear_col = find(t, origin, "gear", columns::is_gear)?;
+    let grade_col = find(t, origin, "grade", |h| columns::grade_scale(h).is_some())?;
     let grade_scale = grade_col
         .and_then(|c| t.headers.get(c))
         .and_then(|h| columns::grade_scale(h))

@@ -115,6 +115,17 @@ pub struct RuleRun {
 }
 
 impl RuleRun {
+    /// The steps the car could not follow, driven at the most its sources give
+    /// ([`Fallback::Unmet`], best-effort runs only).
+    pub fn unmet_steps(&self) -> Vec<usize> {
+        let unmet = |n: &StepNote| n.fallback == Some(Fallback::Unmet);
+        self.notes
+            .iter()
+            .enumerate()
+            .filter_map(|(k, n)| unmet(n).then_some(k))
+            .collect()
+    }
+
     /// The per-step mode column: the simulated mode, with `!fallback` appended where the
     /// decision had to be changed (e.g. `E!soc_window`).
     pub fn mode_labels(&self) -> Vec<String> {

@@ -25,10 +25,23 @@ pub fn values(a: &Axis) -> Result<Vec<f64>, String> {
             v.len()
         ));
     }
+    let mut seen = std::collections::HashMap::new();
     for (i, x) in v.iter().enumerate() {
         check_value(a, *x).map_err(|e| format!("values[{i}] = {}: {e}", Shown(*x)))?;
+        // A repeated value repeats every design it is in: rows twice, time twice.
+        if let Some(j) = seen.insert(key(*x), i) {
+            return Err(format!(
+                "values[{i}] = {} repeats values[{j}]: each value once",
+                Shown(*x)
+            ));
+        }
     }
     Ok(v)
+}
+
+/// The bits of `x` with -0 as 0: equal values, equal keys.
+pub(crate) fn key(x: f64) -> u64 {
+    (x + 0.0).to_bits()
 }
 
 fn expand(r: &Range) -> Result<Vec<f64>, String> {

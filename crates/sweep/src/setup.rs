@@ -236,6 +236,7 @@ impl Sweep {
             });
         }
         let mut out = Vec::with_capacity(list.len());
+        let mut seen = std::collections::HashMap::new();
         for (d, map) in list.iter().enumerate() {
             let field = |detail: String| SweepError::Field {
                 file: self.origin.clone(),
@@ -255,6 +256,12 @@ impl Sweep {
                     self.axis_error(i, format!("designs[{d}] = {x}: {e}"))
                 })?;
                 row.push(x);
+            }
+            let keys: Vec<u64> = row.iter().map(|x| axis::key(*x)).collect();
+            if let Some(j) = seen.insert(keys, d) {
+                return Err(field(format!(
+                    "repeats designs[{j}] (the same value on every axis): each design once"
+                )));
             }
             out.push(row);
         }

@@ -171,3 +171,16 @@ pub mod check {
         }
     }
 }
+
+/// serde's message on a JSON file, reworded where it misleads: an object that names its kind
+/// twice (`"type"` repeated) reads to serde as "unknown field `type`", since the first `type`
+/// chose the kind and no kind has a field of that name.
+pub fn serde_message(message: &str) -> String {
+    match message.strip_prefix("unknown field `type`") {
+        Some(rest) => {
+            let at = rest.find(" at line").map_or("", |i| &rest[i..]);
+            format!("duplicate key `type` (an object names its kind once){at}")
+        }
+        None => message.to_string(),
+    }
+}

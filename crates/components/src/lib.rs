@@ -38,7 +38,7 @@ pub use engine::{
     AboveWot, BelowMap, Engine, EngineLimit, EngineMap, Ool, OolPoint, TabulatedEngine,
     WillansEngine,
 };
-pub use error::{check, FieldError};
+pub use error::{check, serde_message, FieldError};
 pub use motor::{LossModelMotor, Motor, MotorAtSpeed, MotorLimit, MotorMap, TabulatedMotor};
 pub use registry::{kinds, Kind};
 pub use scale::{Scale, Scaled};

@@ -150,7 +150,22 @@ fn parse(
     opts: &LoadOptions,
 ) -> Result<Cycle, CycleError> {
     let text = text.strip_prefix('\u{feff}').unwrap_or(text);
-    let json = json.unwrap_or_else(|| matches!(text.trim_start().chars().next(), Some('{' | '[')));
+    let looks_json = matches!(text.trim_start().chars().next(), Some('{' | '['));
+    // A file whose name says one format and whose text is plainly the other: say so, rather
+    // than the parser's complaint at its first byte.
+    let mismatch = match json {
+        Some(true) => (!looks_json && looks_like_table(text)).then_some(("CSV", "JSON", "csv")),
+        Some(false) => looks_json.then_some(("JSON", "CSV", "json")),
+        None => None,
+    };
+    if let Some((is, named, ext)) = mismatch {
+        return Err(CycleError::Syntax {
+            place: Place::new(origin, Location::Whole),
+            detail: format!("this is {is}, but the name says {named}: rename it .{ext}"),
+            format: named,
+        });
+    }
+    let json = json.unwrap_or(looks_json);
     let stem = Path::new(origin)
         .file_stem()
         .and_then(|s| s.to_str())
@@ -181,6 +196,12 @@ fn parse(
         }
     };
     Ok(cycle)
+}
+
+/// Whether the first line is a row of separated words, as a CSV table's header is.
+fn looks_like_table(text: &str) -> bool {
+    let first = text.trim_start().lines().next().unwrap_or_default();
+    first.starts_with(|c: char| c.is_alphanumeric() || c == '#') && first.contains([',', ';', '\t'])
 }
 
 fn check_gear_range(

@@ -52,4 +52,4 @@ pub use simulate::{
     simulate_conventional, summarize, PhaseResult, SimError, SimResult, TractionEnergy,
 };
 pub use validate::{validate_json, validate_json_in};
-pub use vehicle::{dir_of, parse_json, read_text, LoadError, VehicleFile, PRESETS};
+pub use vehicle::{dir_of, expect_json, parse_json, read_text, LoadError, VehicleFile, PRESETS};

@@ -352,7 +352,7 @@ fn read<P: DeserializeOwned>(v: Value) -> Result<P, String> {
             } else {
                 path
             },
-            x.into_inner()
+            components::serde_message(&x.into_inner().to_string())
         )
     })
 }

@@ -90,6 +90,53 @@ pub enum LoadError {
         /// Preset names.
         presets: String,
     },
+    /// A table (a drive-cycle trace, say) where a JSON file is expected.
+    #[error("{file}: expected a JSON file (one object in braces), but this looks like CSV (it starts `{start}`)")]
+    NotJson {
+        /// The file.
+        file: String,
+        /// Its first line, shortened.
+        start: String,
+    },
+}
+
+impl LoadError {
+    /// The message without the file it names, for a caller that names the file itself.
+    pub fn detail(&self) -> String {
+        match self {
+            LoadError::Io { source, .. } => format!("cannot read: {source}"),
+            LoadError::Json { path, message, .. } => format!("{path}: {message}"),
+            LoadError::Invalid { source, .. } => source.to_string(),
+            LoadError::Part {
+                slot,
+                part,
+                message,
+                ..
+            } => format!("{slot}: part {part}: {message}"),
+            LoadError::NotFound { .. } => self.to_string(),
+            LoadError::NotJson { start, .. } => format!(
+                "expected a JSON file (one object in braces), but this looks like CSV (it starts `{start}`)"
+            ),
+        }
+    }
+}
+
+/// Refuses text that is a table rather than JSON (a first line of comma-, semicolon- or
+/// tab-separated words, as a trace has), saying which format was expected; anything else is
+/// left to the JSON parser.
+pub fn expect_json(file: &str, text: &str) -> Result<(), LoadError> {
+    let body = text.trim_start_matches('\u{feff}').trim_start();
+    let first = body.lines().next().unwrap_or_default();
+    let table = !matches!(first.chars().next(), None | Some('{' | '[' | '"'))
+        && first.contains([',', ';', '\t'])
+        && !first.contains(['{', '[', ':']);
+    if table {
+        return Err(LoadError::NotJson {
+            file: file.to_string(),
+            start: first.chars().take(40).collect(),
+        });
+    }
+    Ok(())
 }
 
 /// The built-in vehicles, by name, as the JSON shipped in `vehicles/`.
@@ -151,6 +198,7 @@ pub const PRESETS: [(&str, &str); 13] = [
 /// Deserializes with the JSON path of the first error; anything but whitespace after the
 /// value (a second vehicle pasted below the first, stray text) is an error too.
 pub fn parse_json<T: serde::de::DeserializeOwned>(file: &str, text: &str) -> Result<T, LoadError> {
+    expect_json(file, text)?;
     let de = &mut serde_json::Deserializer::from_str(text);
     let value = parse_value(file, &mut *de)?;
     de.end().map_err(|e| LoadError::Json {
@@ -178,7 +226,7 @@ fn parse_value<'de, T: serde::de::DeserializeOwned>(
             } else {
                 path
             },
-            message: inner.to_string(),
+            message: components::serde_message(&inner.to_string()),
         }
     })
 }
@@ -228,7 +276,7 @@ impl VehicleFile {
                             p if p == "." => "(top level)".to_string(),
                             p => p,
                         },
-                        message: e.into_inner().to_string(),
+                        message: components::serde_message(&e.into_inner().to_string()),
                     })?;
                 v.parts = parts;
                 v

@@ -48,7 +48,8 @@ pub fn controller_by_name_or_path(arg: &str) -> Result<Box<dyn Controller>, Rule
                     CONTROLLER_NAMES.join(", ")
                 )));
             }
-            let text = drivetrain::read_text(path).map_err(|e| load(e.to_string()))?;
+            let text = drivetrain::read_text(path).map_err(|e| load(e.detail()))?;
+            drivetrain::expect_json(arg, &text).map_err(|e| load(e.detail()))?;
             controller_from_json(&text).map_err(|e| match e {
                 RulesError::Load { detail, .. } => load(detail),
                 other => other,
@@ -63,7 +64,7 @@ pub fn controller_by_name_or_path(arg: &str) -> Result<Box<dyn Controller>, Rule
 pub fn controller_from_json(text: &str) -> Result<Box<dyn Controller>, RulesError> {
     let c: Box<dyn Controller> = serde_json::from_str(text).map_err(|e| RulesError::Load {
         origin: "JSON".to_string(),
-        detail: e.to_string(),
+        detail: components::serde_message(&e.to_string()),
     })?;
     c.validate()?;
     Ok(c)

@@ -98,7 +98,7 @@ impl Sweep {
         let origin = path.display().to_string();
         let text = drivetrain::read_text(path).map_err(|e| SweepError::File {
             file: origin.clone(),
-            detail: e.to_string(),
+            detail: e.detail(),
         })?;
         let dir = path.parent().unwrap_or(Path::new("")).to_path_buf();
         Self::from_json(&origin, &text, &dir)
@@ -113,7 +113,7 @@ impl Sweep {
                     drivetrain::LoadError::Json { path, message, .. } => {
                         format!("{path}{}: {message}", axis_named(text, &path))
                     }
-                    other => other.to_string(),
+                    other => other.detail(),
                 },
             })?;
         let field = |field: &str, detail: String| SweepError::Field {

@@ -1,7 +1,7 @@
 //! The small subcommands: cycles, validate, simulate, engine.
 
-use crate::output::{trajectory_csv, write_atomic};
-use drivetrain::{Powertrain, Toggles, VehicleFile};
+use crate::output::write_atomic;
+use drivetrain::{Powertrain, VehicleFile};
 use std::path::Path;
 
 pub fn cycles(json: bool) -> Result<(), String> {
@@ -60,20 +60,15 @@ pub fn simulate(
 ) -> Result<(), String> {
     let car = load(vehicle)?;
     let cyc = cycles::resolve(cycle).map_err(|e| e.to_string())?;
-    let t = Toggles::CONVENTIONAL;
-    let (res, points) =
-        drivetrain::simulate_conventional(&car, &cyc, &t).map_err(|e| e.to_string())?;
-    crate::checks::finite_points("simulate", &points)?;
+    let t = drivetrain::Toggles::CONVENTIONAL;
+    let size = api::simulate::check_run(&car, &cyc, (&t, 1), trajectory.is_some())?;
+    if let Some(note) = api::simulate::run_note(&size) {
+        eprintln!("simulate: {note}");
+    }
+    let (res, rows) = api::simulate::run_conventional(&car, &cyc, trajectory.is_some())?;
     let mut json = crate::checks::finite("simulate", &res)?;
-    if let Some(path) = trajectory {
-        write_atomic(
-            path,
-            &trajectory_csv(
-                &car.prepare_cycle(&cyc).map_err(|e| e.to_string())?,
-                &points,
-                None,
-            ),
-        )?;
+    if let (Some(path), Some(rows)) = (trajectory, rows) {
+        write_atomic(path, &rows)?;
     }
     // A hybrid without a controller runs as the conventional car it also is: say so.
     let how = if car.is_hybrid() {

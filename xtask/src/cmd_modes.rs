@@ -69,8 +69,11 @@ pub fn optimize(a: &OptimizeArgs, mut spec: Spec) -> Result<(), String> {
     let car = load(&a.vehicle)?;
     let cycle = cycles::resolve(&a.cycle).map_err(|e| e.to_string())?;
     let label = a.options().label(&spec);
-    crate::cmd_optimize::announce_grid(&car, &cycle, &spec)?;
     let mspec = a.modes.options().spec(&car);
+    let size = api::optimize::check_modes_grid(&car, &cycle, &spec, &mspec)?;
+    if let Some(note) = api::optimize::grid_note(&size) {
+        eprintln!("grid: {note}");
+    }
     let r = problem::optimize_modes(&car, &cycle, &spec, &mspec, &label, None)
         .map_err(|e| e.to_string())?;
     crate::checks::finite_points("optimize", &r.run.points)?;

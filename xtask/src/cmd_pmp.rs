@@ -37,6 +37,10 @@ fn pmp(a: &OptimizeArgs) -> Result<(), String> {
     let spec = crate::cmd_optimize::spec_from(a)?;
     let car = crate::cmd_basic::load(&a.vehicle)?;
     let cycle = cycles::resolve(&a.cycle).map_err(|e| e.to_string())?;
+    let size = api::simulate::check_pmp(&car, &cycle, &spec.toggles, a.trajectory.is_some())?;
+    if let Some(note) = api::simulate::run_note(&size) {
+        eprintln!("pmp: {note}");
+    }
     let layout = car.layout(&spec.toggles, drivetrain::GearMode::Cycle);
     let opts = rules::SimOptions {
         best_effort: a.best_effort,

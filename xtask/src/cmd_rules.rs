@@ -62,12 +62,16 @@ pub fn simulate(a: &SimulateArgs) -> Result<(), String> {
     let cycle = cycles::resolve(&a.cycle).map_err(|e| e.to_string())?;
     let (t, opts) = a.options().with_controller()?;
     let mut controller = rules::controller_by_name_or_path(name).map_err(|e| e.to_string())?;
-    let run =
-        rules::simulate(&car, &cycle, controller.as_mut(), &t, &opts).map_err(|e| e.to_string())?;
-    crate::checks::finite_points("simulate", &run.points)?;
+    let csv = a.trajectory.is_some();
+    let size = api::simulate::check_run(&car, &cycle, (&t, opts.repeat), csv)?;
+    if let Some(note) = api::simulate::run_note(&size) {
+        eprintln!("simulate: {note}");
+    }
+    let (run, rows) =
+        api::simulate::run_controller(&car, &cycle, controller.as_mut(), (&t, &opts), csv)?;
     let mut json = crate::checks::finite("simulate", &run)?;
-    if let Some(path) = &a.trajectory {
-        write_atomic(path, rules::trajectory_csv(&run).as_bytes())?;
+    if let (Some(path), Some(rows)) = (&a.trajectory, rows) {
+        write_atomic(path, &rows)?;
     }
     let km = run.distance_km;
     if a.json {

@@ -52,12 +52,18 @@ fn non_finite(what: &str, place: &str) -> String {
 /// The first step whose operating point holds a number that is not finite.
 pub fn finite_points(what: &str, points: &[drivetrain::OperatingPoint]) -> Result<(), String> {
     for (k, p) in points.iter().enumerate() {
-        let v = serde_json::to_value(p).map_err(|e| e.to_string())?;
-        if let Some(field) = first_null(&v, "") {
-            return Err(non_finite(what, &format!("t = {k} s: {field}")));
-        }
+        finite_point(what, k, p)?;
     }
     Ok(())
+}
+
+/// Step `k`'s operating point, refused if it holds a number that is not finite.
+pub fn finite_point(what: &str, k: usize, p: &drivetrain::OperatingPoint) -> Result<(), String> {
+    let v = serde_json::to_value(p).map_err(|e| e.to_string())?;
+    match first_null(&v, "") {
+        Some(field) => Err(non_finite(what, &format!("t = {k} s: {field}"))),
+        None => Ok(()),
+    }
 }
 
 /// `x` l/100 km as text, or "l/100 km undefined" when the trace drives no distance.

@@ -420,11 +420,20 @@ pub fn check_grid(
     cycle: &cycles::Cycle,
     spec: &Spec,
 ) -> Result<problem::GridSize, String> {
-    let size = problem::grid_size(car, cycle, spec).map_err(|e| e.to_string())?;
-    if size.bytes > problem::MAX_GRID_BYTES {
-        return Err(problem::ProblemError::TooBig { size }.to_string());
-    }
-    Ok(size)
+    problem::grid_size(car, cycle, spec)
+        .and_then(problem::refuse_too_big)
+        .map_err(|e| e.to_string())
+}
+
+/// The size of a run with engine and gear states (their modes and counters counted); one
+/// past the limit, or with settings that make no sense, is refused here.
+pub fn check_modes_grid(
+    car: &drivetrain::Powertrain,
+    cycle: &cycles::Cycle,
+    spec: &Spec,
+    mspec: &problem::ModeSpec,
+) -> Result<problem::GridSize, String> {
+    problem::mode_grid_size(car, cycle, spec, mspec).map_err(|e| e.to_string())
 }
 
 /// The PMP result as JSON: the run, then what the shooting found.
@@ -464,18 +473,21 @@ pub fn soc_snap_note(car: &drivetrain::Powertrain, r: &problem::DpResult) -> Opt
 pub fn grid_note(size: &problem::GridSize) -> Option<String> {
     (size.bytes > 500e6 || size.seconds > 10.0).then(|| {
         format!(
-            "{} states x {} controls x {} steps: needs up to {:.2} GB and roughly {}",
-            size.n_x,
-            size.n_u,
-            size.n_t,
+            "{}: needs up to {:.2} GB and roughly {}",
+            size.shape(),
             size.bytes / 1e9,
-            if size.seconds < 120.0 {
-                format!("{:.0} s", size.seconds)
-            } else {
-                format!("{:.0} min", size.seconds / 60.0)
-            }
+            duration(size.seconds)
         )
     })
+}
+
+/// A rough duration in words: `40 s`, `13 min`.
+pub fn duration(seconds: f64) -> String {
+    if seconds < 120.0 {
+        format!("{seconds:.0} s")
+    } else {
+        format!("{:.0} min", seconds / 60.0)
+    }
 }
 
 /// Why `--export-cost-matrix` is refused with mode states.

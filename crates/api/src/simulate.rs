@@ -175,3 +175,127 @@ impl DeriveOptions {
         Ok((t, spec))
     }
 }
+
+/// A hybrid under `controller`, as `simulate` runs it: streamed
+/// ([`rules::simulate_streamed`]), so a long trace or many repeats take no memory per step
+/// beyond the SOC series and, when `csv` is asked for, the per-step CSV itself. Every
+/// point is checked finite.
+pub fn run_controller(
+    car: &drivetrain::Powertrain,
+    cycle: &cycles::Cycle,
+    controller: &mut dyn rules::Controller,
+    (t, opts): (&Toggles, &rules::SimOptions),
+    csv: bool,
+) -> Result<(rules::RuleRun, Option<Vec<u8>>), String> {
+    let slots = car.layout(t, drivetrain::GearMode::Cycle).machine_slots();
+    let mut rows = csv.then(|| rules::TrajectoryCsv::new(slots));
+    let mut bad = None;
+    let run = rules::simulate_streamed(car, cycle, controller, t, opts, &mut |r| {
+        if bad.is_none() {
+            bad = crate::checks::finite_point("simulate", r.k, r.point).err();
+        }
+        if let Some(w) = rows.as_mut() {
+            w.push(&r);
+        }
+    })
+    .map_err(|e| e.to_string())?;
+    match bad {
+        Some(e) => Err(e),
+        None => Ok((run, rows.map(|w| w.finish().into_bytes()))),
+    }
+}
+
+/// A car driven with its battery idle (a conventional car, or a hybrid without controller),
+/// as `simulate` runs it: streamed, every point checked finite, the per-step CSV (its `soc`
+/// cells empty) when `csv` is asked for.
+pub fn run_conventional(
+    car: &drivetrain::Powertrain,
+    cycle: &cycles::Cycle,
+    csv: bool,
+) -> Result<(drivetrain::SimResult, Option<Vec<u8>>), String> {
+    let t = Toggles::CONVENTIONAL;
+    let slots = car.layout(&t, drivetrain::GearMode::Cycle).machine_slots();
+    let mut rows = csv.then(|| format!("{}\n", drivetrain::trajectory_header(slots)));
+    let mut bad = None;
+    let res = drivetrain::simulate_conventional_with(car, cycle, &t, &mut |k, p| {
+        if bad.is_none() {
+            bad = crate::checks::finite_point("simulate", k, p).err();
+        }
+        if let Some(out) = rows.as_mut() {
+            let v = cycle.step(k).speed_m_s;
+            out.push_str(&drivetrain::trajectory_row(
+                k,
+                v,
+                p,
+                p.mode.name(),
+                None,
+                slots,
+            ));
+            out.push('\n');
+        }
+    })
+    .map_err(|e| e.to_string())?;
+    match bad {
+        Some(e) => Err(e),
+        None => Ok((res, rows.map(String::into_bytes))),
+    }
+}
+
+/// The columns of the per-step CSV of a run of `car` (a controller's run has two more).
+fn csv_columns(car: &drivetrain::Powertrain, t: &Toggles) -> usize {
+    let slots = car.layout(t, drivetrain::GearMode::Cycle).machine_slots();
+    drivetrain::trajectory_header(slots).split(',').count() + 2
+}
+
+/// The size of a `simulate` run of `car` on `cycle` repeated `repeat` times (with the
+/// per-step CSV when `csv`); a run longer than a trace may be, or past the memory limit, is
+/// refused here, before it starts.
+pub fn check_run(
+    car: &drivetrain::Powertrain,
+    cycle: &cycles::Cycle,
+    (t, repeat): (&Toggles, usize),
+    csv: bool,
+) -> Result<rules::RunSize, String> {
+    let steps = rules::steps_driven(cycle, repeat).map_err(|e| e.to_string())?;
+    refuse_past_limit(rules::streamed_size(
+        steps,
+        csv.then(|| csv_columns(car, t)),
+    ))
+}
+
+/// The size of a PMP run (`optimize --method pmp`) of `car` on `cycle`, refused past the
+/// memory limit.
+pub fn check_pmp(
+    car: &drivetrain::Powertrain,
+    cycle: &cycles::Cycle,
+    t: &Toggles,
+    csv: bool,
+) -> Result<rules::RunSize, String> {
+    let steps = rules::steps_driven(cycle, 1).map_err(|e| e.to_string())?;
+    refuse_past_limit(rules::pmp_size(steps, csv.then(|| csv_columns(car, t))))
+}
+
+fn refuse_past_limit(size: rules::RunSize) -> Result<rules::RunSize, String> {
+    if size.bytes > problem::MAX_GRID_BYTES {
+        return Err(format!(
+            "this run needs {:.1} GB ({} steps; at most {:.0} GB is allowed): a shorter \
+             trace or fewer repeats",
+            size.bytes / 1e9,
+            size.steps,
+            problem::MAX_GRID_BYTES / 1e9
+        ));
+    }
+    Ok(size)
+}
+
+/// What a run that takes long or much memory will need, said up front (as for a DP grid).
+pub fn run_note(size: &rules::RunSize) -> Option<String> {
+    (size.bytes > 500e6 || size.seconds > 10.0).then(|| {
+        format!(
+            "{} steps: needs up to {:.2} GB and roughly {}",
+            size.steps,
+            size.bytes / 1e9,
+            crate::optimize::duration(size.seconds)
+        )
+    })
+}

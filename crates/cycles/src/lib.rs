@@ -32,6 +32,6 @@ pub use builtin::{
 pub use columns::SpeedUnit;
 pub use cycle::{Cycle, CycleSummary, Phase, Step, STANDSTILL_M_S};
 pub use error::{CycleError, Location, Place};
-pub use load::{load, load_str, read_capped, LoadOptions, MAX_FILE_BYTES};
+pub use load::{load, load_str, read_capped, LoadOptions, MAX_DURATION_S, MAX_FILE_BYTES};
 pub use nedc::{nedc, ECE15_STEPS};
 pub use schedule::GearSchedule;

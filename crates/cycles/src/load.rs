@@ -9,7 +9,7 @@ use crate::table::{self, Cell, Parsed, Table};
 
 /// Longest trace accepted (s), about 11.6 days: resampling a longer one to 1 s would mostly
 /// fill memory, and it more likely has time in milliseconds.
-pub(crate) const MAX_DURATION_S: f64 = 1e6;
+pub const MAX_DURATION_S: f64 = 1e6;
 
 /// Steepest grade accepted (rise over run): the steepest public streets reach about 0.35.
 pub const MAX_GRADE: f64 = 0.5;

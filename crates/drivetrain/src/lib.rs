@@ -49,7 +49,8 @@ pub use point::{
 };
 pub use powertrain::{Parts, Powertrain};
 pub use simulate::{
-    simulate_conventional, summarize, PhaseResult, SimError, SimResult, TractionEnergy,
+    simulate_conventional, simulate_conventional_with, summarize, PhaseResult, SimError, SimResult,
+    Summary, TractionEnergy,
 };
 pub use validate::{validate_json, validate_json_in};
 pub use vehicle::{dir_of, expect_json, parse_json, read_text, LoadError, VehicleFile, PRESETS};

@@ -89,50 +89,119 @@ pub enum SimError {
 
 /// Sums per-step points into the result (fuel, phases, traction energy, modes).
 pub fn summarize(car: &Powertrain, cycle: &Cycle, points: &[OperatingPoint]) -> SimResult {
-    let rho = car.engine().fuel_density_kg_l;
-    let fuel: Vec<f64> = points.iter().map(|p| p.fuel_g_s).collect();
-    let dist: Vec<f64> = (0..cycle.n_steps())
-        .map(|k| cycle.step(k).distance_m)
-        .collect();
-    let total_f: f64 = fuel.iter().sum();
-    let total_d: f64 = dist.iter().sum();
-    let mut phases = BTreeMap::new();
-    for ph in &cycle.phases {
-        let f: f64 = fuel[ph.start_step..ph.end_step].iter().sum();
-        let d: f64 = dist[ph.start_step..ph.end_step].iter().sum();
-        phases.insert(ph.name.clone(), PhaseResult::new(f, d, rho));
-    }
-    let mut pos = 0.0;
-    let mut neg = 0.0;
-    let mut modes = BTreeMap::new();
+    let mut s = Summary::new(car, cycle);
     for p in points {
-        if p.wheel_w > 0.0 {
-            pos += p.wheel_w
-        } else {
-            neg += p.wheel_w
-        }
-        *modes.entry(p.mode.name().to_string()).or_insert(0) += 1;
+        s.push(p);
     }
-    let whole = PhaseResult::new(total_f, total_d, rho);
-    let b = car.body();
-    let drive = TractionEnergy {
-        positive: (pos + b.aux_power_w * points.len() as f64) / 1e3,
-        negative: b.ber_fraction * neg / 1e3,
-    };
-    SimResult {
-        vehicle: car.name().to_string(),
-        cycle: cycle.name.clone(),
-        fuel_g: total_f,
-        fuel_l_per_100km: whole.fuel_l_per_100km,
-        distance_km: whole.distance_km,
-        fuel_density_kg_l: rho,
-        phases,
-        traction_energy_kj: TractionEnergy {
-            positive: pos / 1e3,
-            negative: neg / 1e3,
-        },
-        drive_energy_kj: drive,
-        mode_seconds: modes,
+    s.finish()
+}
+
+/// [`summarize`] one point at a time, so that a long run need not keep its points: the
+/// same additions in the same order, so the same result to the bit.
+#[derive(Debug)]
+pub struct Summary<'a> {
+    car: &'a Powertrain,
+    cycle: &'a Cycle,
+    /// Points pushed so far (the step the next one is).
+    n: usize,
+    fuel: f64,
+    /// Each phase's fuel so far, in the cycle's phase order.
+    phase_fuel: Vec<f64>,
+    /// Phase indices by start step, the next to open, and the open ones.
+    by_start: Vec<usize>,
+    next: usize,
+    open: Vec<usize>,
+    pos: f64,
+    neg: f64,
+    modes: BTreeMap<String, usize>,
+}
+
+/// What `Iterator::sum` starts from, so that a running sum adds as it does.
+fn sum_start() -> f64 {
+    std::iter::empty::<f64>().sum()
+}
+
+impl<'a> Summary<'a> {
+    /// Nothing summed yet, for points of `cycle`'s steps in order.
+    pub fn new(car: &'a Powertrain, cycle: &'a Cycle) -> Self {
+        let mut by_start: Vec<usize> = (0..cycle.phases.len()).collect();
+        by_start.sort_by_key(|&i| cycle.phases[i].start_step);
+        Self {
+            car,
+            cycle,
+            n: 0,
+            fuel: sum_start(),
+            phase_fuel: vec![sum_start(); cycle.phases.len()],
+            by_start,
+            next: 0,
+            open: Vec::new(),
+            pos: 0.0,
+            neg: 0.0,
+            modes: BTreeMap::new(),
+        }
+    }
+
+    /// Adds the point of the next step.
+    pub fn push(&mut self, p: &OperatingPoint) {
+        let k = self.n;
+        let phases = &self.cycle.phases;
+        self.open.retain(|&i| phases[i].end_step > k);
+        while let Some(&i) = self.by_start.get(self.next) {
+            if phases[i].start_step > k {
+                break;
+            }
+            if phases[i].end_step > k {
+                self.open.push(i);
+            }
+            self.next += 1;
+        }
+        for &i in &self.open {
+            self.phase_fuel[i] += p.fuel_g_s;
+        }
+        self.fuel += p.fuel_g_s;
+        if p.wheel_w > 0.0 {
+            self.pos += p.wheel_w
+        } else {
+            self.neg += p.wheel_w
+        }
+        *self.modes.entry(p.mode.name().to_string()).or_insert(0) += 1;
+        self.n += 1;
+    }
+
+    /// The result: fuel, phases, traction energy, modes.
+    pub fn finish(self) -> SimResult {
+        let (car, cycle) = (self.car, self.cycle);
+        let rho = car.engine().fuel_density_kg_l;
+        let dist: Vec<f64> = (0..cycle.n_steps())
+            .map(|k| cycle.step(k).distance_m)
+            .collect();
+        let total_d: f64 = dist.iter().sum();
+        let mut phases = BTreeMap::new();
+        for (ph, f) in cycle.phases.iter().zip(&self.phase_fuel) {
+            let d: f64 = dist[ph.start_step..ph.end_step].iter().sum();
+            phases.insert(ph.name.clone(), PhaseResult::new(*f, d, rho));
+        }
+        let whole = PhaseResult::new(self.fuel, total_d, rho);
+        let b = car.body();
+        let drive = TractionEnergy {
+            positive: (self.pos + b.aux_power_w * self.n as f64) / 1e3,
+            negative: b.ber_fraction * self.neg / 1e3,
+        };
+        SimResult {
+            vehicle: car.name().to_string(),
+            cycle: cycle.name.clone(),
+            fuel_g: self.fuel,
+            fuel_l_per_100km: whole.fuel_l_per_100km,
+            distance_km: whole.distance_km,
+            fuel_density_kg_l: rho,
+            phases,
+            traction_energy_kj: TractionEnergy {
+                positive: self.pos / 1e3,
+                negative: self.neg / 1e3,
+            },
+            drive_energy_kj: drive,
+            mode_seconds: self.modes,
+        }
     }
 }
 
@@ -145,6 +214,19 @@ pub fn simulate_conventional(
     cycle: &Cycle,
     t: &Toggles,
 ) -> Result<(SimResult, Vec<OperatingPoint>), SimError> {
+    let mut points = Vec::with_capacity(cycle.n_steps());
+    let res = simulate_conventional_with(car, cycle, t, &mut |_, p| points.push(*p))?;
+    Ok((res, points))
+}
+
+/// [`simulate_conventional`] handing each step's point to `on_step` (step, point) instead of
+/// keeping it: a long trace runs in memory that does not grow with it.
+pub fn simulate_conventional_with(
+    car: &Powertrain,
+    cycle: &Cycle,
+    t: &Toggles,
+    on_step: &mut dyn FnMut(usize, &OperatingPoint),
+) -> Result<SimResult, SimError> {
     let layout = car.layout(t, GearMode::Cycle);
     let cycle = layout.prepare_cycle(cycle)?;
     let soc = car.battery().map_or(0.5, |b| b.soc_initial);
@@ -152,7 +234,7 @@ pub fn simulate_conventional(
         engine_on: Some(true),
         ..Query::at_soc(soc)
     };
-    let mut points = Vec::with_capacity(cycle.n_steps());
+    let mut summary = Summary::new(car, &cycle);
     for k in 0..cycle.n_steps() {
         let step = layout.step(&cycle, k);
         let p = step
@@ -161,9 +243,10 @@ pub fn simulate_conventional(
                 cycle: cycle.name.clone(),
                 source: no_reason(step.as_ref(), reason),
             })?;
-        points.push(p);
+        summary.push(&p);
+        on_step(k, &p);
     }
-    Ok((summarize(car, &cycle, &points), points))
+    Ok(summary.finish())
 }
 
 /// The step error for a conventional run: the limit as it is, named with its step.

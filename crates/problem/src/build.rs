@@ -4,6 +4,8 @@ use cycles::Cycle;
 use drivetrain::{no_control, Layout, Powertrain, Query, StepError, StepModel, Toggles};
 use rayon::prelude::*;
 
+use crate::size::{grid_size, GridSize, MAX_GRID_BYTES};
+
 pub use drivetrain::GearMode;
 
 /// What to build.
@@ -52,9 +54,8 @@ pub enum ProblemError {
     #[error("{0}")]
     Cycle(String),
     /// The grid would need more memory than [`MAX_GRID_BYTES`].
-    #[error("this grid needs {:.1} GB ({} states x {} controls x {} steps; at most {:.0} GB \
-             is allowed): choose a coarser grid_j", .size.bytes / 1e9, .size.n_x, .size.n_u,
-             .size.n_t, MAX_GRID_BYTES / 1e9)]
+    #[error("this grid needs {:.1} GB ({}; at most {:.0} GB is allowed): {}",
+             .size.bytes / 1e9, .size.shape(), MAX_GRID_BYTES / 1e9, .size.remedy())]
     TooBig {
         /// The grid asked for.
         size: GridSize,
@@ -69,62 +70,8 @@ pub enum ProblemError {
     },
 }
 
-/// The size of the DP grid a spec gives, and what it will cost, known before anything is
-/// allocated.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct GridSize {
-    /// States.
-    pub n_x: usize,
-    /// Controls.
-    pub n_u: usize,
-    /// Steps.
-    pub n_t: usize,
-    /// Peak memory, estimated from above (bytes): the cost matrix and its choices twice
-    /// (rows, then the matrix), the solver's checkpoints (at most 128 MB) and the layers it
-    /// recomputes to backtrack. Measured peaks (`/usr/bin/time`) lie below: 72 MB at 100 J
-    /// (estimate 0.18 GB), 1.23 GB at 1 J (estimate 2.2 GB).
-    pub bytes: f64,
-    /// Rough time (s) of cost matrix and solve on a 2-core machine.
-    pub seconds: f64,
-}
-
-/// Most memory (bytes) a grid may need before [`build`] refuses it.
-pub const MAX_GRID_BYTES: f64 = 8e9;
-
-/// The grid `spec` gives on `cycle` (states, controls, steps) and its estimated peak memory
-/// and time; the same arithmetic [`build`] uses, so it can refuse before allocating.
-pub fn grid_size(car: &Powertrain, cycle: &Cycle, spec: &Spec) -> Result<GridSize, ProblemError> {
-    let Some(batt) = car.battery().filter(|_| car.is_hybrid()) else {
-        return Err(ProblemError::NotHybrid(car.name().to_string()));
-    };
-    let layout = car.layout(&spec.toggles, spec.gear);
-    let (u_lo, u_hi) = control_range(layout.as_ref(), batt, spec)?;
-    let e_cap = batt.energy_capacity_j;
-    let n_cells = ((batt.soc_max - batt.soc_min) * e_cap / spec.grid_j).round();
-    let n_x = n_cells + 1.0;
-    let n_u = (u_hi - u_lo + 1) as f64;
-    let n_t = cycle.n_steps() as f64;
-    let cell = (std::mem::size_of::<f64>() + std::mem::size_of::<Choice>()) as f64;
-    // The solver keeps a checkpoint every `stride` steps within 128 MB and recomputes one
-    // segment of `stride` layers to backtrack; at worst those layers are the grid's width.
-    let layer = n_x * 8.0;
-    let stride = (n_t * layer / 128e6).ceil().max(1.0);
-    let bytes = 2.0 * n_t * n_u * cell + (n_t * layer).min(128e6) + (stride + 8.0) * layer + 50e6;
-    // Rates measured with `cargo xtask bench`: about 1.2e7 points per second for the cost
-    // matrix, 5e10 state-control-steps per second for the solver.
-    let seconds = n_t * n_u / 1.2e7 + n_x * n_u * n_t / 5e10;
-    let size = |x: f64| x.min(usize::MAX as f64) as usize;
-    Ok(GridSize {
-        n_x: size(n_x),
-        n_u: size(n_u),
-        n_t: size(n_t),
-        bytes,
-        seconds,
-    })
-}
-
 /// The control range in grid steps, from the battery's terminal limits (thesis Appendix H.1).
-fn control_range(
+pub(crate) fn control_range(
     layout: &dyn Layout,
     batt: &components::BatteryModel,
     spec: &Spec,
@@ -356,10 +303,7 @@ pub fn build(car: &Powertrain, cycle: &Cycle, spec: &Spec) -> Result<EmsProblem,
             });
         }
     }
-    let size = grid_size(car, cycle, spec)?;
-    if size.bytes > MAX_GRID_BYTES {
-        return Err(ProblemError::TooBig { size });
-    }
+    crate::size::refuse_too_big(grid_size(car, cycle, spec)?)?;
     let layout = car.layout(t, spec.gear);
     let cycle = layout
         .prepare_cycle(cycle)

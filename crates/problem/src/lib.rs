@@ -19,11 +19,10 @@ mod build;
 mod modes;
 mod modes_run;
 mod optimize;
+mod size;
 mod soc;
 
-pub use build::{
-    build, grid_size, Choice, EmsProblem, GearMode, GridSize, ProblemError, Spec, MAX_GRID_BYTES,
-};
+pub use build::{build, Choice, EmsProblem, GearMode, ProblemError, Spec};
 pub use modes::{
     EngineState, GearState, ModeSet, ModeSpec, DEFAULT_SHIFT_COST_G, DEFAULT_START_IDLE_S,
     MAX_MODES,
@@ -32,5 +31,8 @@ pub use modes_run::{optimize_modes, ModeRun, ModeSummary};
 pub use optimize::{
     optimize, optimize_named, optimize_with_progress, reconstruct, DpResult, GridInfo,
     OptimizeError, Run,
+};
+pub use size::{
+    grid_size, mode_grid_size, refuse_too_big, soc_dependent_size, GridSize, MAX_GRID_BYTES,
 };
 pub use soc::{optimize_soc_dependent, SocDependentCost};

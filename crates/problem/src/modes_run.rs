@@ -109,6 +109,44 @@ fn check(car: &Powertrain, spec: &Spec, m: &ModeSpec) -> Result<(), ProblemError
     Ok(())
 }
 
+/// The modes of `mspec` on `cycle` and the size of the run, checked: its settings, at most
+/// [`MAX_MODES`] modes, at most [`MAX_GRID_BYTES`](crate::MAX_GRID_BYTES) of memory.
+pub(crate) fn plan(
+    car: &Powertrain,
+    cycle: &Cycle,
+    spec: &Spec,
+    mspec: &ModeSpec,
+) -> Result<(ModeSet, crate::GridSize), ProblemError> {
+    check(car, spec, mspec)?;
+    let layout = car.layout(&spec.toggles, spec.gear);
+    let gears: Vec<u8> = match mspec.gear {
+        Some(_) => {
+            let prepared = layout
+                .prepare_cycle(cycle)
+                .map_err(|e| ProblemError::Cycle(e.to_string()))?;
+            gear_set(layout.as_ref(), &prepared).into_iter().collect()
+        }
+        None => Vec::new(),
+    };
+    if mspec.gear.is_some() && gears.is_empty() {
+        return Err(ProblemError::Cycle(format!(
+            "{} has no gears to hold: a gear state needs a stepped gearbox",
+            car.name()
+        )));
+    }
+    let modes = ModeSet::new(mspec, gears);
+    if modes.graph.n_modes() > MAX_MODES {
+        return Err(ProblemError::Setting {
+            field: "modes",
+            rule: "engine sub-modes x gears must be at most 1200",
+            value: modes.graph.n_modes() as f64,
+        });
+    }
+    let size = crate::size::modes_size(car, cycle, spec, &modes)?;
+    let size = crate::size::refuse_too_big(size)?;
+    Ok((modes, size))
+}
+
 /// The DP optimum with the engine state and/or the gear as states (see the `modes` module);
 /// with `ModeSpec::default()` the one-state optimum. `model` labels the result.
 pub fn optimize_modes(
@@ -119,37 +157,15 @@ pub fn optimize_modes(
     model: &str,
     progress: Option<&(dyn Fn(usize) + Sync)>,
 ) -> Result<ModeRun, OptimizeError> {
-    check(car, spec, mspec)?;
     let t0 = Instant::now();
+    let (modes, _) = plan(car, cycle, spec, mspec)?;
     // The one-state problem gives grid, controls and the prepared cycle; its matrix is
-    // the free choice's and is dropped.
+    // the free choice's.
     let mut problem = build(car, cycle, spec)?;
     let batt = car
         .battery()
         .ok_or_else(|| ProblemError::NotHybrid(car.name().to_string()))?;
     let layout = car.layout(&spec.toggles, spec.gear);
-    let gears: Vec<u8> = match mspec.gear {
-        Some(_) => gear_set(layout.as_ref(), &problem.cycle)
-            .into_iter()
-            .collect(),
-        None => Vec::new(),
-    };
-    if mspec.gear.is_some() && gears.is_empty() {
-        return Err(ProblemError::Cycle(format!(
-            "{} has no gears to hold: a gear state needs a stepped gearbox",
-            car.name()
-        ))
-        .into());
-    }
-    let modes = ModeSet::new(mspec, gears);
-    if modes.graph.n_modes() > MAX_MODES {
-        return Err(ProblemError::Setting {
-            field: "modes",
-            rule: "engine sub-modes x gears must be at most 1200",
-            value: modes.graph.n_modes() as f64,
-        }
-        .into());
-    }
     let (n_t, n_u, soc0) = (
         problem.cycle.n_steps(),
         problem.controls_w.len(),

@@ -97,6 +97,7 @@ pub fn optimize_soc_dependent(
         }
         .into());
     }
+    crate::size::refuse_too_big(crate::size::soc_dependent_size(car, cycle, spec, n_nodes)?)?;
     let t0 = Instant::now();
     let problem: EmsProblem = build(car, cycle, spec)?;
     let batt = car

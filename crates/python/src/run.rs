@@ -169,9 +169,9 @@ fn modes(o: &OptimizeOptions, v: &Vehicle, c: &Cycle, stop: &Stop) -> Result<Out
     }
     let (car, mut warnings) = v.assemble()?;
     let label = o.label(&spec);
-    let size = opt::check_grid(&car, &c.cycle, &spec)?;
-    warnings.extend(opt::grid_note(&size).map(|n| format!("grid: {n}")));
     let mspec = o.modes.spec(&car);
+    let size = opt::check_modes_grid(&car, &c.cycle, &spec, &mspec)?;
+    warnings.extend(opt::grid_note(&size).map(|n| format!("grid: {n}")));
     let hook = |_: usize| stop.check();
     let r = problem::optimize_modes(&car, &c.cycle, &spec, &mspec, &label, Some(&hook))
         .map_err(text)?;
@@ -194,6 +194,8 @@ fn pmp(o: &OptimizeOptions, v: &Vehicle, c: &Cycle) -> Result<Output, String> {
     let (soc_tol, s_max) = o.pmp_params()?;
     let spec = o.spec()?;
     let (car, mut warnings) = v.assemble()?;
+    let size = api::simulate::check_pmp(&car, &c.cycle, &spec.toggles, true)?;
+    warnings.extend(api::simulate::run_note(&size).map(|n| format!("pmp: {n}")));
     let layout = car.layout(&spec.toggles, drivetrain::GearMode::Cycle);
     let opts = rules::SimOptions {
         best_effort: o.best_effort,
@@ -272,11 +274,11 @@ fn conventional(o: &api::SimulateOptions, v: &Vehicle, c: &Cycle) -> Result<Outp
     o.check_without_controller()?;
     let (car, mut warnings) = v.assemble()?;
     let t = drivetrain::Toggles::CONVENTIONAL;
-    let (res, points) = drivetrain::simulate_conventional(&car, &c.cycle, &t).map_err(text)?;
-    checks::finite_points("simulate", &points)?;
+    let size = api::simulate::check_run(&car, &c.cycle, (&t, 1), true)?;
+    warnings.extend(api::simulate::run_note(&size).map(|n| format!("simulate: {n}")));
+    let (res, csv) = api::simulate::run_conventional(&car, &c.cycle, true)?;
+    let csv = csv.unwrap_or_default();
     let mut json = checks::finite("simulate", &res)?;
-    let prepared = car.prepare_cycle(&c.cycle).map_err(text)?;
-    let csv = api::trajectory::trajectory_csv(&prepared, &points, None);
     let how = if car.is_hybrid() {
         api::simulate::NO_CONTROLLER
     } else {
@@ -309,10 +311,12 @@ fn with_controller(
             serde_json::json!({"json": settings::sha256(json.as_bytes())}),
         ),
     };
-    let run = rules::simulate(&car, &c.cycle, controller.as_mut(), &t, &opts).map_err(text)?;
-    checks::finite_points("simulate", &run.points)?;
+    let size = api::simulate::check_run(&car, &c.cycle, (&t, opts.repeat), true)?;
+    warnings.extend(api::simulate::run_note(&size).map(|n| format!("simulate: {n}")));
+    let (run, csv) =
+        api::simulate::run_controller(&car, &c.cycle, controller.as_mut(), (&t, &opts), true)?;
+    let csv = csv.unwrap_or_default();
     let mut json = checks::finite("simulate", &run)?;
-    let csv = rules::trajectory_csv(&run).into_bytes();
     warnings.extend(note(checks::undefined_per_distance(
         &mut json,
         run.distance_km,

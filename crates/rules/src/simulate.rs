@@ -2,15 +2,13 @@
 //! battery model, every decision made feasible, fuel raw and SOC-corrected.
 
 use crate::context::Context;
-use crate::controller::{Controller, LayoutFacts};
-use crate::correction::{soc_correction_g, ChargePoint};
+use crate::controller::Controller;
+use crate::correction::ChargePoint;
+use crate::drive::{setup, view_of, Drive, Setup};
 use crate::error::RulesError;
-use crate::fallback::{Fallback, Resolver};
+use crate::fallback::Fallback;
 use cycles::Cycle;
-use drivetrain::{
-    summarize, GearMode, Layout, Mode, OperatingPoint, Powertrain, SimResult, StepError, StepView,
-    Steps, Toggles,
-};
+use drivetrain::{Layout, Mode, OperatingPoint, Powertrain, SimResult, StepView, Steps, Toggles};
 use rayon::prelude::*;
 use serde::Serialize;
 use std::collections::BTreeMap;
@@ -132,27 +130,30 @@ impl RuleRun {
         self.points
             .iter()
             .zip(&self.notes)
-            .map(|(p, n)| match n.fallback {
-                Some(f) => format!("{}!{}", p.mode.name(), f.name()),
-                None => p.mode.name().to_string(),
-            })
+            .map(|(p, n)| mode_label(p, n))
             .collect()
+    }
+}
+
+/// A step's mode as the per-step CSV writes it: `E`, or `E!soc_window` after a fallback.
+pub(crate) fn mode_label(p: &OperatingPoint, n: &StepNote) -> String {
+    match n.fallback {
+        Some(f) => format!("{}!{}", p.mode.name(), f.name()),
+        None => p.mode.name().to_string(),
     }
 }
 
 /// A cycle made ready for repeated forward runs: gears filled, repeats laid out, every
 /// step's model and view and the charging price computed once. Derivation runs thousands of
-/// simulations on one of these.
+/// simulations on one of these; one long run is better made by [`simulate_streamed`](crate::simulate_streamed),
+/// which keeps no step models.
 #[derive(Debug)]
 pub struct Prepared<'a> {
     car: &'a Powertrain,
-    cycle: Cycle,
+    setup: Setup,
     steps: Box<dyn Steps + 'a>,
     views: Vec<StepView>,
     slots: &'static [&'static str],
-    facts: LayoutFacts,
-    charge: ChargePoint,
-    soc0: f64,
     best_effort: bool,
 }
 
@@ -165,48 +166,19 @@ impl<'a> Prepared<'a> {
         cycle: &Cycle,
         opts: &SimOptions,
     ) -> Result<Self, RulesError> {
-        let Some(batt) = car.battery().filter(|_| car.is_hybrid()) else {
-            return Err(RulesError::NotHybrid(car.name().to_string()));
-        };
-        if opts.repeat == 0 || opts.repeat > 1000 {
-            return Err(RulesError::Setting {
-                field: "repeat",
-                rule: "must be in 1..=1000",
-                value: opts.repeat as f64,
-            });
-        }
-        let soc0 = opts.soc0.unwrap_or(batt.soc_initial);
-        if !(soc0 >= batt.soc_min && soc0 <= batt.soc_max) {
-            return Err(RulesError::Setting {
-                field: "soc0",
-                rule: "must lie in the battery's SOC window",
-                value: soc0,
-            });
-        }
-        let one = layout
-            .prepare_cycle(cycle)
-            .map_err(|e| RulesError::Cycle(e.to_string()))?;
-        let cycle = one.repeat(opts.repeat);
+        let setup = setup(car, layout, cycle, opts)?;
         // Steps are independent here: both cores share them, and the order is kept.
-        let steps = layout.steps(&cycle);
+        let steps = layout.steps(&setup.cycle);
         let views = (0..steps.len())
             .into_par_iter()
-            .map(|k| {
-                steps.get(k).view().map_err(|r| RulesError::Step {
-                    cycle: cycle.name.clone(),
-                    source: StepError::Cannot(r),
-                })
-            })
+            .map(|k| view_of(&setup.cycle, steps.get(k)))
             .collect::<Result<Vec<_>, RulesError>>()?;
         Ok(Self {
             car,
-            charge: crate::correction::charging_optimum_of(car, layout)?,
-            cycle,
+            setup,
             steps,
             views,
             slots: layout.machine_slots(),
-            facts: LayoutFacts::of(car, layout),
-            soc0,
             best_effort: opts.best_effort,
         })
     }
@@ -218,12 +190,12 @@ impl<'a> Prepared<'a> {
 
     /// The prepared (gears filled, repeated) cycle.
     pub fn cycle(&self) -> &Cycle {
-        &self.cycle
+        &self.setup.cycle
     }
 
     /// The charging point that prices the SOC correction.
     pub fn charge_point(&self) -> &ChargePoint {
-        &self.charge
+        &self.setup.charge
     }
 
     /// The SOC window.
@@ -240,7 +212,7 @@ impl<'a> Prepared<'a> {
             .iter()
             .enumerate()
             .map(|(k, view)| {
-                let s = soc.get(k).copied().unwrap_or(self.soc0);
+                let s = soc.get(k).copied().unwrap_or(self.setup.soc0);
                 Context::new(view, s, window)
             })
             .collect()
@@ -249,122 +221,21 @@ impl<'a> Prepared<'a> {
     /// One forward run of `controller` (reset first); a controller that cannot drive this
     /// layout ([`Controller::fits`]) is refused.
     pub fn run(&self, controller: &mut dyn Controller) -> Result<RuleRun, RulesError> {
-        controller.validate()?;
-        controller
-            .fits(&self.facts)
-            .map_err(|reason| RulesError::Mismatch {
-                controller: controller.tag(),
-                vehicle: self.car.name().to_string(),
-                reason,
-            })?;
-        controller.reset();
-        let car = self.car;
-        let batt = car
-            .battery()
-            .ok_or_else(|| RulesError::NotHybrid(car.name().to_string()))?;
-        let e_cap = batt.energy_capacity_j;
-        let window = self.window();
+        let mut drive = Drive::start(self.car, &self.setup, self.best_effort, controller)?;
         let n = self.views.len();
-        let mut soc = self.soc0;
-        let mut socs = Vec::with_capacity(n + 1);
-        socs.push(soc);
-        let mut points = Vec::with_capacity(n);
-        let mut notes = Vec::with_capacity(n);
+        let (mut points, mut notes) = (Vec::with_capacity(n), Vec::with_capacity(n));
         for (k, view) in self.views.iter().enumerate() {
-            let step = self.steps.get(k);
-            let ctx = Context::new(view, soc, window);
-            let dec = controller.decide(&ctx, step);
-            let resolver = Resolver {
-                soc,
-                window_w: ((batt.soc_min - soc) * e_cap, (batt.soc_max - soc) * e_cap),
-                battery: batt,
-                best_effort: self.best_effort,
-            };
-            let (p, fallback) = resolver.resolve(step, &ctx, &dec).map_err(|reason| {
-                RulesError::NoFeasiblePoint {
-                    cycle: self.cycle.name.clone(),
-                    k,
-                    reason,
-                }
-            })?;
-            // Energy-based SOC, as the DP: ΔSOC = P_s · 1 s / E_cap; the window was enforced
-            // on P_s, the clamp only removes rounding.
-            soc = (soc + p.battery_internal_w / e_cap).clamp(batt.soc_min, batt.soc_max);
-            socs.push(soc);
+            let (p, note) = drive.step(controller, k, self.steps.get(k), view)?;
             points.push(p);
-            notes.push(StepNote {
-                intended: dec.mode,
-                asked_motor_w: dec.motor_w,
-                fallback,
-                unmet_w: (view.drive_w - p.shaft_demand_w).max(0.0),
-            });
+            notes.push(note);
         }
-        Ok(self.summarize(controller.tag(), points, notes, socs))
-    }
-
-    fn summarize(
-        &self,
-        tag: &str,
-        points: Vec<OperatingPoint>,
-        notes: Vec<StepNote>,
-        soc: Vec<f64>,
-    ) -> RuleRun {
-        let car = self.car;
-        let e_cap = car.battery().map_or(1.0, |b| b.energy_capacity_j);
-        let detail = summarize(car, &self.cycle, &points);
-        let soc_start = soc[0];
-        let soc_end = soc[soc.len() - 1];
-        let delta_energy_j = (soc_end - soc_start) * e_cap;
-        let correction_g = soc_correction_g(delta_energy_j, &self.charge);
-        let fuel_corrected_g = detail.fuel_g + correction_g;
-        let per_g = if detail.fuel_g > 0.0 {
-            detail.fuel_l_per_100km / detail.fuel_g
-        } else {
-            let litres_per_g = 1.0 / (1000.0 * car.engine().fuel_density_kg_l);
-            litres_per_g / (detail.distance_km / 100.0).max(1e-12)
-        };
-        let mut fallbacks = BTreeMap::new();
-        let mut intended = BTreeMap::new();
-        for n in &notes {
-            if let Some(f) = n.fallback {
-                *fallbacks.entry(f.name().to_string()).or_insert(0) += 1;
-            }
-            *intended.entry(n.intended.name().to_string()).or_insert(0) += 1;
-        }
-        RuleRun {
-            vehicle: car.name().to_string(),
-            cycle: self.cycle.name.clone(),
-            controller: tag.to_string(),
-            fuel_g: detail.fuel_g,
-            fuel_l_per_100km: detail.fuel_l_per_100km,
-            distance_km: detail.distance_km,
-            soc_start,
-            soc_end,
-            delta_soc: soc_end - soc_start,
-            delta_energy_j,
-            soc_min_reached: soc.iter().copied().fold(f64::INFINITY, f64::min),
-            soc_max_reached: soc.iter().copied().fold(f64::NEG_INFINITY, f64::max),
-            charge_point: self.charge,
-            correction_g,
-            fuel_corrected_g,
-            fuel_corrected_l_per_100km: fuel_corrected_g * per_g,
-            fallback_steps: notes.iter().filter(|n| n.fallback.is_some()).count(),
-            fallbacks,
-            unmet_energy_j: notes.iter().map(|n| n.unmet_w).sum(),
-            mode_seconds: detail.mode_seconds.clone(),
-            intended_mode_seconds: intended,
-            detail,
-            soc,
-            points,
-            notes,
-            speed_m_s: self.views.iter().map(|v| v.speed_m_s).collect(),
-            machine_slots: self.slots,
-        }
+        let speeds = self.views.iter().map(|v| v.speed_m_s).collect();
+        Ok(drive.finish(controller.tag(), self.slots, (points, notes, speeds)))
     }
 }
 
-/// Runs `controller` forward over `cycle` (see [`Prepared`] to run many controllers on one
-/// cycle).
+/// Runs `controller` forward over `cycle`, keeping every step (see [`Prepared`] to run many
+/// controllers on one cycle, [`simulate_streamed`](crate::simulate_streamed) to keep none).
 ///
 /// ```no_run
 /// use drivetrain::{Powertrain, Toggles, VehicleFile};
@@ -381,7 +252,12 @@ pub fn simulate(
     t: &Toggles,
     opts: &SimOptions,
 ) -> Result<RuleRun, RulesError> {
-    let layout = car.layout(t, GearMode::Cycle);
-    let run = Prepared::new(car, layout.as_ref(), cycle, opts)?.run(controller);
-    run
+    let (mut points, mut notes, mut speeds) = (Vec::new(), Vec::new(), Vec::new());
+    let mut run = crate::drive::simulate_streamed(car, cycle, controller, t, opts, &mut |r| {
+        points.push(*r.point);
+        notes.push(*r.note);
+        speeds.push(r.speed_m_s);
+    })?;
+    (run.points, run.notes, run.speed_m_s) = (points, notes, speeds);
+    Ok(run)
 }

@@ -1,4 +1,5 @@
-//! Test helpers: the one way a test reaches `../shared` beside the repository.
+//! Test helpers: the one way a test reaches `../shared` beside the repository, and the
+//! peak memory of a piece of work measured in a child process ([`peak`]).
 //!
 //! A fresh clone has no `../shared`, and the README's `cargo test --workspace --release` must
 //! pass there: a test that needs it calls [`shared`], which returns the path when it exists and
@@ -10,6 +11,8 @@
 //! let Some(path) = test_support::shared("cycles/us06.csv") else { return };
 //! let text = std::fs::read_to_string(path).unwrap();
 //! ```
+
+pub mod peak;
 
 use std::io::Write as _;
 use std::path::{Path, PathBuf};

@@ -107,7 +107,7 @@ pub fn simulate(a: &SimulateArgs) -> Result<(), String> {
         if a.best_effort {
             say!(
                 "{}",
-                api::checks::best_effort_line(&run.unmet_steps(), run.unmet_energy_j)
+                api::checks::best_effort_line(&run.unmet_steps, run.unmet_energy_j)
             );
         }
     }

@@ -50,7 +50,10 @@ fn quick_study_matches_its_snapshot_and_repeats_byte_for_byte() {
     for must in ["motor speed [rpm]", "efficiency [-]", ">0.90<"] {
         assert!(motor.contains(must), "motor_map_V.svg lacks {must}");
     }
+    // Issue 24: no file of either quick study holds NaN or inf.
+    let non_finite = test_support::finite::non_finite_in_files(&base);
     let _ = std::fs::remove_dir_all(&base);
+    assert!(non_finite.is_empty(), "{}", non_finite.join("\n"));
 
     let doc: serde_json::Value = serde_json::from_slice(&first).unwrap();
     let rows = doc["rows"].as_array().expect("rows").clone();

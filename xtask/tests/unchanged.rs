@@ -47,7 +47,11 @@ fn every_study_result_is_as_before_the_layouts_refactor() {
         String::from_utf8_lossy(&res.stderr)
     );
     let after = by_id(&std::fs::read_to_string(out.join("summary.json")).unwrap());
+    // Issue 24: no file of the full study holds NaN or inf (the commands' outputs are
+    // scanned in finite_outputs.rs).
+    let non_finite = test_support::finite::non_finite_in_files(&out);
     let _ = std::fs::remove_dir_all(&out);
+    assert!(non_finite.is_empty(), "{}", non_finite.join("\n"));
     let mut checked = 0;
     for (id, old) in before.iter().filter(|(id, _)| !id.ends_with("_seconds")) {
         let new = after

@@ -51,8 +51,9 @@ pub struct AccelStep {
     pub battery_internal_w: f64,
     /// Battery terminal power.
     pub battery_terminal_w: f64,
-    /// SOC at the end of the step (`None` without a battery: `null` in JSON, an empty cell in
-    /// the CSV).
+    /// SOC at the end of the step (`None` without a battery: left out of the JSON, an empty
+    /// cell in the CSV).
+    #[serde(skip_serializing_if = "Option::is_none")]
     pub soc: Option<f64>,
     /// Gear (0: gearless).
     pub gear: u8,

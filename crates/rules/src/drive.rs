@@ -8,7 +8,7 @@ use crate::context::Context;
 use crate::controller::{Controller, LayoutFacts};
 use crate::correction::{charging_optimum_of, soc_correction_g, ChargePoint};
 use crate::error::RulesError;
-use crate::fallback::Resolver;
+use crate::fallback::{Fallback, Resolver};
 use crate::simulate::{RuleRun, SimOptions, StepNote};
 use components::BatteryModel;
 use cycles::Cycle;
@@ -119,6 +119,7 @@ pub(crate) struct Drive<'c> {
     intended: BTreeMap<String, usize>,
     fallback_steps: usize,
     unmet_w: f64,
+    unmet_steps: Vec<usize>,
 }
 
 impl<'c> Drive<'c> {
@@ -155,6 +156,7 @@ impl<'c> Drive<'c> {
             intended: BTreeMap::new(),
             fallback_steps: 0,
             unmet_w: std::iter::empty::<f64>().sum(),
+            unmet_steps: Vec::new(),
         })
     }
 
@@ -201,6 +203,9 @@ impl<'c> Drive<'c> {
         if let Some(f) = fallback {
             *self.fallbacks.entry(f.name().to_string()).or_insert(0) += 1;
             self.fallback_steps += 1;
+            if f == Fallback::Unmet {
+                self.unmet_steps.push(k);
+            }
         }
         *self
             .intended
@@ -257,6 +262,7 @@ impl<'c> Drive<'c> {
             fallback_steps: self.fallback_steps,
             fallbacks: self.fallbacks,
             unmet_energy_j: self.unmet_w,
+            unmet_steps: self.unmet_steps,
             mode_seconds: detail.mode_seconds.clone(),
             intended_mode_seconds: self.intended,
             detail,

@@ -90,6 +90,9 @@ pub struct RuleRun {
     pub fallbacks: BTreeMap<String, usize>,
     /// Shaft energy demanded but not delivered (J; best-effort runs that could not follow).
     pub unmet_energy_j: f64,
+    /// The steps the car could not follow, driven at the most its sources give (best-effort
+    /// runs: the fallback `unmet`).
+    pub unmet_steps: Vec<usize>,
     /// Seconds per simulated mode.
     pub mode_seconds: BTreeMap<String, usize>,
     /// Seconds per mode the controller meant.
@@ -113,17 +116,6 @@ pub struct RuleRun {
 }
 
 impl RuleRun {
-    /// The steps the car could not follow, driven at the most its sources give
-    /// ([`Fallback::Unmet`], best-effort runs only).
-    pub fn unmet_steps(&self) -> Vec<usize> {
-        let unmet = |n: &StepNote| n.fallback == Some(Fallback::Unmet);
-        self.notes
-            .iter()
-            .enumerate()
-            .filter_map(|(k, n)| unmet(n).then_some(k))
-            .collect()
-    }
-
     /// The per-step mode column: the simulated mode, with `!fallback` appended where the
     /// decision had to be changed (e.g. `E!soc_window`).
     pub fn mode_labels(&self) -> Vec<String> {

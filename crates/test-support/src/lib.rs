@@ -1,5 +1,6 @@
 //! Test helpers: the one way a test reaches `../shared` beside the repository, and the
-//! peak memory of a piece of work measured in a child process ([`peak`]).
+//! peak memory of a piece of work measured in a child process ([`peak`]), and the scan for
+//! non-finite numbers in what the program writes ([`finite`]).
 //!
 //! A fresh clone has no `../shared`, and the README's `cargo test --workspace --release` must
 //! pass there: a test that needs it calls [`shared`], which returns the path when it exists and
@@ -12,6 +13,7 @@
 //! let text = std::fs::read_to_string(path).unwrap();
 //! ```
 
+pub mod finite;
 pub mod peak;
 
 use std::io::Write as _;

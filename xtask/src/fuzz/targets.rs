@@ -21,14 +21,28 @@ impl std::fmt::Debug for Target {
     }
 }
 
-/// A refusal must say something; a panic or an empty message is a failure.
+/// A refusal must say something readable; a panic, an empty message or a number echoed in
+/// more digits than a person reads (`1e300` as 301 digits) is a failure.
 fn refused(msg: String) -> Result<bool, String> {
     if msg.trim().is_empty() {
-        Err("refused with an empty message".into())
-    } else {
-        Ok(false)
+        return Err("refused with an empty message".into());
     }
+    let longest = msg
+        .split(|c: char| !c.is_ascii_digit())
+        .map(str::len)
+        .max()
+        .unwrap_or(0);
+    if longest > LONGEST_DIGITS {
+        return Err(format!(
+            "refused with a number of {longest} digits in its message: {msg}"
+        ));
+    }
+    Ok(false)
 }
+
+/// The most digits a message may show in a row: a 20-digit integer a user wrote
+/// (`18446744073709551616`) is echoed as written, a double never takes more than 17.
+const LONGEST_DIGITS: usize = 20;
 
 fn text(bytes: &[u8]) -> Option<&str> {
     std::str::from_utf8(bytes).ok()

@@ -53,6 +53,18 @@ impl SimulateArgs {
 }
 
 pub fn simulate(a: &SimulateArgs) -> Result<(), String> {
+    let inputs = [
+        api::inputs::vehicle("--vehicle", &a.vehicle),
+        api::inputs::cycle("--cycle", &a.cycle),
+        a.controller
+            .as_deref()
+            .map(|c| api::inputs::controller("--controller", c))
+            .unwrap_or_default(),
+    ];
+    crate::output::check_files(
+        crate::output::paths_of(&inputs),
+        &[("--trajectory", a.trajectory.as_deref())],
+    )?;
     let Some(name) = &a.controller else {
         a.options().check_without_controller()?;
         return crate::cmd_basic::simulate(&a.vehicle, &a.cycle, a.json, a.trajectory.as_deref());
@@ -62,12 +74,16 @@ pub fn simulate(a: &SimulateArgs) -> Result<(), String> {
     let cycle = cycles::resolve(&a.cycle).map_err(|e| e.to_string())?;
     let (t, opts) = a.options().with_controller()?;
     let mut controller = rules::controller_by_name_or_path(name).map_err(|e| e.to_string())?;
-    let run =
-        rules::simulate(&car, &cycle, controller.as_mut(), &t, &opts).map_err(|e| e.to_string())?;
-    crate::checks::finite_points("simulate", &run.points)?;
+    let csv = a.trajectory.is_some();
+    let size = api::simulate::check_run(&car, &cycle, (&t, opts.repeat), csv)?;
+    if let Some(note) = api::simulate::run_note(&size) {
+        eprintln!("simulate: {note}");
+    }
+    let (run, rows) =
+        api::simulate::run_controller(&car, &cycle, controller.as_mut(), (&t, &opts), csv)?;
     let mut json = crate::checks::finite("simulate", &run)?;
-    if let Some(path) = &a.trajectory {
-        write_atomic(path, rules::trajectory_csv(&run).as_bytes())?;
+    if let (Some(path), Some(rows)) = (&a.trajectory, rows) {
+        write_atomic(path, &rows)?;
     }
     let km = run.distance_km;
     if a.json {
@@ -100,6 +116,12 @@ pub fn simulate(a: &SimulateArgs) -> Result<(), String> {
             run.fallbacks,
             run.charge_point.fuel_g_per_j
         );
+        if a.best_effort {
+            say!(
+                "{}",
+                api::checks::best_effort_line(&run.unmet_steps, run.unmet_energy_j)
+            );
+        }
     }
     Ok(())
 }
@@ -145,6 +167,14 @@ impl DeriveArgs {
 }
 
 pub fn derive(a: &DeriveArgs) -> Result<(), String> {
+    let inputs = [
+        api::inputs::vehicle("--vehicle", &a.vehicle),
+        api::inputs::cycle("--cycle", &a.cycle),
+    ];
+    crate::output::check_files(
+        crate::output::paths_of(&inputs),
+        &[("--out", a.out.as_deref())],
+    )?;
     let kind = a.options().kind()?;
     let car = load(&a.vehicle)?;
     let cycle = cycles::resolve(&a.cycle).map_err(|e| e.to_string())?;

@@ -92,6 +92,17 @@ pub fn spec_from(a: &OptimizeArgs) -> Result<Spec, String> {
 }
 
 pub fn optimize(a: &OptimizeArgs) -> Result<(), String> {
+    let inputs = [
+        api::inputs::vehicle("--vehicle", &a.vehicle),
+        api::inputs::cycle("--cycle", &a.cycle),
+    ];
+    crate::output::check_files(
+        crate::output::paths_of(&inputs),
+        &[
+            ("--trajectory", a.trajectory.as_deref()),
+            ("--export-cost-matrix", a.export_cost_matrix.as_deref()),
+        ],
+    )?;
     if let Some(done) = crate::cmd_pmp::dispatch(a) {
         return done;
     }
@@ -146,7 +157,7 @@ pub fn optimize(a: &OptimizeArgs) -> Result<(), String> {
     if let Some(path) = &a.trajectory {
         files.push((
             path,
-            trajectory_csv(&run.problem.cycle, &run.points, &run.soc),
+            trajectory_csv(&run.problem.cycle, &run.points, Some(&run.soc)),
         ));
     }
     if let Some(path) = &a.export_cost_matrix {
@@ -194,6 +205,12 @@ pub fn optimize(a: &OptimizeArgs) -> Result<(), String> {
             .map(|(m, s)| format!("{m} {s} s"))
             .collect();
         say!("  modes: {}", modes.join(", "));
+        if spec.best_effort {
+            say!(
+                "{}",
+                api::checks::best_effort_line(&r.unmet_steps, r.unmet_energy_j)
+            );
+        }
     }
     Ok(())
 }

@@ -140,7 +140,10 @@ impl OptimizeOptions {
         match (self.eta_s, is_vi) {
             (Some(e), true) => {
                 if !(0.0..=1.0).contains(&e) {
-                    return Err(format!("--eta-s: must be in [0, 1], got {e}"));
+                    return Err(format!(
+                        "--eta-s: must be in [0, 1], got {}",
+                        interp::Shown(e)
+                    ));
                 }
                 t.constant_eta_s = Some(e);
             }
@@ -157,12 +160,7 @@ impl OptimizeOptions {
             t.engine_off_unloaded = true;
         }
         apply_set(&mut t, &self.set, self.engine_off)?;
-        if !(self.grid_j.is_finite() && self.grid_j >= 1.0) {
-            return Err(format!(
-                "--grid-j: must be a number >= 1, got {}",
-                self.grid_j
-            ));
-        }
+        check_grid_j(self.grid_j)?;
         let gear = match self.gear.as_str() {
             "cycle" => GearMode::Cycle,
             "optimal" => GearMode::Optimal,
@@ -198,12 +196,16 @@ impl OptimizeOptions {
         self.refuse_dp_options()?;
         let soc_tol = self.soc_tol.unwrap_or(SOC_TOL);
         if !(soc_tol.is_finite() && (1e-6..=0.1).contains(&soc_tol)) {
-            return Err(format!("--soc-tol: must be in [1e-6, 0.1], got {soc_tol}"));
+            return Err(format!(
+                "--soc-tol: must be in [1e-6, 0.1], got {}",
+                interp::Shown(soc_tol)
+            ));
         }
         let s_max = self.s_max_g_per_j.unwrap_or(S_MAX_G_PER_J);
         if !(s_max.is_finite() && s_max > 0.0 && s_max <= 1e-2) {
             return Err(format!(
-                "--s-max-g-per-j: must be in (0, 0.01] g/J, got {s_max}"
+                "--s-max-g-per-j: must be in (0, 0.01] g/J, got {}",
+                interp::Shown(s_max)
             ));
         }
         Ok((soc_tol, s_max))
@@ -383,6 +385,17 @@ fn apply_set(t: &mut Toggles, set: &[String], engine_off: bool) -> Result<(), St
     Ok(())
 }
 
+/// Refuses a `--grid-j` below 1 J or not a number.
+pub fn check_grid_j(grid_j: f64) -> Result<(), String> {
+    if !(grid_j.is_finite() && grid_j >= 1.0) {
+        return Err(format!(
+            "--grid-j: must be a number >= 1, got {}",
+            interp::Shown(grid_j)
+        ));
+    }
+    Ok(())
+}
+
 /// Refuses the options that mean nothing for the vehicle's layout.
 pub fn check_freedoms(car: &drivetrain::Powertrain, spec: &Spec) -> Result<(), String> {
     let free = car.layout(&spec.toggles, spec.gear).freedoms();
@@ -407,11 +420,20 @@ pub fn check_grid(
     cycle: &cycles::Cycle,
     spec: &Spec,
 ) -> Result<problem::GridSize, String> {
-    let size = problem::grid_size(car, cycle, spec).map_err(|e| e.to_string())?;
-    if size.bytes > problem::MAX_GRID_BYTES {
-        return Err(problem::ProblemError::TooBig { size }.to_string());
-    }
-    Ok(size)
+    problem::grid_size(car, cycle, spec)
+        .and_then(problem::refuse_too_big)
+        .map_err(|e| e.to_string())
+}
+
+/// The size of a run with engine and gear states (their modes and counters counted); one
+/// past the limit, or with settings that make no sense, is refused here.
+pub fn check_modes_grid(
+    car: &drivetrain::Powertrain,
+    cycle: &cycles::Cycle,
+    spec: &Spec,
+    mspec: &problem::ModeSpec,
+) -> Result<problem::GridSize, String> {
+    problem::mode_grid_size(car, cycle, spec, mspec).map_err(|e| e.to_string())
 }
 
 /// The PMP result as JSON: the run, then what the shooting found.
@@ -451,18 +473,21 @@ pub fn soc_snap_note(car: &drivetrain::Powertrain, r: &problem::DpResult) -> Opt
 pub fn grid_note(size: &problem::GridSize) -> Option<String> {
     (size.bytes > 500e6 || size.seconds > 10.0).then(|| {
         format!(
-            "{} states x {} controls x {} steps: needs up to {:.2} GB and roughly {}",
-            size.n_x,
-            size.n_u,
-            size.n_t,
+            "{}: needs up to {:.2} GB and roughly {}",
+            size.shape(),
             size.bytes / 1e9,
-            if size.seconds < 120.0 {
-                format!("{:.0} s", size.seconds)
-            } else {
-                format!("{:.0} min", size.seconds / 60.0)
-            }
+            duration(size.seconds)
         )
     })
+}
+
+/// A rough duration in words: `40 s`, `13 min`.
+pub fn duration(seconds: f64) -> String {
+    if seconds < 120.0 {
+        format!("{seconds:.0} s")
+    } else {
+        format!("{:.0} min", seconds / 60.0)
+    }
 }
 
 /// Why `--export-cost-matrix` is refused with mode states.

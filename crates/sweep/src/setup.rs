@@ -66,6 +66,9 @@ pub struct Sweep {
     /// SHA-256 over everything that shapes the results (the sweep, the vehicle, cycle and
     /// controller files, the program version): shards and resumed runs must agree on it.
     pub fingerprint: String,
+    /// The files the sweep file names (vehicle, cycle traces, controllers), each with its
+    /// field (`cycles[1]`): what an output may not land on.
+    pub inputs: Vec<(String, PathBuf)>,
 }
 
 pub(crate) fn sha256(bytes: &[u8]) -> String {
@@ -98,7 +101,7 @@ impl Sweep {
         let origin = path.display().to_string();
         let text = drivetrain::read_text(path).map_err(|e| SweepError::File {
             file: origin.clone(),
-            detail: e.to_string(),
+            detail: e.detail(),
         })?;
         let dir = path.parent().unwrap_or(Path::new("")).to_path_buf();
         Self::from_json(&origin, &text, &dir)
@@ -113,7 +116,7 @@ impl Sweep {
                     drivetrain::LoadError::Json { path, message, .. } => {
                         format!("{path}{}: {message}", axis_named(text, &path))
                     }
-                    other => other.to_string(),
+                    other => other.detail(),
                 },
             })?;
         let field = |field: &str, detail: String| SweepError::Field {
@@ -142,6 +145,7 @@ impl Sweep {
             designs: Designs::List(Vec::new()),
             cycles: load_cycles(&file.cycles, dir).map_err(|(f, e)| field(&f, e))?,
             methods: method::plans(&file.methods, dir).map_err(|(f, e)| field(&f, e))?,
+            inputs: input_files(&file, dir),
             base,
             base_label,
             file,
@@ -214,7 +218,7 @@ impl Sweep {
                 let mut v = self.base.clone();
                 axis::apply(a, x, self.base_values[i], &mut v)
                     .and_then(|_| parts_valid(&self.base_label, &v))
-                    .map_err(|e| self.axis_error(i, format!("value {x}: {e}")))?;
+                    .map_err(|e| self.axis_error(i, format!("value {}: {e}", interp::Shown(x))))?;
             }
         }
         Ok(())
@@ -236,6 +240,7 @@ impl Sweep {
             });
         }
         let mut out = Vec::with_capacity(list.len());
+        let mut seen = std::collections::HashMap::new();
         for (d, map) in list.iter().enumerate() {
             let field = |detail: String| SweepError::Field {
                 file: self.origin.clone(),
@@ -250,9 +255,17 @@ impl Sweep {
                 let x = *map
                     .get(&a.name)
                     .ok_or_else(|| field(format!("no value for axis `{}`", a.name)))?;
-                axis::check_value(a, x)
-                    .map_err(|e| self.axis_error(i, format!("designs[{d}] = {x}: {e}")))?;
+                axis::check_value(a, x).map_err(|e| {
+                    let x = interp::Shown(x);
+                    self.axis_error(i, format!("designs[{d}] = {x}: {e}"))
+                })?;
                 row.push(x);
+            }
+            let keys: Vec<u64> = row.iter().map(|x| axis::key(*x)).collect();
+            if let Some(j) = seen.insert(keys, d) {
+                return Err(field(format!(
+                    "repeats designs[{j}] (the same value on every axis): each design once"
+                )));
             }
             out.push(row);
         }
@@ -297,7 +310,7 @@ impl Sweep {
         let mut added = 0.0;
         for (i, (a, x)) in self.file.axes.iter().zip(values).enumerate() {
             added += axis::apply(a, *x, self.base_values[i], &mut v)
-                .map_err(|e| format!("axis `{}` = {x}: {e}", a.name))?;
+                .map_err(|e| format!("axis `{}` = {}: {e}", a.name, interp::Shown(*x)))?;
         }
         Ok((v, added))
     }
@@ -320,6 +333,32 @@ impl Sweep {
     pub fn method_specs(&self) -> &[Method] {
         &self.file.methods
     }
+}
+
+/// The files `file` names, against `dir`: a vehicle that is no preset, cycles that are not
+/// built in, controllers that are not built in.
+fn input_files(file: &SweepFile, dir: &Path) -> Vec<(String, PathBuf)> {
+    let mut out = Vec::new();
+    if !PRESETS.iter().any(|(n, _)| *n == file.vehicle) {
+        out.push(("vehicle".to_string(), relative(dir, &file.vehicle)));
+    }
+    for (i, c) in file.cycles.iter().enumerate() {
+        if !cycles::builtin_names().contains(&c.as_str()) {
+            out.push((format!("cycles[{i}]"), relative(dir, c)));
+        }
+    }
+    for (i, m) in file.methods.iter().enumerate() {
+        if let Method::Controller(c) = m {
+            let name = c.controller.trim().to_ascii_lowercase().replace('_', "-");
+            if !rules::CONTROLLER_NAMES.contains(&name.as_str()) {
+                out.push((
+                    format!("methods[{i}].controller"),
+                    relative(dir, &c.controller),
+                ));
+            }
+        }
+    }
+    out
 }
 
 /// ` (axis `NAME`)` when a parse error at `path` lies inside an axis that has a name.

@@ -317,7 +317,7 @@ fn absurd_parameters_name_their_plausible_range() {
     fails_with(
         &dir,
         &["validate", &f],
-        &["fuel_map_g_s[1][1]: must be in the plausible range [0, 1000] g/s, got 170000"],
+        &["fuel_map_g_s[1][1]: must be in the plausible range [0, 1000] g/s, got 1.7e308"],
     );
 }
 

@@ -149,7 +149,7 @@ pub mod check {
                     format!("{path}[{i}]"),
                     format!(
                         "breakpoints must be strictly increasing (previous is {})",
-                        xs[i - 1]
+                        interp::Shown(xs[i - 1])
                     ),
                     x,
                 ));

@@ -44,9 +44,24 @@ impl Shown {
 
     /// `text` as [`Shown`] writes it if it is a number written out longer than that, else
     /// unchanged: for messages that receive a value already turned into text.
+    ///
+    /// ```
+    /// use interp::Shown;
+    /// assert_eq!(Shown::tidy("100000000000000000000"), "1e20");
+    /// assert_eq!(Shown::tidy("0.1"), "0.1");
+    /// assert_eq!(Shown::tidy("18446744073709551616"), "18446744073709551616");
+    /// assert_eq!(Shown::tidy("civic"), "civic");
+    /// ```
     pub fn tidy(text: &str) -> String {
         match text.parse::<f64>() {
-            Ok(x) if text.len() > 21 => Shown(x).to_string(),
+            Ok(x) if x.is_finite() => {
+                let shown = Shown(x).to_string();
+                if shown.len() < text.len() {
+                    shown
+                } else {
+                    text.to_string()
+                }
+            }
             _ => text.to_string(),
         }
     }

@@ -22,7 +22,7 @@ impl FieldError {
     pub fn new(path: impl Into<String>, rule: impl Into<String>, value: impl fmt::Display) -> Self {
         Self {
             path: path.into(),
-            rule: rule.into(),
+            rule: interp::Shown::tidy_numbers(&rule.into()),
             value: interp::Shown::tidy(&value.to_string()),
         }
     }

@@ -42,7 +42,33 @@ impl Shown {
         }
     }
 
-    /// `text` as [`Shown`] writes it if it is a number written out longer than that, else
+    /// Every number written out in `text` that [`Shown`] writes shorter, rewritten so
+    /// (`must be in [1e155, 680.6784]`); the rest of the text unchanged. For rules whose
+    /// bounds were formatted before they reached a message.
+    ///
+    /// ```
+    /// use interp::Shown;
+    /// let long = format!("must be in [{}, 680.6784]", 1e155);
+    /// assert_eq!(Shown::tidy_numbers(&long), "must be in [1e155, 680.6784]");
+    /// assert_eq!(Shown::tidy_numbers("[0.5, 12] m²"), "[0.5, 12] m²");
+    /// ```
+    pub fn tidy_numbers(text: &str) -> String {
+        let mut out = String::with_capacity(text.len());
+        let mut rest = text;
+        while let Some(start) = rest.find(|c: char| c.is_ascii_digit()) {
+            out.push_str(&rest[..start]);
+            let tail = &rest[start..];
+            let len = tail
+                .find(|c: char| !(c.is_ascii_digit() || c == '.'))
+                .unwrap_or(tail.len());
+            out.push_str(&Shown::tidy(&tail[..len]));
+            rest = &tail[len..];
+        }
+        out.push_str(rest);
+        out
+    }
+
+    /// `text` as [`Shown`] writes it if it is a number written out no shorter than that, else
     /// unchanged: for messages that receive a value already turned into text.
     ///
     /// ```
@@ -56,7 +82,7 @@ impl Shown {
         match text.parse::<f64>() {
             Ok(x) if x.is_finite() => {
                 let shown = Shown(x).to_string();
-                if shown.len() < text.len() {
+                if shown.len() <= text.len() {
                     shown
                 } else {
                     text.to_string()

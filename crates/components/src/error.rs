@@ -22,7 +22,7 @@ impl FieldError {
     pub fn new(path: impl Into<String>, rule: impl Into<String>, value: impl fmt::Display) -> Self {
         Self {
             path: path.into(),
-            rule: rule.into(),
+            rule: interp::Shown::tidy_numbers(&rule.into()),
             value: interp::Shown::tidy(&value.to_string()),
         }
     }
@@ -149,7 +149,7 @@ pub mod check {
                     format!("{path}[{i}]"),
                     format!(
                         "breakpoints must be strictly increasing (previous is {})",
-                        xs[i - 1]
+                        interp::Shown(xs[i - 1])
                     ),
                     x,
                 ));

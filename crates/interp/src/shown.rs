@@ -68,13 +68,16 @@ impl Shown {
         out
     }
 
-    /// `text` as [`Shown`] writes it if it is a number written out no shorter than that, else
-    /// unchanged: for messages that receive a value already turned into text.
+    /// `text` as [`Shown`] writes it if it is a number written out in more characters than a
+    /// double's 17 significant digits need, and no shorter than [`Shown`] writes it; else
+    /// unchanged (`10.0` stays `10.0`): for messages that receive a value already turned
+    /// into text.
     ///
     /// ```
     /// use interp::Shown;
     /// assert_eq!(Shown::tidy("100000000000000000000"), "1e20");
     /// assert_eq!(Shown::tidy("0.1"), "0.1");
+    /// assert_eq!(Shown::tidy("10.0"), "10.0");
     /// assert_eq!(Shown::tidy("18446744073709551616"), "18446744073709551616");
     /// assert_eq!(Shown::tidy("civic"), "civic");
     /// ```
@@ -82,7 +85,7 @@ impl Shown {
         match text.parse::<f64>() {
             Ok(x) if x.is_finite() => {
                 let shown = Shown(x).to_string();
-                if shown.len() <= text.len() {
+                if text.len() > 17 && shown.len() <= text.len() {
                     shown
                 } else {
                     text.to_string()

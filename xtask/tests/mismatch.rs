@@ -169,11 +169,14 @@ fn a_trace_with_two_speed_columns_is_refused() {
     );
 }
 
+/// A file name, the edit that makes the vehicle odd, and the warning it must give.
+type Edit = (&'static str, fn(&mut Value), &'static str);
+
 #[test]
 fn implausible_bodies_and_a_falling_voltage_warn() {
     let dir = TempDir::new("mismatch-warnings");
     let d = &dir.0;
-    let edits: [(&str, fn(&mut Value), &str); 3] = [
+    let edits: [Edit; 3] = [
         (
             "area.json",
             |v| v["body"]["frontal_area_m2"] = 0.01.into(),
@@ -406,7 +409,13 @@ fn messages_read_well() {
         &["optimize", "--grid-j"],
         &["optimize", "--model", "VI", "--eta-s"],
         &["optimize", "--engine-state", "--start-cost-g"],
-        &["optimize", "--gear", "optimal", "--gear-state", "--shift-cost-g"],
+        &[
+            "optimize",
+            "--gear",
+            "optimal",
+            "--gear-state",
+            "--shift-cost-g",
+        ],
         &["optimize", "--method", "pmp", "--soc-tol"],
         &["optimize", "--method", "pmp", "--s-max-g-per-j"],
         &["derive", "--grid-j"],

@@ -68,7 +68,14 @@ mod tests {
     #[test]
     fn the_scan_finds_values_and_not_words() {
         assert!(non_finite_tokens("infeasible info infinite Infinite naneous").is_empty());
-        for bad in ["soc,NaN,0", "-inf <= T_mt", "< inf N·m", "x: Infinity", "1,nan", "é inf é"] {
+        for bad in [
+            "soc,NaN,0",
+            "-inf <= T_mt",
+            "< inf N·m",
+            "x: Infinity",
+            "1,nan",
+            "é inf é",
+        ] {
             assert_eq!(non_finite_tokens(bad).len(), 1, "{bad}");
         }
     }

@@ -136,6 +136,7 @@ impl OptimizeArgs {
             soc_tol: self.pmp.soc_tol,
             s_max_g_per_j: self.pmp.s_max_g_per_j,
             export_cost_matrix: self.export_cost_matrix.is_some(),
+            trajectory: self.trajectory.is_some(),
         }
     }
 }

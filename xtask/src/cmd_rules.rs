@@ -48,6 +48,7 @@ impl SimulateArgs {
             model: self.model.clone(),
             engine_off: self.engine_off,
             best_effort: self.best_effort,
+            trajectory: self.trajectory.is_some(),
         }
     }
 }
@@ -70,13 +71,21 @@ pub fn simulate(a: &SimulateArgs) -> Result<(), String> {
     let vehicle = load_vehicle(&a.vehicle)?;
     let cycle = Cycle::load(&a.cycle).map_err(|e| e.to_string())?;
     let request = flags.request().map_err(|e| e.to_string())?;
-    let ctx = Context::new(program());
-    let out = hybrid_ems::simulate(&vehicle, &cycle, &request, &ctx).map_err(|e| e.to_string())?;
-    if let Some(path) = &a.trajectory {
-        write_atomic(path, &out.trajectory_csv)?;
+    let plan =
+        hybrid_ems::simulate_plan(&vehicle, &cycle, &request).map_err(|e| e.to_string())?;
+    // What a long run will need is said before it starts, whatever the output.
+    for note in plan.notes() {
+        eprintln!("{note}");
+    }
+    let n_plan = plan.notes().len();
+    let out = plan
+        .run(&Context::new(program()))
+        .map_err(|e| e.to_string())?;
+    if let (Some(path), Some(rows)) = (&a.trajectory, &out.trajectory_csv) {
+        write_atomic(path, rows)?;
     }
     if a.json {
-        for note in &out.notes {
+        for note in &out.notes[n_plan..] {
             eprintln!("{note}");
         }
         say!(

@@ -25,9 +25,9 @@ pub mod problem {
     };
 }
 
-/// The DP solver.
+/// The DP solver and its step kernels.
 pub mod dp {
-    pub use ::dp::solve;
+    pub use ::dp::{solve, solve_with_kernel, Kernel};
 }
 
 /// The model toggles and gear choice.

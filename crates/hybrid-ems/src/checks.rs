@@ -54,12 +54,18 @@ fn non_finite(what: &str, place: &str) -> Error {
 /// Refuses the first step whose operating point holds a number that is not finite.
 pub fn finite_points(what: &str, points: &[drivetrain::OperatingPoint]) -> Result<()> {
     for (k, p) in points.iter().enumerate() {
-        let v = serde_json::to_value(p)?;
-        if let Some(field) = first_null(&v, "") {
-            return Err(non_finite(what, &format!("t = {k} s: {field}")));
-        }
+        finite_point(what, k, p)?;
     }
     Ok(())
+}
+
+/// Refuses step `k`'s operating point if it holds a number that is not finite.
+pub fn finite_point(what: &str, k: usize, p: &drivetrain::OperatingPoint) -> Result<()> {
+    let v = serde_json::to_value(p)?;
+    match first_null(&v, "") {
+        Some(field) => Err(non_finite(what, &format!("t = {k} s: {field}"))),
+        None => Ok(()),
+    }
 }
 
 /// `x` l/100 km as text, or "l/100 km undefined" when the trace drives no distance.
@@ -69,6 +75,34 @@ pub fn per_100km(x: f64, distance_km: f64, decimals: usize) -> String {
     } else {
         format!("{x:.decimals$} l/100km")
     }
+}
+
+/// A rough duration in words: `40 s`, `13 min`.
+pub(crate) fn duration(seconds: f64) -> String {
+    if seconds < 120.0 {
+        format!("{seconds:.0} s")
+    } else {
+        format!("{:.0} min", seconds / 60.0)
+    }
+}
+
+/// The text output's line on a best-effort run: the steps the car could not follow (their
+/// times, the first ten) and the energy it did not deliver, or that it followed every step.
+pub fn best_effort_line(unmet_steps: &[usize], unmet_energy_j: f64) -> String {
+    if unmet_steps.is_empty() {
+        return "  best effort: every step followed the trace".into();
+    }
+    let shown: Vec<String> = unmet_steps.iter().take(10).map(|k| k.to_string()).collect();
+    let more = match unmet_steps.len() {
+        n if n > 10 => format!(" and {} more", n - 10),
+        _ => String::new(),
+    };
+    format!(
+        "  best effort: {} steps beyond the car (t = {}{more} s), {:.1} kJ asked of the sources but not delivered",
+        unmet_steps.len(),
+        shown.join(", "),
+        unmet_energy_j / 1e3
+    )
 }
 
 /// For a result over no distance: every `*_l_per_100km` field becomes `null` (undefined,

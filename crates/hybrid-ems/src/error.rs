@@ -1,7 +1,7 @@
 //! The one error of the API: what went wrong, as a variant a caller can match, with the
 //! message the CLI prints after `error: ` (and the Python package raises) as its Display.
 
-use crate::GridSize;
+use crate::{GridSize, RunSize};
 
 /// Why a job could not be done. Display is the message for a person, the same from every
 /// front end; the variant says what kind of cause it is.
@@ -27,6 +27,15 @@ pub enum Error {
     TooBig {
         /// The grid asked for.
         size: GridSize,
+        /// What is said.
+        message: String,
+    },
+    /// A forward run (`simulate`, PMP) would need more memory than allowed
+    /// ([`MAX_GRID_BYTES`](crate::MAX_GRID_BYTES)); refused before it starts.
+    #[error("{message}")]
+    RunTooBig {
+        /// The run asked for.
+        size: RunSize,
         /// What is said.
         message: String,
     },
@@ -62,6 +71,10 @@ impl Error {
             Error::Input(m) => Error::Input(p(m)),
             Error::Infeasible(m) => Error::Infeasible(p(m)),
             Error::TooBig { size, message } => Error::TooBig {
+                size,
+                message: p(message),
+            },
+            Error::RunTooBig { size, message } => Error::RunTooBig {
                 size,
                 message: p(message),
             },
@@ -120,7 +133,9 @@ impl From<rules::RulesError> for Error {
         use rules::RulesError as R;
         let message = e.to_string();
         match e {
-            R::NotHybrid(_) | R::Parameter { .. } | R::Load { .. } => Error::Input(message),
+            R::NotHybrid(_) | R::Parameter { .. } | R::Load { .. } | R::Mismatch { .. } => {
+                Error::Input(message)
+            }
             R::Setting { .. } => Error::Option(message),
             R::Cycle(_) | R::Step { .. } | R::NoFeasiblePoint { .. } | R::Derive(_) => {
                 Error::Infeasible(message)

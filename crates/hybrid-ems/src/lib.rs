@@ -62,7 +62,10 @@ mod vehicle;
 mod warnings;
 
 pub use accelerate::{accel_settings, accelerate, AccelerateOutcome};
-pub use checks::{finite, finite_points, per_100km, undefined_per_distance, MIN_DISTANCE_KM};
+pub use checks::{
+    best_effort_line, finite, finite_point, finite_points, per_100km, undefined_per_distance,
+    MIN_DISTANCE_KM,
+};
 pub use context::{Context, Program, Progress};
 pub use controller::{Controller, ControllerChoice, CONTROLLER_NAMES};
 pub use cycle::Cycle;
@@ -95,8 +98,8 @@ pub use options::{parse_overrides, EngineSpeedMode, GearMode, Model, Override, T
 pub use parts::{library_parts, LibraryPart};
 pub use settings::{effective_model, sha256, study as study_settings};
 pub use simulate::{
-    simulate, SimulateFlags, SimulateOutcome, SimulateRequest, Simulated, CONVENTIONAL,
-    NO_CONTROLLER,
+    simulate, simulate_plan, SimulateFlags, SimulateOutcome, SimulatePlan, SimulateRequest,
+    Simulated, CONVENTIONAL, NO_CONTROLLER,
 };
 pub use sweeps::{
     merge_sweeps, run_sweep, slurm_job, sweep_rows_without_timings, sweep_table_csv, SlurmJob,
@@ -116,5 +119,7 @@ pub use drivetrain::{
 };
 pub use performance::{AccelRun, AccelSettings, AccelStep, End, EngineLoad};
 pub use problem::{DpResult, GridInfo, GridSize, ModeSummary, MAX_GRID_BYTES};
-pub use rules::{ChargePoint, DpEndFuel, PmpRun, RuleRun, SimOptions, COSTATE_DELTA_SOC};
+pub use rules::{
+    ChargePoint, DpEndFuel, PmpRun, RuleRun, RunSize, SimOptions, COSTATE_DELTA_SOC,
+};
 pub use sweep::{DesignResult, Designs, Merged, Row, Shard, Status};

@@ -13,6 +13,9 @@ pub const UNDEFINED_PER_DISTANCE: &str =
 pub enum Note {
     /// What a grid that takes long or much memory will need, said before it is solved.
     Grid(String),
+    /// What a forward run (`simulate`, PMP) that takes long or much memory will need, said
+    /// before it starts; the prefix is the job (`simulate`, `pmp`).
+    Run(&'static str, String),
     /// The grid cannot hold the battery's start SOC exactly: the DP ran from and back to the
     /// nearest node.
     SocSnap(String),
@@ -29,15 +32,20 @@ impl Note {
     /// The text after the prefix.
     pub fn text(&self) -> &str {
         match self {
-            Note::Grid(s) | Note::SocSnap(s) | Note::PmpUnconverged(s) | Note::Unusable(s) => s,
+            Note::Grid(s)
+            | Note::Run(_, s)
+            | Note::SocSnap(s)
+            | Note::PmpUnconverged(s)
+            | Note::Unusable(s) => s,
             Note::UndefinedPerDistance => UNDEFINED_PER_DISTANCE,
         }
     }
 
-    /// The prefix the CLI puts before it: `grid`, `note` or `warning`.
+    /// The prefix the CLI puts before it: `grid`, the job, `note` or `warning`.
     pub fn prefix(&self) -> &'static str {
         match self {
             Note::Grid(_) => "grid",
+            Note::Run(job, _) => job,
             Note::SocSnap(_) | Note::UndefinedPerDistance | Note::Unusable(_) => "note",
             Note::PmpUnconverged(_) => "warning",
         }

@@ -77,7 +77,8 @@ impl Model {
             (None, Some(e)) => {
                 if !(0.0..=1.0).contains(&e) {
                     return Err(Error::Option(format!(
-                        "--eta-s: must be in [0, 1], got {e}"
+                        "--eta-s: must be in [0, 1], got {}",
+                        interp::Shown(e)
                     )));
                 }
                 Ok(Model::VI { eta_s: e })

@@ -1,11 +1,13 @@
 //! `simulate`: a cycle driven forward, by a conventional car (or a hybrid with its battery
 //! idle, which says so) or by a hybrid under an online controller.
 
-use crate::checks::{finite, finite_points, per_100km, undefined_per_distance};
+use crate::checks::{
+    best_effort_line, duration, finite, finite_point, per_100km, undefined_per_distance,
+};
 use crate::settings::{effective_model, model, wrap};
 use crate::{
-    defaults, Context, ControllerChoice, Cycle, Error, Model, Note, OperatingPoint, Result,
-    RuleRun, SimResult, Toggles, Vehicle,
+    defaults, Context, Controller, ControllerChoice, Cycle, Error, Model, Note, Powertrain,
+    Result, RuleRun, RunSize, SimResult, Toggles, Trace, Vehicle,
 };
 use serde_json::{Map, Value};
 
@@ -31,6 +33,9 @@ pub struct SimulateRequest {
     pub engine_off: bool,
     /// Under a controller: deliver what the car can where it cannot follow the trace.
     pub best_effort: bool,
+    /// Make the per-step CSV ([`SimulateOutcome::trajectory_csv`]; the CLI's
+    /// `--trajectory`): it is the one part of the outcome whose memory grows with the run.
+    pub trajectory: bool,
 }
 
 impl Default for SimulateRequest {
@@ -42,6 +47,7 @@ impl Default for SimulateRequest {
             label: None,
             engine_off: false,
             best_effort: false,
+            trajectory: false,
         }
     }
 }
@@ -117,6 +123,8 @@ pub struct SimulateFlags {
     pub engine_off: bool,
     /// `--best-effort`.
     pub best_effort: bool,
+    /// `--trajectory` given: the per-step CSV is made.
+    pub trajectory: bool,
 }
 
 impl Default for SimulateFlags {
@@ -127,6 +135,7 @@ impl Default for SimulateFlags {
             model: defaults::MODEL.into(),
             engine_off: false,
             best_effort: false,
+            trajectory: false,
         }
     }
 }
@@ -156,21 +165,21 @@ impl SimulateFlags {
             label: self.controller.as_ref().map(|_| self.model.clone()),
             engine_off: self.engine_off,
             best_effort: self.best_effort,
+            trajectory: self.trajectory,
         })
     }
 }
 
-/// What a forward run gave.
+/// What a forward run gave. The run is streamed: its steps are not kept (the per-step CSV
+/// holds them when asked for), so a long trace or many repeats take no memory per step
+/// beyond the SOC series.
 #[derive(Debug, Clone)]
 pub enum Simulated {
-    /// The car as a conventional one (a hybrid with its battery idle).
-    Conventional {
-        /// Totals, per phase, traction energy, modes.
-        result: SimResult,
-        /// The operating point of every step.
-        points: Vec<OperatingPoint>,
-    },
-    /// A hybrid under a controller (boxed: it is the larger by far).
+    /// The car as a conventional one (a hybrid with its battery idle): totals, per phase,
+    /// traction energy, modes.
+    Conventional(SimResult),
+    /// A hybrid under a controller (boxed: it is the larger by far); its per-step fields
+    /// (`points`, `notes`, `speed_m_s`) are empty.
     Rules(Box<RuleRun>),
 }
 
@@ -181,37 +190,100 @@ pub struct SimulateOutcome {
     pub run: Simulated,
     /// The result JSON with its `settings` (what `--json` prints).
     pub result: Value,
-    /// The per-step CSV (what `--trajectory` writes).
-    pub trajectory_csv: Vec<u8>,
+    /// The per-step CSV (what `--trajectory` writes), when
+    /// [`SimulateRequest::trajectory`] asked for it.
+    pub trajectory_csv: Option<Vec<u8>>,
     /// The text result.
     pub report: String,
-    /// What is said besides.
+    /// What is said besides: the plan's run note, then the run's.
     pub notes: Vec<Note>,
 }
 
-/// Drives `cycle` with `vehicle` as `request` says.
+/// A `simulate` run ready to go: checked, its controller loaded, its size known (one past
+/// the memory limit, or longer than a trace may be, refused here, before it starts).
+#[derive(Debug)]
+pub struct SimulatePlan<'a> {
+    vehicle: &'a Vehicle,
+    cycle: &'a Cycle,
+    request: &'a SimulateRequest,
+    controller: Option<(Controller, Value)>,
+    size: RunSize,
+    notes: Vec<Note>,
+}
+
+/// Checks `request` on `vehicle` and `cycle`, loads its controller and sizes the run.
+pub fn simulate_plan<'a>(
+    vehicle: &'a Vehicle,
+    cycle: &'a Cycle,
+    request: &'a SimulateRequest,
+) -> Result<SimulatePlan<'a>> {
+    request.check()?;
+    let controller = request
+        .controller
+        .as_ref()
+        .map(ControllerChoice::resolve)
+        .transpose()?;
+    let (t, repeat) = match controller {
+        None => (Toggles::CONVENTIONAL, 1),
+        Some(_) => (request.toggles(), request.repeat),
+    };
+    let size = check_run(vehicle, cycle, (&t, repeat), request.trajectory)?;
+    let notes = run_note("simulate", &size).into_iter().collect();
+    Ok(SimulatePlan {
+        vehicle,
+        cycle,
+        request,
+        controller,
+        size,
+        notes,
+    })
+}
+
+/// Drives `cycle` with `vehicle` as `request` says: [`simulate_plan`], then
+/// [`SimulatePlan::run`].
 pub fn simulate(
     vehicle: &Vehicle,
     cycle: &Cycle,
     request: &SimulateRequest,
     ctx: &Context<'_>,
 ) -> Result<SimulateOutcome> {
-    request.check()?;
-    match &request.controller {
-        None => conventional(vehicle, cycle, ctx),
-        Some(c) => with_controller(vehicle, cycle, request, c, ctx),
+    simulate_plan(vehicle, cycle, request)?.run(ctx)
+}
+
+impl SimulatePlan<'_> {
+    /// The run's size: steps, estimated peak memory and time.
+    pub fn size(&self) -> &RunSize {
+        &self.size
+    }
+
+    /// What is said before the run: what a long one will need.
+    pub fn notes(&self) -> &[Note] {
+        &self.notes
+    }
+
+    /// Runs it; the outcome's notes start with the plan's.
+    pub fn run(self, ctx: &Context<'_>) -> Result<SimulateOutcome> {
+        let (vehicle, cycle, request) = (self.vehicle, self.cycle, self.request);
+        let mut out = match self.controller {
+            None => conventional(vehicle, cycle, request.trajectory, ctx)?,
+            Some((mut c, source)) => with_controller(vehicle, cycle, request, (&mut c, source), ctx)?,
+        };
+        let mut notes = self.notes;
+        notes.append(&mut out.notes);
+        out.notes = notes;
+        Ok(out)
     }
 }
 
-fn conventional(vehicle: &Vehicle, cycle: &Cycle, ctx: &Context<'_>) -> Result<SimulateOutcome> {
+fn conventional(
+    vehicle: &Vehicle,
+    cycle: &Cycle,
+    csv: bool,
+    ctx: &Context<'_>,
+) -> Result<SimulateOutcome> {
     let car = vehicle.powertrain();
-    let t = Toggles::CONVENTIONAL;
-    let (res, points) = drivetrain::simulate_conventional(car, cycle.trace(), &t)?;
-    finite_points("simulate", &points)?;
+    let (res, csv) = run_conventional(car, cycle.trace(), csv)?;
     let mut json = finite("simulate", &res)?;
-    let soc = vec![f64::NAN; points.len() + 1];
-    let prepared = car.prepare_cycle(cycle.trace())?;
-    let csv = crate::trajectory_csv(&prepared, &points, &soc);
     let how = if car.is_hybrid() {
         NO_CONTROLLER
     } else {
@@ -252,10 +324,7 @@ fn conventional(vehicle: &Vehicle, cycle: &Cycle, ctx: &Context<'_>) -> Result<S
         trajectory_csv: csv,
         report: lines.join("\n"),
         notes,
-        run: Simulated::Conventional {
-            result: res,
-            points,
-        },
+        run: Simulated::Conventional(res),
     })
 }
 
@@ -263,7 +332,7 @@ fn with_controller(
     vehicle: &Vehicle,
     cycle: &Cycle,
     request: &SimulateRequest,
-    choice: &ControllerChoice,
+    (controller, source): (&mut Controller, Value),
     ctx: &Context<'_>,
 ) -> Result<SimulateOutcome> {
     let t = request.toggles();
@@ -272,15 +341,13 @@ fn with_controller(
         soc0: None,
         best_effort: request.best_effort,
     };
-    let (mut controller, source) = choice.resolve()?;
-    let run = rules::simulate(
+    let (run, csv) = run_controller(
         vehicle.powertrain(),
         cycle.trace(),
         controller.0.as_mut(),
-        &t,
-        &opts,
+        (&t, &opts),
+        request.trajectory,
     )?;
-    finite_points("simulate", &run.points)?;
     let mut json = finite("simulate", &run)?;
     let notes = undefined_per_distance(&mut json, run.distance_km)
         .into_iter()
@@ -292,7 +359,7 @@ fn with_controller(
         .iter()
         .map(|(m, s)| format!("{m} {s} s"))
         .collect();
-    let report = [
+    let mut report = vec![
         format!(
             "{} on {} with {}, {}: {:.1} g, {} raw; SOC {:.3} -> {:.3} (min {:.3}, max {:.3}); SOC-corrected {:.1} g, {}",
             run.vehicle, run.cycle, run.controller, effective_model(&request.model_label(), &t, false), run.fuel_g, per(run.fuel_l_per_100km), run.soc_start, run.soc_end, run.soc_min_reached, run.soc_max_reached, run.fuel_corrected_g, per(run.fuel_corrected_l_per_100km)
@@ -302,14 +369,140 @@ fn with_controller(
             "  fallbacks: {} steps {:?}; correction priced at {:.3e} g/J",
             run.fallback_steps, run.fallbacks, run.charge_point.fuel_g_per_j
         ),
-    ]
-    .join("\n");
+    ];
+    if request.best_effort {
+        report.push(best_effort_line(&run.unmet_steps, run.unmet_energy_j));
+    }
     Ok(SimulateOutcome {
         result: wrap(&json, s)?,
-        trajectory_csv: rules::trajectory_csv(&run).into_bytes(),
-        report,
+        trajectory_csv: csv,
+        report: report.join("\n"),
         notes,
         run: Simulated::Rules(Box::new(run)),
+    })
+}
+
+/// A hybrid under `controller`, streamed ([`rules::simulate_streamed`]): no memory per
+/// step beyond the SOC series and, when `csv` is asked for, the per-step CSV itself. Every
+/// point is checked finite.
+fn run_controller(
+    car: &Powertrain,
+    cycle: &Trace,
+    controller: &mut dyn rules::Controller,
+    (t, opts): (&Toggles, &rules::SimOptions),
+    csv: bool,
+) -> Result<(RuleRun, Option<Vec<u8>>)> {
+    let slots = car.layout(t, drivetrain::GearMode::Cycle).machine_slots();
+    let mut rows = csv.then(|| rules::TrajectoryCsv::new(slots));
+    let mut bad = None;
+    let run = rules::simulate_streamed(car, cycle, controller, t, opts, &mut |r| {
+        if bad.is_none() {
+            bad = finite_point("simulate", r.k, r.point).err();
+        }
+        if let Some(w) = rows.as_mut() {
+            w.push(&r);
+        }
+    })?;
+    match bad {
+        Some(e) => Err(e),
+        None => Ok((run, rows.map(|w| w.finish().into_bytes()))),
+    }
+}
+
+/// A car driven with its battery idle (a conventional car, or a hybrid without
+/// controller), streamed, every point checked finite, the per-step CSV (its `soc` cells
+/// empty) when `csv` is asked for.
+pub(crate) fn run_conventional(
+    car: &Powertrain,
+    cycle: &Trace,
+    csv: bool,
+) -> Result<(SimResult, Option<Vec<u8>>)> {
+    let t = Toggles::CONVENTIONAL;
+    let slots = car.layout(&t, drivetrain::GearMode::Cycle).machine_slots();
+    let mut rows = csv.then(|| format!("{}\n", drivetrain::trajectory_header(slots)));
+    let mut bad = None;
+    let res = drivetrain::simulate_conventional_with(car, cycle, &t, &mut |k, p| {
+        if bad.is_none() {
+            bad = finite_point("simulate", k, p).err();
+        }
+        if let Some(out) = rows.as_mut() {
+            let v = cycle.step(k).speed_m_s;
+            out.push_str(&drivetrain::trajectory_row(
+                k,
+                v,
+                p,
+                p.mode.name(),
+                None,
+                slots,
+            ));
+            out.push('\n');
+        }
+    })?;
+    match bad {
+        Some(e) => Err(e),
+        None => Ok((res, rows.map(String::into_bytes))),
+    }
+}
+
+/// The columns of the per-step CSV of a run of `car` (a controller's run has two more).
+fn csv_columns(car: &Powertrain, t: &Toggles) -> usize {
+    let slots = car.layout(t, drivetrain::GearMode::Cycle).machine_slots();
+    drivetrain::trajectory_header(slots).split(',').count() + 2
+}
+
+/// The size of a `simulate` run of `vehicle` on `cycle` repeated `repeat` times (with the
+/// per-step CSV when `csv`); a run longer than a trace may be, or past the memory limit, is
+/// refused.
+fn check_run(
+    vehicle: &Vehicle,
+    cycle: &Cycle,
+    (t, repeat): (&Toggles, usize),
+    csv: bool,
+) -> Result<RunSize> {
+    let car = vehicle.powertrain();
+    let steps = rules::steps_driven(cycle.trace(), repeat)?;
+    refuse_past_limit(rules::streamed_size(
+        steps,
+        csv.then(|| csv_columns(car, t)),
+    ))
+}
+
+/// The size of a PMP run (`optimize --method pmp`) of `car` on `cycle`, refused past the
+/// memory limit.
+pub(crate) fn check_pmp(car: &Powertrain, cycle: &Trace, t: &Toggles, csv: bool) -> Result<RunSize> {
+    let steps = rules::steps_driven(cycle, 1)?;
+    refuse_past_limit(rules::pmp_size(steps, csv.then(|| csv_columns(car, t))))
+}
+
+fn refuse_past_limit(size: RunSize) -> Result<RunSize> {
+    if size.bytes > problem::MAX_GRID_BYTES {
+        return Err(Error::RunTooBig {
+            size,
+            message: format!(
+                "this run needs {:.1} GB ({} steps; at most {:.0} GB is allowed): a shorter \
+                 trace or fewer repeats",
+                size.bytes / 1e9,
+                size.steps,
+                problem::MAX_GRID_BYTES / 1e9
+            ),
+        });
+    }
+    Ok(size)
+}
+
+/// What a run that takes long or much memory will need, said up front (as for a DP grid);
+/// `job` is the note's prefix.
+pub(crate) fn run_note(job: &'static str, size: &RunSize) -> Option<Note> {
+    (size.bytes > 500e6 || size.seconds > 10.0).then(|| {
+        Note::Run(
+            job,
+            format!(
+                "{} steps: needs up to {:.2} GB and roughly {}",
+                size.steps,
+                size.bytes / 1e9,
+                duration(size.seconds)
+            ),
+        )
     })
 }
 

@@ -87,6 +87,8 @@ pub fn optimize<'py>(
         soc_tol,
         s_max_g_per_j,
         export_cost_matrix,
+        // The package always returns the per-step columns.
+        trajectory: true,
     };
     let (v, c) = (vehicle.get(), cycle.get());
     let out = interrupt::run(py, |stop| {
@@ -135,6 +137,8 @@ pub fn simulate<'py>(
         model,
         engine_off,
         best_effort,
+        // The package always returns the per-step columns.
+        trajectory: true,
     };
     let out = interrupt::run(py, |stop| {
         let request = flags.request().map_err(text)?;
@@ -142,7 +146,7 @@ pub fn simulate<'py>(
     })?;
     Ok((
         crate::to_json(&out.result)?,
-        PyBytes::new(py, &out.trajectory_csv),
+        PyBytes::new(py, out.trajectory_csv.as_deref().unwrap_or_default()),
         warnings(v, &out.notes),
     ))
 }

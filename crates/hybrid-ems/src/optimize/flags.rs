@@ -42,6 +42,8 @@ pub struct OptimizeFlags {
     pub s_max_g_per_j: Option<f64>,
     /// Whether `--export-cost-matrix` is given.
     pub export_cost_matrix: bool,
+    /// Whether `--trajectory` is given (PMP makes its per-step CSV only then).
+    pub trajectory: bool,
 }
 
 impl Default for OptimizeFlags {
@@ -60,6 +62,7 @@ impl Default for OptimizeFlags {
             soc_tol: None,
             s_max_g_per_j: None,
             export_cost_matrix: false,
+            trajectory: false,
         }
     }
 }
@@ -117,6 +120,7 @@ impl OptimizeFlags {
                 let p = PmpOptions {
                     soc_tol: self.soc_tol.unwrap_or(defaults::SOC_TOL),
                     s_max_g_per_j: self.s_max_g_per_j.unwrap_or(defaults::S_MAX_G_PER_J),
+                    trajectory: self.trajectory,
                 };
                 check_pmp(&p)?;
                 Some(Method::Pmp(p))

@@ -163,6 +163,9 @@ pub struct PmpOptions {
     pub soc_tol: f64,
     /// Upper end of the costate bracket [0, s_max] (g/J).
     pub s_max_g_per_j: f64,
+    /// Make the per-step CSV (the CLI's `--trajectory`); counted in the run's size, and
+    /// without it [`OptimizeOutcome::trajectory_csv`](crate::OptimizeOutcome) is empty.
+    pub trajectory: bool,
 }
 
 impl Default for PmpOptions {
@@ -170,6 +173,7 @@ impl Default for PmpOptions {
         Self {
             soc_tol: defaults::SOC_TOL,
             s_max_g_per_j: defaults::S_MAX_G_PER_J,
+            trajectory: false,
         }
     }
 }
@@ -218,7 +222,8 @@ impl OptimizeRequest {
         if let Model::VI { eta_s } = self.model {
             if !(0.0..=1.0).contains(&eta_s) {
                 return Err(Error::Option(format!(
-                    "--eta-s: must be in [0, 1], got {eta_s}"
+                    "--eta-s: must be in [0, 1], got {}",
+                    interp::Shown(eta_s)
                 )));
             }
         }
@@ -256,7 +261,8 @@ pub(crate) fn check_grid_j(grid_j: f64) -> Result<()> {
         Ok(())
     } else {
         Err(Error::Option(format!(
-            "--grid-j: must be a number >= 1, got {grid_j}"
+            "--grid-j: must be a number >= 1, got {}",
+            interp::Shown(grid_j)
         )))
     }
 }
@@ -266,13 +272,15 @@ fn check_pmp(p: &PmpOptions) -> Result<()> {
     let soc_tol = p.soc_tol;
     if !(soc_tol.is_finite() && (1e-6..=0.1).contains(&soc_tol)) {
         return Err(Error::Option(format!(
-            "--soc-tol: must be in [1e-6, 0.1], got {soc_tol}"
+            "--soc-tol: must be in [1e-6, 0.1], got {}",
+            interp::Shown(soc_tol)
         )));
     }
     let s_max = p.s_max_g_per_j;
     if !(s_max.is_finite() && s_max > 0.0 && s_max <= 1e-2) {
         return Err(Error::Option(format!(
-            "--s-max-g-per-j: must be in (0, 0.01] g/J, got {s_max}"
+            "--s-max-g-per-j: must be in (0, 0.01] g/J, got {}",
+            interp::Shown(s_max)
         )));
     }
     Ok(())

@@ -4,6 +4,8 @@
 
 use super::run::{self, OptimizeOutcome};
 use super::{Method, OptimizeRequest};
+use crate::checks::duration;
+use crate::simulate::{check_pmp, run_note};
 use crate::{Context, Cycle, Error, GearMode, GridSize, Note, Result, Vehicle};
 
 /// An optimisation ready to run: checked, its grid sized.
@@ -26,13 +28,25 @@ pub fn plan<'a>(
     request.check()?;
     request.check_vehicle(vehicle)?;
     let spec = request.spec();
-    let grid = match &request.method {
-        Method::Dp(_) | Method::DpModes(_) | Method::DpSocDependent(_) => {
-            Some(check_grid(vehicle, cycle, &spec)?)
+    let (car, trace) = (vehicle.powertrain(), cycle.trace());
+    let (grid, notes) = match &request.method {
+        Method::Dp(_) => (Some(check_grid(vehicle, cycle, &spec)?), vec![]),
+        // The engine and gear states counted, their settings checked.
+        Method::DpModes(o) => {
+            let mspec = run::mode_spec(vehicle, o);
+            (Some(problem::mode_grid_size(car, trace, &spec, &mspec)?), vec![])
         }
-        Method::Pmp(_) => None,
+        Method::DpSocDependent(o) => {
+            let size = problem::soc_dependent_size(car, trace, &spec, o.soc_nodes)
+                .and_then(problem::refuse_too_big)?;
+            (Some(size), vec![])
+        }
+        Method::Pmp(o) => {
+            let size = check_pmp(car, trace, &spec.toggles, o.trajectory)?;
+            (None, run_note("pmp", &size).into_iter().collect())
+        }
     };
-    let notes = grid.as_ref().and_then(grid_note).into_iter().collect();
+    let notes: Vec<Note> = grid.as_ref().and_then(grid_note).into_iter().chain(notes).collect();
     Ok(Plan {
         vehicle,
         cycle,
@@ -123,27 +137,17 @@ pub(crate) fn check_grid(
     cycle: &Cycle,
     spec: &problem::Spec,
 ) -> Result<GridSize> {
-    let size = problem::grid_size(vehicle.powertrain(), cycle.trace(), spec)?;
-    if size.bytes > problem::MAX_GRID_BYTES {
-        return Err(problem::ProblemError::TooBig { size }.into());
-    }
-    Ok(size)
+    Ok(problem::grid_size(vehicle.powertrain(), cycle.trace(), spec).and_then(problem::refuse_too_big)?)
 }
 
 /// What a grid that takes long or much memory will need, said up front.
 pub(crate) fn grid_note(size: &GridSize) -> Option<Note> {
     (size.bytes > 500e6 || size.seconds > 10.0).then(|| {
         Note::Grid(format!(
-            "{} states x {} controls x {} steps: needs up to {:.2} GB and roughly {}",
-            size.n_x,
-            size.n_u,
-            size.n_t,
+            "{}: needs up to {:.2} GB and roughly {}",
+            size.shape(),
             size.bytes / 1e9,
-            if size.seconds < 120.0 {
-                format!("{:.0} s", size.seconds)
-            } else {
-                format!("{:.0} min", size.seconds / 60.0)
-            }
+            duration(size.seconds)
         ))
     })
 }

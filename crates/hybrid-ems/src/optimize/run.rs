@@ -3,9 +3,11 @@
 
 use super::plan::Plan;
 use super::{DpOptions, ModeOptions, PmpOptions, SocDependentOptions};
-use crate::checks::{finite, finite_points, per_100km, undefined_per_distance};
+use crate::checks::{best_effort_line, finite, finite_points, per_100km, undefined_per_distance};
 use crate::settings::{effective_model, model, wrap};
-use crate::{Context, DpResult, ModeSummary, Note, OperatingPoint, PmpRun, Result, Trace};
+use crate::{
+    Context, DpResult, ModeSummary, Note, OperatingPoint, PmpRun, Result, Trace, Vehicle,
+};
 use serde_json::{json, Map, Value};
 
 /// A solved one-state DP: the summary, the SOC and the operating point of every step.
@@ -35,7 +37,7 @@ impl DpRun {
 
     /// The per-step CSV (what `--trajectory` writes).
     pub fn trajectory_csv(&self) -> Vec<u8> {
-        crate::trajectory_csv(self.trace(), self.points(), self.soc())
+        crate::trajectory_csv(self.trace(), self.points(), Some(self.soc()))
     }
 
     /// The cost matrix as JSON (what `--export-cost-matrix` writes): grid, controls and one
@@ -127,7 +129,8 @@ pub struct OptimizeOutcome {
     /// The result JSON with its `settings` (what `--json` prints); over no distance every
     /// `*_l_per_100km` is null.
     pub result: Value,
-    /// The per-step CSV (what `--trajectory` writes).
+    /// The per-step CSV (what `--trajectory` writes); PMP's only when
+    /// [`PmpOptions::trajectory`] asks for it, else empty.
     pub trajectory_csv: Vec<u8>,
     /// The cost matrix JSON, when asked for ([`DpOptions::cost_matrix`]).
     pub cost_matrix_json: Option<Vec<u8>>,
@@ -168,7 +171,7 @@ fn dp_report(plan: &Plan<'_>, r: &DpResult) -> String {
         .iter()
         .map(|(m, s)| format!("{m} {s} s"))
         .collect();
-    [
+    let mut lines = vec![
         format!(
             "{} on {}, {}: {:.1} g, {} over {:.3} km; SOC {:.3} -> {:.3} (min {:.3}, max {:.3})",
             r.vehicle,
@@ -187,8 +190,11 @@ fn dp_report(plan: &Plan<'_>, r: &DpResult) -> String {
             r.grid.n_x, r.grid.n_u, r.grid.n_t, r.grid.step_j, r.cost_seconds, r.solve_seconds, r.mean_battery_efficiency, r.mean_motor_efficiency
         ),
         format!("  modes: {}", modes.join(", ")),
-    ]
-    .join("\n")
+    ];
+    if plan.spec.best_effort {
+        lines.push(best_effort_line(&r.unmet_steps, r.unmet_energy_j));
+    }
+    lines.join("\n")
 }
 
 /// Says so when the grid cannot hold the battery's start SOC exactly and the DP ran from
@@ -258,8 +264,8 @@ pub(super) fn soc_dependent(plan: &Plan<'_>, o: &SocDependentOptions) -> Result<
 }
 
 /// The mode spec of `o`, with the engine-start default of the vehicle.
-fn mode_spec(plan: &Plan<'_>, o: &ModeOptions) -> problem::ModeSpec {
-    let idle = plan.vehicle.powertrain().engine().idle_fuel_g_s;
+pub(super) fn mode_spec(vehicle: &Vehicle, o: &ModeOptions) -> problem::ModeSpec {
+    let idle = vehicle.powertrain().engine().idle_fuel_g_s;
     problem::ModeSpec {
         engine: o.engine.map(|e| problem::EngineState {
             start_cost_g: e
@@ -283,7 +289,7 @@ pub(super) fn modes(
 ) -> Result<OptimizeOutcome> {
     let (car, trace) = (plan.vehicle.powertrain(), plan.cycle.trace());
     let label = plan.request.result_label();
-    let mspec = mode_spec(plan, o);
+    let mspec = mode_spec(plan.vehicle, o);
     let r = ctx.solve(trace.n_steps(), |hook| {
         Ok(problem::optimize_modes(
             car, trace, &plan.spec, &mspec, &label, hook,
@@ -331,7 +337,7 @@ fn modes_report(plan: &Plan<'_>, run: &ModesRun) -> String {
         .iter()
         .map(|(g, s)| format!("{g}: {s} s"))
         .collect();
-    [
+    let mut lines = vec![
         format!(
             "{} on {}, {} with {} DP modes: fuel {:.2} g ({}), + start penalties {:.2} g + shift penalties {:.2} g = {:.2} g",
             res.vehicle,
@@ -363,8 +369,11 @@ fn modes_report(plan: &Plan<'_>, run: &ModesRun) -> String {
             res.cost_seconds,
             res.solve_seconds
         ),
-    ]
-    .join("\n")
+    ];
+    if plan.spec.best_effort {
+        lines.push(best_effort_line(&res.unmet_steps, res.unmet_energy_j));
+    }
+    lines.join("\n")
 }
 
 /// Pontryagin's principle on the same vehicle, cycle and model.
@@ -415,7 +424,10 @@ pub(super) fn pmp(plan: &Plan<'_>, o: &PmpOptions, ctx: &Context<'_>) -> Result<
     s.insert("program".into(), ctx.program().record());
     Ok(OptimizeOutcome {
         result: wrap(&json, s)?,
-        trajectory_csv: rules::trajectory_csv(run).into_bytes(),
+        trajectory_csv: match o.trajectory {
+            true => rules::trajectory_csv(run).into_bytes(),
+            false => Vec::new(),
+        },
         cost_matrix_json: None,
         report: pmp_report(plan, &found, seconds, o.soc_tol),
         notes,

@@ -1,9 +1,9 @@
 //! `cargo xtask accelerate`: a full-throttle run from standstill (crates/performance): the
 //! 0–100 km/h time and distance, the top speed reached, and with `--out` the per-step CSV,
 //! the JSON result with its settings and the figure of each source's power against wheel
-//! speed (the paper's figure 11), written as one output directory the program owns.
+//! speed (the paper's figure 11, drawn by the study's `study::power_figure`, as the study's
+//! Appendix F section draws it), written as one output directory the program owns.
 
-use crate::study::figures::{chart_svg, Series};
 use performance::{AccelRun, End};
 use std::path::{Path, PathBuf};
 
@@ -32,31 +32,6 @@ pub struct AccelerateArgs {
     top_speed_m_s: f64,
 }
 
-/// The power of each source against wheel speed (the paper's figure 11), as SVG text.
-pub fn power_figure(run: &AccelRun, title: &str) -> Result<String, String> {
-    let kw = |f: &dyn Fn(&performance::AccelStep) -> f64| -> Vec<(f64, f64)> {
-        run.steps
-            .iter()
-            .map(|s| (s.mean_speed_m_s, f(s) / 1e3))
-            .collect()
-    };
-    let mut series = vec![
-        Series::line("wheels", kw(&|s| s.wheel_w)),
-        Series::line("engine", kw(&|s| s.engine_w)),
-    ];
-    for (i, slot) in run.machine_slots.iter().enumerate() {
-        let pts = kw(&|s| s.machines.get(i).map_or(f64::NAN, |m| m.mech_w));
-        series.push(Series::line(slot, pts));
-    }
-    if !run.machine_slots.is_empty() {
-        series.push(Series::line(
-            "battery (terminals, discharging > 0)",
-            kw(&|s| -s.battery_terminal_w),
-        ));
-    }
-    chart_svg(title, "wheel speed [m/s]", "power [kW]", &series)
-}
-
 /// `accelerate --vehicle V [--out DIR] [--json] [--dt-s X] [--top-speed-m-s V]`.
 pub fn accelerate(a: &AccelerateArgs) -> Result<(), String> {
     let out = match &a.out {
@@ -71,7 +46,7 @@ pub fn accelerate(a: &AccelerateArgs) -> Result<(), String> {
     if let Some(out) = &out {
         let json = serde_json::to_string_pretty(&result).map_err(|e| e.to_string())?;
         let csv = run.csv().map_err(|e| e.to_string())?;
-        let svg = power_figure(&run, &format!("{}: full throttle", car.name()))?;
+        let svg = study::power_figure(&run, &format!("{}: full throttle", car.name()))?;
         write_out(
             out,
             a.force,

@@ -15,6 +15,7 @@ mod cmd_modes;
 mod cmd_optimize;
 mod cmd_pmp;
 mod cmd_rules;
+mod cmd_study;
 mod cmd_sweep;
 mod ecvt;
 mod fuzz;
@@ -23,7 +24,6 @@ mod output;
 mod parts;
 mod slurm;
 mod slurm_selftest;
-mod study;
 mod temps;
 
 // Shared with the Python package (`crates/python`), so both give the same results and messages.
@@ -45,7 +45,7 @@ struct Cli {
 #[derive(Debug, Subcommand)]
 enum Command {
     /// Run the whole thesis study and write the report.
-    Study(study::StudyArgs),
+    Study(cmd_study::StudyArgs),
     /// Time the optimiser on the thesis's problem (NEDC, model V): cost matrix and solve;
     /// forward simulation; full-throttle runs; online controllers (ECMS, A-ECMS, Honda IMA,
     /// torque split) on NEDC.
@@ -150,7 +150,7 @@ fn main() -> ExitCode {
     outputs::set_note_sink(|note| eprintln!("note: {note}"));
     outputs::clean_journals();
     let result = match cli.command {
-        Command::Study(a) => study::study(&a),
+        Command::Study(a) => cmd_study::study(&a),
         Command::Bench { fine, runs } => cmd_bench::bench(fine, runs),
         Command::Kinds {
             json,

@@ -109,25 +109,6 @@ pub fn wrap(result: &impl serde::Serialize, settings: Map<String, Value>) -> Res
     Ok(v)
 }
 
-/// The settings of a study run: its options, every preset and built-in cycle with the hash
-/// of its data, and the program. Deterministic, so two runs write the same `summary.json`.
-pub fn study(quick: bool, fine: bool, only: Option<&str>, grid_j: f64) -> Value {
-    let presets: Map<String, Value> = PRESETS
-        .iter()
-        .map(|(n, text)| ((*n).to_owned(), json!(sha256(text.as_bytes()))))
-        .collect();
-    json!({
-        "command": "study",
-        "quick": quick,
-        "fine": fine,
-        "only": only,
-        "grid_j": grid_j,
-        "vehicles_sha256": presets,
-        "cycles": cycles::builtin_names(),
-        "program": program(),
-    })
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;

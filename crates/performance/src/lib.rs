@@ -21,6 +21,9 @@
 //!
 //! [`AccelRun::engine_load`] measures how far the engine stays below its full-load torque.
 //!
+//! [`steady_curve`] is the other end of the speed range: each transmission's efficiency at
+//! steady speed with the battery idle (the paper's figure 10), through the same interface.
+//!
 //! ```
 //! use drivetrain::{Powertrain, VehicleFile};
 //! let car = Powertrain::assemble(VehicleFile::resolve("civic_cvt_conventional").unwrap()).unwrap();
@@ -33,9 +36,11 @@ mod history;
 mod limits;
 mod run;
 mod search;
+mod steady;
 
 pub use history::{AccelRun, AccelStep, End, EngineLoad, SourceAt};
 pub use run::{accelerate, accelerate_on};
+pub use steady::{steady, steady_curve, SteadyCurve, SteadyPoint, WHEEL_SPEEDS_RAD_S};
 
 use drivetrain::Toggles;
 use serde::{Deserialize, Serialize};

@@ -1,8 +1,10 @@
-//! The report's figures built from runs: power and torque split, SOC, engine and motor maps.
+//! The report's figures built from runs: power and torque split, SOC, engine and motor maps,
+//! and the power of each source during a full-throttle run.
 
-use super::colour_map::{map, MapGrid};
-use super::figures::{chart, Series};
+use crate::colour_map::{map, MapGrid};
+use crate::figures::{chart, chart_svg, Series};
 use drivetrain::{OperatingPoint, Powertrain};
+use performance::AccelRun;
 use std::path::Path;
 
 /// P_ice and P_em against the drive power at the gearbox input (thesis appendix I).
@@ -189,4 +191,29 @@ pub fn curve(
     series: Vec<Series>,
 ) -> Result<(), String> {
     chart(&dir.join(file), title, x, y, &series)
+}
+
+/// The power of each source against wheel speed (the paper's figure 11), as SVG text.
+pub fn power_figure(run: &AccelRun, title: &str) -> Result<String, String> {
+    let kw = |f: &dyn Fn(&performance::AccelStep) -> f64| -> Vec<(f64, f64)> {
+        run.steps
+            .iter()
+            .map(|s| (s.mean_speed_m_s, f(s) / 1e3))
+            .collect()
+    };
+    let mut series = vec![
+        Series::line("wheels", kw(&|s| s.wheel_w)),
+        Series::line("engine", kw(&|s| s.engine_w)),
+    ];
+    for (i, slot) in run.machine_slots.iter().enumerate() {
+        let pts = kw(&|s| s.machines.get(i).map_or(f64::NAN, |m| m.mech_w));
+        series.push(Series::line(slot, pts));
+    }
+    if !run.machine_slots.is_empty() {
+        series.push(Series::line(
+            "battery (terminals, discharging > 0)",
+            kw(&|s| -s.battery_terminal_w),
+        ));
+    }
+    chart_svg(title, "wheel speed [m/s]", "power [kW]", &series)
 }

@@ -1,7 +1,7 @@
 //! REPORT.md and the summary table printed at the end of the study.
 
-use super::saved::Saved;
-use super::Row;
+use crate::row::Row;
+use crate::saved::Saved;
 
 /// A value to four significant digits or so.
 pub(crate) fn fmt(x: f64) -> String {

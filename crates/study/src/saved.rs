@@ -1,7 +1,8 @@
 //! What the study keeps of each experiment in its output's manifest: enough to rebuild the
 //! report and summary when `--only` reruns some sections and keeps the others.
 
-use super::{Row, Section};
+use crate::request::Spelling;
+use crate::row::{Row, Section};
 use serde::{Deserialize, Serialize};
 use std::path::Path;
 
@@ -13,11 +14,17 @@ pub fn record(sections: &[Saved]) -> serde_json::Value {
 
 /// The sections an earlier study's manifest keeps. Every file name they list must be a plain
 /// file name (no `/`, no `..`): a hand-edited manifest must not lead a copy outside the output.
-pub fn sections(m: &outputs::Manifest, out: &Path) -> Result<Vec<Saved>, String> {
+pub fn sections(
+    m: &outputs::Manifest,
+    out: &Path,
+    spelling: &Spelling,
+) -> Result<Vec<Saved>, String> {
     let bad = |why: String| {
         format!(
-            "{}: unreadable manifest ({why}); choose another --out, or pass --force to replace it whole",
-            out.join(outputs::MANIFEST).display()
+            "{}: unreadable manifest ({why}); choose another {}, or pass {} to replace it whole",
+            out.join(outputs::MANIFEST).display(),
+            spelling.out,
+            spelling.force
         )
     };
     let sections: Vec<Saved> = serde_json::from_value(m.record["sections"].clone())

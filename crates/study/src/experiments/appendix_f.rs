@@ -3,9 +3,11 @@
 //! the same part files. Fuel steps 1–6 on NEDC with the engine on its line (DP for the hybrid),
 //! steps 7–10 as full-throttle runs from standstill (crates/performance).
 
-use super::super::{bars, Ctx, Row, Section};
-use super::{car, cycle, dp, toggles};
-use crate::accelerate::power_figure;
+use super::Ctx;
+use super::{cycle, dp, toggles};
+use crate::bars;
+use crate::plots::power_figure;
+use crate::row::{Row, Section};
 use drivetrain::{EngineSpeed, Powertrain, Toggles};
 use performance::{AccelRun, AccelSettings};
 use rayon::prelude::*;
@@ -61,7 +63,7 @@ pub enum Kind {
 
 /// The study's folder of part files, vehicles and steps (a repository file, not user input).
 pub fn folder() -> PathBuf {
-    crate::project_root().join("studies/appendix_f")
+    crate::outdir::repository().join("studies/appendix_f")
 }
 
 /// The steps of Table 3.
@@ -71,8 +73,8 @@ pub fn steps() -> Result<Steps, String> {
     serde_json::from_str(&text).map_err(|e| format!("{}: {e}", path.display()))
 }
 
-fn vehicle(name: &str) -> Result<Powertrain, String> {
-    car(&folder().join(format!("{name}.json")).display().to_string())
+fn vehicle(ctx: &Ctx<'_>, name: &str) -> Result<Powertrain, String> {
+    ctx.car(&folder().join(format!("{name}.json")).display().to_string())
 }
 
 /// Cars without battery use run as conventional cars: the hybrid losses, no idle stop, no
@@ -86,7 +88,7 @@ struct FuelCache {
 }
 
 impl FuelCache {
-    fn get(&mut self, name: &str, free_speed: bool) -> Result<(f64, f64), String> {
+    fn get(&mut self, ctx: &Ctx<'_>, name: &str, free_speed: bool) -> Result<(f64, f64), String> {
         let key = (name.to_string(), free_speed);
         if let Some(v) = self.done.get(&key) {
             return Ok(*v);
@@ -95,7 +97,7 @@ impl FuelCache {
         if free_speed {
             t.engine_speed = EngineSpeed::Optimal;
         }
-        let (r, _) = drivetrain::simulate_conventional(&vehicle(name)?, &self.nedc, &t)
+        let (r, _) = drivetrain::simulate_conventional(&vehicle(ctx, name)?, &self.nedc, &t)
             .map_err(|e| format!("{name}: {e}"))?;
         let v = (r.fuel_l_per_100km, r.fuel_g);
         self.done.insert(key, v);
@@ -107,21 +109,21 @@ fn pct(a: f64, b: f64) -> f64 {
     (a / b - 1.0) * 100.0
 }
 
-pub fn table3(ctx: &Ctx) -> Result<Section, String> {
+pub fn table3(ctx: &Ctx<'_>) -> Result<Section, String> {
     let def = steps()?;
     let mut s = Section::default();
     let mut fuel = FuelCache {
         nedc: cycle("nedc")?,
         done: BTreeMap::new(),
     };
-    let (reference, _) = fuel.get(&def.reference, false)?;
+    let (reference, _) = fuel.get(ctx, &def.reference, false)?;
     s.rows.push(Row::fuel("F.fuel/reference", reference, None));
     let mut bars = Vec::new();
     for st in &def.steps {
         match st.kind {
             Kind::Fuel => {
-                let (a, ga) = fuel.get(&st.vehicle, false)?;
-                let (b, gb) = fuel.get(&st.against, false)?;
+                let (a, ga) = fuel.get(ctx, &st.vehicle, false)?;
+                let (b, gb) = fuel.get(ctx, &st.against, false)?;
                 let id = format!("F.fuel/{}", st.id);
                 s.rows
                     .push(Row::other(&id, "fuel change", "%", pct(a, b), st.paper));
@@ -143,7 +145,7 @@ pub fn table3(ctx: &Ctx) -> Result<Section, String> {
             Kind::Accel => {}
         }
     }
-    free_speed_rows(&def, &mut fuel, &mut s)?;
+    free_speed_rows(ctx, &def, &mut fuel, &mut s)?;
     let chart = Chart {
         file: "appendix_f_fuel_steps.svg",
         title: "Appendix F, fuel economy on NEDC: each research step against its reference",
@@ -161,19 +163,19 @@ pub fn table3(ctx: &Ctx) -> Result<Section, String> {
 /// Step 6: the DP optimum of the hybrid, and how much of its saving over the car without
 /// battery brake energy recovery (with the optimal split and charging) and idle stop make.
 fn hybrid(
-    ctx: &Ctx,
+    ctx: &Ctx<'_>,
     st: &StepDef,
     fuel: &mut FuelCache,
     s: &mut Section,
     bars: &mut Vec<(String, f64, Option<f64>)>,
 ) -> Result<(), String> {
-    let car = vehicle(&st.vehicle)?;
+    let car = vehicle(ctx, &st.vehicle)?;
     let v = toggles("V")?;
     let mut no_is = v;
     no_is.idle_stop = false;
     let full = dp(&car, &fuel.nedc, v, ctx.grid_j, "V")?;
     let without_is = dp(&car, &fuel.nedc, no_is, ctx.grid_j, "V without idle stop")?;
-    let (conv, _) = fuel.get(&st.against, false)?;
+    let (conv, _) = fuel.get(ctx, &st.against, false)?;
     let id = format!("F.fuel/{}", st.id);
     s.rows
         .push(Row::fuel(&id, full.result.fuel_l_per_100km, st.paper));
@@ -203,10 +205,15 @@ fn hybrid(
 
 /// The transmission step again with the E-CVT free to choose its engine speed: how much of
 /// its result is the line Ω rather than the transmission.
-fn free_speed_rows(def: &Steps, fuel: &mut FuelCache, s: &mut Section) -> Result<(), String> {
+fn free_speed_rows(
+    ctx: &Ctx<'_>,
+    def: &Steps,
+    fuel: &mut FuelCache,
+    s: &mut Section,
+) -> Result<(), String> {
     for st in def.steps.iter().filter(|st| st.swap == "T") {
-        let (a, _) = fuel.get(&st.vehicle, false)?;
-        let (b, _) = fuel.get(&st.against, true)?;
+        let (a, _) = fuel.get(ctx, &st.vehicle, false)?;
+        let (b, _) = fuel.get(ctx, &st.against, true)?;
         s.rows.push(Row::other(
             format!("F.fuel/{}/ecvt_engine_speed_optimal", st.id),
             "fuel change",
@@ -228,7 +235,7 @@ struct Chart<'a> {
 }
 
 fn bar_chart(
-    ctx: &Ctx,
+    ctx: &Ctx<'_>,
     c: &Chart<'_>,
     bars: &[(String, f64, Option<f64>)],
     s: &mut Section,
@@ -271,7 +278,7 @@ fn ours(st: &StepDef, rows: &[Row]) -> String {
 
 /// Steps 7–10: each car's full-throttle run, its 0–100 km/h time, the times as bars (the
 /// lost figure 9, right) and the power of each source of the two hybrids (figure 11).
-fn accel(ctx: &Ctx, def: &Steps, s: &mut Section) -> Result<(), String> {
+fn accel(ctx: &Ctx<'_>, def: &Steps, s: &mut Section) -> Result<(), String> {
     let todo: Vec<&StepDef> = def
         .steps
         .iter()
@@ -281,7 +288,7 @@ fn accel(ctx: &Ctx, def: &Steps, s: &mut Section) -> Result<(), String> {
     let runs: Vec<AccelRun> = todo
         .par_iter()
         .map(|st| {
-            performance::accelerate(&vehicle(&st.vehicle)?, &settings)
+            performance::accelerate(&vehicle(ctx, &st.vehicle)?, &settings)
                 .map_err(|e| format!("{}: {e}", st.vehicle))
         })
         .collect::<Result<_, String>>()?;
@@ -315,7 +322,7 @@ fn accel(ctx: &Ctx, def: &Steps, s: &mut Section) -> Result<(), String> {
 }
 
 fn accel_figures(
-    ctx: &Ctx,
+    ctx: &Ctx<'_>,
     todo: &[&StepDef],
     runs: &[AccelRun],
     bars: &[(String, f64, Option<f64>)],

@@ -1,15 +1,16 @@
 //! The grid-convergence series and what goes past the thesis.
 
-use super::super::figures::Series;
-use super::super::plots;
-use super::super::{Ctx, Row, Section};
-use super::{car, cycle, dp, toggles};
+use super::Ctx;
+use super::{cycle, dp, toggles};
+use crate::figures::Series;
+use crate::plots;
+use crate::row::{Row, Section};
 use drivetrain::Toggles;
 use problem::{GearMode, Spec};
 
-pub fn grid_series(ctx: &Ctx) -> Result<Section, String> {
+pub fn grid_series(ctx: &Ctx<'_>) -> Result<Section, String> {
     let mut s = Section { what: "Model V on NEDC at grid steps from 1000 J down (each coarser grid a subset of the finer ones where the steps divide).".into(), ..Section::default() };
-    let car = car("civic_ima_mt")?;
+    let car = ctx.car("civic_ima_mt")?;
     let nedc = cycle("nedc")?;
     let mut grids = if ctx.quick {
         vec![1000.0, 500.0]
@@ -30,14 +31,14 @@ pub fn grid_series(ctx: &Ctx) -> Result<Section, String> {
         s.rows.push(Row::other(
             format!("grid/{g:.0}J/solve_seconds"),
             "solve time",
-            super::super::WALL_CLOCK_S,
+            crate::row::WALL_CLOCK_S,
             r.result.solve_seconds,
             None,
         ));
         pts.push((g, r.result.fuel_l_per_100km));
     }
     plots::curve(
-        &ctx.figures_dir,
+        ctx.figures_dir,
         "fuel_vs_grid.svg",
         "Fuel of the model-V optimum against the grid step",
         "grid step [J]",
@@ -51,9 +52,9 @@ pub fn grid_series(ctx: &Ctx) -> Result<Section, String> {
     Ok(s)
 }
 
-pub fn beyond(ctx: &Ctx) -> Result<Section, String> {
+pub fn beyond(ctx: &Ctx<'_>) -> Result<Section, String> {
     let mut s = Section { what: "Beyond the thesis: the gear chosen per step and control for the lowest fuel (no shift cost), against the prescribed gears; both together with the engine switched off when unloaded; and the battery's SOC dependence kept inside the DP.".into(), ..Section::default() };
-    let car = car("civic_ima_mt")?;
+    let car = ctx.car("civic_ima_mt")?;
     let nedc = cycle("nedc")?;
     let t = toggles("V")?;
     let run = |t: Toggles, gear| {
@@ -113,7 +114,7 @@ pub fn beyond(ctx: &Ctx) -> Result<Section, String> {
     s.rows.push(Row::other(
         format!("beyond/V/battery_soc_dependent/{g:.0}J/solve_seconds"),
         "solve time",
-        super::super::WALL_CLOCK_S,
+        crate::row::WALL_CLOCK_S,
         varying.result.solve_seconds,
         None,
     ));

@@ -1,17 +1,19 @@
 //! Conventional cars (tables 3.1, 3.2, G.1) and the traction energy.
 
-use super::super::{Ctx, Row, Section};
-use super::{car, cycle};
-use crate::output::trajectory_csv;
+use super::cycle;
+use super::Ctx;
+use crate::row::{Row, Section};
+use api::trajectory::trajectory_csv;
 use drivetrain::Toggles;
 
 fn conventional(
+    ctx: &Ctx<'_>,
     ids: &str,
     vehicle: &str,
     thesis: [f64; 3],
     sec: &mut Section,
 ) -> Result<(), String> {
-    let car = car(vehicle)?;
+    let car = ctx.car(vehicle)?;
     let nedc = cycle("nedc")?;
     let t = Toggles::CONVENTIONAL;
     let (r, points) =
@@ -42,10 +44,11 @@ fn conventional(
     Ok(())
 }
 
-pub fn conventional_31(_: &Ctx) -> Result<Section, String> {
+pub fn conventional_31(ctx: &Ctx<'_>) -> Result<Section, String> {
     let mut s = Section { what: "Backward simulation of NEDC with the prescribed gears (one lower where the engine cannot deliver), all losses, 300 W auxiliaries on the crank, engine idling at standstill. City = the four ECE-15 cycles, highway = EUDC.".into(), ..Section::default() };
-    conventional("3.1/jazz_mt", "jazz_1.4_mt", [7.0, 5.0, 5.6], &mut s)?;
+    conventional(ctx, "3.1/jazz_mt", "jazz_1.4_mt", [7.0, 5.0, 5.6], &mut s)?;
     conventional(
+        ctx,
         "3.1/civic_1.3",
         "civic_1.3_conventional",
         [7.1, 5.1, 5.8],
@@ -57,9 +60,10 @@ pub fn conventional_31(_: &Ctx) -> Result<Section, String> {
     Ok(s)
 }
 
-pub fn conventional_32(_: &Ctx) -> Result<Section, String> {
+pub fn conventional_32(ctx: &Ctx<'_>) -> Result<Section, String> {
     let mut s = Section { what: "The Civic with its engine scaled to 1.6 l at equal mean effective pressures (WOT torque, friction and pumping scale with displacement).".into(), ..Section::default() };
     conventional(
+        ctx,
         "3.2/civic_1.6",
         "civic_1.6_conventional",
         [8.4, 5.4, 6.5],
@@ -68,10 +72,17 @@ pub fn conventional_32(_: &Ctx) -> Result<Section, String> {
     Ok(s)
 }
 
-pub fn conventional_g1(_: &Ctx) -> Result<Section, String> {
+pub fn conventional_g1(ctx: &Ctx<'_>) -> Result<Section, String> {
     let mut s = Section { what: "Conventional Jazz and Civic with the CVT, engine speed on its optimal operating line within the ratio range (Appendix G).".into(), ..Section::default() };
-    conventional("G.1/jazz_cvt", "jazz_1.4_cvt", [6.46, 4.72, 5.38], &mut s)?;
     conventional(
+        ctx,
+        "G.1/jazz_cvt",
+        "jazz_1.4_cvt",
+        [6.46, 4.72, 5.38],
+        &mut s,
+    )?;
+    conventional(
+        ctx,
         "G.1/ima_cvt",
         "civic_cvt_conventional",
         [6.69, 4.92, 5.59],
@@ -79,12 +90,14 @@ pub fn conventional_g1(_: &Ctx) -> Result<Section, String> {
     )?;
     // The same cars with a measured map (ADVISOR's Subaru Justy ECVT) for the assumed losses.
     conventional(
+        ctx,
         "G.1m/jazz_cvt",
         "jazz_1.4_cvt_measured",
         [6.46, 4.72, 5.38],
         &mut s,
     )?;
     conventional(
+        ctx,
         "G.1m/ima_cvt",
         "civic_cvt_conventional_measured",
         [6.69, 4.92, 5.59],
@@ -109,9 +122,9 @@ pub fn conventional_g1(_: &Ctx) -> Result<Section, String> {
     Ok(s)
 }
 
-pub fn traction(ctx: &Ctx) -> Result<Section, String> {
+pub fn traction(ctx: &Ctx<'_>) -> Result<Section, String> {
     let mut s = Section { what: "Energy at the wheels of the Civic (with lumped rotating inertia), and the thesis's drive-power convention: positive = wheel energy + 300 W auxiliaries over the cycle, negative = the 60 % BER share of the braking energy.".into(), ..Section::default() };
-    let car = car("civic_1.3_conventional")?;
+    let car = ctx.car("civic_1.3_conventional")?;
     let t = Toggles::CONVENTIONAL;
     let mut cycles_run = vec![("nedc", 3990.0, -720.0)];
     if !ctx.quick {

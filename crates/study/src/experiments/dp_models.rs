@@ -1,15 +1,16 @@
 //! DP of the hybrid: grid, models I–XI, η_s, engine off, CVT (tables 5.4–5.6, fig. 5.7, 6.3, G.2, G.3).
 
-use super::super::figures::Series;
-use super::super::plots;
-use super::super::{Ctx, Row, Section};
-use super::{car, cycle, dp, toggles};
-use crate::output::trajectory_csv;
+use super::Ctx;
+use super::{cycle, dp, toggles};
+use crate::figures::Series;
+use crate::plots;
+use crate::row::{Row, Section};
+use api::trajectory::trajectory_csv;
 use drivetrain::Toggles;
 
-pub fn grid_54(_: &Ctx) -> Result<Section, String> {
+pub fn grid_54(ctx: &Ctx<'_>) -> Result<Section, String> {
     let mut s = Section { what: "Model I (basic) on NEDC at three grid steps; the 1000 and 500 J grids are subsets of the 100 J grid, so the optimum can only fall as the grid is refined.".into(), ..Section::default() };
-    let car = car("civic_ima_mt")?;
+    let car = ctx.car("civic_ima_mt")?;
     let nedc = cycle("nedc")?;
     for (g, th) in [(1000.0, 4.02), (500.0, 3.94), (100.0, 3.86)] {
         let r = dp(&car, &nedc, toggles("I")?, g, "I")?;
@@ -22,9 +23,9 @@ pub fn grid_54(_: &Ctx) -> Result<Section, String> {
     Ok(s)
 }
 
-pub fn components_55(ctx: &Ctx) -> Result<Section, String> {
+pub fn components_55(ctx: &Ctx<'_>) -> Result<Section, String> {
     let mut s = Section { what: format!("DP optimum on NEDC, prescribed gears, {} J grid, for the thesis's models adding one loss at a time.", ctx.grid_j), ..Section::default() };
-    let car = car("civic_ima_mt")?;
+    let car = ctx.car("civic_ima_mt")?;
     let nedc = cycle("nedc")?;
     let models = [
         ("I", 3.86),
@@ -44,7 +45,7 @@ pub fn components_55(ctx: &Ctx) -> Result<Section, String> {
         ));
         let file = format!("power_split_{}.svg", m.replace('+', "_"));
         plots::power_split(
-            &ctx.figures_dir,
+            ctx.figures_dir,
             &file,
             &format!("Power split, model {m} (DP, NEDC)"),
             &r.points,
@@ -72,14 +73,14 @@ pub fn components_55(ctx: &Ctx) -> Result<Section, String> {
         }
         if m == "V" {
             plots::torque_split(
-                &ctx.figures_dir,
+                ctx.figures_dir,
                 "torque_split_V.svg",
                 "Torque split, model V (DP, NEDC)",
                 &r.points,
             )?;
             s.figures.push(("torque_split_V.svg".into(), "Torque split of the model-V optimum: engine and motor torque against the drive torque at the gearbox input".into()));
             plots::soc(
-                &ctx.figures_dir,
+                ctx.figures_dir,
                 "soc_V.svg",
                 "SOC of the model-V optimum on NEDC",
                 &[("DP model V", &r.soc)],
@@ -89,7 +90,7 @@ pub fn components_55(ctx: &Ctx) -> Result<Section, String> {
                 "Battery SOC along the model-V optimum".into(),
             ));
             plots::engine_map(
-                &ctx.figures_dir,
+                ctx.figures_dir,
                 "engine_map_V.svg",
                 "Engine operating points, model V",
                 &car,
@@ -97,7 +98,7 @@ pub fn components_55(ctx: &Ctx) -> Result<Section, String> {
             )?;
             s.figures.push(("engine_map_V.svg".into(), "Engine operating points of the model-V optimum over the BSFC map, with WOT and OOL".into()));
             plots::motor_map(
-                &ctx.figures_dir,
+                ctx.figures_dir,
                 "motor_map_V.svg",
                 "Motor operating points, model V",
                 &car,
@@ -132,9 +133,9 @@ pub fn components_55(ctx: &Ctx) -> Result<Section, String> {
     Ok(s)
 }
 
-pub fn eta_s_57(ctx: &Ctx) -> Result<Section, String> {
+pub fn eta_s_57(ctx: &Ctx<'_>) -> Result<Section, String> {
     let mut s = Section { what: format!("Model VI: the basic model with a constant efficiency η_s of battery and motor together, swept from 0 to 1 ({} J grid).", ctx.grid_j), ..Section::default() };
-    let car = car("civic_ima_mt")?;
+    let car = ctx.car("civic_ima_mt")?;
     let nedc = cycle("nedc")?;
     let mut pts = Vec::new();
     for i in 0..=8 {
@@ -169,7 +170,7 @@ pub fn eta_s_57(ctx: &Ctx) -> Result<Section, String> {
         means.push((eta, r.result.fuel_l_per_100km));
     }
     plots::curve(
-        &ctx.figures_dir,
+        ctx.figures_dir,
         "fuel_vs_eta_s.svg",
         "Fuel against the constant efficiency of battery + motor (model VI)",
         "η_s [-]",
@@ -187,9 +188,9 @@ pub fn eta_s_57(ctx: &Ctx) -> Result<Section, String> {
     Ok(s)
 }
 
-pub fn modes_56(ctx: &Ctx) -> Result<Section, String> {
+pub fn modes_56(ctx: &Ctx<'_>) -> Result<Section, String> {
     let mut s = Section { what: format!("The full IMA with idle stop, BER and charging switched on step by step (DP, NEDC, {} J grid); model V on FTP-75.", ctx.grid_j), ..Section::default() };
-    let car = car("civic_ima_mt")?;
+    let car = ctx.car("civic_ima_mt")?;
     let nedc = cycle("nedc")?;
     for (m, th) in [
         ("VII", 5.72),
@@ -222,9 +223,9 @@ pub fn modes_56(ctx: &Ctx) -> Result<Section, String> {
     Ok(s)
 }
 
-pub fn engine_off_63(ctx: &Ctx) -> Result<Section, String> {
+pub fn engine_off_63(ctx: &Ctx<'_>) -> Result<Section, String> {
     let mut s = Section { what: "Model V with the engine switched off, not idling, in motor-only and braking modes (the thesis's recommendation, §6.3), solved by DP.".into(), ..Section::default() };
-    let car = car("civic_ima_mt")?;
+    let car = ctx.car("civic_ima_mt")?;
     let t = Toggles {
         engine_off_unloaded: true,
         ..toggles("V")?
@@ -247,16 +248,16 @@ pub(super) fn cvt_toggles(model: &str) -> Result<Toggles, String> {
     })
 }
 
-pub fn cvt_g2(ctx: &Ctx) -> Result<Section, String> {
+pub fn cvt_g2(ctx: &Ctx<'_>) -> Result<Section, String> {
     let mut s = Section { what: format!("DP of the Civic IMA with the CVT on NEDC (engine on its OOL), without CVT losses, auxiliaries or drag as the thesis's Appendix G.3, {} J grid.", ctx.grid_j), ..Section::default() };
-    let car = car("civic_ima_cvt")?;
+    let car = ctx.car("civic_ima_cvt")?;
     let nedc = cycle("nedc")?;
     for (id, m, th) in G2 {
         let r = dp(&car, &nedc, cvt_toggles(m)?, ctx.grid_j, m)?;
         s.rows
             .push(Row::grams(format!("G.2/{id}"), r.result.fuel_g, Some(th)));
     }
-    let measured = super::car("civic_ima_cvt_measured")?;
+    let measured = ctx.car("civic_ima_cvt_measured")?;
     for (id, m, th) in G2 {
         let r = dp(&measured, &nedc, toggles(m)?, ctx.grid_j, m)?;
         s.rows
@@ -276,13 +277,13 @@ const G2: [(&str, &str, f64); 4] = [
 
 const MEASURED_NOTE: &str = "`G.2m/…`, `G.3m/…`: the same DP with the CVT's losses in, from the measured efficiency map of the Subaru Justy ECVT (ADVISOR's TX_CVT50_SUBARU, `vehicles/civic_ima_cvt_measured.json`); the thesis's G.2 and G.3 leave CVT losses out, so these show what a real CVT would add, not a reproduction.";
 
-pub fn cvt_g3(ctx: &Ctx) -> Result<Section, String> {
+pub fn cvt_g3(ctx: &Ctx<'_>) -> Result<Section, String> {
     let mut s = Section {
         what: "The CVT hybrid without brake energy recovery against 60 % BER (Appendix G.5)."
             .into(),
         ..Section::default()
     };
-    let car = car("civic_ima_cvt")?;
+    let car = ctx.car("civic_ima_cvt")?;
     let nedc = cycle("nedc")?;
     for (id, m, th0, th60) in G3 {
         let without = Toggles {
@@ -302,7 +303,7 @@ pub fn cvt_g3(ctx: &Ctx) -> Result<Section, String> {
             Some(th60),
         ));
     }
-    let measured = super::car("civic_ima_cvt_measured")?;
+    let measured = ctx.car("civic_ima_cvt_measured")?;
     for (id, m, th0, th60) in G3 {
         for (ber, th) in [(false, th0), (true, th60)] {
             let t = Toggles { ber, ..toggles(m)? };

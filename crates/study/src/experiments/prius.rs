@@ -2,20 +2,21 @@
 //! FTP-75, with the engine on Ω and with a free engine speed, the THS baseline controller,
 //! and the E-CVT's efficiency at steady speed against the IMA's CVT (the paper's fig. 10).
 
-use super::super::figures::Series;
-use super::super::plots;
-use super::super::{Ctx, Row, Section};
-use super::{car, cycle, dp, toggles};
-use crate::ecvt;
+use super::Ctx;
+use super::{cycle, dp, toggles};
+use crate::figures::Series;
+use crate::plots;
+use crate::row::{Row, Section};
 use drivetrain::EngineSpeed;
+use performance::{steady_curve, SteadyCurve};
 
-pub fn prius(ctx: &Ctx) -> Result<Section, String> {
+pub fn prius(ctx: &Ctx<'_>) -> Result<Section, String> {
     let mut s = Section {
         what: format!("The Prius of the paper (preset `prius_ths`: Table 2 body, ADVISOR's 1997 maps scaled to the paper's 50 kW motor and 22 kW generator, 28 NiMH modules): DP at {:.0} J with the engine on Ω and with a free engine speed (`--engine-speed optimal`), the THS baseline (`--controller ths`, ADVISOR PTC_PRIUS_JPN's thresholds), and the E-CVT's efficiency at steady speed against the Civic IMA's CVT (battery idle, auxiliaries off).", ctx.grid_j),
         ..Section::default()
     };
-    let prius = car("prius_ths")?;
-    let civic = car("civic_ima_mt")?;
+    let prius = ctx.car("prius_ths")?;
+    let civic = ctx.car("civic_ima_mt")?;
     let v = toggles("V")?;
     let cycles: &[&str] = if ctx.quick {
         &["nedc"]
@@ -65,7 +66,7 @@ pub fn prius(ctx: &Ctx) -> Result<Section, String> {
         }
     }
     // The 1997 car exactly as ADVISOR assembles it: a check on the data path.
-    let jpn = dp(&car("prius_jpn")?, &cycle("nedc")?, v, ctx.grid_j, "V")?;
+    let jpn = dp(&ctx.car("prius_jpn")?, &cycle("nedc")?, v, ctx.grid_j, "V")?;
     s.rows.push(Row::fuel(
         "F.ths/prius_jpn/nedc/dp",
         jpn.result.fuel_l_per_100km,
@@ -77,15 +78,15 @@ pub fn prius(ctx: &Ctx) -> Result<Section, String> {
     Ok(s)
 }
 
-fn ecvt_rows(ctx: &Ctx, s: &mut Section) -> Result<(), String> {
-    let prius = car("prius_ths")?;
-    let ima = car("civic_ima_cvt")?;
-    let a = ecvt::curve(&prius, EngineSpeed::Ool);
-    let free = ecvt::curve(&prius, EngineSpeed::Optimal);
-    let b = ecvt::curve(&ima, EngineSpeed::Ool);
+fn ecvt_rows(ctx: &Ctx<'_>, s: &mut Section) -> Result<(), String> {
+    let prius = ctx.car("prius_ths")?;
+    let ima = ctx.car("civic_ima_cvt")?;
+    let a = steady_curve(&prius, EngineSpeed::Ool);
+    let free = steady_curve(&prius, EngineSpeed::Optimal);
+    let b = steady_curve(&ima, EngineSpeed::Ool);
     // The paper compares mean efficiencies as a difference: percentage points.
-    let points = |x: &ecvt::Curve| {
-        let (ma, mb, _) = ecvt::mean_gain(x, &b);
+    let points = |x: &SteadyCurve| {
+        let (ma, mb, _) = x.mean_gain(&b);
         (ma - mb) * 100.0
     };
     let (gain, gain_free) = (points(&a), points(&free));
@@ -122,14 +123,14 @@ fn ecvt_rows(ctx: &Ctx, s: &mut Section) -> Result<(), String> {
         gain_free,
         None,
     ));
-    let pts = |c: &ecvt::Curve| {
+    let pts = |c: &SteadyCurve| {
         c.points
             .iter()
             .map(|p| (p.wheel_rad_s, p.efficiency))
             .collect()
     };
     plots::curve(
-        &ctx.figures_dir,
+        ctx.figures_dir,
         "ecvt_efficiency.svg",
         "Transmission efficiency at steady speed (battery idle, auxiliaries off)",
         "wheel speed [rad/s]",
@@ -146,10 +147,8 @@ fn ecvt_rows(ctx: &Ctx, s: &mut Section) -> Result<(), String> {
     ));
     let mut csv = String::from("wheel_rad_s,speed_km_h,ecvt_efficiency,generator_rad_s,ecvt_free_efficiency,cvt_efficiency\n");
     for p in &a.points {
-        let find = |c: &ecvt::Curve| {
-            c.points
-                .iter()
-                .find(|q| q.wheel_rad_s == p.wheel_rad_s)
+        let find = |c: &SteadyCurve| {
+            c.at(p.wheel_rad_s)
                 .map_or(String::new(), |q| q.efficiency.to_string())
         };
         csv.push_str(&format!(

@@ -1,8 +1,9 @@
 //! Rule-based controllers (§6.1, §6.2) and the robustness table.
 
-use super::super::plots;
-use super::super::{Ctx, Row, Section};
-use super::{car, cycle, dp, dp_with, toggles};
+use super::Ctx;
+use super::{cycle, dp, dp_with, toggles};
+use crate::plots;
+use crate::row::{Row, Section};
 use drivetrain::{Powertrain, Toggles};
 
 /// The cycles of the robustness table, all built in (US06 and WLTC 3b ship in `crates/cycles/data`).
@@ -15,9 +16,9 @@ pub fn robustness_cycles(quick: bool) -> Vec<(String, Result<cycles::Cycle, Stri
     names.iter().map(|n| ((*n).to_owned(), cycle(n))).collect()
 }
 
-pub fn robustness_dp(ctx: &Ctx) -> Result<Section, String> {
+pub fn robustness_dp(ctx: &Ctx<'_>) -> Result<Section, String> {
     let mut s = Section { what: format!("The DP optimum of model V on each cycle ({} J grid), the reference for the rule-based controllers derived on NEDC. UDDS, HWFET, US06 and WLTC class 3b (no prescribed gears) run on the default gear schedule. Where the car cannot follow a trace (no gear and no control deliver a step's demand), the DP and the rules drive that step at the most engine and motor give, and the shortfall is reported.", ctx.grid_j), ..Section::default() };
-    let car = car("civic_ima_mt")?;
+    let car = ctx.car("civic_ima_mt")?;
     let mut failures = Vec::new();
     for (name, cyc) in robustness_cycles(ctx.quick) {
         let t = toggles("V").unwrap_or_default();
@@ -80,9 +81,9 @@ pub(super) fn named(name: &str) -> Result<Box<dyn rules::Controller>, String> {
     rules::controller_by_name_or_path(name).map_err(|e| e.to_string())
 }
 
-pub fn power_split_61(ctx: &Ctx) -> Result<Section, String> {
+pub fn power_split_61(ctx: &Ctx<'_>) -> Result<Section, String> {
     let mut s = Section { what: "The thesis's power-split rules (§6.1: BER below 0, motor only to 5.2 kW, charge P_em = −0.4 (P_v − 1000 W) to 12 kW, engine only to 25 kW, assist P_em = 0.66 (P_v − 25 kW) above) simulated forward with the battery SOC; raw and SOC-corrected fuel, with and without the charge-sustaining wrapper (§6.1.2).".into(), ..Section::default() };
-    let car = car("civic_ima_mt")?;
+    let car = ctx.car("civic_ima_mt")?;
     let nedc = cycle("nedc")?;
     let t = toggles("V")?;
     let ps = named("power-split")?;
@@ -151,14 +152,14 @@ pub fn power_split_61(ctx: &Ctx) -> Result<Section, String> {
         .map(|(n, v)| (n.as_str(), v.as_slice()))
         .collect();
     plots::soc(
-        &ctx.figures_dir,
+        ctx.figures_dir,
         "soc_power_split.svg",
         "SOC under the power-split rules",
         &refs,
     )?;
     s.figures.push(("soc_power_split.svg".into(), "SOC under the thesis's power split on NEDC, and with charge sustaining over three NEDCs (thesis figure 6.5)".into()));
     plots::power_split(
-        &ctx.figures_dir,
+        ctx.figures_dir,
         "power_split_rules.svg",
         "Power split of the power-split rules (NEDC)",
         &raw.points,
@@ -176,9 +177,9 @@ pub fn power_split_61(ctx: &Ctx) -> Result<Section, String> {
     Ok(s)
 }
 
-pub fn torque_split_62(ctx: &Ctx) -> Result<Section, String> {
+pub fn torque_split_62(ctx: &Ctx<'_>) -> Result<Section, String> {
     let mut s = Section { what: "A torque-split controller (regions on the torque at the gearbox input, §6.2) derived from the model-V DP optimum on NEDC: majority mode per torque bin, least-squares laws inside the regions, then a compass search on the thresholds minimising SOC-corrected fuel on NEDC. Tested on NEDC and, unchanged, on FTP-75 and the robustness cycles.".into(), ..Section::default() };
-    let car = car("civic_ima_mt")?;
+    let car = ctx.car("civic_ima_mt")?;
     let nedc = cycle("nedc")?;
     let t = toggles("V")?;
     let dp_run = dp(&car, &nedc, t, ctx.grid_j, "V")?;
@@ -253,7 +254,7 @@ pub fn torque_split_62(ctx: &Ctx) -> Result<Section, String> {
         ));
     }
     plots::soc(
-        &ctx.figures_dir,
+        ctx.figures_dir,
         "soc_dp_vs_rules.svg",
         "SOC: DP optimum against the derived torque split (NEDC)",
         &[("DP model V", &dp_run.soc), ("torque split", &r.soc)],
@@ -263,7 +264,7 @@ pub fn torque_split_62(ctx: &Ctx) -> Result<Section, String> {
         "SOC along the DP optimum and under the torque-split rules derived from it".into(),
     ));
     plots::torque_split(
-        &ctx.figures_dir,
+        ctx.figures_dir,
         "torque_split_rules.svg",
         "Torque split of the derived rules (NEDC)",
         &r.points,
@@ -273,7 +274,7 @@ pub fn torque_split_62(ctx: &Ctx) -> Result<Section, String> {
         "Engine and motor torque under the derived torque-split rules".into(),
     ));
     plots::soc(
-        &ctx.figures_dir,
+        ctx.figures_dir,
         "soc_torque_split_5x.svg",
         "SOC under the torque split over five NEDCs",
         &[("torque split, 5 x NEDC", &r5.soc)],

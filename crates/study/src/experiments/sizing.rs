@@ -2,16 +2,19 @@
 //! modules for the IMA on NEDC under DP; a heat map of fuel and the Pareto front of fuel
 //! against added mass, the thesis's design (10 kW, 20 modules) marked.
 
-use super::super::colour_map::{self, MapGrid};
-use super::super::figures::{chart, Series};
-use super::super::{Ctx, Row, Section};
+use super::Ctx;
+use crate::colour_map::{self, MapGrid};
+use crate::figures::{chart, Series};
+use crate::row::{Row, Section};
 use rayon::prelude::*;
 use serde_json::Value;
 
 /// The sweep as the study runs it: the file's full grid under `--fine`; by default every
 /// other motor power and every fifth module count at 500 J (`--quick`: 1000 J, fewer).
-fn sweep_text(ctx: &Ctx) -> Result<(String, String), String> {
-    let path = crate::project_root().join("sweeps").join("ima_sizing.json");
+fn sweep_text(ctx: &Ctx<'_>) -> Result<(String, String), String> {
+    let path = crate::outdir::repository()
+        .join("sweeps")
+        .join("ima_sizing.json");
     let text = std::fs::read_to_string(&path).map_err(|e| format!("{}: {e}", path.display()))?;
     if ctx.fine {
         return Ok((
@@ -65,9 +68,9 @@ fn edges(c: &[f64]) -> Vec<f64> {
     e
 }
 
-pub fn sizing(ctx: &Ctx) -> Result<Section, String> {
+pub fn sizing(ctx: &Ctx<'_>) -> Result<Section, String> {
     let (text, how) = sweep_text(ctx)?;
-    let dir = crate::project_root().join("sweeps");
+    let dir = crate::outdir::repository().join("sweeps");
     let s = sweep::Sweep::from_json("sweeps/ima_sizing.json", &text, &dir)
         .map_err(|e| e.to_string())?;
     let results: Vec<sweep::DesignResult> = (0..s.n_designs())

@@ -2,13 +2,14 @@
 //! against gear shifts as their costs rise (Pareto fronts), and the SOC-dependent battery
 //! on the thesis's 100 J grid with the vectorised state-dependent step.
 
-use super::super::figures::Series;
-use super::super::plots;
-use super::super::{Ctx, Row, Section};
-use super::{car, cycle, toggles};
+use super::Ctx;
+use super::{cycle, toggles};
+use crate::figures::Series;
+use crate::plots;
+use crate::row::{Row, Section};
 use problem::{EngineState, GearMode, GearState, ModeSpec, Spec};
 
-pub fn states(ctx: &Ctx) -> Result<Section, String> {
+pub fn states(ctx: &Ctx<'_>) -> Result<Section, String> {
     // Default 1000 J and 5-6 cost points (a few seconds); --fine: 100 J and more points.
     let (grid_j, starts, shifts): (f64, Vec<f64>, Vec<f64>) = if ctx.fine {
         (
@@ -34,7 +35,7 @@ pub fn states(ctx: &Ctx) -> Result<Section, String> {
         what: format!("Engine on/off and gear as DP states (model V; engine off in M and BER for the start cost, optimal gears for the shift cost), start costs {starts:?} g and shift costs {shifts:?} g on {}, {grid_j} J grid{}.", cycles_used.join(" and "), if ctx.fine { "" } else { " (--fine: 100 J and more cost points)" }),
         ..Section::default()
     };
-    let car = car("civic_ima_mt")?;
+    let car = ctx.car("civic_ima_mt")?;
     let mut t = toggles("V")?;
     let (mut start_fronts, mut shift_fronts) = (Vec::new(), Vec::new());
     for name in cycles_used {
@@ -112,7 +113,7 @@ pub fn states(ctx: &Ctx) -> Result<Section, String> {
         shift_fronts.push(Series::samples(name, front.0).labelled(front.1));
     }
     plots::curve(
-        &ctx.figures_dir,
+        ctx.figures_dir,
         "fuel_vs_starts.svg",
         "Fuel against engine starts as the start cost rises (model V + engine off)",
         "engine starts",
@@ -124,7 +125,7 @@ pub fn states(ctx: &Ctx) -> Result<Section, String> {
         "Pareto front: fuel against engine starts, start cost beside each point".into(),
     ));
     plots::curve(
-        &ctx.figures_dir,
+        ctx.figures_dir,
         "fuel_vs_shifts.svg",
         "Fuel against gear shifts as the shift cost rises (model V, optimal gears)",
         "gear shifts",

@@ -2,8 +2,10 @@
 //! each measured against the DP two ways (the thesis's SOC correction, and exactly: the DP
 //! re-solved to end at the SOC the run ended at).
 
-use super::super::{bars, Ctx, Row, Section};
-use super::{car, cycle, dp_with, toggles};
+use super::Ctx;
+use super::{cycle, dp_with, toggles};
+use crate::bars;
+use crate::row::{Row, Section};
 use drivetrain::{OperatingPoint, Powertrain};
 use rayon::prelude::*;
 
@@ -75,7 +77,7 @@ fn engine_use(points: &[OperatingPoint]) -> (usize, usize) {
 }
 
 /// The grid of the comparison's DP: the study's (100 J), 50 J under `--fine`.
-fn grid_j(ctx: &Ctx) -> f64 {
+fn grid_j(ctx: &Ctx<'_>) -> f64 {
     if ctx.fine {
         50.0
     } else {
@@ -83,7 +85,7 @@ fn grid_j(ctx: &Ctx) -> f64 {
     }
 }
 
-fn cycles_for(ctx: &Ctx) -> &'static [&'static str] {
+fn cycles_for(ctx: &Ctx<'_>) -> &'static [&'static str] {
     if ctx.quick {
         &CYCLES[..1]
     } else {
@@ -203,13 +205,13 @@ impl Figure {
 
 /// Every cycle for one vehicle: rows, the vehicle's table, its notes and its bars.
 fn one_vehicle(
-    ctx: &Ctx,
+    ctx: &Ctx<'_>,
     entry: &Entry,
     grid: f64,
     s: &mut Section,
     fig: &mut Figure,
 ) -> Result<(), String> {
-    let car = car(entry.preset)?;
+    let car = ctx.car(entry.preset)?;
     let nedc = dp_with(&car, &cycle("nedc")?, toggles("V")?, grid, "V", false)?;
     let s_nedc = rules::equivalence_from_dp(&nedc).map_err(|e| e.to_string())?;
     s.notes.push(format!(
@@ -263,7 +265,7 @@ fn one_vehicle(
     Ok(())
 }
 
-pub fn strategies(ctx: &Ctx) -> Result<Section, String> {
+pub fn strategies(ctx: &Ctx<'_>) -> Result<Section, String> {
     let grid = grid_j(ctx);
     let mut s = Section {
         what: format!(

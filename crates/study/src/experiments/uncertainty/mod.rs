@@ -9,7 +9,8 @@ mod factors;
 mod jobs;
 mod report;
 
-use super::super::{Ctx, Row, Section};
+use super::Ctx;
+use crate::row::{Row, Section};
 use factors::{Alternative, Factor, Setup};
 use jobs::Job;
 use rayon::prelude::*;
@@ -78,7 +79,7 @@ type Task = (usize, Option<usize>);
 /// A job's ids and values, or why it failed.
 type Values = Result<Vec<(String, f64)>, String>;
 
-pub fn uncertainty(ctx: &Ctx) -> Result<Section, String> {
+pub fn uncertainty(ctx: &Ctx<'_>) -> Result<Section, String> {
     let grid = if ctx.fine {
         ctx.grid_j
     } else {

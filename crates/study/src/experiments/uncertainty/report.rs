@@ -1,13 +1,14 @@
 //! The uncertainty section: its table, the gap notes from the measured spans, one tornado chart
 //! per chapter.
 
-use super::super::super::tornado::{self, Bar, Group};
-use super::super::super::{Ctx, Section};
+use super::super::Ctx;
 use super::factors::Factor;
 use super::{rows, Measured};
+use crate::row::Section;
+use crate::tornado::{self, Bar, Group};
 use std::fmt::Write as _;
 // A value to four significant digits or so, as the study's tables write it.
-use crate::study::report::fmt as num;
+use crate::report::fmt as num;
 
 /// The chapters of the charts: title, file, whether an id belongs.
 /// Whether an id belongs to a chapter.
@@ -145,7 +146,7 @@ fn chart_groups(measured: &[Measured], belongs: Belongs) -> Vec<Group> {
 
 /// The whole section.
 pub fn section(
-    ctx: &Ctx,
+    ctx: &Ctx<'_>,
     grid_j: f64,
     measured: &[Measured],
     missing: &[&str],

@@ -1,0 +1,27 @@
+//! The `settings` record of `summary.json`: the options of the run, every preset and built-in
+//! cycle with the hash of its data, and the program that ran it. Deterministic, so two runs
+//! write the same `summary.json`.
+
+use serde_json::{json, Map, Value};
+
+/// The settings of a study run with options `quick`, `fine`, `only`, on `grid_j`, made by
+/// `program`.
+pub fn study(quick: bool, fine: bool, only: Option<&str>, grid_j: f64, program: &Value) -> Value {
+    let presets: Map<String, Value> = drivetrain::PRESETS
+        .iter()
+        .map(|(n, text)| {
+            let hash = api::settings::sha256(text.as_bytes());
+            ((*n).to_owned(), json!(hash))
+        })
+        .collect();
+    json!({
+        "command": "study",
+        "quick": quick,
+        "fine": fine,
+        "only": only,
+        "grid_j": grid_j,
+        "vehicles_sha256": presets,
+        "cycles": cycles::builtin_names(),
+        "program": program,
+    })
+}

@@ -39,6 +39,7 @@ mod row;
 mod run;
 mod saved;
 mod settings;
+mod thesis;
 mod tornado;
 
 pub use experiments::list as experiments;

@@ -15,34 +15,37 @@ pub struct Row {
     pub unit: String,
     /// Our figure.
     pub ours: f64,
-    /// The thesis's figure, where it gives one.
+    /// The thesis's figure, where it gives one (filled from `studies/thesis/` by the
+    /// study after the experiment ran).
     pub thesis: Option<f64>,
 }
 
 impl Row {
     /// Fuel in l/100 km.
-    pub fn fuel(id: impl Into<String>, ours: f64, thesis: Option<f64>) -> Self {
-        Self::other(id, "fuel", "l/100km", ours, thesis)
+    pub fn fuel(id: impl Into<String>, ours: f64) -> Self {
+        Self::other(id, "fuel", "l/100km", ours)
     }
     /// Fuel in grams.
-    pub fn grams(id: impl Into<String>, ours: f64, thesis: Option<f64>) -> Self {
-        Self::other(id, "fuel", "g", ours, thesis)
+    pub fn grams(id: impl Into<String>, ours: f64) -> Self {
+        Self::other(id, "fuel", "g", ours)
     }
     /// Anything else.
-    pub fn other(
-        id: impl Into<String>,
-        quantity: &str,
-        unit: &str,
-        ours: f64,
-        thesis: Option<f64>,
-    ) -> Self {
+    pub fn other(id: impl Into<String>, quantity: &str, unit: &str, ours: f64) -> Self {
         Row {
             id: id.into(),
             quantity: quantity.into(),
             unit: unit.into(),
             ours,
-            thesis,
+            thesis: None,
         }
+    }
+
+    /// The same row compared with a published number given elsewhere than
+    /// `studies/thesis/` (Appendix F's `steps.json`).
+    #[must_use]
+    pub fn compared(mut self, thesis: Option<f64>) -> Self {
+        self.thesis = thesis;
+        self
     }
 }
 

@@ -2,10 +2,11 @@
 //! after the others, on their rows), merged with the sections an `only` run keeps, and the
 //! output written beside the target and swapped in whole.
 
-use crate::experiments::{self, Ctx, Run, UNCERTAINTY};
+use crate::experiments::{self, Ctx, Entry, UNCERTAINTY};
 use crate::request::{Error, Event, StudyOutcome, StudyRequest};
 use crate::row::{Row, WALL_CLOCK_S};
 use crate::saved::{self, Saved};
+use crate::thesis::Data;
 use crate::{outdir, report};
 use rayon::prelude::*;
 use std::path::{Path, PathBuf};
@@ -16,14 +17,48 @@ type Outcome = (String, String, Result<crate::row::Section, String>, f64);
 /// The events callback of a run.
 type Events<'a> = &'a (dyn Fn(Event<'_>) + Sync);
 
-/// Runs the chosen experiments in parallel, each announced to `events` as it starts and ends.
-fn run_all(chosen: &[&(&str, &str, Run)], ctx: &Ctx<'_>) -> Vec<Outcome> {
+/// What every experiment of a run shares (each gets its own data besides, in its [`Ctx`]).
+struct Shared<'a> {
+    quick: bool,
+    fine: bool,
+    grid_j: f64,
+    figures_dir: &'a Path,
+    baseline: &'a [Row],
+    events: Events<'a>,
+}
+
+/// Runs the chosen experiments in parallel, each on its data (`data`, in
+/// [`experiments::EXPERIMENTS`] order) and announced to `events` as it starts and ends; each
+/// section's rows are compared with the published numbers of its data.
+fn run_all(chosen: &[&Entry], data: &[Data], shared: &Shared<'_>) -> Vec<Outcome> {
     chosen
         .par_iter()
-        .map(|(id, title, run)| {
+        .map(|e| {
+            let (id, title) = (e.id, e.title);
+            let at = experiments::EXPERIMENTS.iter().position(|x| x.id == id);
+            let Some(data) = at.and_then(|i| data.get(i)) else {
+                return (
+                    id.into(),
+                    title.into(),
+                    Err(format!("no data of {id}")),
+                    0.0,
+                );
+            };
+            let ctx = Ctx {
+                quick: shared.quick,
+                fine: shared.fine,
+                grid_j: shared.grid_j,
+                figures_dir: shared.figures_dir,
+                baseline: shared.baseline,
+                events: shared.events,
+                data,
+            };
             (ctx.events)(Event::Started { id, title });
             let t = Instant::now();
-            let res = run(ctx);
+            let res = (e.run)(&ctx).and_then(|mut s| {
+                data.fill(&mut s.rows, !ctx.quick)?;
+                Ok(s)
+            });
             let seconds = t.elapsed().as_secs_f64();
             let ok = res.is_ok();
             (ctx.events)(Event::Finished {
@@ -49,10 +84,10 @@ fn merge(
         return Ok(fresh);
     };
     let mut all = Vec::new();
-    for (id, _, _) in experiments::EXPERIMENTS {
-        if let Some(s) = fresh.iter().find(|s| s.id == *id) {
+    for e in experiments::EXPERIMENTS {
+        if let Some(s) = fresh.iter().find(|s| s.id == e.id) {
             all.push(s.clone());
-        } else if let Some(s) = kept.iter().find(|s| s.id == *id) {
+        } else if let Some(s) = kept.iter().find(|s| s.id == e.id) {
             s.copy_files(out, tmp)?;
             all.push(s.clone());
         }
@@ -116,10 +151,11 @@ pub fn run(a: &StudyRequest, events: Events<'_>) -> Result<StudyOutcome, Error> 
     let started = Instant::now();
     let chosen =
         experiments::select(a.only.as_deref(), a.caller.spelling.only).map_err(Error::Selection)?;
+    let data = experiments::data().map_err(Error::Data)?;
     let (out, tmp, earlier) = prepare(a, events).map_err(Error::Output)?;
     let grid_j = if a.quick { 1000.0 } else { 100.0 };
     let figures_dir = tmp.path().join("figures");
-    let ctx = |baseline| Ctx {
+    let ctx = |baseline| Shared {
         quick: a.quick,
         fine: a.fine,
         grid_j,
@@ -129,8 +165,8 @@ pub fn run(a: &StudyRequest, events: Events<'_>) -> Result<StudyOutcome, Error> 
     };
     // The uncertainty experiment varies the others' thesis numbers: it runs after them, on
     // their fresh rows or, with `only`, on those the earlier output keeps.
-    let (last, first): (Vec<_>, Vec<_>) = chosen.into_iter().partition(|e| e.0 == UNCERTAINTY);
-    let mut results = run_all(&first, &ctx(&[]));
+    let (last, first): (Vec<_>, Vec<_>) = chosen.into_iter().partition(|e| e.id == UNCERTAINTY);
+    let mut results = run_all(&first, &data, &ctx(&[]));
     if !last.is_empty() {
         let fresh = results.iter().filter_map(|(_, _, r, _)| r.as_ref().ok());
         let mut baseline: Vec<Row> = fresh.flat_map(|s| s.rows.iter().cloned()).collect();
@@ -139,7 +175,7 @@ pub fn run(a: &StudyRequest, events: Events<'_>) -> Result<StudyOutcome, Error> 
                 baseline.extend(s.rows.iter().cloned());
             }
         }
-        results.extend(run_all(&last, &ctx(&baseline)));
+        results.extend(run_all(&last, &data, &ctx(&baseline)));
     }
     let total = started.elapsed().as_secs_f64();
     let sections = write(a, &results, earlier.as_deref(), &out, tmp, (grid_j, total))

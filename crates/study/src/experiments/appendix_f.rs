@@ -61,29 +61,42 @@ pub enum Kind {
     Accel,
 }
 
-/// The study's folder of part files, vehicles and steps (a repository file, not user input).
-pub fn folder() -> PathBuf {
+/// The study's folder of part files and vehicles (repository files, not user input: a
+/// vehicle names its parts by path, so they are read from the repository the study was
+/// built from).
+fn folder() -> PathBuf {
     crate::outdir::repository().join("studies/appendix_f")
 }
 
-/// The steps of Table 3.
-pub fn steps() -> Result<Steps, String> {
-    let path = folder().join("steps.json");
-    let text = std::fs::read_to_string(&path).map_err(|e| format!("{}: {e}", path.display()))?;
-    serde_json::from_str(&text).map_err(|e| format!("{}: {e}", path.display()))
+/// The steps of Table 3 (`studies/appendix_f/steps.json`, embedded).
+fn steps() -> Result<Steps, String> {
+    let text = include_str!("../../../../studies/appendix_f/steps.json");
+    serde_json::from_str(text).map_err(|e| format!("studies/appendix_f/steps.json: {e}"))
+}
+
+/// `studies/thesis/F.table3.json`: how the steps of `studies/appendix_f/steps.json` run.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Table3 {
+    /// The cycle of the fuel steps.
+    cycle: String,
+    /// The model of a car without battery use (VII: the hybrid losses, no idle stop, no
+    /// brake energy recovery, no charging), the same for every such step.
+    no_battery_model: String,
+    /// The model of the hybrid's DP (step 6).
+    hybrid_model: String,
+    /// The acceleration steps whose power of each source is drawn (the paper's figure 11).
+    power_figures: Vec<String>,
 }
 
 fn vehicle(ctx: &Ctx<'_>, name: &str) -> Result<Powertrain, String> {
     ctx.car(&folder().join(format!("{name}.json")).display().to_string())
 }
 
-/// Cars without battery use run as conventional cars: the hybrid losses, no idle stop, no
-/// brake energy recovery, no charging (model VII), the same for every such step.
-const NO_BATTERY: Toggles = Toggles::CONVENTIONAL;
-
 /// Forward NEDC fuel of one vehicle under `t`, l/100 km and g, each vehicle computed once.
 struct FuelCache {
     nedc: cycles::Cycle,
+    no_battery: Toggles,
     done: BTreeMap<(String, bool), (f64, f64)>,
 }
 
@@ -93,7 +106,7 @@ impl FuelCache {
         if let Some(v) = self.done.get(&key) {
             return Ok(*v);
         }
-        let mut t = NO_BATTERY;
+        let mut t = self.no_battery;
         if free_speed {
             t.engine_speed = EngineSpeed::Optimal;
         }
@@ -109,15 +122,17 @@ fn pct(a: f64, b: f64) -> f64 {
     (a / b - 1.0) * 100.0
 }
 
-pub fn table3(ctx: &Ctx<'_>) -> Result<Section, String> {
+/// Appendix F's Table 3: fuel steps 1–6 on NEDC and the full-throttle steps 7–10.
+pub fn table3(ctx: &Ctx<'_>, plan: &Table3) -> Result<Section, String> {
     let def = steps()?;
     let mut s = Section::default();
     let mut fuel = FuelCache {
-        nedc: cycle("nedc")?,
+        nedc: cycle(&plan.cycle)?,
+        no_battery: toggles(&plan.no_battery_model)?,
         done: BTreeMap::new(),
     };
     let (reference, _) = fuel.get(ctx, &def.reference, false)?;
-    s.rows.push(Row::fuel("F.fuel/reference", reference, None));
+    s.rows.push(Row::fuel("F.fuel/reference", reference));
     let mut bars = Vec::new();
     for st in &def.steps {
         match st.kind {
@@ -125,8 +140,8 @@ pub fn table3(ctx: &Ctx<'_>) -> Result<Section, String> {
                 let (a, ga) = fuel.get(ctx, &st.vehicle, false)?;
                 let (b, gb) = fuel.get(ctx, &st.against, false)?;
                 let id = format!("F.fuel/{}", st.id);
-                s.rows
-                    .push(Row::other(&id, "fuel change", "%", pct(a, b), st.paper));
+                let row = Row::other(&id, "fuel change", "%", pct(a, b));
+                s.rows.push(row.compared(st.paper));
                 // Only where the two fuels differ in density does mass tell another story.
                 if (pct(ga, gb) - pct(a, b)).abs() > 0.05 {
                     s.rows.push(Row::other(
@@ -134,14 +149,13 @@ pub fn table3(ctx: &Ctx<'_>) -> Result<Section, String> {
                         "fuel mass change",
                         "%",
                         pct(ga, gb),
-                        None,
                     ));
                 }
                 let short = st.id.split_once('_').map_or(&st.id[..], |x| x.1);
                 let label = format!("{} ({}) {}", st.step, st.swap, short.replace('_', " "));
                 bars.push((label, pct(a, b), st.paper));
             }
-            Kind::FuelHybrid => hybrid(ctx, st, &mut fuel, &mut s, &mut bars)?,
+            Kind::FuelHybrid => hybrid(ctx, plan, st, &mut fuel, &mut s, &mut bars)?,
             Kind::Accel => {}
         }
     }
@@ -154,7 +168,7 @@ pub fn table3(ctx: &Ctx<'_>) -> Result<Section, String> {
         caption: "Fuel change of each research step of Table 3 against its reference (the paper's lost figure 9, left)",
     };
     bar_chart(ctx, &chart, &bars, &mut s)?;
-    accel(ctx, &def, &mut s)?;
+    accel(ctx, plan, &def, &mut s)?;
     s.what = what(&def, &s.rows);
     notes(&mut s);
     Ok(s)
@@ -164,42 +178,35 @@ pub fn table3(ctx: &Ctx<'_>) -> Result<Section, String> {
 /// battery brake energy recovery (with the optimal split and charging) and idle stop make.
 fn hybrid(
     ctx: &Ctx<'_>,
+    plan: &Table3,
     st: &StepDef,
     fuel: &mut FuelCache,
     s: &mut Section,
     bars: &mut Vec<(String, f64, Option<f64>)>,
 ) -> Result<(), String> {
     let car = vehicle(ctx, &st.vehicle)?;
-    let v = toggles("V")?;
+    let m = plan.hybrid_model.as_str();
+    let v = toggles(m)?;
     let mut no_is = v;
     no_is.idle_stop = false;
-    let full = dp(&car, &fuel.nedc, v, ctx.grid_j, "V")?;
-    let without_is = dp(&car, &fuel.nedc, no_is, ctx.grid_j, "V without idle stop")?;
+    let full = dp(&car, &fuel.nedc, v, ctx.grid_j, m)?;
+    let label = format!("{m} without idle stop");
+    let without_is = dp(&car, &fuel.nedc, no_is, ctx.grid_j, &label)?;
     let (conv, _) = fuel.get(ctx, &st.against, false)?;
     let id = format!("F.fuel/{}", st.id);
-    s.rows
-        .push(Row::fuel(&id, full.result.fuel_l_per_100km, st.paper));
+    let row = Row::fuel(&id, full.result.fuel_l_per_100km);
+    s.rows.push(row.compared(st.paper));
     let ber = pct(without_is.result.fuel_l_per_100km, conv);
     let is = pct(
         full.result.fuel_l_per_100km,
         without_is.result.fuel_l_per_100km,
     );
-    s.rows.push(Row::other(
-        "F.fuel/6_ber",
-        "fuel change",
-        "%",
-        ber,
-        Some(-18.0),
-    ));
-    s.rows.push(Row::other(
-        "F.fuel/6_idle_stop",
-        "fuel change",
-        "%",
-        is,
-        Some(-6.0),
-    ));
-    bars.push(("6 (S) BER + optimal split".into(), ber, Some(-18.0)));
-    bars.push(("6 (S) idle stop".into(), is, Some(-6.0)));
+    let (ber_id, is_id) = ("F.fuel/6_ber", "F.fuel/6_idle_stop");
+    s.rows.push(Row::other(ber_id, "fuel change", "%", ber));
+    s.rows.push(Row::other(is_id, "fuel change", "%", is));
+    let paper = |id: &str| ctx.thesis(id).map(Some);
+    bars.push(("6 (S) BER + optimal split".into(), ber, paper(ber_id)?));
+    bars.push(("6 (S) idle stop".into(), is, paper(is_id)?));
     Ok(())
 }
 
@@ -219,7 +226,6 @@ fn free_speed_rows(
             "fuel change",
             "%",
             pct(a, b),
-            None,
         ));
     }
     Ok(())
@@ -278,7 +284,7 @@ fn ours(st: &StepDef, rows: &[Row]) -> String {
 
 /// Steps 7–10: each car's full-throttle run, its 0–100 km/h time, the times as bars (the
 /// lost figure 9, right) and the power of each source of the two hybrids (figure 11).
-fn accel(ctx: &Ctx<'_>, def: &Steps, s: &mut Section) -> Result<(), String> {
+fn accel(ctx: &Ctx<'_>, plan: &Table3, def: &Steps, s: &mut Section) -> Result<(), String> {
     let todo: Vec<&StepDef> = def
         .steps
         .iter()
@@ -296,13 +302,8 @@ fn accel(ctx: &Ctx<'_>, def: &Steps, s: &mut Section) -> Result<(), String> {
     for (st, run) in todo.iter().zip(&runs) {
         match run.time_0_100_s {
             Some(t) => {
-                s.rows.push(Row::other(
-                    format!("F.accel/{}", st.id),
-                    "0–100 km/h",
-                    "s",
-                    t,
-                    st.paper,
-                ));
+                let row = Row::other(format!("F.accel/{}", st.id), "0–100 km/h", "s", t);
+                s.rows.push(row.compared(st.paper));
                 bars.push((
                     format!("{} {}", st.step, st.id.replace('_', " ")),
                     t,
@@ -318,11 +319,12 @@ fn accel(ctx: &Ctx<'_>, def: &Steps, s: &mut Section) -> Result<(), String> {
         s.csv
             .push((name, run.csv().map_err(|e| format!("{}: {e}", st.vehicle))?));
     }
-    accel_figures(ctx, &todo, &runs, &bars, s)
+    accel_figures(ctx, plan, &todo, &runs, &bars, s)
 }
 
 fn accel_figures(
     ctx: &Ctx<'_>,
+    plan: &Table3,
     todo: &[&StepDef],
     runs: &[AccelRun],
     bars: &[(String, f64, Option<f64>)],
@@ -337,7 +339,7 @@ fn accel_figures(
     };
     bar_chart(ctx, &chart, bars, s)?;
     for (st, run) in todo.iter().zip(runs) {
-        if !matches!(st.id.as_str(), "prius" | "ima") {
+        if !plan.power_figures.contains(&st.id) {
             continue;
         }
         let file = format!("appendix_f_power_{}.svg", st.id);

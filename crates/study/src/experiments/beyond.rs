@@ -1,39 +1,52 @@
-//! The grid-convergence series and what goes past the thesis.
+//! The grid-convergence series and what goes past the thesis; the car, cycle, model and
+//! grids are those of `studies/thesis/{grid,beyond}.json`.
 
-use super::Ctx;
-use super::{cycle, dp, toggles};
+use super::{cycle, dp, toggles, Ctx};
 use crate::figures::Series;
 use crate::plots;
-use crate::row::{Row, Section};
+use crate::row::{Row, Section, WALL_CLOCK_S};
 use drivetrain::Toggles;
 use problem::{GearMode, Spec};
+use serde::Deserialize;
 
-pub fn grid_series(ctx: &Ctx<'_>) -> Result<Section, String> {
+/// `studies/thesis/grid.json`: one model at grid steps from coarse to fine.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct GridSeries {
+    /// The preset.
+    vehicle: String,
+    /// The cycle.
+    cycle: String,
+    /// The model.
+    model: String,
+    /// The grid steps, those of `--quick`, and those `--fine` adds.
+    grids_j: Vec<f64>,
+    quick_grids_j: Vec<f64>,
+    fine_grids_j: Vec<f64>,
+}
+
+/// Grid convergence of one model's optimum.
+pub fn grid_series(ctx: &Ctx<'_>, plan: &GridSeries) -> Result<Section, String> {
     let mut s = Section { what: "Model V on NEDC at grid steps from 1000 J down (each coarser grid a subset of the finer ones where the steps divide).".into(), ..Section::default() };
-    let car = ctx.car("civic_ima_mt")?;
-    let nedc = cycle("nedc")?;
-    let mut grids = if ctx.quick {
-        vec![1000.0, 500.0]
-    } else {
-        vec![1000.0, 500.0, 200.0, 100.0, 50.0]
-    };
+    let car = ctx.car(&plan.vehicle)?;
+    let cyc = cycle(&plan.cycle)?;
+    let mut grids = ctx.pick(&plan.grids_j, &plan.quick_grids_j).to_vec();
     if ctx.fine {
-        grids.push(10.0);
+        grids.extend(&plan.fine_grids_j);
     }
+    let m = plan.model.as_str();
     let mut pts = Vec::new();
     for g in grids {
-        let r = dp(&car, &nedc, toggles("V")?, g, "V")?;
+        let r = dp(&car, &cyc, toggles(m)?, g, m)?;
         s.rows.push(Row::fuel(
             format!("grid/{g:.0}J"),
             r.result.fuel_l_per_100km,
-            None,
         ));
         s.rows.push(Row::other(
             format!("grid/{g:.0}J/solve_seconds"),
             "solve time",
-            crate::row::WALL_CLOCK_S,
+            WALL_CLOCK_S,
             r.result.solve_seconds,
-            None,
         ));
         pts.push((g, r.result.fuel_l_per_100km));
     }
@@ -52,30 +65,48 @@ pub fn grid_series(ctx: &Ctx<'_>) -> Result<Section, String> {
     Ok(s)
 }
 
-pub fn beyond(ctx: &Ctx<'_>) -> Result<Section, String> {
+/// `studies/thesis/beyond.json`: the car and model of the runs beyond the thesis.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Beyond {
+    /// The preset.
+    vehicle: String,
+    /// The cycle.
+    cycle: String,
+    /// The model.
+    model: String,
+    /// The grid of the SOC-dependent battery's pair of runs (slower), and under `--quick`.
+    soc_grid_j: f64,
+    quick_soc_grid_j: f64,
+    /// The SOCs (0.3 to 0.8) the SOC-dependent battery's costs are computed at.
+    soc_nodes: usize,
+}
+
+/// Optimal gears, with the engine off too, and the SOC-dependent battery.
+pub fn beyond(ctx: &Ctx<'_>, plan: &Beyond) -> Result<Section, String> {
     let mut s = Section { what: "Beyond the thesis: the gear chosen per step and control for the lowest fuel (no shift cost), against the prescribed gears; both together with the engine switched off when unloaded; and the battery's SOC dependence kept inside the DP.".into(), ..Section::default() };
-    let car = ctx.car("civic_ima_mt")?;
-    let nedc = cycle("nedc")?;
-    let t = toggles("V")?;
+    let car = ctx.car(&plan.vehicle)?;
+    let cyc = cycle(&plan.cycle)?;
+    let m = plan.model.as_str();
+    let t = toggles(m)?;
     let run = |t: Toggles, gear| {
         problem::optimize_named(
             &car,
-            &nedc,
+            &cyc,
             &Spec {
                 toggles: t,
                 grid_j: ctx.grid_j,
                 gear,
                 best_effort: false,
             },
-            "V",
+            m,
         )
         .map_err(|e| e.to_string())
     };
     let opt = run(t, GearMode::Optimal)?;
     s.rows.push(Row::fuel(
-        "beyond/V/optimal_gears",
+        format!("beyond/{m}/optimal_gears"),
         opt.result.fuel_l_per_100km,
-        None,
     ));
     let both = run(
         Toggles {
@@ -85,41 +116,42 @@ pub fn beyond(ctx: &Ctx<'_>) -> Result<Section, String> {
         GearMode::Optimal,
     )?;
     s.rows.push(Row::fuel(
-        "beyond/V/optimal_gears_engine_off",
+        format!("beyond/{m}/optimal_gears_engine_off"),
         both.result.fuel_l_per_100km,
-        None,
     ));
     // The thesis held the battery at SOC 0.5 inside the DP (§2.4.3); here V_oc and R follow
-    // the state's own SOC. The state-dependent solve is slower, so both run on a 500 J grid.
-    let g = if ctx.quick { 1000.0 } else { 500.0 };
+    // the state's own SOC. The state-dependent solve is slower, so both run on a coarser grid.
+    let g = if ctx.quick {
+        plan.quick_soc_grid_j
+    } else {
+        plan.soc_grid_j
+    };
     let spec = Spec {
         toggles: t,
         grid_j: g,
         gear: GearMode::Cycle,
         best_effort: false,
     };
-    let fixed = problem::optimize_named(&car, &nedc, &spec, "V").map_err(|e| e.to_string())?;
+    let n = plan.soc_nodes;
+    let fixed = problem::optimize_named(&car, &cyc, &spec, m).map_err(|e| e.to_string())?;
     let varying =
-        problem::optimize_soc_dependent(&car, &nedc, &spec, 6, "V").map_err(|e| e.to_string())?;
+        problem::optimize_soc_dependent(&car, &cyc, &spec, n, m).map_err(|e| e.to_string())?;
     s.rows.push(Row::fuel(
-        format!("beyond/V/battery_at_soc_0.5/{g:.0}J"),
+        format!("beyond/{m}/battery_at_soc_0.5/{g:.0}J"),
         fixed.result.fuel_l_per_100km,
-        None,
     ));
     s.rows.push(Row::fuel(
-        format!("beyond/V/battery_soc_dependent/{g:.0}J"),
+        format!("beyond/{m}/battery_soc_dependent/{g:.0}J"),
         varying.result.fuel_l_per_100km,
-        None,
     ));
     s.rows.push(Row::other(
-        format!("beyond/V/battery_soc_dependent/{g:.0}J/solve_seconds"),
+        format!("beyond/{m}/battery_soc_dependent/{g:.0}J/solve_seconds"),
         "solve time",
-        crate::row::WALL_CLOCK_S,
+        WALL_CLOCK_S,
         varying.result.solve_seconds,
-        None,
     ));
     s.notes.push(format!(
-        "SOC-dependent battery: costs at 6 SOCs from 0.3 to 0.8, linear in between, solved by the state-dependent DP ({g} J grid, {:.1} s); the fuel given is the path's at its exact SOCs. The thesis's SOC-independence assumption moves the optimum by {:+.3} %.",
+        "SOC-dependent battery: costs at {n} SOCs from 0.3 to 0.8, linear in between, solved by the state-dependent DP ({g} J grid, {:.1} s); the fuel given is the path's at its exact SOCs. The thesis's SOC-independence assumption moves the optimum by {:+.3} %.",
         varying.result.solve_seconds,
         (varying.result.fuel_g / fixed.result.fuel_g - 1.0) * 100.0
     ));

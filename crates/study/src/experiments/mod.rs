@@ -1,10 +1,15 @@
-//! The experiments of the study, one function each, returning rows, figures and CSVs: their
-//! list, the settings they share ([`Ctx`]), and the helpers through which they call the
-//! lower crates (load a car and a cycle, a model's toggles, a DP run).
+//! The experiments of the study, one function each, returning rows, figures and CSVs, and
+//! their list. Each reads what it runs from its file `studies/thesis/<id>.json` (embedded),
+//! whose published numbers the study then compares its rows with (`crate::thesis`).
+//!
+//! An experiment is a function `fn(&Ctx<'_>, &Plan) -> Result<Section, String>` where `Plan`
+//! is the shape of its file's `runs` (serde, unknown fields refused); [`EXPERIMENTS`] lists
+//! them with their ids and titles, in report order.
 
 mod appendix_f;
 mod beyond;
 mod conventional;
+mod ctx;
 mod dp_models;
 mod prius;
 mod rules_based;
@@ -13,167 +18,189 @@ mod states;
 mod strategies;
 mod uncertainty;
 
-pub use appendix_f::table3;
-pub use beyond::{beyond, grid_series};
-pub use conventional::{conventional_31, conventional_32, conventional_g1, traction};
-pub use dp_models::{components_55, cvt_g2, cvt_g3, engine_off_63, eta_s_57, grid_54, modes_56};
-pub use prius::prius;
-pub use rules_based::{power_split_61, robustness_dp, torque_split_62};
-pub use sizing::sizing;
-pub use states::states;
-pub use strategies::strategies;
-pub use uncertainty::uncertainty;
+pub use ctx::Ctx;
+use ctx::{cycle, dp, dp_with, named, rule_run, rule_run_with, toggles, toggles_set};
 
-use dp_models::cvt_toggles;
-use rules_based::{named, rule_run};
+use crate::row::Section;
+use crate::thesis::Data;
 
-use crate::request::Event;
-use crate::row::{Row, Section};
-use drivetrain::{Powertrain, Toggles, VehicleFile};
-use problem::{GearMode, Spec};
-use std::path::Path;
-
-/// The settings every experiment of a run shares.
-pub struct Ctx<'a> {
-    /// Reduced study.
-    pub quick: bool,
-    /// Finer settings (the 10 J grid and more).
-    pub fine: bool,
-    /// Grid for single runs.
-    pub grid_j: f64,
-    /// Where figures go (inside the temporary output directory).
-    pub figures_dir: &'a Path,
-    /// The rows of the experiments run before this one (the uncertainty experiment varies
-    /// their thesis numbers); empty for those.
-    pub baseline: &'a [Row],
-    /// Where the warnings of the vehicles loaded go.
-    pub events: &'a (dyn Fn(Event<'_>) + Sync),
+/// One experiment of the study.
+#[derive(Debug)]
+pub struct Entry {
+    /// Its id (`5.5`): the prefix of its rows, `--only`'s name for it, its data file's name.
+    pub id: &'static str,
+    /// Its title in the report.
+    pub title: &'static str,
+    /// Its file `studies/thesis/<id>.json`.
+    pub data: &'static str,
+    /// Runs it (its plan read from `ctx.data`).
+    pub run: fn(&Ctx<'_>) -> Result<Section, String>,
+    /// Reads its plan without running it ([`data`] checks every file before a run).
+    pub check: fn(&Data) -> Result<(), String>,
 }
 
-impl std::fmt::Debug for Ctx<'_> {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.debug_struct("Ctx")
-            .field("quick", &self.quick)
-            .field("fine", &self.fine)
-            .field("grid_j", &self.grid_j)
-            .field("figures_dir", &self.figures_dir)
-            .finish_non_exhaustive()
-    }
+/// Whether `data` holds a plan of the experiment `_run` (whose type it reads).
+fn plan_of<T: serde::de::DeserializeOwned>(
+    _run: fn(&Ctx<'_>, &T) -> Result<Section, String>,
+    data: &Data,
+) -> Result<(), String> {
+    data.plan::<T>().map(|_| ())
 }
 
-impl Ctx<'_> {
-    /// A preset or vehicle file, assembled; its plausibility warnings go to the caller.
-    pub fn car(&self, name: &str) -> Result<Powertrain, String> {
-        let v = VehicleFile::resolve(name).map_err(|e| e.to_string())?;
-        let (car, warnings) = api::assemble(v, name)?;
-        for w in &warnings {
-            (self.events)(Event::Warning(&format!("{name}: {w}")));
+/// An [`Entry`]: id, title and function; the data file is the one named by the id.
+macro_rules! experiment {
+    ($id:expr, $title:literal, $run:path) => {
+        Entry {
+            id: $id,
+            title: $title,
+            data: include_str!(concat!(
+                env!("CARGO_MANIFEST_DIR"),
+                "/../../studies/thesis/",
+                $id,
+                ".json"
+            )),
+            run: |ctx| $run(ctx, &ctx.data.plan()?),
+            check: |data| plan_of($run, data),
         }
-        Ok(car)
-    }
+    };
 }
 
-/// An experiment: its rows, figures and CSVs from the run's settings.
-pub type Run = fn(&Ctx<'_>) -> Result<Section, String>;
-
-/// Every experiment: id, title, runner.
-pub const EXPERIMENTS: &[(&str, &str, Run)] = &[
-    (
+/// Every experiment, in report order.
+pub const EXPERIMENTS: &[Entry] = &[
+    experiment!(
         "3.1",
         "Conventional Jazz and Civic 1.3, manual (table 3.1)",
-        conventional_31,
+        conventional::conventional_31
     ),
-    (
+    experiment!(
         "3.2",
         "Engine downsizing: Civic 1.6 (table 3.2)",
-        conventional_32,
+        conventional::conventional_32
     ),
-    (
+    experiment!(
         "G.1",
         "Conventional cars with CVT (table G.1)",
-        conventional_g1,
+        conventional::conventional_g1
     ),
-    ("traction", "Traction energy of the Civic (§5.6)", traction),
-    ("5.4", "Grid step, model I (table 5.4)", grid_54),
-    (
+    experiment!(
+        "traction",
+        "Traction energy of the Civic (§5.6)",
+        conventional::traction
+    ),
+    experiment!("5.4", "Grid step, model I (table 5.4)", dp_models::grid_54),
+    experiment!(
         "5.5",
         "Influence of the components, models I–V (table 5.5)",
-        components_55,
+        dp_models::components_55
     ),
-    (
+    experiment!(
         "5.7",
         "Constant efficiency of battery + motor, model VI (figure 5.7)",
-        eta_s_57,
+        dp_models::eta_s_57
     ),
-    (
+    experiment!(
         "5.6",
         "Hybrid modes, models VII–XI, and FTP-75 (tables 5.2, 5.6)",
-        modes_56,
+        dp_models::modes_56
     ),
-    (
+    experiment!(
         "6.3",
         "Engine off in motor-only and braking modes (§6.3)",
-        engine_off_63,
+        dp_models::engine_off_63
     ),
-    ("G.2", "CVT hybrid, DP (table G.2)", cvt_g2),
-    ("G.3", "CVT hybrid without BER (table G.3)", cvt_g3),
-    ("grid", "Grid convergence, model V", grid_series),
-    ("beyond", "Beyond the thesis: optimal gears", beyond),
-    (
+    experiment!("G.2", "CVT hybrid, DP (table G.2)", dp_models::cvt_g2),
+    experiment!(
+        "G.3",
+        "CVT hybrid without BER (table G.3)",
+        dp_models::cvt_g3
+    ),
+    experiment!("grid", "Grid convergence, model V", beyond::grid_series),
+    experiment!("beyond", "Beyond the thesis: optimal gears", beyond::beyond),
+    experiment!(
         "states",
         "Beyond the thesis: engine and gear as DP states",
-        states,
+        states::states
     ),
-    ("robustness", "DP optimum on other cycles", robustness_dp),
-    (
+    experiment!(
+        "robustness",
+        "DP optimum on other cycles",
+        rules_based::robustness_dp
+    ),
+    experiment!(
         "6.1",
         "Power-split rule-based controller (§6.1)",
-        power_split_61,
+        rules_based::power_split_61
     ),
-    (
+    experiment!(
         "6.2",
         "Torque-split rules derived from DP (§6.2) and their robustness",
-        torque_split_62,
+        rules_based::torque_split_62
     ),
-    (
+    experiment!(
         "F.ths",
         "The Toyota Prius power split (Appendix F): DP, THS baseline, E-CVT efficiency",
-        prius,
+        prius::prius
     ),
-    (
+    experiment!(
         "F.table3",
         "Appendix F's cross-technology exchange (Table 3): fuel steps 1–6 and 0–100 km/h",
-        table3,
+        appendix_f::table3
     ),
-    (
+    experiment!(
         "sizing",
         "Component sizing: motor power x battery modules (DP, NEDC)",
-        sizing,
+        sizing::sizing
     ),
-    (
+    experiment!(
         "strategies",
         "Strategy comparison: DP, PMP, ECMS, A-ECMS and rules on six cycles",
-        strategies,
+        strategies::strategies
     ),
-    (
-        UNCERTAINTY,
+    experiment!(
+        "uncertainty",
         "What each unknown of the thesis does to each of its numbers",
-        uncertainty,
+        uncertainty::uncertainty
     ),
 ];
 
 /// The experiment that runs after the others, on their rows.
 pub const UNCERTAINTY: &str = "uncertainty";
 
-/// The experiments `--only` names (all without it); an empty or unknown selection is an error.
-pub fn select(
-    only: Option<&str>,
-    option: &str,
-) -> Result<Vec<&'static (&'static str, &'static str, Run)>, String> {
+/// Every experiment of the study in report order: (id, title).
+pub fn list() -> Vec<(&'static str, &'static str)> {
+    EXPERIMENTS.iter().map(|e| (e.id, e.title)).collect()
+}
+
+/// The data file of every experiment, read and checked (its numbers, and its `runs` as the
+/// experiment's plan), in [`EXPERIMENTS`] order: a broken file stops the study before any
+/// experiment runs.
+pub fn data() -> Result<Vec<Data>, String> {
+    EXPERIMENTS
+        .iter()
+        .map(|e| {
+            let d = Data::parse(e.id, e.data)?;
+            (e.check)(&d)?;
+            Ok(d)
+        })
+        .collect()
+}
+
+/// The plan of another experiment (the uncertainty experiment reruns the others' runs).
+fn plan<T: serde::de::DeserializeOwned>(id: &str) -> Result<T, String> {
+    let e = EXPERIMENTS
+        .iter()
+        .find(|e| e.id == id)
+        .ok_or_else(|| format!("no experiment {id}"))?;
+    Data::parse(e.id, e.data)?.plan()
+}
+
+/// The experiments `only` names (all without it; `option` is its name in messages); an
+/// empty or unknown selection is an error.
+pub fn select(only: Option<&str>, option: &str) -> Result<Vec<&'static Entry>, String> {
     let known = || {
         EXPERIMENTS
             .iter()
-            .map(|(e, _, _)| *e)
+            .map(|e| e.id)
             .collect::<Vec<_>>()
             .join(", ")
     };
@@ -195,7 +222,7 @@ pub fn select(
     let picks = |w: &str, e: &str| e == w || e.strip_prefix(w).is_some_and(|r| r.starts_with('.'));
     if let Some(id) = wanted
         .iter()
-        .find(|id| !EXPERIMENTS.iter().any(|(e, _, _)| picks(id, e)))
+        .find(|id| !EXPERIMENTS.iter().any(|e| picks(id, e.id)))
     {
         return Err(format!(
             "{option}: unknown experiment `{id}` (known: {})",
@@ -204,50 +231,75 @@ pub fn select(
     }
     Ok(EXPERIMENTS
         .iter()
-        .filter(|(id, _, _)| wanted.iter().any(|w| picks(w, id)))
+        .filter(|e| wanted.iter().any(|w| picks(w, e.id)))
         .collect())
 }
 
-pub(super) fn cycle(name: &str) -> Result<cycles::Cycle, String> {
-    cycles::resolve(name).map_err(|e| e.to_string())
-}
+#[cfg(test)]
+mod tests {
+    use super::*;
 
-pub(super) fn toggles(model: &str) -> Result<Toggles, String> {
-    Toggles::model(model).ok_or_else(|| format!("unknown model {model}"))
-}
+    fn ids(only: &str) -> Result<Vec<&'static str>, String> {
+        select(Some(only), "--only").map(|v| v.iter().map(|e| e.id).collect())
+    }
 
-pub(super) fn dp(
-    car: &Powertrain,
-    cyc: &cycles::Cycle,
-    t: Toggles,
-    grid_j: f64,
-    label: &str,
-) -> Result<problem::Run, String> {
-    dp_with(car, cyc, t, grid_j, label, false)
-}
+    #[test]
+    fn selection_by_id_by_chapter_letter_and_in_report_order() {
+        assert_eq!(select(None, "--only").unwrap().len(), EXPERIMENTS.len());
+        assert_eq!(ids("6.2, 5.5").unwrap(), ["5.5", "6.2"]);
+        assert_eq!(ids("F").unwrap(), ["F.ths", "F.table3"]);
+        assert_eq!(ids("G").unwrap(), ["G.1", "G.2", "G.3"]);
+        assert_eq!(ids("5.5,5.5").unwrap(), ["5.5"]);
+        assert_eq!(ids("uncertainty").unwrap(), [UNCERTAINTY]);
+    }
 
-/// [`dp`], optionally best effort where the car cannot follow the trace.
-pub(super) fn dp_with(
-    car: &Powertrain,
-    cyc: &cycles::Cycle,
-    t: Toggles,
-    grid_j: f64,
-    label: &str,
-    best_effort: bool,
-) -> Result<problem::Run, String> {
-    let spec = Spec {
-        toggles: t,
-        grid_j,
-        gear: GearMode::Cycle,
-        best_effort,
-    };
-    problem::optimize_named(car, cyc, &spec, label).map_err(|e| format!("model {label}: {e}"))
-}
+    #[test]
+    fn an_empty_or_unknown_selection_is_refused_with_the_known_ids() {
+        let e = ids(" , ").unwrap_err();
+        assert!(
+            e.starts_with("--only ` , ` names no experiment (known: 3.1, 3.2, G.1"),
+            "{e}"
+        );
+        let e = select(Some("9.9"), "only=").unwrap_err();
+        assert!(e.starts_with("only=: unknown experiment `9.9`"), "{e}");
+        // A prefix that is not a chapter picks nothing.
+        assert!(ids("F.t").unwrap_err().contains("`F.t`"));
+        assert_eq!(ids("5").unwrap(), ["5.4", "5.5", "5.7", "5.6"]);
+    }
 
-/// Every experiment of the study in report order: (id, title).
-pub fn list() -> Vec<(&'static str, &'static str)> {
-    EXPERIMENTS
-        .iter()
-        .map(|(id, title, _)| (*id, *title))
-        .collect()
+    #[test]
+    fn ids_are_unique_and_each_names_its_data_file() {
+        let mut seen = std::collections::BTreeSet::new();
+        for e in EXPERIMENTS {
+            assert!(seen.insert(e.id), "{} twice", e.id);
+        }
+        assert_eq!(data().unwrap().len(), EXPERIMENTS.len());
+    }
+
+    /// Every file reads as its experiment's plan, without running anything: a missing or
+    /// unknown field of `runs` fails here, naming the file.
+    #[test]
+    fn every_data_file_holds_its_experiments_plan() {
+        for (e, d) in EXPERIMENTS.iter().zip(data().unwrap()) {
+            (e.check)(&d).unwrap_or_else(|why| panic!("{}: {why}", e.id));
+        }
+    }
+
+    /// Every file in studies/thesis/ belongs to an experiment (a file no experiment reads
+    /// would be data nobody uses).
+    #[test]
+    fn every_file_of_studies_thesis_is_an_experiments() {
+        let dir = crate::outdir::repository().join("studies/thesis");
+        for entry in std::fs::read_dir(&dir).unwrap() {
+            let name = entry.unwrap().file_name().to_string_lossy().into_owned();
+            let Some(id) = name.strip_suffix(".json") else {
+                assert_eq!(name, "README.md", "{} holds {name}", dir.display());
+                continue;
+            };
+            assert!(
+                EXPERIMENTS.iter().any(|e| e.id == id),
+                "{name}: no experiment {id}"
+            );
+        }
+    }
 }

@@ -1,86 +1,104 @@
 //! The Toyota Prius of Appendix F (the paper): the DP optimum of its power split on NEDC and
 //! FTP-75, with the engine on Ω and with a free engine speed, the THS baseline controller,
-//! and the E-CVT's efficiency at steady speed against the IMA's CVT (the paper's fig. 10).
+//! and the E-CVT's efficiency at steady speed against the IMA's CVT (the paper's fig. 10);
+//! the cars, cycles and controller are those of `studies/thesis/F.ths.json`.
 
-use super::Ctx;
-use super::{cycle, dp, toggles};
+use super::{cycle, dp, named, rule_run, toggles, Ctx};
 use crate::figures::Series;
 use crate::plots;
 use crate::row::{Row, Section};
 use drivetrain::EngineSpeed;
 use performance::{steady_curve, SteadyCurve};
+use serde::Deserialize;
 
-pub fn prius(ctx: &Ctx<'_>) -> Result<Section, String> {
+/// `studies/thesis/F.ths.json`.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Prius {
+    /// The power split.
+    vehicle: String,
+    /// The model.
+    model: String,
+    /// Its baseline controller.
+    controller: String,
+    /// The cycles, and those of `--quick`.
+    cycles: Vec<String>,
+    quick_cycles: Vec<String>,
+    /// The cycle on which the Prius is also compared with another car, and run with a free
+    /// engine speed.
+    compared_on: String,
+    /// That car.
+    compared_with: String,
+    /// The same car as ADVISOR assembles it, and the cycle it is checked on.
+    advisor_vehicle: String,
+    advisor_cycle: String,
+    /// The steady-speed curves: the power split against the car with another transmission.
+    ecvt: String,
+    ecvt_against: String,
+}
+
+/// Appendix F's Prius: DP, the THS baseline, the comparison with the IMA, the E-CVT curve.
+pub fn prius(ctx: &Ctx<'_>, plan: &Prius) -> Result<Section, String> {
     let mut s = Section {
         what: format!("The Prius of the paper (preset `prius_ths`: Table 2 body, ADVISOR's 1997 maps scaled to the paper's 50 kW motor and 22 kW generator, 28 NiMH modules): DP at {:.0} J with the engine on Ω and with a free engine speed (`--engine-speed optimal`), the THS baseline (`--controller ths`, ADVISOR PTC_PRIUS_JPN's thresholds), and the E-CVT's efficiency at steady speed against the Civic IMA's CVT (battery idle, auxiliaries off).", ctx.grid_j),
         ..Section::default()
     };
-    let prius = ctx.car("prius_ths")?;
-    let civic = ctx.car("civic_ima_mt")?;
-    let v = toggles("V")?;
-    let cycles: &[&str] = if ctx.quick {
-        &["nedc"]
-    } else {
-        &["nedc", "ftp75"]
-    };
-    for name in cycles {
+    let prius = ctx.car(&plan.vehicle)?;
+    let civic = ctx.car(&plan.compared_with)?;
+    let m = plan.model.as_str();
+    let v = toggles(m)?;
+    for name in ctx.pick(&plan.cycles, &plan.quick_cycles) {
         let c = cycle(name)?;
-        let run = dp(&prius, &c, v, ctx.grid_j, "V")?;
+        let run = dp(&prius, &c, v, ctx.grid_j, m)?;
         s.rows.push(Row::fuel(
             format!("F.ths/{name}/dp"),
             run.result.fuel_l_per_100km,
-            None,
         ));
-        let mut ths = rules::controller_by_name_or_path("ths").map_err(|e| e.to_string())?;
-        let r = rules::simulate(&prius, &c, ths.as_mut(), &v, &Default::default())
-            .map_err(|e| e.to_string())?;
+        let r = rule_run(&prius, &c, named(&plan.controller)?.as_ref(), &v, 1)?;
         s.rows.push(Row::fuel(
             format!("F.ths/{name}/ths_baseline"),
             r.fuel_corrected_l_per_100km,
-            None,
         ));
         s.rows.push(Row::other(
             format!("F.ths/{name}/ths_baseline_vs_dp"),
             "gap",
             "%",
             (r.fuel_corrected_g / run.result.fuel_g - 1.0) * 100.0,
-            None,
         ));
-        if *name == "nedc" {
-            let ima = dp(&civic, &c, v, ctx.grid_j, "V")?;
+        if *name == plan.compared_on {
+            let ima = dp(&civic, &c, v, ctx.grid_j, m)?;
             s.rows.push(Row::other(
-                "F.ths/nedc/dp_vs_civic_ima",
+                format!("F.ths/{name}/dp_vs_civic_ima"),
                 "gap",
                 "%",
                 (run.result.fuel_l_per_100km / ima.result.fuel_l_per_100km - 1.0) * 100.0,
-                None,
             ));
             let mut free = v;
             free.engine_speed = EngineSpeed::Optimal;
-            let opt = dp(&prius, &c, free, ctx.grid_j, "V")?;
+            let opt = dp(&prius, &c, free, ctx.grid_j, m)?;
             s.rows.push(Row::fuel(
-                "F.ths/nedc/dp_engine_speed_optimal",
+                format!("F.ths/{name}/dp_engine_speed_optimal"),
                 opt.result.fuel_l_per_100km,
-                None,
             ));
         }
     }
     // The 1997 car exactly as ADVISOR assembles it: a check on the data path.
-    let jpn = dp(&ctx.car("prius_jpn")?, &cycle("nedc")?, v, ctx.grid_j, "V")?;
+    let (jpn, on) = (&plan.advisor_vehicle, &plan.advisor_cycle);
+    let r = dp(&ctx.car(jpn)?, &cycle(on)?, v, ctx.grid_j, m)?;
     s.rows.push(Row::fuel(
-        "F.ths/prius_jpn/nedc/dp",
-        jpn.result.fuel_l_per_100km,
-        None,
+        format!("F.ths/{jpn}/{on}/dp"),
+        r.result.fuel_l_per_100km,
     ));
-    ecvt_rows(ctx, &mut s)?;
+    ecvt_rows(ctx, plan, &mut s)?;
     s.notes.push("The catalogue gives the (second-generation) Prius 4.3 l/100 km combined. Our DP optimum is lower for reasons the model states: it knows the whole cycle, the engine is warm from the start (type approval starts cold), engine and generator inertias are left out (their speeds are controls here), the 1997 engine map (43 kW, ADVISOR FC_PRIUS_JPN) replaces the 57 kW second-generation engine, and the battery is held SOC-neutral exactly; the THS baseline, a causal controller on the same model, shows how much of the gap is the optimum's foresight.".into());
     s.notes.push("The E-CVT's efficiency is wheel power over engine power with the battery idle and the engine on Ω: below the speed where EM1 stops, part of the engine's power goes through EM1 and EM2; above it EM1 motors and power recirculates. Ω runs the engine at its lowest-consumption speed for the power, which at high road speed and low load means a slow engine and a fast, backwards-turning EM1: our dip is deeper than the paper's, and a free engine speed (`--engine-speed optimal`) avoids most of it.".into());
     Ok(s)
 }
 
-fn ecvt_rows(ctx: &Ctx<'_>, s: &mut Section) -> Result<(), String> {
-    let prius = ctx.car("prius_ths")?;
-    let ima = ctx.car("civic_ima_cvt")?;
+/// The steady-speed efficiency of the E-CVT against the other car's transmission (fig. 10).
+fn ecvt_rows(ctx: &Ctx<'_>, plan: &Prius, s: &mut Section) -> Result<(), String> {
+    let prius = ctx.car(&plan.ecvt)?;
+    let ima = ctx.car(&plan.ecvt_against)?;
     let a = steady_curve(&prius, EngineSpeed::Ool);
     let free = steady_curve(&prius, EngineSpeed::Optimal);
     let b = steady_curve(&ima, EngineSpeed::Ool);
@@ -95,33 +113,25 @@ fn ecvt_rows(ctx: &Ctx<'_>, s: &mut Section) -> Result<(), String> {
         (
             "F.ecvt/recirculation_onset_rad_s",
             a.recirculation_from_wheel_rad_s,
-            13.4,
         ),
         (
             "F.ecvt/least_efficient_rad_s",
             a.least_efficient_recirculating_wheel_rad_s,
-            63.0,
         ),
     ];
-    for (id, w, paper) in speeds {
+    for (id, w) in speeds {
         if let Some(w) = w {
-            s.rows
-                .push(Row::other(id, "wheel speed", "rad/s", w, Some(paper)));
+            s.rows.push(Row::other(id, "wheel speed", "rad/s", w));
         }
     }
-    s.rows.push(Row::other(
-        "F.ecvt/mean_gain_pct",
-        "mean efficiency difference",
-        "%",
-        gain,
-        Some(5.0),
-    ));
+    let diff = "mean efficiency difference";
+    s.rows
+        .push(Row::other("F.ecvt/mean_gain_pct", diff, "%", gain));
     s.rows.push(Row::other(
         "F.ecvt/mean_gain_pct/engine_speed_optimal",
-        "mean efficiency difference",
+        diff,
         "%",
         gain_free,
-        None,
     ));
     let pts = |c: &SteadyCurve| {
         c.points

@@ -1,33 +1,51 @@
-//! Rule-based controllers (§6.1, §6.2) and the robustness table.
+//! Rule-based controllers (§6.1, §6.2) and the robustness table; the car, cycles, model and
+//! controllers are those of `studies/thesis/{robustness,6.1,6.2}.json`.
 
-use super::Ctx;
-use super::{cycle, dp, dp_with, toggles};
+use super::{cycle, dp, dp_with, named, rule_run, rule_run_with, toggles, Ctx};
 use crate::plots;
 use crate::row::{Row, Section};
 use drivetrain::{Powertrain, Toggles};
+use serde::Deserialize;
 
-/// The cycles of the robustness table, all built in (US06 and WLTC 3b ship in `crates/cycles/data`).
-pub fn robustness_cycles(quick: bool) -> Vec<(String, Result<cycles::Cycle, String>)> {
-    let names: &[&str] = if quick {
-        &["nedc"]
-    } else {
-        &["ftp75", "udds", "hwfet", "us06", "wltc_3b"]
-    };
-    names.iter().map(|n| ((*n).to_owned(), cycle(n))).collect()
+/// `studies/thesis/robustness.json`: the DP optimum on cycles beyond NEDC.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Robustness {
+    /// The preset.
+    pub(super) vehicle: String,
+    /// The model.
+    pub(super) model: String,
+    /// The cycles (all built in: US06 and WLTC 3b ship in `crates/cycles/data`), and those
+    /// of `--quick`.
+    pub(super) cycles: Vec<String>,
+    pub(super) quick_cycles: Vec<String>,
 }
 
-pub fn robustness_dp(ctx: &Ctx<'_>) -> Result<Section, String> {
+impl Robustness {
+    /// The cycles of the table, each loaded (or why not).
+    fn cycles(&self, quick: bool) -> Vec<(String, Result<cycles::Cycle, String>)> {
+        let names = if quick {
+            &self.quick_cycles
+        } else {
+            &self.cycles
+        };
+        names.iter().map(|n| (n.clone(), cycle(n))).collect()
+    }
+}
+
+/// The DP optimum of model V on each cycle, the reference of the rules' robustness rows.
+pub fn robustness_dp(ctx: &Ctx<'_>, plan: &Robustness) -> Result<Section, String> {
     let mut s = Section { what: format!("The DP optimum of model V on each cycle ({} J grid), the reference for the rule-based controllers derived on NEDC. UDDS, HWFET, US06 and WLTC class 3b (no prescribed gears) run on the default gear schedule. Where the car cannot follow a trace (no gear and no control deliver a step's demand), the DP and the rules drive that step at the most engine and motor give, and the shortfall is reported.", ctx.grid_j), ..Section::default() };
-    let car = ctx.car("civic_ima_mt")?;
+    let car = ctx.car(&plan.vehicle)?;
+    let m = plan.model.as_str();
+    let t = toggles(m)?;
     let mut failures = Vec::new();
-    for (name, cyc) in robustness_cycles(ctx.quick) {
-        let t = toggles("V").unwrap_or_default();
-        match cyc.and_then(|c| dp_with(&car, &c, t, ctx.grid_j, "V", true)) {
+    for (name, cyc) in plan.cycles(ctx.quick) {
+        match cyc.and_then(|c| dp_with(&car, &c, t, ctx.grid_j, m, true)) {
             Ok(r) => {
                 s.rows.push(Row::fuel(
                     format!("robustness/{name}/dp"),
                     r.result.fuel_l_per_100km,
-                    None,
                 ));
                 if !r.result.unmet_steps.is_empty() {
                     s.notes.push(format!(
@@ -47,105 +65,78 @@ pub fn robustness_dp(ctx: &Ctx<'_>) -> Result<Section, String> {
     Ok(s)
 }
 
-/// A forward run of a fresh copy of `controller` (its state starts anew each run).
-pub(super) fn rule_run(
-    car: &Powertrain,
-    cyc: &cycles::Cycle,
-    controller: &dyn rules::Controller,
-    t: &Toggles,
-    repeat: usize,
-) -> Result<rules::RuleRun, String> {
-    rule_run_with(car, cyc, controller, t, repeat, false)
+/// `studies/thesis/6.1.json`: the thesis's power-split rules.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PowerSplit {
+    /// The preset.
+    pub(super) vehicle: String,
+    /// The model.
+    pub(super) model: String,
+    /// The cycle the rules were made for, and the one that tests them (not `--quick`).
+    pub(super) cycle: String,
+    pub(super) other_cycle: String,
+    /// The rules, and the rules with the charge-sustaining wrapper (§6.1.2).
+    pub(super) controller: String,
+    pub(super) charge_sustaining: String,
+    /// The repeats of the cycle the wrapper is driven over.
+    pub(super) repeats: Vec<usize>,
 }
 
-/// [`rule_run`], optionally best effort where the car cannot follow the trace.
-fn rule_run_with(
-    car: &Powertrain,
-    cyc: &cycles::Cycle,
-    controller: &dyn rules::Controller,
-    t: &Toggles,
-    repeat: usize,
-    best_effort: bool,
-) -> Result<rules::RuleRun, String> {
-    let opts = rules::SimOptions {
-        repeat,
-        soc0: None,
-        best_effort,
-    };
-    let mut c = controller.clone_box();
-    rules::simulate(car, cyc, c.as_mut(), t, &opts).map_err(|e| e.to_string())
-}
-
-/// A built-in controller by name.
-pub(super) fn named(name: &str) -> Result<Box<dyn rules::Controller>, String> {
-    rules::controller_by_name_or_path(name).map_err(|e| e.to_string())
-}
-
-pub fn power_split_61(ctx: &Ctx<'_>) -> Result<Section, String> {
+/// §6.1: the power-split rules, raw and SOC-corrected, with and without charge sustaining.
+pub fn power_split_61(ctx: &Ctx<'_>, plan: &PowerSplit) -> Result<Section, String> {
     let mut s = Section { what: "The thesis's power-split rules (§6.1: BER below 0, motor only to 5.2 kW, charge P_em = −0.4 (P_v − 1000 W) to 12 kW, engine only to 25 kW, assist P_em = 0.66 (P_v − 25 kW) above) simulated forward with the battery SOC; raw and SOC-corrected fuel, with and without the charge-sustaining wrapper (§6.1.2).".into(), ..Section::default() };
-    let car = ctx.car("civic_ima_mt")?;
-    let nedc = cycle("nedc")?;
-    let t = toggles("V")?;
-    let ps = named("power-split")?;
-    let cs = named("power-split-cs")?;
+    let car = ctx.car(&plan.vehicle)?;
+    let nedc = cycle(&plan.cycle)?;
+    let t = toggles(&plan.model)?;
+    let ps = named(&plan.controller)?;
+    let cs = named(&plan.charge_sustaining)?;
     let raw = rule_run(&car, &nedc, ps.as_ref(), &t, 1)?;
-    s.rows.push(Row::fuel(
-        "6.1/power_split/nedc_raw",
-        raw.fuel_l_per_100km,
-        Some(4.42),
-    ));
+    s.rows
+        .push(Row::fuel("6.1/power_split/nedc_raw", raw.fuel_l_per_100km));
     s.rows.push(Row::fuel(
         "6.1/power_split/nedc_corrected",
         raw.fuel_corrected_l_per_100km,
-        Some(4.62),
     ));
     s.rows.push(Row::other(
         "6.1/power_split/nedc_delta_soc",
         "SOC end − start",
         "-",
         raw.delta_soc,
-        None,
     ));
     let with_cs = rule_run(&car, &nedc, cs.as_ref(), &t, 1)?;
     s.rows.push(Row::fuel(
         "6.1/power_split/nedc_cs",
         with_cs.fuel_corrected_l_per_100km,
-        Some(4.67),
     ));
     let mut traces: Vec<(String, Vec<f64>)> = vec![("power split, NEDC".into(), raw.soc.clone())];
-    for n in [3usize, 5] {
+    for &n in &plan.repeats {
         let r = rule_run(&car, &nedc, cs.as_ref(), &t, n)?;
         s.rows.push(Row::other(
             format!("6.1/power_split_cs/{n}x_nedc/soc_min"),
             "lowest SOC",
             "-",
             r.soc_min_reached,
-            Some(0.3),
         ));
         s.rows.push(Row::fuel(
             format!("6.1/power_split_cs/{n}x_nedc"),
             r.fuel_corrected_l_per_100km,
-            None,
         ));
-        if n == 3 {
+        if Some(&n) == plan.repeats.first() {
             traces.push((
-                "power split + charge sustaining, 3 x NEDC".into(),
+                format!("power split + charge sustaining, {n} x NEDC"),
                 r.soc.clone(),
             ));
         }
     }
     if !ctx.quick {
-        let ftp = rule_run(&car, &cycle("ftp75")?, ps.as_ref(), &t, 1)?;
+        let ftp = rule_run(&car, &cycle(&plan.other_cycle)?, ps.as_ref(), &t, 1)?;
         s.rows.push(Row::fuel(
             "6.1/power_split/ftp",
             ftp.fuel_corrected_l_per_100km,
-            Some(5.09),
         ));
-        s.rows.push(Row::fuel(
-            "6.1/power_split/ftp_raw",
-            ftp.fuel_l_per_100km,
-            None,
-        ));
+        s.rows
+            .push(Row::fuel("6.1/power_split/ftp_raw", ftp.fuel_l_per_100km));
     }
     let refs: Vec<(&str, &[f64])> = traces
         .iter()
@@ -177,82 +168,132 @@ pub fn power_split_61(ctx: &Ctx<'_>) -> Result<Section, String> {
     Ok(s)
 }
 
-pub fn torque_split_62(ctx: &Ctx<'_>) -> Result<Section, String> {
+/// `studies/thesis/6.2.json`: the torque split derived from the DP optimum.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct TorqueSplit {
+    /// The preset.
+    pub(super) vehicle: String,
+    /// The model.
+    pub(super) model: String,
+    /// The cycle the rules are derived on, and the one that tests them (not `--quick`).
+    pub(super) cycle: String,
+    pub(super) other_cycle: String,
+    /// The repeats of the cycle that test charge sustaining.
+    pub(super) repeats: usize,
+}
+
+/// §6.2: the torque split derived from DP, on its cycle, repeated, on another cycle and on
+/// the robustness cycles.
+pub fn torque_split_62(ctx: &Ctx<'_>, plan: &TorqueSplit) -> Result<Section, String> {
     let mut s = Section { what: "A torque-split controller (regions on the torque at the gearbox input, §6.2) derived from the model-V DP optimum on NEDC: majority mode per torque bin, least-squares laws inside the regions, then a compass search on the thresholds minimising SOC-corrected fuel on NEDC. Tested on NEDC and, unchanged, on FTP-75 and the robustness cycles.".into(), ..Section::default() };
-    let car = ctx.car("civic_ima_mt")?;
-    let nedc = cycle("nedc")?;
-    let t = toggles("V")?;
-    let dp_run = dp(&car, &nedc, t, ctx.grid_j, "V")?;
-    let derived = rules::derive(
-        &car,
-        &nedc,
-        &dp_run,
-        rules::RuleKind::TorqueSplit,
-        &t,
-        &rules::DeriveOptions::default(),
-    )
-    .map_err(|e| e.to_string())?;
+    let car = ctx.car(&plan.vehicle)?;
+    let nedc = cycle(&plan.cycle)?;
+    let m = plan.model.as_str();
+    let t = toggles(m)?;
+    let dp_run = dp(&car, &nedc, t, ctx.grid_j, m)?;
+    let derived = derive(&car, &nedc, &dp_run, &t)?;
     let rules_c = derived.controller.as_ref();
     let r = rule_run(&car, &nedc, rules_c, &t, 1)?;
-    s.rows.push(Row::fuel(
-        "6.2/torque_split/nedc",
-        r.fuel_l_per_100km,
-        Some(4.62),
-    ));
+    let above = |rule_g: f64, dp_g: f64| (rule_g / dp_g - 1.0) * 100.0;
+    s.rows
+        .push(Row::fuel("6.2/torque_split/nedc", r.fuel_l_per_100km));
     s.rows.push(Row::fuel(
         "6.2/torque_split/nedc_corrected",
         r.fuel_corrected_l_per_100km,
-        Some(4.61),
     ));
-    s.rows.push(Row::fuel(
-        "6.2/dp/nedc",
-        dp_run.result.fuel_l_per_100km,
-        Some(4.57),
-    ));
+    s.rows
+        .push(Row::fuel("6.2/dp/nedc", dp_run.result.fuel_l_per_100km));
     s.rows.push(Row::other(
         "6.2/torque_split/nedc_vs_dp",
         "corrected fuel above DP",
         "%",
-        (r.fuel_corrected_g / dp_run.result.fuel_g - 1.0) * 100.0,
-        Some((4.61 / 4.57 - 1.0) * 100.0),
+        above(r.fuel_corrected_g, dp_run.result.fuel_g),
     ));
-    let r5 = rule_run(&car, &nedc, rules_c, &t, 5)?;
-    s.rows.push(Row::other(
-        "6.2/torque_split/5x_nedc/soc_min",
-        "lowest SOC",
-        "-",
-        r5.soc_min_reached,
-        None,
-    ));
-    s.rows.push(Row::other(
-        "6.2/torque_split/5x_nedc/soc_max",
-        "highest SOC",
-        "-",
-        r5.soc_max_reached,
-        None,
-    ));
+    let n = plan.repeats;
+    let r5 = rule_run(&car, &nedc, rules_c, &t, n)?;
+    let soc = |what: &str, quantity: &str, v: f64| {
+        Row::other(
+            format!("6.2/torque_split/{n}x_nedc/{what}"),
+            quantity,
+            "-",
+            v,
+        )
+    };
+    s.rows
+        .push(soc("soc_min", "lowest SOC", r5.soc_min_reached));
+    s.rows
+        .push(soc("soc_max", "highest SOC", r5.soc_max_reached));
     if !ctx.quick {
-        let ftp = cycle("ftp75")?;
-        let dp_ftp = dp(&car, &ftp, t, ctx.grid_j, "V")?;
+        let ftp = cycle(&plan.other_cycle)?;
+        let dp_ftp = dp(&car, &ftp, t, ctx.grid_j, m)?;
         let rf = rule_run(&car, &ftp, rules_c, &t, 1)?;
         s.rows.push(Row::fuel(
             "6.2/torque_split/ftp",
             rf.fuel_corrected_l_per_100km,
-            Some(4.8),
         ));
-        s.rows.push(Row::fuel(
-            "6.2/torque_split/ftp_raw",
-            rf.fuel_l_per_100km,
-            None,
-        ));
+        s.rows
+            .push(Row::fuel("6.2/torque_split/ftp_raw", rf.fuel_l_per_100km));
         s.rows.push(Row::other(
             "6.2/torque_split/ftp_vs_dp",
             "corrected fuel above DP",
             "%",
-            (rf.fuel_corrected_g / dp_ftp.result.fuel_g - 1.0) * 100.0,
-            Some(0.0),
+            above(rf.fuel_corrected_g, dp_ftp.result.fuel_g),
         ));
     }
+    figures_62(ctx, (&dp_run, &r, &r5), n, &mut s)?;
+    s.csv.push((
+        "rules_torque_split_nedc.csv".into(),
+        rules::trajectory_csv(&r).into_bytes(),
+    ));
+    s.csv.push((
+        "rules_torque_split.json".into(),
+        serde_json::to_string_pretty(&derived.controller)
+            .map_err(|e| e.to_string())?
+            .into_bytes(),
+    ));
+    s.notes.push(format!(
+        "The derivation's own report:\n\n```\n{}\n```",
+        derived.report.trim_end()
+    ));
+    if ctx.quick {
+        // Quick mode: the robustness row of NEDC is the training run itself.
+        s.rows.push(Row::fuel(
+            format!("robustness/{}/torque_split", plan.cycle),
+            r.fuel_corrected_l_per_100km,
+        ));
+    } else {
+        let cycles = super::plan::<Robustness>("robustness")?.cycles(false);
+        robustness_62(ctx, (&car, &t, m), rules_c, cycles, &mut s);
+    }
+    Ok(s)
+}
+
+/// The torque-split controller derived from the DP optimum `dp_run` of `car` on `cyc`.
+pub(super) fn derive(
+    car: &Powertrain,
+    cyc: &cycles::Cycle,
+    dp_run: &problem::Run,
+    t: &Toggles,
+) -> Result<rules::Derived, String> {
+    rules::derive(
+        car,
+        cyc,
+        dp_run,
+        rules::RuleKind::TorqueSplit,
+        t,
+        &rules::DeriveOptions::default(),
+    )
+    .map_err(|e| e.to_string())
+}
+
+/// 6.2's figures: SOC of the DP and of the rules, the rules' torque split, SOC over repeats.
+fn figures_62(
+    ctx: &Ctx<'_>,
+    (dp_run, r, r5): (&problem::Run, &rules::RuleRun, &rules::RuleRun),
+    n: usize,
+    s: &mut Section,
+) -> Result<(), String> {
     plots::soc(
         ctx.figures_dir,
         "soc_dp_vs_rules.svg",
@@ -273,71 +314,73 @@ pub fn torque_split_62(ctx: &Ctx<'_>) -> Result<Section, String> {
         "torque_split_rules.svg".into(),
         "Engine and motor torque under the derived torque-split rules".into(),
     ));
+    let file = format!("soc_torque_split_{n}x.svg");
+    let label = format!("torque split, {n} x NEDC");
     plots::soc(
         ctx.figures_dir,
-        "soc_torque_split_5x.svg",
-        "SOC under the torque split over five NEDCs",
-        &[("torque split, 5 x NEDC", &r5.soc)],
+        &file,
+        &format!("SOC under the torque split over {} NEDCs", words(n)),
+        &[(label.as_str(), &r5.soc)],
     )?;
     s.figures.push((
-        "soc_torque_split_5x.svg".into(),
-        "The torque split sustains the SOC over five NEDCs (thesis figure 6.10)".into(),
+        file,
+        format!(
+            "The torque split sustains the SOC over {} NEDCs (thesis figure 6.10)",
+            words(n)
+        ),
     ));
-    s.csv.push((
-        "rules_torque_split_nedc.csv".into(),
-        rules::trajectory_csv(&r).into_bytes(),
-    ));
-    s.csv.push((
-        "rules_torque_split.json".into(),
-        serde_json::to_string_pretty(&derived.controller)
-            .map_err(|e| e.to_string())?
-            .into_bytes(),
-    ));
-    s.notes.push(format!(
-        "The derivation's own report:\n\n```\n{}\n```",
-        derived.report.trim_end()
-    ));
-    if !ctx.quick {
-        let mut fails = Vec::new();
-        for (name, cyc) in robustness_cycles(false) {
-            let Ok(cyc) = cyc else { continue };
-            let dpr = dp_with(&car, &cyc, t, ctx.grid_j, "V", true);
-            match rule_run_with(&car, &cyc, rules_c, &t, 1, true) {
-                Ok(rr) => {
-                    if rr.unmet_energy_j > 0.0 {
-                        s.notes.push(format!(
-                            "{name}: the rules, too, deliver what engine and motor give where the car cannot follow; {:.1} kJ unmet.",
-                            rr.unmet_energy_j / 1e3
-                        ));
-                    }
-                    s.rows.push(Row::fuel(
-                        format!("robustness/{name}/torque_split"),
-                        rr.fuel_corrected_l_per_100km,
-                        None,
-                    ));
-                    if let Ok(d) = dpr {
-                        s.rows.push(Row::other(
-                            format!("robustness/{name}/torque_split_vs_dp"),
-                            "corrected fuel above DP",
-                            "%",
-                            (rr.fuel_corrected_g / d.result.fuel_g - 1.0) * 100.0,
-                            None,
-                        ));
-                    }
-                }
-                Err(e) => fails.push(format!("{name}: {e}")),
-            }
-        }
-        for f in fails {
-            s.notes.push(format!("Rules not drivable on {f}."));
-        }
-    } else {
-        // Quick mode: the robustness row of NEDC is the training run itself.
-        s.rows.push(Row::fuel(
-            "robustness/nedc/torque_split",
-            r.fuel_corrected_l_per_100km,
-            None,
-        ));
+    Ok(())
+}
+
+/// A small count in words, as the captions write it.
+fn words(n: usize) -> String {
+    match n {
+        2 => "two".into(),
+        3 => "three".into(),
+        4 => "four".into(),
+        5 => "five".into(),
+        _ => n.to_string(),
     }
-    Ok(s)
+}
+
+/// The derived rules, unchanged, on each robustness cycle (best effort where the car cannot
+/// follow), against the DP there.
+fn robustness_62(
+    ctx: &Ctx<'_>,
+    (car, t, m): (&Powertrain, &Toggles, &str),
+    rules_c: &dyn rules::Controller,
+    cycles: Vec<(String, Result<cycles::Cycle, String>)>,
+    s: &mut Section,
+) {
+    let mut fails = Vec::new();
+    for (name, cyc) in cycles {
+        let Ok(cyc) = cyc else { continue };
+        let dpr = dp_with(car, &cyc, *t, ctx.grid_j, m, true);
+        match rule_run_with(car, &cyc, rules_c, t, 1, true) {
+            Ok(rr) => {
+                if rr.unmet_energy_j > 0.0 {
+                    s.notes.push(format!(
+                        "{name}: the rules, too, deliver what engine and motor give where the car cannot follow; {:.1} kJ unmet.",
+                        rr.unmet_energy_j / 1e3
+                    ));
+                }
+                s.rows.push(Row::fuel(
+                    format!("robustness/{name}/torque_split"),
+                    rr.fuel_corrected_l_per_100km,
+                ));
+                if let Ok(d) = dpr {
+                    s.rows.push(Row::other(
+                        format!("robustness/{name}/torque_split_vs_dp"),
+                        "corrected fuel above DP",
+                        "%",
+                        (rr.fuel_corrected_g / d.result.fuel_g - 1.0) * 100.0,
+                    ));
+                }
+            }
+            Err(e) => fails.push(format!("{name}: {e}")),
+        }
+    }
+    for f in fails {
+        s.notes.push(format!("Rules not drivable on {f}."));
+    }
 }

@@ -7,15 +7,37 @@ use crate::colour_map::{self, MapGrid};
 use crate::figures::{chart, Series};
 use crate::row::{Row, Section};
 use rayon::prelude::*;
+use serde::Deserialize;
 use serde_json::Value;
 
-/// The sweep as the study runs it: the file's full grid under `--fine`; by default every
-/// other motor power and every fifth module count at 500 J (`--quick`: 1000 J, fewer).
-fn sweep_text(ctx: &Ctx<'_>) -> Result<(String, String), String> {
-    let path = crate::outdir::repository()
-        .join("sweeps")
-        .join("ima_sizing.json");
-    let text = std::fs::read_to_string(&path).map_err(|e| format!("{}: {e}", path.display()))?;
+/// `studies/thesis/sizing.json`: how much of the sweep file the study runs.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Sizing {
+    /// The steps of the two axes and the DP grid of the default study, and of `--quick`
+    /// (`--fine` runs the file's own full grid).
+    default: Coarse,
+    quick: Coarse,
+    /// The thesis's design on the two axes (motor power in W, battery modules).
+    design: [f64; 2],
+}
+
+/// A coarser grid of the sweep file's.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Coarse {
+    /// The step of the motor-power axis (W).
+    motor_step_w: f64,
+    /// The step of the battery-modules axis.
+    modules_step: f64,
+    /// The DP grid.
+    grid_j: f64,
+}
+
+/// The sweep as the study runs it: the file's full grid under `--fine`; by default a coarser
+/// grid of it (`--quick`: coarser still), with a coarser DP.
+fn sweep_text(ctx: &Ctx<'_>, plan: &Sizing) -> Result<(String, String), String> {
+    let text = SWEEP.to_string();
     if ctx.fine {
         return Ok((
             text,
@@ -24,11 +46,12 @@ fn sweep_text(ctx: &Ctx<'_>) -> Result<(String, String), String> {
         ));
     }
     let mut v: Value = serde_json::from_str(&text).map_err(|e| e.to_string())?;
-    let (p_step, n_step, grid) = if ctx.quick {
-        (5000.0, 10.0, 1000.0)
+    let c = if ctx.quick {
+        &plan.quick
     } else {
-        (5000.0, 5.0, 500.0)
+        &plan.default
     };
+    let (p_step, n_step, grid) = (c.motor_step_w, c.modules_step, c.grid_j);
     v["axes"][0]["range"]["step"] = p_step.into();
     v["axes"][1]["range"]["step"] = n_step.into();
     v["methods"][0]["grid_j"] = grid.into();
@@ -38,6 +61,9 @@ fn sweep_text(ctx: &Ctx<'_>) -> Result<(String, String), String> {
     );
     Ok((v.to_string(), how))
 }
+
+/// The study's sizing sweep, `sweeps/ima_sizing.json` (`cargo xtask sweep` runs the same file).
+const SWEEP: &str = include_str!("../../../../sweeps/ima_sizing.json");
 
 /// The non-dominated points (lower x and lower y both better), by rising x.
 fn pareto(mut pts: Vec<(f64, f64)>) -> Vec<(f64, f64)> {
@@ -68,8 +94,9 @@ fn edges(c: &[f64]) -> Vec<f64> {
     e
 }
 
-pub fn sizing(ctx: &Ctx<'_>) -> Result<Section, String> {
-    let (text, how) = sweep_text(ctx)?;
+/// The sizing sweep: a heat map of fuel, the Pareto front against added mass.
+pub fn sizing(ctx: &Ctx<'_>, plan: &Sizing) -> Result<Section, String> {
+    let (text, how) = sweep_text(ctx, plan)?;
     let dir = crate::outdir::repository().join("sweeps");
     let s = sweep::Sweep::from_json("sweeps/ima_sizing.json", &text, &dir)
         .map_err(|e| e.to_string())?;
@@ -99,10 +126,12 @@ pub fn sizing(ctx: &Ctx<'_>) -> Result<Section, String> {
         .filter(|r| r.status == sweep::Status::Ok)
         .collect();
     let fuel = |r: &sweep::Row| r.fuel_l_per_100km.unwrap_or(f64::NAN);
+    let [design_w, design_n] = plan.design;
+    let design = format!("thesis design ({} kW, {design_n} modules)", design_w / 1e3);
     let thesis = ok
         .iter()
-        .find(|r| key(r, &axes[0]) == 10_000.0 && key(r, &axes[1]) == 20.0)
-        .ok_or("sizing: the thesis's design (10 kW, 20 modules) did not solve")?;
+        .find(|r| key(r, &axes[0]) == design_w && key(r, &axes[1]) == design_n)
+        .ok_or_else(|| format!("sizing: the {design} did not solve"))?;
     let best = ok
         .iter()
         .min_by(|a, b| fuel(a).total_cmp(&fuel(b)))
@@ -112,21 +141,19 @@ pub fn sizing(ctx: &Ctx<'_>) -> Result<Section, String> {
         ..Section::default()
     };
     sec.rows
-        .push(Row::fuel("sizing/thesis_design", fuel(thesis), None));
-    sec.rows.push(Row::fuel("sizing/best", fuel(best), None));
+        .push(Row::fuel("sizing/thesis_design", fuel(thesis)));
+    sec.rows.push(Row::fuel("sizing/best", fuel(best)));
     sec.rows.push(Row::other(
         "sizing/best/motor_kw",
         "motor power of the lowest-fuel design",
         "kW",
         key(best, &axes[0]) / 1e3,
-        None,
     ));
     sec.rows.push(Row::other(
         "sizing/best/modules",
         "battery modules of the lowest-fuel design",
         "-",
         key(best, &axes[1]),
-        None,
     ));
     sec.notes.push("Added mass (thesis Appendix D): 6 kg per kW of motor (60 kg for 10 kW), 1.445 kg per module (28.9 kg for 20), counted from the thesis's design and added to the body mass the DP drives. Battery power limits scale with the module count (the same cells, more in series), so the thesis's ±10 kW at 20 modules becomes ±0.5 kW per module.".into());
     // Heat map: fuel over motor power (kW) × modules; refused designs left blank.
@@ -166,8 +193,8 @@ pub fn sizing(ctx: &Ctx<'_>) -> Result<Section, String> {
         .filter(|r| r.status != sweep::Status::Ok)
         .map(|r| (key(r, &axes[0]) / 1e3, key(r, &axes[1])))
         .collect();
-    let mark = Series::dots("thesis design (10 kW, 20 modules)", vec![(10.0, 20.0)])
-        .labelled(vec!["thesis".into()]);
+    let mark =
+        Series::dots(&design, vec![(design_w / 1e3, design_n)]).labelled(vec!["thesis".into()]);
     let refused = Series::dots("refused: the battery cannot feed the motor", refused);
     colour_map::map(
         &ctx.figures_dir.join("sizing_heatmap.svg"),
@@ -199,7 +226,6 @@ pub fn sizing(ctx: &Ctx<'_>) -> Result<Section, String> {
         "designs on the Pareto front of fuel against added mass",
         "-",
         front.len() as f64,
-        None,
     ));
     chart(
         &ctx.figures_dir.join("sizing_pareto.svg"),
@@ -209,11 +235,8 @@ pub fn sizing(ctx: &Ctx<'_>) -> Result<Section, String> {
         &[
             Series::dots("designs", pts),
             Series::samples("Pareto front (kW / modules)", front).labelled(labels),
-            Series::dots(
-                "thesis design (10 kW, 20 modules)",
-                vec![(thesis.added_mass_kg, fuel(thesis))],
-            )
-            .labelled(vec!["thesis".into()]),
+            Series::dots(&design, vec![(thesis.added_mass_kg, fuel(thesis))])
+                .labelled(vec!["thesis".into()]),
         ],
     )?;
     sec.figures.push((

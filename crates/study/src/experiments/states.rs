@@ -1,116 +1,95 @@
 //! Beyond the thesis: engine on/off and gear as DP states. Fuel against engine starts and
 //! against gear shifts as their costs rise (Pareto fronts), and the SOC-dependent battery
-//! on the thesis's 100 J grid with the vectorised state-dependent step.
+//! on the thesis's 100 J grid with the vectorised state-dependent step; the car, cycles,
+//! costs and grids are those of `studies/thesis/states.json`.
 
-use super::Ctx;
-use super::{cycle, toggles};
+use super::{cycle, toggles, Ctx};
 use crate::figures::Series;
 use crate::plots;
 use crate::row::{Row, Section};
+use drivetrain::{Powertrain, Toggles};
 use problem::{EngineState, GearMode, GearState, ModeSpec, Spec};
+use serde::Deserialize;
 
-pub fn states(ctx: &Ctx<'_>) -> Result<Section, String> {
+/// `studies/thesis/states.json`.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct States {
+    /// The preset.
+    vehicle: String,
+    /// The model (the start costs run it with the engine off in M and BER, the shift costs
+    /// with optimal gears).
+    model: String,
+    /// The cycles, and those of `--quick`.
+    cycles: Vec<String>,
+    quick_cycles: Vec<String>,
+    /// The costs and grid of the default study, of `--quick` and of `--fine`.
+    default: Costs,
+    quick: Costs,
+    fine: Costs,
+    /// The engine state's minimum on and off times, in steps.
+    min_on_steps: usize,
+    min_off_steps: usize,
+    /// Whether the gear state may only move to a neighbouring gear.
+    adjacent_only: bool,
+    /// The SOC-dependent battery on a fine grid (not under `--quick`).
+    soc_dependent: SocDependent,
+}
+
+/// The cost points of one setting of [`States`].
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Costs {
+    /// The DP grid.
+    grid_j: f64,
+    /// The engine start costs, rising.
+    start_costs_g: Vec<f64>,
+    /// The gear shift costs, rising.
+    shift_costs_g: Vec<f64>,
+}
+
+/// The SOC-dependent run of [`States`].
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SocDependent {
+    /// The cycle.
+    cycle: String,
+    /// The grid.
+    grid_j: f64,
+    /// The SOCs the battery's costs are computed at.
+    soc_nodes: usize,
+}
+
+/// Engine and gear as DP states, and the SOC-dependent battery.
+pub fn states(ctx: &Ctx<'_>, plan: &States) -> Result<Section, String> {
     // Default 1000 J and 5-6 cost points (a few seconds); --fine: 100 J and more points.
-    let (grid_j, starts, shifts): (f64, Vec<f64>, Vec<f64>) = if ctx.fine {
-        (
-            100.0,
-            vec![0.0, 0.5, 1.0, 2.0, 5.0, 10.0, 15.0, 20.0],
-            vec![0.0, 0.1, 0.2, 0.5, 1.0, 1.5, 2.0],
-        )
+    let costs = if ctx.fine {
+        &plan.fine
     } else if ctx.quick {
-        (1000.0, vec![0.0, 2.0, 20.0], vec![0.0, 0.5, 2.0])
+        &plan.quick
     } else {
-        (
-            1000.0,
-            vec![0.0, 1.0, 2.0, 5.0, 10.0, 20.0],
-            vec![0.0, 0.2, 0.5, 1.0, 2.0],
-        )
+        &plan.default
     };
-    let cycles_used: &[&str] = if ctx.quick {
-        &["nedc"]
-    } else {
-        &["nedc", "ftp75"]
-    };
+    let (grid_j, starts, shifts) = (costs.grid_j, &costs.start_costs_g, &costs.shift_costs_g);
+    let cycles_used = ctx.pick(&plan.cycles, &plan.quick_cycles);
     let mut s = Section {
         what: format!("Engine on/off and gear as DP states (model V; engine off in M and BER for the start cost, optimal gears for the shift cost), start costs {starts:?} g and shift costs {shifts:?} g on {}, {grid_j} J grid{}.", cycles_used.join(" and "), if ctx.fine { "" } else { " (--fine: 100 J and more cost points)" }),
         ..Section::default()
     };
-    let car = ctx.car("civic_ima_mt")?;
-    let mut t = toggles("V")?;
+    let car = ctx.car(&plan.vehicle)?;
+    let t = toggles(&plan.model)?;
     let (mut start_fronts, mut shift_fronts) = (Vec::new(), Vec::new());
     for name in cycles_used {
-        let cyc = cycle(name)?;
-        let mut front = (Vec::new(), Vec::new());
-        t.engine_off_unloaded = true;
-        let spec = Spec {
-            toggles: t,
+        let run = Fronts {
+            car: &car,
+            cyc: &cycle(name)?,
+            name,
+            plan,
+            t,
             grid_j,
-            gear: GearMode::Cycle,
-            best_effort: false,
         };
-        for &c in &starts {
-            let e = EngineState {
-                start_cost_g: c,
-                min_on_steps: 1,
-                min_off_steps: 1,
-            };
-            let m = ModeSpec {
-                engine: Some(e),
-                gear: None,
-            };
-            let r = problem::optimize_modes(&car, &cyc, &spec, &m, "V", None)
-                .map_err(|e| e.to_string())?;
-            let id = format!("states/{name}/start_cost_{c}g");
-            s.rows
-                .push(Row::fuel(&id, r.run.result.fuel_l_per_100km, None));
-            s.rows.push(Row::other(
-                format!("{id}/engine_starts"),
-                "engine starts",
-                "",
-                r.modes.engine_starts as f64,
-                None,
-            ));
-            front
-                .0
-                .push((r.modes.engine_starts as f64, r.run.result.fuel_l_per_100km));
-            front.1.push(format!("{c} g"));
-        }
-        start_fronts.push(Series::samples(name, front.0).labelled(front.1));
-        let mut front = (Vec::new(), Vec::new());
-        t.engine_off_unloaded = false;
-        let spec = Spec {
-            toggles: t,
-            grid_j,
-            gear: GearMode::Optimal,
-            best_effort: false,
-        };
-        for &c in &shifts {
-            let g = GearState {
-                shift_cost_g: c,
-                adjacent_only: false,
-            };
-            let m = ModeSpec {
-                engine: None,
-                gear: Some(g),
-            };
-            let r = problem::optimize_modes(&car, &cyc, &spec, &m, "V", None)
-                .map_err(|e| e.to_string())?;
-            let id = format!("states/{name}/shift_cost_{c}g");
-            s.rows
-                .push(Row::fuel(&id, r.run.result.fuel_l_per_100km, None));
-            s.rows.push(Row::other(
-                format!("{id}/gear_shifts"),
-                "gear shifts",
-                "",
-                r.modes.gear_shifts as f64,
-                None,
-            ));
-            front
-                .0
-                .push((r.modes.gear_shifts as f64, r.run.result.fuel_l_per_100km));
-            front.1.push(format!("{c} g"));
-        }
-        shift_fronts.push(Series::samples(name, front.0).labelled(front.1));
+        start_fronts.push(run.starts(starts, &mut s.rows)?);
+        shift_fronts.push(run.shifts(shifts, &mut s.rows)?);
     }
     plots::curve(
         ctx.figures_dir,
@@ -137,21 +116,122 @@ pub fn states(ctx: &Ctx<'_>) -> Result<Section, String> {
         "Pareto front: fuel against gear shifts, shift cost beside each point".into(),
     ));
     if !ctx.quick {
-        let spec = Spec {
-            toggles: toggles("V")?,
-            grid_j: 100.0,
-            gear: GearMode::Cycle,
-            best_effort: false,
-        };
-        let r = problem::optimize_soc_dependent(&car, &cycle("nedc")?, &spec, 6, "V")
-            .map_err(|e| e.to_string())?;
-        s.rows.push(Row::fuel(
-            "states/V/battery_soc_dependent/100J",
-            r.result.fuel_l_per_100km,
-            None,
-        ));
-        s.notes.push(format!("SOC-dependent battery at 100 J (6 SOC nodes): solved in {:.2} s by the vectorised segmented step.", r.result.solve_seconds));
+        soc_dependent(&car, plan, &mut s)?;
     }
     s.notes.push("Starts count engine off -> on between steps; shifts count changes of the held gear (including at standstill, where the gear is held but the clutch is open). At zero cost the counts are those of one of many equally cheap paths.".into());
     Ok(s)
+}
+
+/// The cost sweeps of one cycle.
+struct Fronts<'a> {
+    car: &'a Powertrain,
+    cyc: &'a cycles::Cycle,
+    name: &'a str,
+    plan: &'a States,
+    t: Toggles,
+    grid_j: f64,
+}
+
+impl Fronts<'_> {
+    /// Fuel and engine starts at each start cost (the engine off in M and BER).
+    fn starts(&self, costs: &[f64], rows: &mut Vec<Row>) -> Result<Series, String> {
+        let spec = Spec {
+            toggles: Toggles {
+                engine_off_unloaded: true,
+                ..self.t
+            },
+            grid_j: self.grid_j,
+            gear: GearMode::Cycle,
+            best_effort: false,
+        };
+        let (mut pts, mut labels) = (Vec::new(), Vec::new());
+        for &c in costs {
+            let e = EngineState {
+                start_cost_g: c,
+                min_on_steps: self.plan.min_on_steps,
+                min_off_steps: self.plan.min_off_steps,
+            };
+            let m = ModeSpec {
+                engine: Some(e),
+                gear: None,
+            };
+            let r = problem::optimize_modes(self.car, self.cyc, &spec, &m, &self.plan.model, None)
+                .map_err(|e| e.to_string())?;
+            let id = format!("states/{}/start_cost_{c}g", self.name);
+            let fuel = r.run.result.fuel_l_per_100km;
+            let n = r.modes.engine_starts as f64;
+            rows.push(Row::fuel(&id, fuel));
+            rows.push(Row::other(
+                format!("{id}/engine_starts"),
+                "engine starts",
+                "",
+                n,
+            ));
+            pts.push((n, fuel));
+            labels.push(format!("{c} g"));
+        }
+        Ok(Series::samples(self.name, pts).labelled(labels))
+    }
+
+    /// Fuel and gear shifts at each shift cost (optimal gears).
+    fn shifts(&self, costs: &[f64], rows: &mut Vec<Row>) -> Result<Series, String> {
+        let spec = Spec {
+            toggles: Toggles {
+                engine_off_unloaded: false,
+                ..self.t
+            },
+            grid_j: self.grid_j,
+            gear: GearMode::Optimal,
+            best_effort: false,
+        };
+        let (mut pts, mut labels) = (Vec::new(), Vec::new());
+        for &c in costs {
+            let g = GearState {
+                shift_cost_g: c,
+                adjacent_only: self.plan.adjacent_only,
+            };
+            let m = ModeSpec {
+                engine: None,
+                gear: Some(g),
+            };
+            let r = problem::optimize_modes(self.car, self.cyc, &spec, &m, &self.plan.model, None)
+                .map_err(|e| e.to_string())?;
+            let id = format!("states/{}/shift_cost_{c}g", self.name);
+            let fuel = r.run.result.fuel_l_per_100km;
+            let n = r.modes.gear_shifts as f64;
+            rows.push(Row::fuel(&id, fuel));
+            rows.push(Row::other(
+                format!("{id}/gear_shifts"),
+                "gear shifts",
+                "",
+                n,
+            ));
+            pts.push((n, fuel));
+            labels.push(format!("{c} g"));
+        }
+        Ok(Series::samples(self.name, pts).labelled(labels))
+    }
+}
+
+/// The SOC-dependent battery on the fine grid, solved by the vectorised segmented step.
+fn soc_dependent(car: &Powertrain, plan: &States, s: &mut Section) -> Result<(), String> {
+    let sd = &plan.soc_dependent;
+    let m = plan.model.as_str();
+    let spec = Spec {
+        toggles: toggles(m)?,
+        grid_j: sd.grid_j,
+        gear: GearMode::Cycle,
+        best_effort: false,
+    };
+    let r = problem::optimize_soc_dependent(car, &cycle(&sd.cycle)?, &spec, sd.soc_nodes, m)
+        .map_err(|e| e.to_string())?;
+    s.rows.push(Row::fuel(
+        format!("states/{m}/battery_soc_dependent/{:.0}J", sd.grid_j),
+        r.result.fuel_l_per_100km,
+    ));
+    s.notes.push(format!(
+        "SOC-dependent battery at {} J ({} SOC nodes): solved in {:.2} s by the vectorised segmented step.",
+        sd.grid_j, sd.soc_nodes, r.result.solve_seconds
+    ));
+    Ok(())
 }

@@ -1,56 +1,63 @@
 //! The strategy comparison: DP, PMP, ECMS, A-ECMS and rule-based controllers on six cycles,
 //! each measured against the DP two ways (the thesis's SOC correction, and exactly: the DP
-//! re-solved to end at the SOC the run ended at).
+//! re-solved to end at the SOC the run ended at); the vehicles, controllers, cycles and
+//! settings are those of `studies/thesis/strategies.json`.
 
-use super::Ctx;
-use super::{cycle, dp_with, toggles};
+use super::{cycle, dp_with, named, toggles, Ctx};
 use crate::bars;
 use crate::row::{Row, Section};
 use drivetrain::{OperatingPoint, Powertrain};
 use rayon::prelude::*;
+use serde::Deserialize;
 
-/// One vehicle of the comparison and the built-in rule-based controllers it is driven with
-/// (name for `controller_by_name_or_path`, label). The optimisers DP, PMP, ECMS and A-ECMS
-/// run on every vehicle. Another vehicle is one more line here.
-pub struct Entry {
-    /// Preset name.
-    pub preset: &'static str,
-    /// Short name for the figure.
-    pub short: &'static str,
-    /// In the default study (else only under `--fine`, to keep the default study short).
-    pub by_default: bool,
-    /// Built-in controllers: (name, label).
-    pub controllers: &'static [(&'static str, &'static str)],
+/// `studies/thesis/strategies.json`: the vehicles, cycles and settings of the comparison.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Strategies {
+    /// The vehicles compared; another vehicle is one more entry.
+    vehicles: Vec<Vehicle>,
+    /// The model.
+    model: String,
+    /// The cycles, in table order, and those of `--quick`.
+    cycles: Vec<String>,
+    quick_cycles: Vec<String>,
+    /// The cycles the car cannot follow everywhere: every method drives them best effort
+    /// (as the robustness rows do).
+    best_effort: Vec<String>,
+    /// The cycle whose DP costate sets ECMS's s and A-ECMS's s₀ (used unchanged on every
+    /// cycle).
+    costate_cycle: String,
+    /// The DP grid under `--fine` (else the study's).
+    fine_grid_j: f64,
+    /// PMP: the costate bracket (g/J) and the |ΔSOC| the shooting accepts.
+    pmp_costate_max_g_per_j: f64,
+    pmp_soc_tolerance: f64,
 }
 
-/// The vehicles compared.
-pub const VEHICLES: &[Entry] = &[
-    Entry {
-        preset: "civic_ima_mt",
-        short: "IMA",
-        by_default: true,
-        controllers: &[
-            ("torque-split", "torque split (derived on NEDC)"),
-            ("power-split", "power split (thesis §6.1)"),
-            ("honda-ima", "Honda IMA (App. C)"),
-        ],
-    },
-    Entry {
-        preset: "prius_ths",
-        short: "Prius",
-        // Its step models (the engine speed searched per battery power) make each ECMS run
-        // some ten times the IMA's: PMP alone takes about 15 s of CPU over the six cycles.
-        by_default: false,
-        controllers: &[("ths", "THS (ADVISOR PTC_PRIUS_JPN)")],
-    },
-];
+/// One vehicle of the comparison and the built-in rule-based controllers it is driven with.
+/// The optimisers DP, PMP, ECMS and A-ECMS run on every vehicle.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Vehicle {
+    /// Preset name.
+    preset: String,
+    /// Short name for the figure.
+    short: String,
+    /// In the default study (else only under `--fine`, to keep the default study short).
+    by_default: bool,
+    /// Built-in controllers.
+    controllers: Vec<Controller>,
+}
 
-/// The cycles, in table order; the car cannot follow US06 everywhere, so every method
-/// drives it best effort (as the robustness rows do).
-const CYCLES: [&str; 6] = ["nedc", "ftp75", "udds", "hwfet", "wltc_3b", "us06"];
-/// PMP: the costate bracket (g/J) and the |ΔSOC| the shooting accepts.
-const PMP_S_MAX: f64 = 1e-3;
-const PMP_SOC_TOL: f64 = 0.002;
+/// A built-in controller of a [`Vehicle`].
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Controller {
+    /// Its name for `controller_by_name_or_path`.
+    name: String,
+    /// Its label in the table and the figure.
+    label: String,
+}
 
 /// One method on one cycle.
 struct Outcome {
@@ -76,39 +83,32 @@ fn engine_use(points: &[OperatingPoint]) -> (usize, usize) {
     (starts, points.iter().filter(|p| p.engine_on).count())
 }
 
-/// The grid of the comparison's DP: the study's (100 J), 50 J under `--fine`.
-fn grid_j(ctx: &Ctx<'_>) -> f64 {
+/// The grid of the comparison's DP: the study's (100 J), finer under `--fine`.
+fn grid_j(ctx: &Ctx<'_>, plan: &Strategies) -> f64 {
     if ctx.fine {
-        50.0
+        plan.fine_grid_j
     } else {
         ctx.grid_j
-    }
-}
-
-fn cycles_for(ctx: &Ctx<'_>) -> &'static [&'static str] {
-    if ctx.quick {
-        &CYCLES[..1]
-    } else {
-        &CYCLES
     }
 }
 
 /// Every method on one cycle: the DP, then each controller against it.
 fn one_cycle(
     car: &Powertrain,
-    entry: &Entry,
+    (plan, entry): (&Strategies, &Vehicle),
     name: &str,
     (s_nedc, nedc): (f64, &problem::Run),
     grid: f64,
 ) -> Result<Vec<Outcome>, String> {
-    let t = toggles("V")?;
-    let best_effort = name == "us06";
+    let m = plan.model.as_str();
+    let t = toggles(m)?;
+    let best_effort = plan.best_effort.iter().any(|c| c == name);
     let cyc = cycle(name)?;
     let solved;
-    let dp = if name == "nedc" {
+    let dp = if name == plan.costate_cycle {
         nedc
     } else {
-        solved = dp_with(car, &cyc, t, grid, "V", best_effort)?;
+        solved = dp_with(car, &cyc, t, grid, m, best_effort)?;
         &solved
     };
     let end = rules::dp_fuel_by_end_soc(dp).map_err(|e| e.to_string())?;
@@ -134,7 +134,8 @@ fn one_cycle(
     };
     let prep =
         rules::Prepared::new(car, layout.as_ref(), &cyc, &opts).map_err(|e| e.to_string())?;
-    let pmp = rules::pmp(&prep, PMP_S_MAX, PMP_SOC_TOL).map_err(|e| format!("PMP: {e}"))?;
+    let (s_max, soc_tol) = (plan.pmp_costate_max_g_per_j, plan.pmp_soc_tolerance);
+    let pmp = rules::pmp(&prep, s_max, soc_tol).map_err(|e| format!("PMP: {e}"))?;
     let mut runs: Vec<(String, String, rules::RuleRun)> =
         vec![("pmp".into(), "PMP (costate shot per cycle)".into(), pmp.run)];
     let mut ecms = rules::Ecms {
@@ -155,10 +156,12 @@ fn one_cycle(
             prep.run(c).map_err(|e| e.to_string())?,
         ));
     }
-    for (ctl, label) in entry.controllers {
-        let mut c = rules::controller_by_name_or_path(ctl).map_err(|e| e.to_string())?;
-        let r = prep.run(c.as_mut()).map_err(|e| format!("{ctl}: {e}"))?;
-        runs.push((ctl.replace('-', "_"), (*label).into(), r));
+    for ctl in &entry.controllers {
+        let mut c = named(&ctl.name)?;
+        let r = prep
+            .run(c.as_mut())
+            .map_err(|e| format!("{}: {e}", ctl.name))?;
+        runs.push((ctl.name.replace('-', "_"), ctl.label.clone(), r));
     }
     for (method, label, r) in runs {
         let (starts, engine_s) = engine_use(&r.points);
@@ -206,22 +209,34 @@ impl Figure {
 /// Every cycle for one vehicle: rows, the vehicle's table, its notes and its bars.
 fn one_vehicle(
     ctx: &Ctx<'_>,
-    entry: &Entry,
+    (plan, entry): (&Strategies, &Vehicle),
     grid: f64,
     s: &mut Section,
     fig: &mut Figure,
 ) -> Result<(), String> {
-    let car = ctx.car(entry.preset)?;
-    let nedc = dp_with(&car, &cycle("nedc")?, toggles("V")?, grid, "V", false)?;
+    let car = ctx.car(&entry.preset)?;
+    let m = plan.model.as_str();
+    let nedc = dp_with(
+        &car,
+        &cycle(&plan.costate_cycle)?,
+        toggles(m)?,
+        grid,
+        m,
+        false,
+    )?;
     let s_nedc = rules::equivalence_from_dp(&nedc).map_err(|e| e.to_string())?;
     s.notes.push(format!(
         "{}: ECMS s = A-ECMS s₀ = {s_nedc:.4e} g/J, the DP costate on NEDC (central difference over ±{} SOC of the DP ending there); A-ECMS gains k_p = 10, k_i = 0.02 /s (the defaults).",
         entry.preset,
         rules::COSTATE_DELTA_SOC
     ));
-    let results: Vec<(&str, Result<Vec<Outcome>, String>)> = cycles_for(ctx)
+    let results: Vec<(&str, Result<Vec<Outcome>, String>)> = ctx
+        .pick(&plan.cycles, &plan.quick_cycles)
         .par_iter()
-        .map(|name| (*name, one_cycle(&car, entry, name, (s_nedc, &nedc), grid)))
+        .map(|name| {
+            let res = one_cycle(&car, (plan, entry), name, (s_nedc, &nedc), grid);
+            (name.as_str(), res)
+        })
         .collect();
     let mut table = String::from(
         "| cycle | method | fuel g | fuel l/100 km | ΔSOC | engine starts | engine on s | vs DP corrected | vs DP exact | fallbacks |\n|---|---|---|---|---|---|---|---|---|---|\n",
@@ -236,7 +251,7 @@ fn one_vehicle(
                 continue;
             }
         };
-        fig.groups.push(if VEHICLES.len() > 1 {
+        fig.groups.push(if plan.vehicles.len() > 1 {
             format!("{} {name}", entry.short)
         } else {
             name.to_string()
@@ -245,7 +260,7 @@ fn one_vehicle(
             .windows(2)
             .all(|w| (w[0].starts, w[0].engine_s) == (w[1].starts, w[1].engine_s));
         for o in &outcomes {
-            push_rows(&mut s.rows, entry.preset, name, o);
+            push_rows(&mut s.rows, &entry.preset, name, o);
             table.push_str(&table_line(name, o));
             if o.unmet_kj > 0.0 {
                 s.notes.push(format!(
@@ -265,8 +280,9 @@ fn one_vehicle(
     Ok(())
 }
 
-pub fn strategies(ctx: &Ctx<'_>) -> Result<Section, String> {
-    let grid = grid_j(ctx);
+/// DP, PMP, ECMS, A-ECMS and the rule-based controllers on every cycle, against the DP.
+pub fn strategies(ctx: &Ctx<'_>, plan: &Strategies) -> Result<Section, String> {
+    let grid = grid_j(ctx, plan);
     let mut s = Section {
         what: format!(
             "Energy-management methods side by side on model V: the DP optimum ({grid} J grid{}), PMP (constant costate shot on each cycle to end at the start SOC), ECMS with s and A-ECMS with s₀ set to the DP costate on NEDC and used unchanged on every cycle, and the rule-based controllers. Each is measured against the DP two ways: `vs_dp_corrected`, the thesis's SOC correction (ΔE priced at the fig.-6.4 charging point) against the charge-sustaining DP; `vs_dp_exact`, the raw fuel against the DP solved to end at the SOC the run ended at (no price involved). The controllers choose machine powers continuously, the DP on its grid, so a controller may come out slightly below the DP. US06 is driven best effort by every method (the car cannot follow it at three steps).",
@@ -275,13 +291,14 @@ pub fn strategies(ctx: &Ctx<'_>) -> Result<Section, String> {
         ..Section::default()
     };
     let mut fig = Figure::default();
-    for entry in VEHICLES.iter().filter(|e| e.by_default || ctx.fine) {
-        one_vehicle(ctx, entry, grid, &mut s, &mut fig)?;
+    for entry in plan.vehicles.iter().filter(|e| e.by_default || ctx.fine) {
+        one_vehicle(ctx, (plan, entry), grid, &mut s, &mut fig)?;
     }
-    let skipped: Vec<&str> = VEHICLES
+    let skipped: Vec<&str> = plan
+        .vehicles
         .iter()
         .filter(|e| !(e.by_default || ctx.fine))
-        .map(|e| e.preset)
+        .map(|e| e.preset.as_str())
         .collect();
     if !skipped.is_empty() {
         s.notes.push(format!(
@@ -310,27 +327,24 @@ pub fn strategies(ctx: &Ctx<'_>) -> Result<Section, String> {
 
 fn push_rows(rows: &mut Vec<Row>, vehicle: &str, cycle: &str, o: &Outcome) {
     let id = |what: &str| format!("strategies/{vehicle}/{cycle}/{}/{what}", o.method);
-    rows.push(Row::fuel(id("fuel"), o.fuel_l_per_100km, None));
+    rows.push(Row::fuel(id("fuel"), o.fuel_l_per_100km));
     rows.push(Row::other(
         id("delta_soc"),
         "SOC end − start",
         "-",
         o.delta_soc,
-        None,
     ));
     rows.push(Row::other(
         id("engine_starts"),
         "engine starts",
         "-",
         o.starts as f64,
-        None,
     ));
     rows.push(Row::other(
         id("engine_on"),
         "engine run time",
         "s on",
         o.engine_s as f64,
-        None,
     ));
     if o.method != "dp" {
         rows.push(Row::other(
@@ -338,7 +352,6 @@ fn push_rows(rows: &mut Vec<Row>, vehicle: &str, cycle: &str, o: &Outcome) {
             "SOC-corrected fuel above DP",
             "%",
             o.vs_corrected * 100.0,
-            None,
         ));
         if let Some(x) = o.vs_exact {
             rows.push(Row::other(
@@ -346,7 +359,6 @@ fn push_rows(rows: &mut Vec<Row>, vehicle: &str, cycle: &str, o: &Outcome) {
                 "fuel above the DP ending at the same SOC",
                 "%",
                 x * 100.0,
-                None,
             ));
         }
     }

@@ -243,10 +243,10 @@ mod tests {
     fn every_alternative_changes_only_its_own_factor() {
         let mut seen = std::collections::BTreeSet::new();
         for job in jobs::all().unwrap() {
-            let base = Setup::preset(job.vehicle, job.toggles).unwrap();
+            let base = Setup::preset(&job.vehicle, job.toggles).unwrap();
             let b = base.car("base").unwrap();
-            for a in alternatives(job.vehicle, &job.toggles) {
-                let s = a.apply(job.vehicle, &base).unwrap();
+            for a in alternatives(&job.vehicle, &job.toggles) {
+                let s = a.apply(&job.vehicle, &base).unwrap();
                 let c = s.car("alt").unwrap();
                 let f = a.factor;
                 seen.insert(f.name());

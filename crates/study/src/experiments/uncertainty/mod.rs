@@ -18,18 +18,23 @@ use std::collections::BTreeMap;
 
 pub use factors::alternatives;
 
-/// The DP grid of the uncertainty runs unless `--fine` (the quick study's 1000 J if coarser).
-/// At 1000 J the hybrid's differences came out up to 4.7 percentage points off the full
-/// grid's; at 250 J within 0.9 for the DP rows (README, "Measured CVT map").
-pub const COARSE_J: f64 = 250.0;
+/// `studies/thesis/uncertainty.json`.
+#[derive(Debug, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Uncertainty {
+    /// The DP grid of the uncertainty runs unless `--fine` (the quick study's 1000 J if
+    /// coarser).
+    coarse_grid_j: f64,
+    /// The prefixes of ids with a thesis value the experiment leaves out: an alternative of
+    /// another row (the measured CVT map of G.1–G.3), or the Prius paper's numbers.
+    exempt: Vec<String>,
+}
 
-/// Ids with a thesis value the experiment leaves out: an alternative of another row (the
-/// measured CVT map of G.1–G.3), or the Prius paper's numbers.
-pub fn exempt(id: &str) -> bool {
-    // No unknown of the thesis (Civic final drive, CVT map, Willans engine, ...) concerns F.*.
-    ["G.1m/", "G.2m/", "G.3m/", "F."]
-        .iter()
-        .any(|p| id.starts_with(p))
+impl Uncertainty {
+    /// Whether the experiment leaves `id` out.
+    pub fn exempt(&self, id: &str) -> bool {
+        self.exempt.iter().any(|p| id.starts_with(p.as_str()))
+    }
 }
 
 /// One thesis number under every alternative.
@@ -79,16 +84,17 @@ type Task = (usize, Option<usize>);
 /// A job's ids and values, or why it failed.
 type Values = Result<Vec<(String, f64)>, String>;
 
-pub fn uncertainty(ctx: &Ctx<'_>) -> Result<Section, String> {
+/// Every thesis number under each alternative of each unknown, one at a time.
+pub fn uncertainty(ctx: &Ctx<'_>, plan: &Uncertainty) -> Result<Section, String> {
     let grid = if ctx.fine {
         ctx.grid_j
     } else {
-        ctx.grid_j.max(COARSE_J)
+        ctx.grid_j.max(plan.coarse_grid_j)
     };
     let baseline: BTreeMap<&str, &Row> = ctx
         .baseline
         .iter()
-        .filter(|r| r.thesis.is_some() && !exempt(&r.id))
+        .filter(|r| r.thesis.is_some() && !plan.exempt(&r.id))
         .map(|r| (r.id.as_str(), r))
         .collect();
     if baseline.is_empty() {
@@ -101,10 +107,10 @@ pub fn uncertainty(ctx: &Ctx<'_>) -> Result<Section, String> {
     let mut setups = Vec::new();
     let mut alts: Vec<Vec<(Alternative, Setup)>> = Vec::new();
     for j in &jobs {
-        let base = Setup::preset(j.vehicle, j.toggles)?;
+        let base = Setup::preset(&j.vehicle, j.toggles)?;
         let mut mine = Vec::new();
-        for a in alternatives(j.vehicle, &j.toggles) {
-            let s = a.apply(j.vehicle, &base)?;
+        for a in alternatives(&j.vehicle, &j.toggles) {
+            let s = a.apply(&j.vehicle, &base)?;
             mine.push((a, s));
         }
         setups.push(base);
@@ -203,11 +209,15 @@ fn density(s: &Setup) -> f64 {
 
 /// The grid a job runs at in this experiment.
 fn run_grid(job: &Job, grid_j: f64) -> f64 {
-    match job.kind {
+    match &job.kind {
         jobs::Kind::Dp {
             grid_j: Some(g), ..
         } => g.max(grid_j),
-        _ => grid_j,
+        jobs::Kind::Dp { grid_j: None, .. }
+        | jobs::Kind::Conventional { .. }
+        | jobs::Kind::Traction(_)
+        | jobs::Kind::PowerSplit(_)
+        | jobs::Kind::TorqueSplit(_) => grid_j,
     }
 }
 
@@ -221,7 +231,6 @@ pub fn rows(measured: &[Measured]) -> Vec<Row> {
                 &format!("{} ({} {alt})", m.quantity, f.name()),
                 &m.unit,
                 *v,
-                None,
             ));
         }
     }

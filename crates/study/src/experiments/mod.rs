@@ -1,22 +1,12 @@
-//! The experiments of the study, one function each, returning rows, figures and CSVs, and
-//! their list. Each reads what it runs from its file `studies/thesis/<id>.json` (embedded),
-//! whose published numbers the study then compares its rows with (`crate::thesis`).
-//!
-//! An experiment is a function `fn(&Ctx<'_>, &Plan) -> Result<Section, String>` where `Plan`
-//! is the shape of its file's `runs` (serde, unknown fields refused); [`EXPERIMENTS`] lists
-//! them with their ids and titles, in report order.
+//! The experiments of the study, one file each, and their list. An experiment is a function
+//! `fn(&Ctx<'_>, &Plan) -> Result<Section, String>` returning rows, figures and CSVs, where
+//! `Plan` is the shape of the `runs` of its file `studies/thesis/<id>.json` (serde, unknown
+//! fields refused); the study then compares its rows with that file's published numbers
+//! (`crate::thesis`). [`EXPERIMENTS`] lists them with their ids and titles, in report order;
+//! `ctx.rs` holds the calls into the lower crates, `shared.rs` what several experiments share.
 
-mod appendix_f;
-mod beyond;
-mod conventional;
 mod ctx;
-mod dp_models;
-mod prius;
-mod rules_based;
-mod sizing;
-mod states;
-mod strategies;
-mod uncertainty;
+mod shared;
 
 pub use ctx::Ctx;
 use ctx::{cycle, dp, dp_with, named, rule_run, rule_run_with, toggles, toggles_set};
@@ -47,10 +37,15 @@ fn plan_of<T: serde::de::DeserializeOwned>(
     data.plan::<T>().map(|_| ())
 }
 
-/// An [`Entry`]: id, title and function; the data file is the one named by the id.
-macro_rules! experiment {
-    ($id:expr, $title:literal, $run:path) => {
-        Entry {
+/// The list of experiments: for each line `id, module::function, title`, the module (the
+/// experiment's file `<module>.rs`) and an [`Entry`] in [`EXPERIMENTS`], whose data file is
+/// `studies/thesis/<id>.json` (embedded).
+macro_rules! experiments {
+    ($($id:literal, $module:ident :: $run:ident, $title:literal;)*) => {
+        $(mod $module;)*
+
+        /// Every experiment, in report order.
+        pub const EXPERIMENTS: &[Entry] = &[$(Entry {
             id: $id,
             title: $title,
             data: include_str!(concat!(
@@ -59,109 +54,39 @@ macro_rules! experiment {
                 $id,
                 ".json"
             )),
-            run: |ctx| $run(ctx, &ctx.data.plan()?),
-            check: |data| plan_of($run, data),
-        }
+            run: |ctx| $module::$run(ctx, &ctx.data.plan()?),
+            check: |data| plan_of($module::$run, data),
+        }),*];
     };
 }
 
-/// Every experiment, in report order.
-pub const EXPERIMENTS: &[Entry] = &[
-    experiment!(
-        "3.1",
-        "Conventional Jazz and Civic 1.3, manual (table 3.1)",
-        conventional::conventional_31
-    ),
-    experiment!(
-        "3.2",
-        "Engine downsizing: Civic 1.6 (table 3.2)",
-        conventional::conventional_32
-    ),
-    experiment!(
-        "G.1",
-        "Conventional cars with CVT (table G.1)",
-        conventional::conventional_g1
-    ),
-    experiment!(
-        "traction",
-        "Traction energy of the Civic (§5.6)",
-        conventional::traction
-    ),
-    experiment!("5.4", "Grid step, model I (table 5.4)", dp_models::grid_54),
-    experiment!(
-        "5.5",
-        "Influence of the components, models I–V (table 5.5)",
-        dp_models::components_55
-    ),
-    experiment!(
-        "5.7",
-        "Constant efficiency of battery + motor, model VI (figure 5.7)",
-        dp_models::eta_s_57
-    ),
-    experiment!(
-        "5.6",
-        "Hybrid modes, models VII–XI, and FTP-75 (tables 5.2, 5.6)",
-        dp_models::modes_56
-    ),
-    experiment!(
-        "6.3",
-        "Engine off in motor-only and braking modes (§6.3)",
-        dp_models::engine_off_63
-    ),
-    experiment!("G.2", "CVT hybrid, DP (table G.2)", dp_models::cvt_g2),
-    experiment!(
-        "G.3",
-        "CVT hybrid without BER (table G.3)",
-        dp_models::cvt_g3
-    ),
-    experiment!("grid", "Grid convergence, model V", beyond::grid_series),
-    experiment!("beyond", "Beyond the thesis: optimal gears", beyond::beyond),
-    experiment!(
-        "states",
-        "Beyond the thesis: engine and gear as DP states",
-        states::states
-    ),
-    experiment!(
-        "robustness",
-        "DP optimum on other cycles",
-        rules_based::robustness_dp
-    ),
-    experiment!(
-        "6.1",
-        "Power-split rule-based controller (§6.1)",
-        rules_based::power_split_61
-    ),
-    experiment!(
-        "6.2",
-        "Torque-split rules derived from DP (§6.2) and their robustness",
-        rules_based::torque_split_62
-    ),
-    experiment!(
-        "F.ths",
-        "The Toyota Prius power split (Appendix F): DP, THS baseline, E-CVT efficiency",
-        prius::prius
-    ),
-    experiment!(
-        "F.table3",
-        "Appendix F's cross-technology exchange (Table 3): fuel steps 1–6 and 0–100 km/h",
-        appendix_f::table3
-    ),
-    experiment!(
-        "sizing",
-        "Component sizing: motor power x battery modules (DP, NEDC)",
-        sizing::sizing
-    ),
-    experiment!(
-        "strategies",
-        "Strategy comparison: DP, PMP, ECMS, A-ECMS and rules on six cycles",
-        strategies::strategies
-    ),
-    experiment!(
-        "uncertainty",
-        "What each unknown of the thesis does to each of its numbers",
-        uncertainty::uncertainty
-    ),
-];
+// One line per experiment, in report order: its id, its file's module and function, its
+// title. Adding an experiment is a line here, its file, and its `studies/thesis/<id>.json`.
+#[rustfmt::skip]
+experiments! {
+    "3.1",         conventional_3_1::conventional_31, "Conventional Jazz and Civic 1.3, manual (table 3.1)";
+    "3.2",         downsizing_3_2::conventional_32, "Engine downsizing: Civic 1.6 (table 3.2)";
+    "G.1",         cvt_conventional_g1::conventional_g1, "Conventional cars with CVT (table G.1)";
+    "traction",    traction::traction, "Traction energy of the Civic (§5.6)";
+    "5.4",         grid_5_4::grid_54, "Grid step, model I (table 5.4)";
+    "5.5",         components_5_5::components_55, "Influence of the components, models I–V (table 5.5)";
+    "5.7",         eta_s_5_7::eta_s_57, "Constant efficiency of battery + motor, model VI (figure 5.7)";
+    "5.6",         modes_5_6::modes_56, "Hybrid modes, models VII–XI, and FTP-75 (tables 5.2, 5.6)";
+    "6.3",         engine_off_6_3::engine_off_63, "Engine off in motor-only and braking modes (§6.3)";
+    "G.2",         cvt_hybrid_g2::cvt_g2, "CVT hybrid, DP (table G.2)";
+    "G.3",         cvt_no_ber_g3::cvt_g3, "CVT hybrid without BER (table G.3)";
+    "grid",        grid_series::grid_series, "Grid convergence, model V";
+    "beyond",      beyond::beyond, "Beyond the thesis: optimal gears";
+    "states",      states::states, "Beyond the thesis: engine and gear as DP states";
+    "robustness",  robustness::robustness_dp, "DP optimum on other cycles";
+    "6.1",         power_split_6_1::power_split_61, "Power-split rule-based controller (§6.1)";
+    "6.2",         torque_split_6_2::torque_split_62, "Torque-split rules derived from DP (§6.2) and their robustness";
+    "F.ths",       prius::prius, "The Toyota Prius power split (Appendix F): DP, THS baseline, E-CVT efficiency";
+    "F.table3",    appendix_f::table3, "Appendix F's cross-technology exchange (Table 3): fuel steps 1–6 and 0–100 km/h";
+    "sizing",      sizing::sizing, "Component sizing: motor power x battery modules (DP, NEDC)";
+    "strategies",  strategies::strategies, "Strategy comparison: DP, PMP, ECMS, A-ECMS and rules on six cycles";
+    "uncertainty", uncertainty::uncertainty, "What each unknown of the thesis does to each of its numbers";
+}
 
 /// The experiment that runs after the others, on their rows.
 pub const UNCERTAINTY: &str = "uncertainty";

@@ -3,9 +3,13 @@
 //! `studies/thesis/` (a run whose grid equals the experiment's must give the summary's value;
 //! `mod.rs` checks that). Runs of the same car, model, cycle and grid are one job.
 
-use super::super::conventional::{Cars, Traction};
-use super::super::dp_models::{Cvt, EtaS, Grids, Models, Variant};
-use super::super::rules_based::{derive, PowerSplit, TorqueSplit};
+use super::super::engine_off_6_3::Variant;
+use super::super::eta_s_5_7::EtaS;
+use super::super::grid_5_4::Grids;
+use super::super::power_split_6_1::PowerSplit;
+use super::super::shared::{Cars, Cvt, Models};
+use super::super::torque_split_6_2::{derive, TorqueSplit};
+use super::super::traction::Traction;
 use super::super::{cycle, dp, named, plan, rule_run, toggles, toggles_set};
 use super::factors::Setup;
 use crate::thesis::Data;
@@ -307,7 +311,7 @@ pub fn run(
     })
 }
 
-/// 6.1's thesis numbers on `car`, as `rules_based::power_split_61` computes them.
+/// 6.1's thesis numbers on `car`, as `power_split_6_1::power_split_61` computes them.
 fn power_split(
     car: &Powertrain,
     p: &PowerSplit,
@@ -347,7 +351,7 @@ fn power_split(
     Ok(out)
 }
 
-/// 6.2's thesis numbers on `car`, as `rules_based::torque_split_62` computes them.
+/// 6.2's thesis numbers on `car`, as `torque_split_6_2::torque_split_62` computes them.
 fn torque_split(
     car: &Powertrain,
     p: &TorqueSplit,

@@ -1,0 +1,36 @@
+//! Table G.1: the conventional cars with the CVT, and with a measured CVT map; the cars, cycle
+//! and model are those of `studies/thesis/G.1.json`.
+
+use super::shared::{all_cars, Cars};
+use super::Ctx;
+use crate::row::Section;
+
+/// Table G.1: the conventional cars with the CVT, and with a measured CVT map.
+pub fn conventional_g1(ctx: &Ctx<'_>, plan: &Cars) -> Result<Section, String> {
+    let mut s = Section { what: "Conventional Jazz and Civic with the CVT, engine speed on its optimal operating line within the ratio range (Appendix G).".into(), ..Section::default() };
+    // The measured twins: the same cars with a measured map (ADVISOR's Subaru Justy ECVT)
+    // for the assumed losses.
+    all_cars(ctx, plan, &mut s)?;
+    s.notes.push("The thesis's CVT efficiency map (figure G.5) was lost; our loss-torque coefficients (pump 2 N·m + 0.004 N·m/(rad/s), 3 % mechanical) are assumptions, and OOL tracking is idealised (no ratio-change dynamics).".into());
+    let ours = |id: &str| {
+        s.rows
+            .iter()
+            .find(|r| r.id == id)
+            .map_or(f64::NAN, |r| r.ours)
+    };
+    let changes: Vec<String> = plan
+        .cars
+        .iter()
+        .filter_map(|c| c.measured.as_ref().map(|m| (c, m)))
+        .map(|(c, m)| {
+            let (with, without) = (
+                ours(&format!("{}/combined", m.id)),
+                ours(&format!("{}/combined", c.id)),
+            );
+            format!("{:+.1} % ({})", (with / without - 1.0) * 100.0, m.name)
+        })
+        .collect();
+    s.notes.push(format!("The measured map changes the combined figures by {}: the lost map does not explain G.1's gap to the thesis.", changes.join(" and ")));
+    s.notes.push("`G.1m/…`: the same cars with the measured efficiency map of the Subaru Justy ECVT (ADVISOR's TX_CVT50_SUBARU, University of Maryland test data; `vehicles/*_cvt_measured.json`) instead of the assumed loss coefficients, with the cars' own ratio range and final drive; the map includes the final drive's losses. Its data cover pulley ratios 0.5–2.5, 1500–5000 rpm and 13.6–95 N·m; below 0.5 and 1500 rpm the nearest map holds.".into());
+    Ok(s)
+}

@@ -6,8 +6,10 @@
 //! directory through the `outputs` crate's rules: built beside the target and swapped in
 //! whole, replacing only an empty folder or a study's own earlier output. It prints nothing:
 //! progress and warnings reach the caller as [`Event`]s, the result is a [`StudyOutcome`]
-//! (its rows, the summary table, the experiments that failed). `cargo xtask study` and the
-//! Python package's `hybrid_ems.study` are two front ends of it.
+//! (its rows, the summary table, the experiments that failed). `cargo xtask study` is its
+//! front end (the Python package's `hybrid_ems.study` is to be the second). What each
+//! experiment runs and the published numbers it is compared with are data,
+//! `studies/thesis/<id>.json`, embedded at build time.
 //!
 //! ```no_run
 //! let request = study::StudyRequest {

@@ -4,7 +4,7 @@
 //! steps 7–10 as full-throttle runs from standstill (crates/performance).
 
 use super::Ctx;
-use super::{cycle, dp, toggles};
+use super::{accelerate, backward, cycle, dp, toggles};
 use crate::bars;
 use crate::plots::power_figure;
 use crate::row::{Row, Section};
@@ -110,7 +110,7 @@ impl FuelCache {
         if free_speed {
             t.engine_speed = EngineSpeed::Optimal;
         }
-        let (r, _) = drivetrain::simulate_conventional(&vehicle(ctx, name)?, &self.nedc, &t)
+        let (r, _) = backward(&vehicle(ctx, name)?, &self.nedc, &t)
             .map_err(|e| format!("{name}: {e}"))?;
         let v = (r.fuel_l_per_100km, r.fuel_g);
         self.done.insert(key, v);
@@ -294,7 +294,7 @@ fn accel(ctx: &Ctx<'_>, plan: &Table3, def: &Steps, s: &mut Section) -> Result<(
     let runs: Vec<AccelRun> = todo
         .par_iter()
         .map(|st| {
-            performance::accelerate(&vehicle(ctx, &st.vehicle)?, &settings)
+            accelerate(&vehicle(ctx, &st.vehicle)?, &settings)
                 .map_err(|e| format!("{}: {e}", st.vehicle))
         })
         .collect::<Result<_, String>>()?;

@@ -1,7 +1,7 @@
 //! Beyond the thesis: optimal gears, the engine off, and the SOC-dependent battery; the car,
 //! cycle, model and grids are those of `studies/thesis/beyond.json`.
 
-use super::{cycle, toggles, Ctx};
+use super::{cycle, dp_soc_dependent, dp_spec, toggles, Ctx};
 use crate::row::{Row, Section, WALL_CLOCK_S};
 use drivetrain::Toggles;
 use problem::{GearMode, Spec};
@@ -32,18 +32,13 @@ pub fn beyond(ctx: &Ctx<'_>, plan: &Beyond) -> Result<Section, String> {
     let m = plan.model.as_str();
     let t = toggles(m)?;
     let run = |t: Toggles, gear| {
-        problem::optimize_named(
-            &car,
-            &cyc,
-            &Spec {
-                toggles: t,
-                grid_j: ctx.grid_j,
-                gear,
-                best_effort: false,
-            },
-            m,
-        )
-        .map_err(|e| e.to_string())
+        let spec = Spec {
+            toggles: t,
+            grid_j: ctx.grid_j,
+            gear,
+            best_effort: false,
+        };
+        dp_spec(&car, &cyc, &spec, m)
     };
     let opt = run(t, GearMode::Optimal)?;
     s.rows.push(Row::fuel(
@@ -75,9 +70,8 @@ pub fn beyond(ctx: &Ctx<'_>, plan: &Beyond) -> Result<Section, String> {
         best_effort: false,
     };
     let n = plan.soc_nodes;
-    let fixed = problem::optimize_named(&car, &cyc, &spec, m).map_err(|e| e.to_string())?;
-    let varying =
-        problem::optimize_soc_dependent(&car, &cyc, &spec, n, m).map_err(|e| e.to_string())?;
+    let fixed = dp_spec(&car, &cyc, &spec, m)?;
+    let varying = dp_soc_dependent(&car, &cyc, &spec, n, m)?;
     s.rows.push(Row::fuel(
         format!("beyond/{m}/battery_at_soc_0.5/{g:.0}J"),
         fixed.result.fuel_l_per_100km,

@@ -74,6 +74,25 @@ pub fn cycle(name: &str) -> Result<cycles::Cycle, String> {
     cycles::resolve(name).map_err(|e| e.to_string())
 }
 
+/// A backward run of `car` on `cyc` under `t` (the conventional cars, the traction energy),
+/// with its per-step points.
+pub fn backward(
+    car: &Powertrain,
+    cyc: &cycles::Cycle,
+    t: &Toggles,
+) -> Result<(drivetrain::SimResult, Vec<drivetrain::OperatingPoint>), String> {
+    drivetrain::simulate_conventional(car, cyc, t).map_err(|e| e.to_string())
+}
+
+/// The fuel in l/100 km of the phase `name` of a [`backward`] run (a phase the cycle
+/// does not have is an error: the name comes from a data file).
+pub fn phase_fuel(r: &drivetrain::SimResult, cycle: &str, name: &str) -> Result<f64, String> {
+    r.phases
+        .get(name)
+        .map(|p| p.fuel_l_per_100km)
+        .ok_or_else(|| format!("cycle {cycle} has no phase `{name}`"))
+}
+
 /// The switches of a thesis model (I–XI, `IV+drag`, ...).
 pub fn toggles(model: &str) -> Result<Toggles, String> {
     Toggles::model(model).ok_or_else(|| format!("unknown model {model}"))
@@ -119,6 +138,53 @@ pub fn dp_with(
         best_effort,
     };
     problem::optimize_named(car, cyc, &spec, label).map_err(|e| format!("model {label}: {e}"))
+}
+
+/// The DP optimum of `car` on `cyc` as `spec` says (gears, grid, best effort).
+pub fn dp_spec(
+    car: &Powertrain,
+    cyc: &cycles::Cycle,
+    spec: &Spec,
+    label: &str,
+) -> Result<problem::Run, String> {
+    problem::optimize_named(car, cyc, spec, label).map_err(|e| e.to_string())
+}
+
+/// The DP optimum with the battery's SOC dependence inside the DP (its costs at `nodes`
+/// SOCs from 0.3 to 0.8).
+pub fn dp_soc_dependent(
+    car: &Powertrain,
+    cyc: &cycles::Cycle,
+    spec: &Spec,
+    nodes: usize,
+    label: &str,
+) -> Result<problem::Run, String> {
+    problem::optimize_soc_dependent(car, cyc, spec, nodes, label).map_err(|e| e.to_string())
+}
+
+/// The DP optimum with the engine (and gear) as DP states, as `modes` says.
+pub fn dp_modes(
+    car: &Powertrain,
+    cyc: &cycles::Cycle,
+    spec: &Spec,
+    modes: &problem::ModeSpec,
+    label: &str,
+) -> Result<problem::ModeRun, String> {
+    problem::optimize_modes(car, cyc, spec, modes, label, None).map_err(|e| e.to_string())
+}
+
+/// A full-throttle run of `car` from standstill.
+pub fn accelerate(
+    car: &Powertrain,
+    settings: &performance::AccelSettings,
+) -> Result<performance::AccelRun, String> {
+    performance::accelerate(car, settings).map_err(|e| e.to_string())
+}
+
+/// The steady-speed efficiency curve of `car` (the E-CVT's figure), the engine's speed as
+/// `speed` says.
+pub fn steady_curve(car: &Powertrain, speed: drivetrain::EngineSpeed) -> performance::SteadyCurve {
+    performance::steady_curve(car, speed)
 }
 
 /// A built-in controller by name (or a controller file).

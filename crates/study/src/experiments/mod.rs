@@ -9,7 +9,10 @@ mod ctx;
 mod shared;
 
 pub use ctx::Ctx;
-use ctx::{cycle, dp, dp_with, named, rule_run, rule_run_with, toggles, toggles_set};
+use ctx::{
+    accelerate, backward, cycle, dp, dp_modes, dp_soc_dependent, dp_spec, dp_with, named,
+    phase_fuel, rule_run, rule_run_with, steady_curve, toggles, toggles_set,
+};
 
 use crate::row::Section;
 use crate::thesis::Data;

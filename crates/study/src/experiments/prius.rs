@@ -3,12 +3,12 @@
 //! and the E-CVT's efficiency at steady speed against the IMA's CVT (the paper's fig. 10);
 //! the cars, cycles and controller are those of `studies/thesis/F.ths.json`.
 
-use super::{cycle, dp, named, rule_run, toggles, Ctx};
+use super::{cycle, dp, named, rule_run, steady_curve, toggles, Ctx};
 use crate::figures::Series;
 use crate::plots;
 use crate::row::{Row, Section};
 use drivetrain::EngineSpeed;
-use performance::{steady_curve, SteadyCurve};
+use performance::SteadyCurve;
 use serde::Deserialize;
 
 /// `studies/thesis/F.ths.json`.

@@ -2,7 +2,7 @@
 //! under several models (5.5, 5.6), of the CVT hybrid (G.2, G.3) and of the robustness
 //! cycles (robustness, 6.2), and the runs they have in common.
 
-use super::{cycle, toggles, Ctx};
+use super::{backward, cycle, phase_fuel, toggles, Ctx};
 use crate::row::{Row, Section};
 use api::trajectory::trajectory_csv;
 use serde::Deserialize;
@@ -12,8 +12,11 @@ use serde_json::{Map, Value};
 #[derive(Debug, serde::Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Cars {
-    /// The cycle; its phases `ece` and `eudc` give the city and highway figures.
+    /// The cycle.
     pub(super) cycle: String,
+    /// The phases of the cycle that give the city and highway figures (NEDC's `ece`, `eudc`).
+    pub(super) city_phase: String,
+    pub(super) highway_phase: String,
     /// The model (VII: no idle stop, no brake energy recovery, no charging).
     pub(super) model: String,
     /// The cars, in report order.
@@ -56,13 +59,9 @@ pub(super) fn conventional(
     let car = ctx.car(vehicle)?;
     let cyc = cycle(&plan.cycle)?;
     let t = toggles(&plan.model)?;
-    let (r, points) =
-        drivetrain::simulate_conventional(&car, &cyc, &t).map_err(|e| e.to_string())?;
-    let city = r.phases.get("ece").map_or(f64::NAN, |p| p.fuel_l_per_100km);
-    let highway = r
-        .phases
-        .get("eudc")
-        .map_or(f64::NAN, |p| p.fuel_l_per_100km);
+    let (r, points) = backward(&car, &cyc, &t)?;
+    let city = phase_fuel(&r, &plan.cycle, &plan.city_phase)?;
+    let highway = phase_fuel(&r, &plan.cycle, &plan.highway_phase)?;
     sec.rows.push(Row::fuel(format!("{ids}/city"), city));
     sec.rows.push(Row::fuel(format!("{ids}/highway"), highway));
     sec.rows

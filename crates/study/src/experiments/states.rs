@@ -3,7 +3,7 @@
 //! on the thesis's 100 J grid with the vectorised state-dependent step; the car, cycles,
 //! costs and grids are those of `studies/thesis/states.json`.
 
-use super::{cycle, toggles, Ctx};
+use super::{cycle, dp_modes, dp_soc_dependent, toggles, Ctx};
 use crate::figures::Series;
 use crate::plots;
 use crate::row::{Row, Section};
@@ -155,8 +155,7 @@ impl Fronts<'_> {
                 engine: Some(e),
                 gear: None,
             };
-            let r = problem::optimize_modes(self.car, self.cyc, &spec, &m, &self.plan.model, None)
-                .map_err(|e| e.to_string())?;
+            let r = dp_modes(self.car, self.cyc, &spec, &m, &self.plan.model)?;
             let id = format!("states/{}/start_cost_{c}g", self.name);
             let fuel = r.run.result.fuel_l_per_100km;
             let n = r.modes.engine_starts as f64;
@@ -194,8 +193,7 @@ impl Fronts<'_> {
                 engine: None,
                 gear: Some(g),
             };
-            let r = problem::optimize_modes(self.car, self.cyc, &spec, &m, &self.plan.model, None)
-                .map_err(|e| e.to_string())?;
+            let r = dp_modes(self.car, self.cyc, &spec, &m, &self.plan.model)?;
             let id = format!("states/{}/shift_cost_{c}g", self.name);
             let fuel = r.run.result.fuel_l_per_100km;
             let n = r.modes.gear_shifts as f64;
@@ -223,8 +221,7 @@ fn soc_dependent(car: &Powertrain, plan: &States, s: &mut Section) -> Result<(),
         gear: GearMode::Cycle,
         best_effort: false,
     };
-    let r = problem::optimize_soc_dependent(car, &cycle(&sd.cycle)?, &spec, sd.soc_nodes, m)
-        .map_err(|e| e.to_string())?;
+    let r = dp_soc_dependent(car, &cycle(&sd.cycle)?, &spec, sd.soc_nodes, m)?;
     s.rows.push(Row::fuel(
         format!("states/{m}/battery_soc_dependent/{:.0}J", sd.grid_j),
         r.result.fuel_l_per_100km,

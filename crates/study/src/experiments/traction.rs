@@ -1,7 +1,7 @@
 //! §5.6: the traction energy of the Civic; the car, cycles and model are those of
 //! `studies/thesis/traction.json`.
 
-use super::{cycle, toggles, Ctx};
+use super::{backward, cycle, toggles, Ctx};
 use crate::row::{Row, Section};
 
 /// `studies/thesis/traction.json`: the car and cycles of the traction energy.
@@ -24,8 +24,7 @@ pub fn traction(ctx: &Ctx<'_>, plan: &Traction) -> Result<Section, String> {
     let car = ctx.car(&plan.vehicle)?;
     let t = toggles(&plan.model)?;
     for name in ctx.pick(&plan.cycles, &plan.quick_cycles) {
-        let (r, _) = drivetrain::simulate_conventional(&car, &cycle(name)?, &t)
-            .map_err(|e| e.to_string())?;
+        let (r, _) = backward(&car, &cycle(name)?, &t)?;
         let kj = |what: &str, quantity: &str, v: f64| {
             Row::other(format!("traction/{name}/{what}"), quantity, "kJ", v)
         };

@@ -10,7 +10,9 @@ use super::super::power_split_6_1::PowerSplit;
 use super::super::shared::{Cars, Cvt, Models};
 use super::super::torque_split_6_2::{derive, TorqueSplit};
 use super::super::traction::Traction;
-use super::super::{cycle, dp, named, plan, rule_run, toggles, toggles_set};
+use super::super::{
+    backward, cycle, dp, named, phase_fuel, plan, rule_run, toggles, toggles_set,
+};
 use super::factors::Setup;
 use crate::thesis::Data;
 use drivetrain::{Powertrain, Toggles};
@@ -24,6 +26,8 @@ pub enum Kind {
         cycle: String,
         /// The prefix of its ids.
         prefix: String,
+        /// The phases of the city and highway figures.
+        phases: [String; 2],
     },
     /// Drive energy of the cycle: `traction/<cycle>/positive`, `/negative`.
     Traction(String),
@@ -139,10 +143,15 @@ pub fn all() -> Result<Vec<Job>, String> {
         let t = toggles(&p.model)?;
         for c in &p.cars {
             let (cycle, prefix) = (p.cycle.clone(), c.id.clone());
+            let phases = [p.city_phase.clone(), p.highway_phase.clone()];
             jobs.push(Job {
                 vehicle: c.vehicle.clone(),
                 toggles: t,
-                kind: Kind::Conventional { cycle, prefix },
+                kind: Kind::Conventional {
+                    cycle,
+                    prefix,
+                    phases,
+                },
                 full_only: false,
             });
         }
@@ -266,19 +275,21 @@ pub fn run(
     let car = setup.car(&job.vehicle)?;
     let t = setup.toggles;
     Ok(match &job.kind {
-        Kind::Conventional { cycle: c, prefix } => {
-            let (r, _) = drivetrain::simulate_conventional(&car, &cycle(c)?, &t)
-                .map_err(|e| e.to_string())?;
-            let phase = |p: &str| r.phases.get(p).map_or(f64::NAN, |p| p.fuel_l_per_100km);
+        Kind::Conventional {
+            cycle: c,
+            prefix,
+            phases: [city, highway],
+        } => {
+            let (r, _) = backward(&car, &cycle(c)?, &t)?;
+            let phase = |p: &str| phase_fuel(&r, c, p);
             vec![
-                (format!("{prefix}/city"), phase("ece")),
-                (format!("{prefix}/highway"), phase("eudc")),
+                (format!("{prefix}/city"), phase(city)?),
+                (format!("{prefix}/highway"), phase(highway)?),
                 (format!("{prefix}/combined"), r.fuel_l_per_100km),
             ]
         }
         Kind::Traction(name) => {
-            let (r, _) = drivetrain::simulate_conventional(&car, &cycle(name)?, &t)
-                .map_err(|e| e.to_string())?;
+            let (r, _) = backward(&car, &cycle(name)?, &t)?;
             let e = &r.drive_energy_kj;
             vec![
                 (format!("traction/{name}/positive"), e.positive),

@@ -2,7 +2,80 @@
 //! the vehicle file (and, for the CVT of runs the thesis made without CVT losses, the model).
 
 use drivetrain::{Powertrain, Toggles, VehicleFile, PRESETS};
+use serde::Deserialize;
 use serde_json::{json, Value};
+
+/// The alternatives of each factor and what each factor is, `studies/thesis/uncertainty.json`'s
+/// `factors`.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Levels {
+    final_drive: FinalDrive,
+    cvt: Meaning,
+    engine_friction: Scales,
+    engine_efficiency: Scales,
+    aux: Meaning,
+    fuel_density: Densities,
+}
+
+/// A factor whose alternatives are fixed by the code (the CVT's three settings, the two places
+/// of the auxiliaries).
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct Meaning {
+    /// What it is, for the report.
+    meaning: String,
+}
+
+/// The final drive's alternatives.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct FinalDrive {
+    meaning: String,
+    /// The presets (manual gearboxes) whose final drive is uncertain.
+    vehicles: Vec<String>,
+    /// The ratios, as they are named in ids.
+    ratios: Vec<String>,
+}
+
+/// A scale factor's alternatives: (name in ids, factor).
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct Scales {
+    meaning: String,
+    scales: Vec<(String, f64)>,
+}
+
+/// The fuel density's alternatives.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct Densities {
+    meaning: String,
+    /// The densities in kg/l, as they are named in ids.
+    densities_kg_l: Vec<String>,
+}
+
+impl Levels {
+    /// What `f` is, for the report.
+    pub fn meaning(&self, f: Factor) -> &str {
+        match f {
+            Factor::FinalDrive => &self.final_drive.meaning,
+            Factor::Cvt => &self.cvt.meaning,
+            Factor::EngineFriction => &self.engine_friction.meaning,
+            Factor::EngineEfficiency => &self.engine_efficiency.meaning,
+            Factor::Aux => &self.aux.meaning,
+            Factor::FuelDensity => &self.fuel_density.meaning,
+        }
+    }
+}
+
+/// A number named in `what`'s list, or why not.
+fn number(what: &str, name: &str) -> Result<f64, String> {
+    name.parse::<f64>()
+        .ok()
+        .filter(|v| v.is_finite() && *v > 0.0)
+        .ok_or_else(|| format!("studies/thesis/uncertainty.json: {what}: `{name}` is no positive number"))
+}
 
 /// One unknown.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -11,13 +84,13 @@ pub enum Factor {
     FinalDrive,
     /// The CVT's losses: our assumed loss torque or a measured map.
     Cvt,
-    /// The engine's friction (fmep) ±5 % about the calibration.
+    /// The engine's friction (fmep) scaled about the calibration.
     EngineFriction,
-    /// The engine's indicated efficiency ±5 % about the calibration.
+    /// The engine's indicated efficiency scaled about the calibration.
     EngineEfficiency,
     /// A hybrid's auxiliaries on the battery bus or belt-driven on the crank.
     Aux,
-    /// Fuel density 0.72 / 0.745 / 0.76 kg/l.
+    /// The fuel density.
     FuelDensity,
 }
 
@@ -43,25 +116,13 @@ impl Factor {
             Factor::FuelDensity => "fuel_density",
         }
     }
-
-    /// What it is, for the report.
-    pub fn meaning(self) -> &'static str {
-        match self {
-            Factor::FinalDrive => "the manual Civic's final drive, Appendix D's 3.0 or the Jazz's 4.111",
-            Factor::Cvt => "the CVT's losses: our assumed loss torque, or the measured Subaru Justy ECVT map (ADVISOR TX_CVT50_SUBARU); where the thesis left CVT losses out (G.2, G.3) also `lossless`, its own setting",
-            Factor::EngineFriction => "the Willans engine's friction mean effective pressure (all three fmep coefficients) as calibrated, −5 % and +5 %",
-            Factor::EngineEfficiency => "the Willans engine's indicated efficiency as calibrated, −5 % and +5 %",
-            Factor::Aux => "a hybrid's 300 W of auxiliaries on the battery bus (ours) or belt-driven on the crank, stopping with the engine at standstill",
-            Factor::FuelDensity => "fuel density 0.72, 0.745 (ours) and 0.76 kg/l",
-        }
-    }
 }
 
 /// One alternative of a factor: a name in ids, and the edit that makes it.
 #[derive(Debug, Clone)]
 pub struct Alternative {
     pub factor: Factor,
-    pub name: &'static str,
+    pub name: String,
     edit: Edit,
 }
 
@@ -110,19 +171,31 @@ fn preset_json(name: &str) -> Result<Value, String> {
     serde_json::from_str(text).map_err(|e| format!("preset {name}: {e}"))
 }
 
-/// The alternatives of every factor that applies to preset `vehicle` under `toggles`.
-pub fn alternatives(vehicle: &str, toggles: &Toggles) -> Vec<Alternative> {
+/// The alternatives of every factor that applies to preset `vehicle` under `toggles`, their
+/// levels as `levels` gives them.
+pub fn alternatives(
+    levels: &Levels,
+    vehicle: &str,
+    toggles: &Toggles,
+) -> Result<Vec<Alternative>, String> {
     let Ok(v) = preset_json(vehicle) else {
-        return Vec::new();
+        return Ok(Vec::new());
     };
     let transmission = v["transmission"]["type"].as_str().unwrap_or_default();
     let hybrid = v["motor"].is_object();
     let willans = v["engine"]["type"] == "willans_engine";
-    let alt = |factor, name, edit| Alternative { factor, name, edit };
+    let alt = |factor, name: &str, edit| Alternative {
+        factor,
+        name: name.to_owned(),
+        edit,
+    };
     let mut out = Vec::new();
-    if vehicle.starts_with("civic_") && transmission == "manual_transmission" {
-        out.push(alt(Factor::FinalDrive, "3.0", Edit::FinalDrive(3.0)));
-        out.push(alt(Factor::FinalDrive, "4.111", Edit::FinalDrive(4.111)));
+    let fd = &levels.final_drive;
+    if fd.vehicles.iter().any(|n| n == vehicle) && transmission == "manual_transmission" {
+        for r in &fd.ratios {
+            let ratio = number("final_drive", r)?;
+            out.push(alt(Factor::FinalDrive, r, Edit::FinalDrive(ratio)));
+        }
     }
     if transmission == "cvt"
         && PRESETS
@@ -136,22 +209,14 @@ pub fn alternatives(vehicle: &str, toggles: &Toggles) -> Vec<Alternative> {
         out.push(alt(Factor::Cvt, "measured", Edit::CvtMeasured));
     }
     if willans {
-        for (name, k) in [
-            ("minus_5pct", 0.95),
-            ("calibrated", 1.0),
-            ("plus_5pct", 1.05),
-        ] {
-            out.push(alt(Factor::EngineFriction, name, Edit::FmepScale(k)));
+        for (name, k) in &levels.engine_friction.scales {
+            out.push(alt(Factor::EngineFriction, name, Edit::FmepScale(*k)));
         }
-        for (name, k) in [
-            ("minus_5pct", 0.95),
-            ("calibrated", 1.0),
-            ("plus_5pct", 1.05),
-        ] {
+        for (name, k) in &levels.engine_efficiency.scales {
             out.push(alt(
                 Factor::EngineEfficiency,
                 name,
-                Edit::EfficiencyScale(k),
+                Edit::EfficiencyScale(*k),
             ));
         }
     }
@@ -159,10 +224,11 @@ pub fn alternatives(vehicle: &str, toggles: &Toggles) -> Vec<Alternative> {
         out.push(alt(Factor::Aux, "battery", Edit::AuxOnCrank(false)));
         out.push(alt(Factor::Aux, "crank", Edit::AuxOnCrank(true)));
     }
-    for (name, rho) in [("0.72", 0.72), ("0.745", 0.745), ("0.76", 0.76)] {
+    for name in &levels.fuel_density.densities_kg_l {
+        let rho = number("fuel_density", name)?;
         out.push(alt(Factor::FuelDensity, name, Edit::Density(rho)));
     }
-    out
+    Ok(out)
 }
 
 impl Alternative {
@@ -242,10 +308,11 @@ mod tests {
     #[test]
     fn every_alternative_changes_only_its_own_factor() {
         let mut seen = std::collections::BTreeSet::new();
+        let u: super::super::Uncertainty = super::super::super::plan("uncertainty").unwrap();
         for job in jobs::all().unwrap() {
             let base = Setup::preset(&job.vehicle, job.toggles).unwrap();
             let b = base.car("base").unwrap();
-            for a in alternatives(&job.vehicle, &job.toggles) {
+            for a in alternatives(&u.factors, &job.vehicle, &job.toggles).unwrap() {
                 let s = a.apply(&job.vehicle, &base).unwrap();
                 let c = s.car("alt").unwrap();
                 let f = a.factor;

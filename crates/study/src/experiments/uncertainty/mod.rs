@@ -11,7 +11,7 @@ mod report;
 
 use super::Ctx;
 use crate::row::{Row, Section};
-use factors::{Alternative, Factor, Setup};
+use factors::{Alternative, Factor, Levels, Setup};
 use jobs::Job;
 use rayon::prelude::*;
 use std::collections::BTreeMap;
@@ -28,6 +28,8 @@ pub struct Uncertainty {
     /// The prefixes of ids with a thesis value the experiment leaves out: an alternative of
     /// another row (the measured CVT map of G.1–G.3), or the Prius paper's numbers.
     exempt: Vec<String>,
+    /// The alternatives of each unknown, and what each unknown is.
+    factors: Levels,
 }
 
 impl Uncertainty {
@@ -46,7 +48,7 @@ pub struct Measured {
     pub ours: f64,
     pub thesis: f64,
     /// (factor, alternative, value).
-    pub values: Vec<(Factor, &'static str, f64)>,
+    pub values: Vec<(Factor, String, f64)>,
 }
 
 impl Measured {
@@ -109,7 +111,7 @@ pub fn uncertainty(ctx: &Ctx<'_>, plan: &Uncertainty) -> Result<Section, String>
     for j in &jobs {
         let base = Setup::preset(&j.vehicle, j.toggles)?;
         let mut mine = Vec::new();
-        for a in alternatives(&j.vehicle, &j.toggles) {
+        for a in alternatives(&plan.factors, &j.vehicle, &j.toggles)? {
             let s = a.apply(&j.vehicle, &base)?;
             mine.push((a, s));
         }
@@ -174,7 +176,7 @@ pub fn uncertainty(ctx: &Ctx<'_>, plan: &Uncertainty) -> Result<Section, String>
                     let alt = got[&(i, Some(k))].iter().find(|(x, _)| x == id);
                     ours + alt.map_or(f64::NAN, |(_, v)| v - b)
                 };
-                values.push((a.factor, a.name, v));
+                values.push((a.factor, a.name.clone(), v));
             }
             measured.push(Measured {
                 id: id.clone(),
@@ -197,7 +199,7 @@ pub fn uncertainty(ctx: &Ctx<'_>, plan: &Uncertainty) -> Result<Section, String>
         .filter(|id| !measured.iter().any(|m| m.id == **id))
         .copied()
         .collect();
-    report::section(ctx, grid, &measured, &missing, tasks.len())
+    report::section(ctx, (grid, &plan.factors), &measured, &missing, tasks.len())
 }
 
 /// The fuel density a setup's engine burns at (the engine kinds' default where unset).

@@ -2,7 +2,7 @@
 //! per chapter.
 
 use super::super::Ctx;
-use super::factors::Factor;
+use super::factors::{Factor, Levels};
 use super::{rows, Measured};
 use crate::row::Section;
 use crate::tornado::{self, Bar, Group};
@@ -91,7 +91,7 @@ fn gap_notes(measured: &[Measured]) -> Vec<String> {
                     let d = |v: f64| ((v - m.ours) / m.ours.abs() * 100.0 - toward).abs();
                     d(a.2).total_cmp(&d(b.2))
                 })
-                .map_or("", |a| a.1);
+                .map_or("", |a| a.1.as_str());
             if toward * gap > 0.0 && toward.abs() >= 0.05 {
                 let share = toward / gap * 100.0;
                 moves.push((
@@ -147,7 +147,7 @@ fn chart_groups(measured: &[Measured], belongs: Belongs) -> Vec<Group> {
 /// The whole section.
 pub fn section(
     ctx: &Ctx<'_>,
-    grid_j: f64,
+    (grid_j, levels): (f64, &Levels),
     measured: &[Measured],
     missing: &[&str],
     runs: usize,
@@ -161,7 +161,7 @@ pub fn section(
         "Factors: {}.",
         Factor::ALL
             .iter()
-            .map(|f| format!("`{}`: {}", f.name(), f.meaning()))
+            .map(|f| format!("`{}`: {}", f.name(), levels.meaning(*f)))
             .collect::<Vec<_>>()
             .join("; ")
     ));

@@ -157,7 +157,7 @@ pub fn optimize(a: &OptimizeArgs) -> Result<(), String> {
     if let Some(path) = &a.trajectory {
         files.push((
             path,
-            trajectory_csv(&run.problem.cycle, &run.points, &run.soc),
+            trajectory_csv(&run.problem.cycle, &run.points, Some(&run.soc)),
         ));
     }
     if let Some(path) = &a.export_cost_matrix {
@@ -205,6 +205,12 @@ pub fn optimize(a: &OptimizeArgs) -> Result<(), String> {
             .map(|(m, s)| format!("{m} {s} s"))
             .collect();
         say!("  modes: {}", modes.join(", "));
+        if spec.best_effort {
+            say!(
+                "{}",
+                api::checks::best_effort_line(&r.unmet_steps, r.unmet_energy_j)
+            );
+        }
     }
     Ok(())
 }

@@ -39,6 +39,7 @@ mod controller;
 mod correction;
 mod csv;
 mod derive;
+mod drive;
 mod ecms;
 mod error;
 mod fallback;
@@ -50,18 +51,20 @@ mod regions;
 mod resolve;
 mod segment;
 mod simulate;
+mod size;
 mod sustain;
 mod ths;
 mod torque_split;
 
 pub use compare::{dp_energy_price, dp_fuel_at_end_soc, dp_fuel_by_end_soc, DpEndFuel};
 pub use context::{Context, Decision};
-pub use controller::Controller;
+pub use controller::{Controller, LayoutFacts};
 pub use correction::{
     charging_curve, charging_optimum, charging_optimum_exhaustive, soc_correction_g, ChargePoint,
 };
-pub use csv::trajectory_csv;
+pub use csv::{trajectory_csv, TrajectoryCsv};
 pub use derive::{derive, DeriveOptions, Derived, Fit, Price, RuleKind};
+pub use drive::{simulate_streamed, steps_driven, StepRecord};
 pub use ecms::{equivalence_from_dp, AEcms, Ecms, CANDIDATES, COSTATE_DELTA_SOC};
 pub use error::RulesError;
 pub use fallback::Fallback;
@@ -72,6 +75,7 @@ pub use regions::{Axis, Region, RegionMode};
 pub use resolve::{controller_by_name_or_path, controller_from_json, CONTROLLER_NAMES};
 pub use segment::{Bin, THESIS_STRUCTURE};
 pub use simulate::{simulate, Prepared, RuleRun, SimOptions, StepNote};
+pub use size::{pmp_size, streamed_size, RunSize};
 pub use sustain::ChargeSustaining;
 pub use ths::Ths;
 pub use torque_split::TorqueSplit;

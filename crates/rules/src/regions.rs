@@ -193,6 +193,19 @@ pub(crate) fn decide(regions: &[Region], axis: Axis, ctx: &Context) -> Decision 
 }
 
 /// A listing like the thesis's: one line per region.
+/// Rules derived on layout kind `derived_on` drive that kind only.
+pub(crate) fn fits(derived_on: Option<&str>, layout: &crate::LayoutFacts) -> Result<(), String> {
+    match derived_on {
+        Some(kind) if kind != layout.kind => Err(format!(
+            "these rules were derived on a `{kind}` layout, and their regions and laws hold on \
+             that drive line only; this car's layout is `{}` (derive rules on it: `cargo xtask \
+             derive --vehicle ...`)",
+            layout.kind
+        )),
+        _ => Ok(()),
+    }
+}
+
 pub(crate) fn describe(title: &str, regions: &[Region], axis: Axis) -> String {
     let (sym, unit) = (axis.symbol(), axis.unit());
     let scale = |x: f64| match axis {
@@ -202,8 +215,13 @@ pub(crate) fn describe(title: &str, regions: &[Region], axis: Axis) -> String {
     let mut out = format!("{title}\n  standstill: IS (engine off)\n  braking ({sym} < 0): BER, motor takes what it can\n");
     let mut from: Option<f64> = None;
     for r in regions {
-        let lo = from.map_or("-inf".to_string(), scale);
-        let hi = r.below.map_or("inf".to_string(), scale);
+        // A region open at an end says so in words: no infinity in a report.
+        let range = match (from, r.below) {
+            (Some(lo), Some(hi)) => format!("{} <= {sym} < {} {unit}", scale(lo), scale(hi)),
+            (None, Some(hi)) => format!("{sym} < {} {unit} (no lower limit)", scale(hi)),
+            (Some(lo), None) => format!("{sym} >= {} {unit} (no upper limit)", scale(lo)),
+            (None, None) => format!("any {sym} (no limit)"),
+        };
         let law = match r.mode {
             RegionMode::MotorOnly => "P_em = P_v".to_string(),
             RegionMode::Engine => "P_em = 0".to_string(),
@@ -215,11 +233,7 @@ pub(crate) fn describe(title: &str, regions: &[Region], axis: Axis) -> String {
                 format!("{q} = {:.3} {sym} {:+.1} {unit}", r.slope, r.intercept)
             }
         };
-        let _ = writeln!(
-            out,
-            "  {lo} <= {sym} < {hi} {unit}: {:<2} {law}",
-            r.mode.name()
-        );
+        let _ = writeln!(out, "  {range}: {:<2} {law}", r.mode.name());
         from = r.below;
     }
     out

@@ -115,7 +115,7 @@ impl Controller for Ths {
                 Err(RulesError::Parameter {
                     kind: "ths",
                     field: field.to_string(),
-                    rule: format!("must be in [{lo}, {hi}] {unit}, got {v}"),
+                    rule: format!("must be in [{lo}, {hi}] {unit}, got {}", interp::Shown(v)),
                 })
             }
         };
@@ -130,6 +130,17 @@ impl Controller for Ths {
         check("engine_on_soc", self.engine_on_soc, 0.0, 1.0, "")?;
         check("soc_target", self.soc_target, 0.0, 1.0, "")?;
         check("charge_w_per_soc", self.charge_w_per_soc, 0.0, 1e7, "W")
+    }
+    fn fits(&self, layout: &crate::LayoutFacts) -> Result<(), String> {
+        if layout.freedoms.engine_speed {
+            return Ok(());
+        }
+        Err(format!(
+            "the THS strategy sets the engine's power and leaves its speed to the power split's \
+             generator, so it needs a layout whose engine speed is free of the road speed; the \
+             `{}` layout ties the engine to the wheels (use the car's own strategy or derive one)",
+            layout.kind
+        ))
     }
     fn clone_box(&self) -> Box<dyn Controller> {
         Box::new(self.clone())

@@ -41,6 +41,7 @@ mod row;
 mod run;
 mod saved;
 mod settings;
+mod targets;
 mod thesis;
 mod tornado;
 

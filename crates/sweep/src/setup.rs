@@ -101,7 +101,7 @@ impl Sweep {
         let origin = path.display().to_string();
         let text = drivetrain::read_text(path).map_err(|e| SweepError::File {
             file: origin.clone(),
-            detail: e.to_string(),
+            detail: e.detail(),
         })?;
         let dir = path.parent().unwrap_or(Path::new("")).to_path_buf();
         Self::from_json(&origin, &text, &dir)
@@ -116,7 +116,7 @@ impl Sweep {
                     drivetrain::LoadError::Json { path, message, .. } => {
                         format!("{path}{}: {message}", axis_named(text, &path))
                     }
-                    other => other.to_string(),
+                    other => other.detail(),
                 },
             })?;
         let field = |field: &str, detail: String| SweepError::Field {
@@ -218,7 +218,7 @@ impl Sweep {
                 let mut v = self.base.clone();
                 axis::apply(a, x, self.base_values[i], &mut v)
                     .and_then(|_| parts_valid(&self.base_label, &v))
-                    .map_err(|e| self.axis_error(i, format!("value {x}: {e}")))?;
+                    .map_err(|e| self.axis_error(i, format!("value {}: {e}", interp::Shown(x))))?;
             }
         }
         Ok(())
@@ -240,6 +240,7 @@ impl Sweep {
             });
         }
         let mut out = Vec::with_capacity(list.len());
+        let mut seen = std::collections::HashMap::new();
         for (d, map) in list.iter().enumerate() {
             let field = |detail: String| SweepError::Field {
                 file: self.origin.clone(),
@@ -254,9 +255,17 @@ impl Sweep {
                 let x = *map
                     .get(&a.name)
                     .ok_or_else(|| field(format!("no value for axis `{}`", a.name)))?;
-                axis::check_value(a, x)
-                    .map_err(|e| self.axis_error(i, format!("designs[{d}] = {x}: {e}")))?;
+                axis::check_value(a, x).map_err(|e| {
+                    let x = interp::Shown(x);
+                    self.axis_error(i, format!("designs[{d}] = {x}: {e}"))
+                })?;
                 row.push(x);
+            }
+            let keys: Vec<u64> = row.iter().map(|x| axis::key(*x)).collect();
+            if let Some(j) = seen.insert(keys, d) {
+                return Err(field(format!(
+                    "repeats designs[{j}] (the same value on every axis): each design once"
+                )));
             }
             out.push(row);
         }
@@ -301,7 +310,7 @@ impl Sweep {
         let mut added = 0.0;
         for (i, (a, x)) in self.file.axes.iter().zip(values).enumerate() {
             added += axis::apply(a, *x, self.base_values[i], &mut v)
-                .map_err(|e| format!("axis `{}` = {x}: {e}", a.name))?;
+                .map_err(|e| format!("axis `{}` = {}: {e}", a.name, interp::Shown(*x)))?;
         }
         Ok((v, added))
     }

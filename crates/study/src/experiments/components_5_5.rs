@@ -28,7 +28,7 @@ pub fn components_55(ctx: &Ctx<'_>, plan: &Models) -> Result<Section, String> {
         s.figures.push((file, format!("Power split of the DP optimum, model {m}: engine and motor power against the drive power at the gearbox input")));
         s.csv.push((
             format!("dp_{}_model_{tag}.csv", plan.cycle),
-            trajectory_csv(&r.problem.cycle, &r.points, &r.soc),
+            trajectory_csv(&r.problem.cycle, &r.points, Some(&r.soc)),
         ));
         if run.maps {
             maps(ctx, &car, m, &r, &mut s)?;

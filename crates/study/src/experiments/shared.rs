@@ -66,11 +66,10 @@ pub(super) fn conventional(
     sec.rows.push(Row::fuel(format!("{ids}/highway"), highway));
     sec.rows
         .push(Row::fuel(format!("{ids}/combined"), r.fuel_l_per_100km));
-    let soc = vec![f64::NAN; points.len() + 1];
     let prepared = car.prepare_cycle(&cyc).map_err(|e| e.to_string())?;
     sec.csv.push((
         format!("{}.csv", ids.replace('/', "_")),
-        trajectory_csv(&prepared, &points, &soc),
+        trajectory_csv(&prepared, &points, None),
     ));
     Ok(())
 }

@@ -6,6 +6,7 @@
 use super::{cycle, dp_with, named, toggles, Ctx};
 use crate::bars;
 use crate::row::{Row, Section};
+use crate::targets;
 use drivetrain::{OperatingPoint, Powertrain};
 use rayon::prelude::*;
 use serde::Deserialize;
@@ -92,14 +93,18 @@ fn grid_j(ctx: &Ctx<'_>, plan: &Strategies) -> f64 {
     }
 }
 
-/// Every method on one cycle: the DP, then each controller against it.
+/// Every method on one cycle, and the SOC-corrected gap of ECMS at the cycle's own costate.
+type CycleOutcome = Result<(Vec<Outcome>, f64), String>;
+
+/// Every method on one cycle: the DP, then each controller against it; and, for the targets
+/// table only, ECMS at this cycle's own DP costate: its SOC-corrected gap to the DP.
 fn one_cycle(
     car: &Powertrain,
     (plan, entry): (&Strategies, &Vehicle),
     name: &str,
     (s_nedc, nedc): (f64, &problem::Run),
     grid: f64,
-) -> Result<Vec<Outcome>, String> {
+) -> CycleOutcome {
     let m = plan.model.as_str();
     let t = toggles(m)?;
     let best_effort = plan.best_effort.iter().any(|c| c == name);
@@ -138,6 +143,17 @@ fn one_cycle(
     let pmp = rules::pmp(&prep, s_max, soc_tol).map_err(|e| format!("PMP: {e}"))?;
     let mut runs: Vec<(String, String, rules::RuleRun)> =
         vec![("pmp".into(), "PMP (costate shot per cycle)".into(), pmp.run)];
+    let mut own = rules::Ecms {
+        equivalence_g_per_j: end
+            .price(rules::COSTATE_DELTA_SOC)
+            .map_err(|e| e.to_string())?,
+    };
+    let own_gap = prep
+        .run(&mut own)
+        .map_err(|e| e.to_string())?
+        .fuel_corrected_g
+        / dp_g
+        - 1.0;
     let mut ecms = rules::Ecms {
         equivalence_g_per_j: s_nedc,
     };
@@ -179,7 +195,7 @@ fn one_cycle(
             fallbacks: r.fallback_steps,
         });
     }
-    Ok(out)
+    Ok((out, own_gap))
 }
 
 /// The figure's bars: one group per (vehicle, cycle), one series per method.
@@ -211,7 +227,7 @@ fn one_vehicle(
     ctx: &Ctx<'_>,
     (plan, entry): (&Strategies, &Vehicle),
     grid: f64,
-    s: &mut Section,
+    (s, measured): (&mut Section, &mut Vec<(String, f64)>),
     fig: &mut Figure,
 ) -> Result<(), String> {
     let car = ctx.car(&entry.preset)?;
@@ -230,7 +246,7 @@ fn one_vehicle(
         entry.preset,
         rules::COSTATE_DELTA_SOC
     ));
-    let results: Vec<(&str, Result<Vec<Outcome>, String>)> = ctx
+    let results: Vec<(&str, CycleOutcome)> = ctx
         .pick(&plan.cycles, &plan.quick_cycles)
         .par_iter()
         .map(|name| {
@@ -244,7 +260,16 @@ fn one_vehicle(
     let mut same_engine_use = true;
     for (name, res) in results {
         let outcomes = match res {
-            Ok(o) => o,
+            Ok((o, own_gap)) => {
+                measured.push((
+                    format!(
+                        "strategies/{}/{name}/ecms_own_costate/vs_dp_corrected",
+                        entry.preset
+                    ),
+                    own_gap * 100.0,
+                ));
+                o
+            }
             Err(e) => {
                 s.notes
                     .push(format!("{} on {name}: not run: {e}", entry.preset));
@@ -291,9 +316,12 @@ pub fn strategies(ctx: &Ctx<'_>, plan: &Strategies) -> Result<Section, String> {
         ..Section::default()
     };
     let mut fig = Figure::default();
+    let mut measured = Vec::new();
     for entry in plan.vehicles.iter().filter(|e| e.by_default || ctx.fine) {
-        one_vehicle(ctx, (plan, entry), grid, &mut s, &mut fig)?;
+        one_vehicle(ctx, (plan, entry), grid, (&mut s, &mut measured), &mut fig)?;
     }
+    measured.extend(s.rows.iter().map(|r| (r.id.clone(), r.ours)));
+    s.notes.extend(targets::note("strategies", &measured)?);
     let skipped: Vec<&str> = plan
         .vehicles
         .iter()

@@ -6,6 +6,7 @@ use super::shared::{Robustness};
 use super::{cycle, dp, dp_with, rule_run, rule_run_with, toggles, Ctx};
 use crate::plots;
 use crate::row::{Row, Section};
+use crate::targets;
 use drivetrain::{Powertrain, Toggles};
 use serde::Deserialize;
 
@@ -51,6 +52,17 @@ pub fn torque_split_62(ctx: &Ctx<'_>, plan: &TorqueSplit) -> Result<Section, Str
         "%",
         above(r.fuel_corrected_g, dp_run.result.fuel_g),
     ));
+    // The targets table's gaps at the same end SOC (no price of energy involved).
+    let same_soc = |dp: &problem::Run, r: &rules::RuleRun| -> Result<f64, String> {
+        let at = rules::dp_fuel_by_end_soc(dp)
+            .and_then(|e| e.at(r.soc_end))
+            .map_err(|e| e.to_string())?;
+        Ok((r.fuel_g / at - 1.0) * 100.0)
+    };
+    let mut measured = vec![(
+        "6.2/torque_split/nedc_vs_dp_same_soc".to_string(),
+        same_soc(&dp_run, &r)?,
+    )];
     let n = plan.repeats;
     let r5 = rule_run(&car, &nedc, rules_c, &t, n)?;
     let soc = |what: &str, quantity: &str, v: f64| {
@@ -81,7 +93,13 @@ pub fn torque_split_62(ctx: &Ctx<'_>, plan: &TorqueSplit) -> Result<Section, Str
             "%",
             above(rf.fuel_corrected_g, dp_ftp.result.fuel_g),
         ));
+        measured.push((
+            "6.2/torque_split/ftp_vs_dp_same_soc".to_string(),
+            same_soc(&dp_ftp, &rf)?,
+        ));
     }
+    measured.extend(s.rows.iter().map(|r| (r.id.clone(), r.ours)));
+    s.notes.extend(targets::note("6.2", &measured)?);
     figures_62(ctx, (&dp_run, &r, &r5), n, &mut s)?;
     s.csv.push((
         "rules_torque_split_nedc.csv".into(),

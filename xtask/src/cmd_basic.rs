@@ -2,7 +2,7 @@
 //! `cmd_rules`), engine.
 
 use crate::output::{load_vehicle, program};
-use hybrid_ems::{Context, Powertrain};
+use hybrid_ems::Context;
 use std::path::Path;
 
 pub fn cycles(json: bool) -> Result<(), String> {
@@ -27,14 +27,6 @@ pub fn validate(file: &Path) -> Result<(), String> {
     }
     say!("ok");
     Ok(())
-}
-
-/// A preset or vehicle file, assembled; its plausibility warnings go to stderr. (The
-/// study's, until it moves to `crates/study`.)
-pub fn load(vehicle: &str) -> Result<Powertrain, String> {
-    load_vehicle(vehicle)?
-        .into_powertrain()
-        .map_err(|e| e.to_string())
 }
 
 /// Facts of the engine map that SPEC §1 quotes: idle fuel, sweet spot, fuel on the OOL.

@@ -1,26 +1,24 @@
-//! `cargo xtask ecvt`: a transmission's efficiency at steady speed (the paper's figure 10),
-//! the E-CVT of a power split against another car, as a table or JSON. The curve is
-//! `hybrid_ems`'s; the names below are the study's, until it moves to `crates/study`.
+//! `cargo xtask ecvt`: a transmission's efficiency at steady speed (the paper's figure 10,
+//! computed by `hybrid_ems::steady_curve`): wheel power over engine power with the engine on
+//! its line, the battery idle and the auxiliaries off, for a power split's E-CVT against
+//! another car (the IMA's CVT), and where power recirculates; printed as a table or JSON.
 
-pub use hybrid_ems::{ecvt_curve as curve, ecvt_mean_gain as mean_gain, EcvtCurve as Curve};
-use hybrid_ems::{
-    ecvt_curve, ecvt_mean_gain, EngineSpeed, ECVT_WHEEL_SPEEDS_RAD_S as WHEEL_SPEEDS_RAD_S,
-};
+use hybrid_ems::{steady_curve, EngineSpeed, WHEEL_SPEEDS_RAD_S};
 
 /// `ecvt [--vehicle V] [--against W] [--json]`.
 pub fn ecvt(vehicle: &str, against: &str, json: bool) -> Result<(), String> {
-    let a = ecvt_curve(
+    let a = steady_curve(
         crate::output::load_vehicle(vehicle)?.powertrain(),
         EngineSpeed::Ool,
     );
-    let b = ecvt_curve(
+    let b = steady_curve(
         crate::output::load_vehicle(against)?.powertrain(),
         EngineSpeed::Ool,
     );
     if a.points.is_empty() || b.points.is_empty() {
         return Err("no steady speed could be driven with the battery idle".to_string());
     }
-    let (ma, mb, gain) = ecvt_mean_gain(&a, &b);
+    let (ma, mb, gain) = a.mean_gain(&b);
     if json {
         let out = serde_json::json!({
             "settings": {"vehicle": vehicle, "against": against,
@@ -53,7 +51,7 @@ pub fn ecvt(vehicle: &str, against: &str, json: bool) -> Result<(), String> {
         "(2)"
     );
     for p in &a.points {
-        let q = b.points.iter().find(|q| q.wheel_rad_s == p.wheel_rad_s);
+        let q = b.at(p.wheel_rad_s);
         say!(
             "{:>8.0} {:>8.1} {:>9.4} {:>9} {:>9}",
             p.wheel_rad_s,

@@ -12,6 +12,7 @@ mod cmd_basic;
 mod cmd_bench;
 mod cmd_optimize;
 mod cmd_rules;
+mod cmd_study;
 mod cmd_sweep;
 mod ecvt;
 mod fuzz;
@@ -19,16 +20,7 @@ mod kinds;
 mod output;
 mod parts;
 mod slurm_selftest;
-mod study;
 mod temps;
-
-/// What made a study run (the study's, until it moves to `crates/study`).
-mod settings {
-    /// The settings of a study run.
-    pub fn study(quick: bool, fine: bool, only: Option<&str>, grid_j: f64) -> serde_json::Value {
-        hybrid_ems::study_settings(quick, fine, only, grid_j, &crate::output::program())
-    }
-}
 
 use clap::{Parser, Subcommand};
 use std::path::PathBuf;
@@ -47,7 +39,7 @@ struct Cli {
 #[derive(Debug, Subcommand)]
 enum Command {
     /// Run the whole thesis study and write the report.
-    Study(study::StudyArgs),
+    Study(cmd_study::StudyArgs),
     /// Time the optimiser on the thesis's problem (NEDC, model V): cost matrix and solve;
     /// forward simulation; full-throttle runs; online controllers (ECMS, A-ECMS, Honda IMA,
     /// torque split) on NEDC.
@@ -156,7 +148,7 @@ fn main() -> ExitCode {
     outputs::set_note_sink(|note| eprintln!("note: {note}"));
     outputs::clean_journals();
     let result = match cli.command {
-        Command::Study(a) => study::study(&a),
+        Command::Study(a) => cmd_study::study(&a),
         Command::Bench { fine, runs, json } => cmd_bench::bench(fine, runs, json),
         Command::Kinds {
             json,

@@ -92,9 +92,6 @@ pub fn write_files(files: &[(&Path, &[u8])]) -> Result<(), String> {
     outputs::write_files(files).map_err(|e| e.to_string())
 }
 
-/// Per-step CSV of operating points: shared with the Python package (the study's).
-pub use hybrid_ems::trajectory_csv;
-
 /// Writes one line to stdout. If stdout is closed (a pipe into `head`), the process exits
 /// quietly with success, as command-line tools do.
 pub fn say(line: &str) {

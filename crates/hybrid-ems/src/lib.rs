@@ -41,7 +41,6 @@ mod controller;
 mod cycle;
 pub mod defaults;
 mod derive;
-mod ecvt;
 mod engine;
 mod error;
 mod experiment;
@@ -72,9 +71,6 @@ pub use cycle::Cycle;
 pub use derive::{
     derive, derive_from, derive_plan, DeriveFlags, DeriveKind, DeriveOutcome, DeriveRequest,
 };
-pub use ecvt::{
-    ecvt_curve, ecvt_mean_gain, ecvt_steady, EcvtCurve, SteadyPoint, ECVT_WHEEL_SPEEDS_RAD_S,
-};
 pub use engine::{engine_facts, EngineFacts, EngineOutcome};
 pub use error::{Error, Result};
 pub use experiment::{
@@ -96,7 +92,7 @@ pub use optimize::{
 };
 pub use options::{parse_overrides, EngineSpeedMode, GearMode, Model, Override, Toggle};
 pub use parts::{library_parts, LibraryPart};
-pub use settings::{effective_model, sha256, study as study_settings};
+pub use settings::{effective_model, sha256};
 pub use simulate::{
     simulate, simulate_plan, SimulateFlags, SimulateOutcome, SimulatePlan, SimulateRequest,
     Simulated, CONVENTIONAL, NO_CONTROLLER,
@@ -117,7 +113,10 @@ pub use drivetrain::{
     EngineSpeed, MachinePoint, Mode, OperatingPoint, PhaseResult, Powertrain, SimResult, Toggles,
     TractionEnergy, MODE_ZERO_W,
 };
-pub use performance::{AccelRun, AccelSettings, AccelStep, End, EngineLoad};
+pub use performance::{
+    steady, steady_curve, AccelRun, AccelSettings, AccelStep, End, EngineLoad, SteadyCurve,
+    SteadyPoint, WHEEL_SPEEDS_RAD_S,
+};
 pub use problem::{DpResult, GridInfo, GridSize, ModeSummary, MAX_GRID_BYTES};
 pub use rules::{
     ChargePoint, DpEndFuel, PmpRun, RuleRun, RunSize, SimOptions, COSTATE_DELTA_SOC,

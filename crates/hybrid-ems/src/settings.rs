@@ -2,7 +2,7 @@
 //! its hash, cycle, model and every toggle, options, grid, program version), and the effective
 //! model in words for the text output.
 
-use crate::{Program, Result};
+use crate::Result;
 use drivetrain::{Toggles, PRESETS};
 use serde_json::{json, Map, Value};
 use sha2::{Digest, Sha256};
@@ -103,25 +103,6 @@ pub fn wrap(result: &impl serde::Serialize, settings: Map<String, Value>) -> Res
     };
     obj.insert("settings".into(), Value::Object(settings));
     Ok(v)
-}
-
-/// The settings of a study run: its options, every preset and built-in cycle with the hash
-/// of its data, and the program. Deterministic, so two runs write the same `summary.json`.
-pub fn study(quick: bool, fine: bool, only: Option<&str>, grid_j: f64, program: &Program) -> Value {
-    let presets: Map<String, Value> = PRESETS
-        .iter()
-        .map(|(n, text)| ((*n).to_owned(), json!(sha256(text.as_bytes()))))
-        .collect();
-    json!({
-        "command": "study",
-        "quick": quick,
-        "fine": fine,
-        "only": only,
-        "grid_j": grid_j,
-        "vehicles_sha256": presets,
-        "cycles": cycles::builtin_names(),
-        "program": program.record(),
-    })
 }
 
 #[cfg(test)]

@@ -71,8 +71,7 @@ pub fn simulate(a: &SimulateArgs) -> Result<(), String> {
     let vehicle = load_vehicle(&a.vehicle)?;
     let cycle = Cycle::load(&a.cycle).map_err(|e| e.to_string())?;
     let request = flags.request().map_err(|e| e.to_string())?;
-    let plan =
-        hybrid_ems::simulate_plan(&vehicle, &cycle, &request).map_err(|e| e.to_string())?;
+    let plan = hybrid_ems::simulate_plan(&vehicle, &cycle, &request).map_err(|e| e.to_string())?;
     // What a long run will need is said before it starts, whatever the output.
     for note in plan.notes() {
         eprintln!("{note}");

@@ -20,18 +20,6 @@ const LOWER: [&str; 10] = [
     "sweep",
 ];
 
-/// The study's lower crates, still in xtask's [dependencies] until the study moves to
-/// `crates/study` (branch `study-crate`): the coordinator empties this list after the merge.
-/// Only `xtask/src/study/**` and `xtask/src/cmd_study.rs` may name them.
-const STUDY_EXCEPTION_UNTIL_IT_MOVES: &[&str] = &[
-    "cycles",
-    "drivetrain",
-    "performance",
-    "problem",
-    "rules",
-    "sweep",
-];
-
 /// The modules of xtask that are not commands: the entry point, the rendering helpers and the
 /// temporary-file journal.
 const NOT_COMMANDS: [&str; 3] = ["main", "output", "temps"];
@@ -82,15 +70,12 @@ fn lower_in(manifest: &Path, allowed: &[&str]) -> Vec<String> {
 fn front_ends_depend_on_no_lower_crate() {
     let r = root();
     let mut bad = Vec::new();
-    for (manifest, allowed) in [
-        (r.join("xtask/Cargo.toml"), STUDY_EXCEPTION_UNTIL_IT_MOVES),
-        (r.join("crates/python/Cargo.toml"), &[][..]),
-        (r.join("crates/study/Cargo.toml"), &[][..]),
+    for manifest in [
+        r.join("xtask/Cargo.toml"),
+        r.join("crates/python/Cargo.toml"),
+        r.join("crates/study/Cargo.toml"),
     ] {
-        if !manifest.exists() {
-            continue;
-        }
-        for d in lower_in(&manifest, allowed) {
+        for d in lower_in(&manifest, &[]) {
             bad.push(format!(
                 "{}: [dependencies] names `{d}`",
                 manifest.display()
@@ -178,17 +163,15 @@ fn lower_paths(text: &str) -> BTreeSet<&'static str> {
 }
 
 #[test]
-fn commands_and_the_python_package_name_no_lower_crate() {
+fn commands_the_python_package_and_the_study_name_no_lower_crate() {
     let r = root();
     let mut files = Vec::new();
     sources(&r.join("xtask/src"), &mut files);
     sources(&r.join("crates/python/src"), &mut files);
-    let study = r.join("xtask/src/study");
+    sources(&r.join("crates/study/src"), &mut files);
+    assert!(files.len() > 50, "the sources were found: {}", files.len());
     let mut bad = Vec::new();
     for f in files {
-        if f.starts_with(&study) || f.ends_with("cmd_study.rs") {
-            continue;
-        }
         let text = std::fs::read_to_string(&f).expect("readable");
         for name in lower_paths(&text) {
             bad.push(format!("{}: names `{name}::`", f.display()));
@@ -216,8 +199,7 @@ fn the_source_check_sees_a_lower_path() {
     assert!(lower_paths("mod sweep;\nwrap(sweep::sweep)").is_empty());
 }
 
-/// The command modules of xtask: its top-level files and folders, less the study and
-/// [`NOT_COMMANDS`].
+/// The command modules of xtask: its top-level files and folders, less [`NOT_COMMANDS`].
 fn command_modules(src: &Path) -> Vec<String> {
     let mut out = Vec::new();
     for e in std::fs::read_dir(src).expect("xtask/src").flatten() {
@@ -226,7 +208,7 @@ fn command_modules(src: &Path) -> Vec<String> {
             .to_string_lossy()
             .trim_end_matches(".rs")
             .to_string();
-        if name != "study" && name != "cmd_study" && !NOT_COMMANDS.contains(&name.as_str()) {
+        if !NOT_COMMANDS.contains(&name.as_str()) {
             out.push(name);
         }
     }

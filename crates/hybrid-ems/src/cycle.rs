@@ -112,6 +112,11 @@ impl Cycle {
         &self.trace
     }
 
+    /// The trace, owned.
+    pub fn into_trace(self) -> Trace {
+        self.trace
+    }
+
     /// Its name.
     pub fn name(&self) -> &str {
         &self.trace.name

@@ -204,27 +204,17 @@ pub fn derive_from(
     t: &Toggles,
     dp: &DpRun,
 ) -> Result<DeriveOutcome> {
-    let car = vehicle.powertrain();
-    let rule_kind = match kind {
-        DeriveKind::TorqueSplit => rules::RuleKind::TorqueSplit,
-        DeriveKind::PowerSplit => rules::RuleKind::PowerSplit,
+    let (controller, report) = match kind {
+        DeriveKind::TorqueSplit | DeriveKind::PowerSplit => {
+            crate::derive_rules_on(vehicle.powertrain(), cycle.trace(), kind, t, dp)?
+        }
         DeriveKind::Ecms => return ecms(vehicle, t, dp, false),
         DeriveKind::AEcms => return ecms(vehicle, t, dp, true),
     };
-    let d = rules::derive(
-        car,
-        cycle.trace(),
-        &dp.0,
-        rule_kind,
-        t,
-        &rules::DeriveOptions::default(),
-    )?;
-    finite("derive", &d.controller)?;
-    let controller = Controller(d.controller);
     Ok(DeriveOutcome {
         controller_json: controller.to_json()?,
         controller,
-        report: d.report,
+        report,
         notes: Vec::new(),
     })
 }

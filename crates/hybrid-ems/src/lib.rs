@@ -74,15 +74,16 @@ pub use derive::{
 pub use engine::{engine_facts, EngineFacts, EngineOutcome};
 pub use error::{Error, Result};
 pub use experiment::{
-    dp_fuel_by_end_soc, equivalence_from_dp, simulate_conventional, simulate_rules, with_prepared,
-    PreparedRuns,
+    accelerate_on, derive_rules_on, dp_fuel_by_end_soc, dp_modes_on, dp_on, dp_soc_dependent_on,
+    equivalence_from_dp, rule_trajectory_csv, simulate_conventional, simulate_rules, with_prepared,
+    DpSpec, PreparedRuns,
 };
 pub use inputs::{
     controller as controller_inputs, cycle as cycle_inputs, vehicle as vehicle_inputs, Input,
 };
 pub use listings::{
-    controllers, cycle_names, cycles, cycles_text, kinds, presets, schema, Kind, SchemaLookup,
-    SchemaTable,
+    controllers, cycle_names, cycles, cycles_text, kinds, preset_text, presets, schema, Kind,
+    SchemaLookup, SchemaTable,
 };
 pub use note::{Note, UNDEFINED_PER_DISTANCE};
 pub use optimize::{
@@ -117,8 +118,8 @@ pub use performance::{
     steady, steady_curve, AccelRun, AccelSettings, AccelStep, End, EngineLoad, SteadyCurve,
     SteadyPoint, WHEEL_SPEEDS_RAD_S,
 };
-pub use problem::{DpResult, GridInfo, GridSize, ModeSummary, MAX_GRID_BYTES};
-pub use rules::{
-    ChargePoint, DpEndFuel, PmpRun, RuleRun, RunSize, SimOptions, COSTATE_DELTA_SOC,
+pub use problem::{
+    DpResult, EngineState, GearState, GridInfo, GridSize, ModeSpec, ModeSummary, MAX_GRID_BYTES,
 };
-pub use sweep::{DesignResult, Designs, Merged, Row, Shard, Status};
+pub use rules::{ChargePoint, DpEndFuel, PmpRun, RuleRun, RunSize, SimOptions, COSTATE_DELTA_SOC};
+pub use sweep::{pareto_front, DesignResult, Designs, Merged, Row, Shard, Status};

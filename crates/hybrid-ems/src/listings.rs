@@ -89,6 +89,14 @@ pub fn presets() -> Vec<&'static str> {
     drivetrain::PRESETS.iter().map(|(n, _)| *n).collect()
 }
 
+/// The JSON text of the preset `name` (what `Vehicle::preset` reads), if there is one.
+pub fn preset_text(name: &str) -> Option<&'static str> {
+    drivetrain::PRESETS
+        .iter()
+        .find(|(n, _)| *n == name)
+        .map(|(_, text)| *text)
+}
+
 /// The built-in cycles' names.
 pub fn cycle_names() -> &'static [&'static str] {
     cycles::builtin_names()

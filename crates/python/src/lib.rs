@@ -3,7 +3,7 @@
 //! objects). It runs what `cargo xtask` runs, through the same library (`hybrid_ems`), so the
 //! results and the error messages are the CLI's; results cross as JSON text and the per-step
 //! CSV bytes of `--trajectory`. It depends on the project's crates only through `hybrid_ems`
-//! (and `outputs`, the file-writing rules).
+//! (and `outputs`, the file-writing rules, and `study`, the thesis study).
 
 mod accel;
 mod columns;
@@ -11,6 +11,7 @@ mod cycle;
 mod files;
 mod interrupt;
 mod run;
+mod study_run;
 mod sweep;
 mod vehicle;
 
@@ -92,6 +93,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(run::derive, m)?)?;
     m.add_function(wrap_pyfunction!(accel::accelerate, m)?)?;
     m.add_function(wrap_pyfunction!(sweep::sweep, m)?)?;
+    m.add_function(wrap_pyfunction!(study_run::study, m)?)?;
     m.add_function(wrap_pyfunction!(files::check_outputs, m)?)?;
     m.add_function(wrap_pyfunction!(files::write_files, m)?)?;
     Ok(())

@@ -47,7 +47,10 @@ def test_accelerate_equals_the_cli(tmp_path, vehicle, args, kwargs):
         if name in ("clutch", "limits", "next_limit"):
             assert t[name].tolist() == cells
         else:
-            assert t[name].dtype == np.float64 and t[name].tolist() == [float(c) for c in cells]
+            # An empty cell (no SOC on a conventional car) is NaN in the table, as documented.
+            want = np.array([float(c) if c != "" else np.nan for c in cells])
+            assert t[name].dtype == np.float64
+            np.testing.assert_array_equal(t[name], want)
     assert t["time_s"][-1] == cli["steps"][-1]["time_s"]
 
 

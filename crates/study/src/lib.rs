@@ -46,6 +46,7 @@ mod thesis;
 mod tornado;
 
 pub use experiments::list as experiments;
+pub use outdir::repository;
 pub use plots::power_figure;
 pub use request::{Caller, Error, Event, Spelling, StudyOutcome, StudyRequest};
 pub use row::Row;

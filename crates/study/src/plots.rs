@@ -3,8 +3,8 @@
 
 use crate::colour_map::{map, MapGrid};
 use crate::figures::{chart, chart_svg, Series};
-use drivetrain::{OperatingPoint, Powertrain};
-use performance::AccelRun;
+use hybrid_ems::AccelRun;
+use hybrid_ems::{OperatingPoint, Powertrain};
 use std::path::Path;
 
 /// P_ice and P_em against the drive power at the gearbox input (thesis appendix I).
@@ -160,7 +160,7 @@ pub fn motor_map(
     });
     let ops: Vec<(f64, f64)> = points
         .iter()
-        .filter(|p| p.motor().mech_w.abs() > drivetrain::MODE_ZERO_W)
+        .filter(|p| p.motor().mech_w.abs() > hybrid_ems::MODE_ZERO_W)
         .map(|p| (rpm(p.motor().speed_rad_s), p.motor().torque_nm))
         .collect();
     map(
@@ -195,7 +195,7 @@ pub fn curve(
 
 /// The power of each source against wheel speed (the paper's figure 11), as SVG text.
 pub fn power_figure(run: &AccelRun, title: &str) -> Result<String, String> {
-    let kw = |f: &dyn Fn(&performance::AccelStep) -> f64| -> Vec<(f64, f64)> {
+    let kw = |f: &dyn Fn(&hybrid_ems::AccelStep) -> f64| -> Vec<(f64, f64)> {
         run.steps
             .iter()
             .map(|s| (s.mean_speed_m_s, f(s) / 1e3))

@@ -28,14 +28,14 @@ struct Shared<'a> {
 }
 
 /// Runs the chosen experiments in parallel, each on its data (`data`, in
-/// [`experiments::EXPERIMENTS`] order) and announced to `events` as it starts and ends; each
+/// [`experiments::entries()`] order) and announced to `events` as it starts and ends; each
 /// section's rows are compared with the published numbers of its data.
 fn run_all(chosen: &[&Entry], data: &[Data], shared: &Shared<'_>) -> Vec<Outcome> {
     chosen
         .par_iter()
         .map(|e| {
             let (id, title) = (e.id, e.title);
-            let at = experiments::EXPERIMENTS.iter().position(|x| x.id == id);
+            let at = experiments::entries().iter().position(|x| x.id == id);
             let Some(data) = at.and_then(|i| data.get(i)) else {
                 return (
                     id.into(),
@@ -84,7 +84,7 @@ fn merge(
         return Ok(fresh);
     };
     let mut all = Vec::new();
-    for e in experiments::EXPERIMENTS {
+    for e in experiments::entries() {
         if let Some(s) = fresh.iter().find(|s| s.id == e.id) {
             all.push(s.clone());
         } else if let Some(s) = kept.iter().find(|s| s.id == e.id) {

@@ -7,11 +7,11 @@ use serde_json::{json, Map, Value};
 /// The settings of a study run with options `quick`, `fine`, `only`, on `grid_j`, made by
 /// `program`.
 pub fn study(quick: bool, fine: bool, only: Option<&str>, grid_j: f64, program: &Value) -> Value {
-    let presets: Map<String, Value> = drivetrain::PRESETS
-        .iter()
-        .map(|(n, text)| {
-            let hash = hybrid_ems::sha256(text.as_bytes());
-            ((*n).to_owned(), json!(hash))
+    let presets: Map<String, Value> = hybrid_ems::presets()
+        .into_iter()
+        .map(|n| {
+            let text = hybrid_ems::preset_text(n).unwrap_or_default();
+            (n.to_owned(), json!(hybrid_ems::sha256(text.as_bytes())))
         })
         .collect();
     json!({
@@ -21,7 +21,7 @@ pub fn study(quick: bool, fine: bool, only: Option<&str>, grid_j: f64, program: 
         "only": only,
         "grid_j": grid_j,
         "vehicles_sha256": presets,
-        "cycles": cycles::builtin_names(),
+        "cycles": hybrid_ems::cycle_names(),
         "program": program,
     })
 }

@@ -96,7 +96,7 @@ mod tests {
         let all: Targets = serde_json::from_str(FILE).unwrap();
         for t in &all.targets {
             assert!(
-                crate::experiments::EXPERIMENTS
+                crate::experiments::entries()
                     .iter()
                     .any(|e| e.id == t.section),
                 "{}: no section {}",

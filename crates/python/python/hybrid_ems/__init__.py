@@ -44,11 +44,13 @@ __all__ = [
     "SimulateResult",
     "AccelerateResult",
     "SweepResult",
+    "StudyResult",
     "optimize",
     "simulate",
     "derive",
     "accelerate",
     "sweep",
+    "study",
     "kinds",
     "schema",
     "presets",
@@ -605,6 +607,62 @@ def sweep(
     with tempfile.TemporaryDirectory(prefix="hybrid-ems-sweep-") as tmp:
         where = os.path.join(tmp, "out")
         return SweepResult(where, False, run(where))
+
+
+class StudyResult:
+    """What a run of the thesis study wrote and found (``cargo xtask study``).
+
+    ``out`` is the output directory (``REPORT.md``, ``summary.json``, ``figures/``, ``csv/``
+    in it), ``rows`` the rows of ``summary.json`` (dicts: ``id``, ``what``, ``unit``,
+    ``ours``, ``thesis``, ...), ``table`` the summary table the CLI prints, ``ran`` and
+    ``kept`` the experiments run by this call and the sections kept from an earlier output
+    (with ``only``), ``total_seconds`` their wall-clock time.
+    """
+
+    def __init__(self, doc: Dict[str, Any]) -> None:
+        self.out: str = doc["out"]
+        self.rows: List[Dict[str, Any]] = doc["rows"]
+        self.table: str = doc["table"]
+        self.ran: int = doc["ran"]
+        self.kept: int = doc["kept"]
+        self.total_seconds: float = doc["total_seconds"]
+
+    def __getitem__(self, id: str) -> Dict[str, Any]:
+        """The summary row of ``id`` (``"5.4/grid/100"``)."""
+        for r in self.rows:
+            if r["id"] == id:
+                return r
+        raise KeyError(id)
+
+    def __repr__(self) -> str:
+        return f"StudyResult(out={self.out!r}, rows={len(self.rows)}, ran={self.ran}, kept={self.kept})"
+
+
+def study(
+    out: Union[str, "os.PathLike[str]"],
+    *,
+    only: Optional[str] = None,
+    quick: bool = False,
+    fine: bool = False,
+    force: bool = False,
+) -> StudyResult:
+    """The thesis study, as ``cargo xtask study --out DIR [--only IDS] [--quick] [--fine]
+    [--force]`` (README "The study"): every experiment, or those ``only`` names
+    (``"5.5,6.2"``, a chapter letter such as ``"F"``), written into ``out`` (against the
+    current directory) with the CLI's files and rules: ``out`` is replaced only if it is
+    empty, missing or a study's own output (``force=True`` replaces it whole); with ``only``
+    the sections not rerun are kept from it. ``quick`` is the reduced study, ``fine`` the
+    finer grids. It reads the repository the package was built from (``studies/``,
+    ``sweeps/``), so install the package from a clone and keep it. All cores; the GIL is
+    released; Ctrl-C takes effect once the output is written. An experiment that failed
+    raises ``HybridEmsError`` after the output is written (its section says why).
+    """
+    text, said = _core.study(os.fspath(out), only, quick, fine, force)
+    _warn(said)
+    doc = json.loads(text)
+    if doc["failure"]:
+        raise HybridEmsError(doc["failure"])
+    return StudyResult(doc)
 
 
 def kinds() -> List[Dict[str, str]]:

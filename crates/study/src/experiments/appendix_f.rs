@@ -3,13 +3,15 @@
 //! the same part files. Fuel steps 1–6 on NEDC with the engine on its line (DP for the hybrid),
 //! steps 7–10 as full-throttle runs from standstill (crates/performance).
 
+experiment!(190, "F.table3", table3, "Appendix F's cross-technology exchange (Table 3): fuel steps 1–6 and 0–100 km/h");
+
 use super::Ctx;
 use super::{accelerate, backward, cycle, dp, toggles};
 use crate::bars;
 use crate::plots::power_figure;
 use crate::row::{Row, Section};
-use drivetrain::{EngineSpeed, Powertrain, Toggles};
-use performance::{AccelRun, AccelSettings};
+use hybrid_ems::{EngineSpeed, Powertrain, Toggles};
+use hybrid_ems::{AccelRun, AccelSettings};
 use rayon::prelude::*;
 use serde::Deserialize;
 use std::collections::BTreeMap;
@@ -95,7 +97,7 @@ fn vehicle(ctx: &Ctx<'_>, name: &str) -> Result<Powertrain, String> {
 
 /// Forward NEDC fuel of one vehicle under `t`, l/100 km and g, each vehicle computed once.
 struct FuelCache {
-    nedc: cycles::Cycle,
+    nedc: hybrid_ems::Trace,
     no_battery: Toggles,
     done: BTreeMap<(String, bool), (f64, f64)>,
 }
@@ -194,12 +196,12 @@ fn hybrid(
     let without_is = dp(&car, &fuel.nedc, no_is, ctx.grid_j, &label)?;
     let (conv, _) = fuel.get(ctx, &st.against, false)?;
     let id = format!("F.fuel/{}", st.id);
-    let row = Row::fuel(&id, full.result.fuel_l_per_100km);
+    let row = Row::fuel(&id, full.result().fuel_l_per_100km);
     s.rows.push(row.compared(st.paper));
-    let ber = pct(without_is.result.fuel_l_per_100km, conv);
+    let ber = pct(without_is.result().fuel_l_per_100km, conv);
     let is = pct(
-        full.result.fuel_l_per_100km,
-        without_is.result.fuel_l_per_100km,
+        full.result().fuel_l_per_100km,
+        without_is.result().fuel_l_per_100km,
     );
     let (ber_id, is_id) = ("F.fuel/6_ber", "F.fuel/6_idle_stop");
     s.rows.push(Row::other(ber_id, "fuel change", "%", ber));

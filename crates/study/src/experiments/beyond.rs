@@ -1,10 +1,12 @@
 //! Beyond the thesis: optimal gears, the engine off, and the SOC-dependent battery; the car,
 //! cycle, model and grids are those of `studies/thesis/beyond.json`.
 
+experiment!(130, "beyond", beyond, "Beyond the thesis: optimal gears");
+
 use super::{cycle, dp_soc_dependent, dp_spec, toggles, Ctx};
 use crate::row::{Row, Section, WALL_CLOCK_S};
-use drivetrain::Toggles;
-use problem::{GearMode, Spec};
+use hybrid_ems::Toggles;
+use hybrid_ems::{DpSpec, GearMode};
 use serde::Deserialize;
 
 /// `studies/thesis/beyond.json`: the car and model of the runs beyond the thesis.
@@ -32,7 +34,7 @@ pub fn beyond(ctx: &Ctx<'_>, plan: &Beyond) -> Result<Section, String> {
     let m = plan.model.as_str();
     let t = toggles(m)?;
     let run = |t: Toggles, gear| {
-        let spec = Spec {
+        let spec = DpSpec {
             toggles: t,
             grid_j: ctx.grid_j,
             gear,
@@ -43,7 +45,7 @@ pub fn beyond(ctx: &Ctx<'_>, plan: &Beyond) -> Result<Section, String> {
     let opt = run(t, GearMode::Optimal)?;
     s.rows.push(Row::fuel(
         format!("beyond/{m}/optimal_gears"),
-        opt.result.fuel_l_per_100km,
+        opt.result().fuel_l_per_100km,
     ));
     let both = run(
         Toggles {
@@ -54,7 +56,7 @@ pub fn beyond(ctx: &Ctx<'_>, plan: &Beyond) -> Result<Section, String> {
     )?;
     s.rows.push(Row::fuel(
         format!("beyond/{m}/optimal_gears_engine_off"),
-        both.result.fuel_l_per_100km,
+        both.result().fuel_l_per_100km,
     ));
     // The thesis held the battery at SOC 0.5 inside the DP (§2.4.3); here V_oc and R follow
     // the state's own SOC. The state-dependent solve is slower, so both run on a coarser grid.
@@ -63,7 +65,7 @@ pub fn beyond(ctx: &Ctx<'_>, plan: &Beyond) -> Result<Section, String> {
     } else {
         plan.soc_grid_j
     };
-    let spec = Spec {
+    let spec = DpSpec {
         toggles: t,
         grid_j: g,
         gear: GearMode::Cycle,
@@ -74,22 +76,22 @@ pub fn beyond(ctx: &Ctx<'_>, plan: &Beyond) -> Result<Section, String> {
     let varying = dp_soc_dependent(&car, &cyc, &spec, n, m)?;
     s.rows.push(Row::fuel(
         format!("beyond/{m}/battery_at_soc_0.5/{g:.0}J"),
-        fixed.result.fuel_l_per_100km,
+        fixed.result().fuel_l_per_100km,
     ));
     s.rows.push(Row::fuel(
         format!("beyond/{m}/battery_soc_dependent/{g:.0}J"),
-        varying.result.fuel_l_per_100km,
+        varying.result().fuel_l_per_100km,
     ));
     s.rows.push(Row::other(
         format!("beyond/{m}/battery_soc_dependent/{g:.0}J/solve_seconds"),
         "solve time",
         WALL_CLOCK_S,
-        varying.result.solve_seconds,
+        varying.result().solve_seconds,
     ));
     s.notes.push(format!(
         "SOC-dependent battery: costs at {n} SOCs from 0.3 to 0.8, linear in between, solved by the state-dependent DP ({g} J grid, {:.1} s); the fuel given is the path's at its exact SOCs. The thesis's SOC-independence assumption moves the optimum by {:+.3} %.",
-        varying.result.solve_seconds,
-        (varying.result.fuel_g / fixed.result.fuel_g - 1.0) * 100.0
+        varying.result().solve_seconds,
+        (varying.result().fuel_g / fixed.result().fuel_g - 1.0) * 100.0
     ));
     Ok(s)
 }

@@ -1,6 +1,8 @@
 //! Table 5.5: models I–V, one loss at a time, with their power splits; the car, cycle and
 //! models are those of `studies/thesis/5.5.json`.
 
+experiment!(60, "5.5", components_55, "Influence of the components, models I–V (table 5.5)");
+
 use super::shared::{Models};
 use super::{cycle, dp, toggles, Ctx};
 use crate::plots;
@@ -16,19 +18,19 @@ pub fn components_55(ctx: &Ctx<'_>, plan: &Models) -> Result<Section, String> {
         let m = run.model.as_str();
         let r = dp(&car, &cyc, toggles(m)?, ctx.grid_j, m)?;
         s.rows
-            .push(Row::fuel(format!("5.5/{m}"), r.result.fuel_l_per_100km));
+            .push(Row::fuel(format!("5.5/{m}"), r.result().fuel_l_per_100km));
         let tag = m.replace('+', "_");
         let file = format!("power_split_{tag}.svg");
         plots::power_split(
             ctx.figures_dir,
             &file,
             &format!("Power split, model {m} (DP, NEDC)"),
-            &r.points,
+            &r.points(),
         )?;
         s.figures.push((file, format!("Power split of the DP optimum, model {m}: engine and motor power against the drive power at the gearbox input")));
         s.csv.push((
             format!("dp_{}_model_{tag}.csv", plan.cycle),
-            trajectory_csv(&r.problem.cycle, &r.points, Some(&r.soc)),
+            trajectory_csv(&r.trace(), &r.points(), Some(&r.soc())),
         ));
         if run.maps {
             maps(ctx, &car, m, &r, &mut s)?;
@@ -38,13 +40,13 @@ pub fn components_55(ctx: &Ctx<'_>, plan: &Models) -> Result<Section, String> {
                 format!("5.5/{m}/mean_battery_efficiency"),
                 "mean battery efficiency",
                 "-",
-                r.result.mean_battery_efficiency,
+                r.result().mean_battery_efficiency,
             ));
             s.rows.push(Row::other(
                 format!("5.5/{m}/mean_motor_efficiency"),
                 "mean motor efficiency",
                 "-",
-                r.result.mean_motor_efficiency,
+                r.result().mean_motor_efficiency,
             ));
         }
     }
@@ -60,9 +62,9 @@ pub fn components_55(ctx: &Ctx<'_>, plan: &Models) -> Result<Section, String> {
 /// The torque split, SOC and the engine and motor maps of the optimum of model `m`.
 fn maps(
     ctx: &Ctx<'_>,
-    car: &drivetrain::Powertrain,
+    car: &hybrid_ems::Powertrain,
     m: &str,
-    r: &problem::Run,
+    r: &hybrid_ems::DpRun,
     s: &mut Section,
 ) -> Result<(), String> {
     let dir = ctx.figures_dir;
@@ -71,18 +73,18 @@ fn maps(
         dir,
         &file,
         &format!("Torque split, model {m} (DP, NEDC)"),
-        &r.points,
+        &r.points(),
     )?;
     s.figures.push((file, format!("Torque split of the model-{m} optimum: engine and motor torque against the drive torque at the gearbox input")));
     let file = format!("soc_{m}.svg");
     let label = format!("DP model {m}");
     let title = format!("SOC of the model-{m} optimum on NEDC");
-    plots::soc(dir, &file, &title, &[(label.as_str(), &r.soc)])?;
+    plots::soc(dir, &file, &title, &[(label.as_str(), &r.soc())])?;
     s.figures
         .push((file, format!("Battery SOC along the model-{m} optimum")));
     let file = format!("engine_map_{m}.svg");
     let title = format!("Engine operating points, model {m}");
-    plots::engine_map(dir, &file, &title, car, &r.points)?;
+    plots::engine_map(dir, &file, &title, car, &r.points())?;
     s.figures.push((
         file,
         format!(
@@ -91,7 +93,7 @@ fn maps(
     ));
     let file = format!("motor_map_{m}.svg");
     let title = format!("Motor operating points, model {m}");
-    plots::motor_map(dir, &file, &title, car, &r.points)?;
+    plots::motor_map(dir, &file, &title, car, &r.points())?;
     s.figures.push((
         file,
         format!("Motor operating points of the model-{m} optimum over its efficiency map"),

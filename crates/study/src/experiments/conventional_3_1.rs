@@ -1,6 +1,8 @@
 //! Table 3.1: the conventional Jazz and Civic 1.3 with the manual gearbox; the cars, cycle and
 //! model are those of `studies/thesis/3.1.json`.
 
+experiment!(10, "3.1", conventional_31, "Conventional Jazz and Civic 1.3, manual (table 3.1)");
+
 use super::shared::{all_cars, Cars};
 use super::Ctx;
 use crate::row::Section;

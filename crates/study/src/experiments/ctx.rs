@@ -1,13 +1,14 @@
 //! What every experiment shares: the settings of the run, its data file, and the helpers
-//! through which the experiments call the lower crates (load a car and a cycle, a model's
-//! toggles, a DP run, a rule-based controller's run). A later change moves these calls onto the `hybrid-ems` front door;
-//! keeping them here keeps that change small.
+//! through which the experiments call the project's library, `hybrid_ems` (load a car and a
+//! cycle, a model's toggles, a DP run, a rule-based controller's run).
 
 use crate::request::Event;
 use crate::row::Row;
 use crate::thesis::Data;
-use drivetrain::{Powertrain, Toggles};
-use problem::{GearMode, Spec};
+use hybrid_ems::{
+    AccelRun, AccelSettings, Controller, DpRun, DpSpec, EngineSpeed, GearMode, ModeSpec, ModesRun,
+    OperatingPoint, Powertrain, RuleRun, SimOptions, SimResult, SteadyCurve, Toggles, Trace,
+};
 use serde_json::{Map, Value};
 use std::path::Path;
 
@@ -69,23 +70,25 @@ impl Ctx<'_> {
 }
 
 /// A built-in cycle (or a cycle file).
-pub fn cycle(name: &str) -> Result<cycles::Cycle, String> {
-    cycles::resolve(name).map_err(|e| e.to_string())
+pub fn cycle(name: &str) -> Result<Trace, String> {
+    hybrid_ems::Cycle::load(name)
+        .map(hybrid_ems::Cycle::into_trace)
+        .map_err(|e| e.to_string())
 }
 
 /// A backward run of `car` on `cyc` under `t` (the conventional cars, the traction energy),
 /// with its per-step points.
 pub fn backward(
     car: &Powertrain,
-    cyc: &cycles::Cycle,
+    cyc: &Trace,
     t: &Toggles,
-) -> Result<(drivetrain::SimResult, Vec<drivetrain::OperatingPoint>), String> {
-    drivetrain::simulate_conventional(car, cyc, t).map_err(|e| e.to_string())
+) -> Result<(SimResult, Vec<OperatingPoint>), String> {
+    hybrid_ems::simulate_conventional(car, cyc, t).map_err(|e| e.to_string())
 }
 
 /// The fuel in l/100 km of the phase `name` of a [`backward`] run (a phase the cycle
 /// does not have is an error: the name comes from a data file).
-pub fn phase_fuel(r: &drivetrain::SimResult, cycle: &str, name: &str) -> Result<f64, String> {
+pub fn phase_fuel(r: &SimResult, cycle: &str, name: &str) -> Result<f64, String> {
     r.phases
         .get(name)
         .map(|p| p.fuel_l_per_100km)
@@ -113,112 +116,103 @@ pub fn toggles_set(model: &str, set: &Map<String, Value>) -> Result<Toggles, Str
 /// The DP optimum of `car` on `cyc` under `t` (gears as the cycle prescribes).
 pub fn dp(
     car: &Powertrain,
-    cyc: &cycles::Cycle,
+    cyc: &Trace,
     t: Toggles,
     grid_j: f64,
     label: &str,
-) -> Result<problem::Run, String> {
+) -> Result<DpRun, String> {
     dp_with(car, cyc, t, grid_j, label, false)
 }
 
 /// [`dp`], optionally best effort where the car cannot follow the trace.
 pub fn dp_with(
     car: &Powertrain,
-    cyc: &cycles::Cycle,
+    cyc: &Trace,
     t: Toggles,
     grid_j: f64,
     label: &str,
     best_effort: bool,
-) -> Result<problem::Run, String> {
-    let spec = Spec {
+) -> Result<DpRun, String> {
+    let spec = DpSpec {
         toggles: t,
         grid_j,
         gear: GearMode::Cycle,
         best_effort,
     };
-    problem::optimize_named(car, cyc, &spec, label).map_err(|e| format!("model {label}: {e}"))
+    hybrid_ems::dp_on(car, cyc, &spec, label).map_err(|e| format!("model {label}: {e}"))
 }
 
 /// The DP optimum of `car` on `cyc` as `spec` says (gears, grid, best effort).
-pub fn dp_spec(
-    car: &Powertrain,
-    cyc: &cycles::Cycle,
-    spec: &Spec,
-    label: &str,
-) -> Result<problem::Run, String> {
-    problem::optimize_named(car, cyc, spec, label).map_err(|e| e.to_string())
+pub fn dp_spec(car: &Powertrain, cyc: &Trace, spec: &DpSpec, label: &str) -> Result<DpRun, String> {
+    hybrid_ems::dp_on(car, cyc, spec, label).map_err(|e| e.to_string())
 }
 
 /// The DP optimum with the battery's SOC dependence inside the DP (its costs at `nodes`
 /// SOCs from 0.3 to 0.8).
 pub fn dp_soc_dependent(
     car: &Powertrain,
-    cyc: &cycles::Cycle,
-    spec: &Spec,
+    cyc: &Trace,
+    spec: &DpSpec,
     nodes: usize,
     label: &str,
-) -> Result<problem::Run, String> {
-    problem::optimize_soc_dependent(car, cyc, spec, nodes, label).map_err(|e| e.to_string())
+) -> Result<DpRun, String> {
+    hybrid_ems::dp_soc_dependent_on(car, cyc, spec, nodes, label).map_err(|e| e.to_string())
 }
 
 /// The DP optimum with the engine (and gear) as DP states, as `modes` says.
 pub fn dp_modes(
     car: &Powertrain,
-    cyc: &cycles::Cycle,
-    spec: &Spec,
-    modes: &problem::ModeSpec,
+    cyc: &Trace,
+    spec: &DpSpec,
+    modes: &ModeSpec,
     label: &str,
-) -> Result<problem::ModeRun, String> {
-    problem::optimize_modes(car, cyc, spec, modes, label, None).map_err(|e| e.to_string())
+) -> Result<ModesRun, String> {
+    hybrid_ems::dp_modes_on(car, cyc, spec, modes, label).map_err(|e| e.to_string())
 }
 
 /// A full-throttle run of `car` from standstill.
-pub fn accelerate(
-    car: &Powertrain,
-    settings: &performance::AccelSettings,
-) -> Result<performance::AccelRun, String> {
-    performance::accelerate(car, settings).map_err(|e| e.to_string())
+pub fn accelerate(car: &Powertrain, settings: &AccelSettings) -> Result<AccelRun, String> {
+    hybrid_ems::accelerate_on(car, settings).map_err(|e| e.to_string())
 }
 
 /// The steady-speed efficiency curve of `car` (the E-CVT's figure), the engine's speed as
 /// `speed` says.
-pub fn steady_curve(car: &Powertrain, speed: drivetrain::EngineSpeed) -> performance::SteadyCurve {
-    performance::steady_curve(car, speed)
+pub fn steady_curve(car: &Powertrain, speed: EngineSpeed) -> SteadyCurve {
+    hybrid_ems::steady_curve(car, speed)
 }
 
 /// A built-in controller by name (or a controller file).
-pub fn named(name: &str) -> Result<Box<dyn rules::Controller>, String> {
-    rules::controller_by_name_or_path(name).map_err(|e| e.to_string())
+pub fn named(name: &str) -> Result<Controller, String> {
+    Controller::load(name).map_err(|e| e.to_string())
 }
 
 /// A forward run of a fresh copy of `controller` (its state starts anew each run) over
 /// `repeat` copies of the cycle.
 pub fn rule_run(
     car: &Powertrain,
-    cyc: &cycles::Cycle,
-    controller: &dyn rules::Controller,
+    cyc: &Trace,
+    controller: &Controller,
     t: &Toggles,
     repeat: usize,
-) -> Result<rules::RuleRun, String> {
+) -> Result<RuleRun, String> {
     rule_run_with(car, cyc, controller, t, repeat, false)
 }
 
 /// [`rule_run`], optionally best effort where the car cannot follow the trace.
 pub fn rule_run_with(
     car: &Powertrain,
-    cyc: &cycles::Cycle,
-    controller: &dyn rules::Controller,
+    cyc: &Trace,
+    controller: &Controller,
     t: &Toggles,
     repeat: usize,
     best_effort: bool,
-) -> Result<rules::RuleRun, String> {
-    let opts = rules::SimOptions {
+) -> Result<RuleRun, String> {
+    let opts = SimOptions {
         repeat,
         soc0: None,
         best_effort,
     };
-    let mut c = controller.clone_box();
-    rules::simulate(car, cyc, c.as_mut(), t, &opts).map_err(|e| e.to_string())
+    hybrid_ems::simulate_rules(car, cyc, controller, t, &opts).map_err(|e| e.to_string())
 }
 
 #[cfg(test)]

@@ -1,6 +1,8 @@
 //! Table G.1: the conventional cars with the CVT, and with a measured CVT map; the cars, cycle
 //! and model are those of `studies/thesis/G.1.json`.
 
+experiment!(30, "G.1", conventional_g1, "Conventional cars with CVT (table G.1)");
+
 use super::shared::{all_cars, Cars};
 use super::Ctx;
 use crate::row::Section;

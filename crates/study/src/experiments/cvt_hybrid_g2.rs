@@ -1,6 +1,8 @@
 //! Table G.2: DP of the CVT hybrid, models I–IV; the cars, cycle and models are those of
 //! `studies/thesis/G.2.json`.
 
+experiment!(100, "G.2", cvt_g2, "CVT hybrid, DP (table G.2)");
+
 use super::shared::{Cvt, MEASURED_NOTE};
 use super::{cycle, dp, toggles, toggles_set, Ctx};
 use crate::row::{Row, Section};
@@ -14,13 +16,13 @@ pub fn cvt_g2(ctx: &Ctx<'_>, plan: &Cvt) -> Result<Section, String> {
         let t = toggles_set(&c.model, &plan.set)?;
         let r = dp(&car, &cyc, t, ctx.grid_j, &c.model)?;
         s.rows
-            .push(Row::grams(format!("G.2/{}", c.id), r.result.fuel_g));
+            .push(Row::grams(format!("G.2/{}", c.id), r.result().fuel_g));
     }
     let measured = ctx.car(&plan.measured)?;
     for c in &plan.cases {
         let r = dp(&measured, &cyc, toggles(&c.model)?, ctx.grid_j, &c.model)?;
         s.rows
-            .push(Row::grams(format!("G.2m/{}", c.id), r.result.fuel_g));
+            .push(Row::grams(format!("G.2m/{}", c.id), r.result().fuel_g));
     }
     s.notes.push(MEASURED_NOTE.into());
     Ok(s)

@@ -1,10 +1,12 @@
 //! Table G.3: the CVT hybrid without brake energy recovery against 60 % BER; the cars, cycle
 //! and models are those of `studies/thesis/G.3.json`.
 
+experiment!(110, "G.3", cvt_g3, "CVT hybrid without BER (table G.3)");
+
 use super::shared::{Cvt, MEASURED_NOTE};
 use super::{cycle, dp, toggles, toggles_set, Ctx};
 use crate::row::{Row, Section};
-use drivetrain::Toggles;
+use hybrid_ems::Toggles;
 
 /// Table G.3: the CVT hybrid without brake energy recovery against 60 % BER.
 pub fn cvt_g3(ctx: &Ctx<'_>, plan: &Cvt) -> Result<Section, String> {
@@ -21,9 +23,9 @@ pub fn cvt_g3(ctx: &Ctx<'_>, plan: &Cvt) -> Result<Section, String> {
         let r0 = dp(&car, &cyc, without, ctx.grid_j, &c.model)?;
         let r60 = dp(&car, &cyc, with, ctx.grid_j, &c.model)?;
         s.rows
-            .push(Row::grams(format!("G.3/{}/ber0", c.id), r0.result.fuel_g));
+            .push(Row::grams(format!("G.3/{}/ber0", c.id), r0.result().fuel_g));
         s.rows
-            .push(Row::grams(format!("G.3/{}/ber60", c.id), r60.result.fuel_g));
+            .push(Row::grams(format!("G.3/{}/ber60", c.id), r60.result().fuel_g));
     }
     let measured = ctx.car(&plan.measured)?;
     for c in &plan.cases {
@@ -35,7 +37,7 @@ pub fn cvt_g3(ctx: &Ctx<'_>, plan: &Cvt) -> Result<Section, String> {
             let r = dp(&measured, &cyc, t, ctx.grid_j, &c.model)?;
             let tag = if ber { "ber60" } else { "ber0" };
             s.rows
-                .push(Row::grams(format!("G.3m/{}/{tag}", c.id), r.result.fuel_g));
+                .push(Row::grams(format!("G.3m/{}/{tag}", c.id), r.result().fuel_g));
         }
     }
     s.notes.push(MEASURED_NOTE.into());

@@ -1,6 +1,8 @@
 //! Table 3.2: engine downsizing, the Civic with a 1.6 l engine; the car, cycle and model are
 //! those of `studies/thesis/3.2.json`.
 
+experiment!(20, "3.2", conventional_32, "Engine downsizing: Civic 1.6 (table 3.2)");
+
 use super::shared::{all_cars, Cars};
 use super::Ctx;
 use crate::row::Section;

@@ -1,6 +1,8 @@
 //! §6.3: model V with the engine off in motor-only and braking modes; the car, cycle, model
 //! and switches are those of `studies/thesis/6.3.json`.
 
+experiment!(90, "6.3", engine_off_63, "Engine off in motor-only and braking modes (§6.3)");
+
 use super::{cycle, dp, toggles_set, Ctx};
 use crate::row::{Row, Section};
 use serde::Deserialize;
@@ -29,7 +31,7 @@ pub fn engine_off_63(ctx: &Ctx<'_>, plan: &Variant) -> Result<Section, String> {
     let r = dp(&car, &cycle(&plan.cycle)?, t, ctx.grid_j, &label)?;
     s.rows.push(Row::fuel(
         format!("6.3/engine_off/{}", plan.cycle),
-        r.result.fuel_l_per_100km,
+        r.result().fuel_l_per_100km,
     ));
     s.notes.push("The thesis estimated 4.1 by subtracting idle fuel over the DP's 173 s of BER and 312 s of motor-only; here DP re-optimises with the engine off, so it may also choose those modes more often.".into());
     Ok(s)

@@ -1,11 +1,13 @@
 //! Figure 5.7: fuel against a constant η_s of battery + motor; the car, cycle, model and
 //! efficiencies are those of `studies/thesis/5.7.json`.
 
+experiment!(70, "5.7", eta_s_57, "Constant efficiency of battery + motor, model VI (figure 5.7)");
+
 use super::{cycle, dp, toggles, Ctx};
 use crate::figures::Series;
 use crate::plots;
 use crate::row::{Row, Section};
-use drivetrain::Toggles;
+use hybrid_ems::Toggles;
 use serde::Deserialize;
 
 /// `studies/thesis/5.7.json`: the constant-η_s sweep and the models at their mean η_s.
@@ -39,21 +41,21 @@ pub fn eta_s_57(ctx: &Ctx<'_>, plan: &EtaS) -> Result<Section, String> {
         let r = dp(&car, &cyc, t, ctx.grid_j, vi)?;
         s.rows.push(Row::fuel(
             format!("5.7/{vi}/eta={eta:.3}"),
-            r.result.fuel_l_per_100km,
+            r.result().fuel_l_per_100km,
         ));
-        pts.push((eta, r.result.fuel_l_per_100km));
+        pts.push((eta, r.result().fuel_l_per_100km));
     }
     let mut means = Vec::new();
     for m in &plan.means {
         let r = dp(&car, &cyc, toggles(m)?, ctx.grid_j, m)?;
-        let eta = r.result.mean_battery_efficiency * r.result.mean_motor_efficiency;
+        let eta = r.result().mean_battery_efficiency * r.result().mean_motor_efficiency;
         s.rows.push(Row::other(
             format!("5.7/{m}/mean_eta_s"),
             "mean battery × motor efficiency",
             "-",
             eta,
         ));
-        means.push((eta, r.result.fuel_l_per_100km));
+        means.push((eta, r.result().fuel_l_per_100km));
     }
     plots::curve(
         ctx.figures_dir,

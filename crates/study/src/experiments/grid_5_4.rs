@@ -1,6 +1,8 @@
 //! Table 5.4: model I at three grid steps; the car, cycle, model and grids are those of
 //! `studies/thesis/5.4.json`.
 
+experiment!(50, "5.4", grid_54, "Grid step, model I (table 5.4)");
+
 use super::{cycle, dp, toggles, Ctx};
 use crate::row::{Row, Section};
 use serde::Deserialize;
@@ -29,7 +31,7 @@ pub fn grid_54(ctx: &Ctx<'_>, plan: &Grids) -> Result<Section, String> {
         let r = dp(&car, &cyc, toggles(m)?, g, m)?;
         s.rows.push(Row::fuel(
             format!("5.4/{m}/{g:.0}J"),
-            r.result.fuel_l_per_100km,
+            r.result().fuel_l_per_100km,
         ));
     }
     Ok(s)

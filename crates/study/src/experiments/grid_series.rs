@@ -1,6 +1,8 @@
 //! The grid-convergence series of one model's optimum; the car, cycle, model and grids are
 //! those of `studies/thesis/grid.json`.
 
+experiment!(120, "grid", grid_series, "Grid convergence, model V");
+
 use super::{cycle, dp, toggles, Ctx};
 use crate::figures::Series;
 use crate::plots;
@@ -38,15 +40,15 @@ pub fn grid_series(ctx: &Ctx<'_>, plan: &GridSeries) -> Result<Section, String> 
         let r = dp(&car, &cyc, toggles(m)?, g, m)?;
         s.rows.push(Row::fuel(
             format!("grid/{g:.0}J"),
-            r.result.fuel_l_per_100km,
+            r.result().fuel_l_per_100km,
         ));
         s.rows.push(Row::other(
             format!("grid/{g:.0}J/solve_seconds"),
             "solve time",
             WALL_CLOCK_S,
-            r.result.solve_seconds,
+            r.result().solve_seconds,
         ));
-        pts.push((g, r.result.fuel_l_per_100km));
+        pts.push((g, r.result().fuel_l_per_100km));
     }
     plots::curve(
         ctx.figures_dir,

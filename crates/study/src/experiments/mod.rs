@@ -1,9 +1,10 @@
-//! The experiments of the study, one file each, and their list. An experiment is a function
-//! `fn(&Ctx<'_>, &Plan) -> Result<Section, String>` returning rows, figures and CSVs, where
-//! `Plan` is the shape of the `runs` of its file `studies/thesis/<id>.json` (serde, unknown
-//! fields refused); the study then compares its rows with that file's published numbers
-//! (`crate::thesis`). [`EXPERIMENTS`] lists them with their ids and titles, in report order;
-//! `ctx.rs` holds the calls into the lower crates, `shared.rs` what several experiments share.
+//! The experiments of the study, one file each, each registering itself (`experiment!`). An
+//! experiment is a function `fn(&Ctx<'_>, &Plan) -> Result<Section, String>` returning rows,
+//! figures and CSVs, where `Plan` is the shape of the `runs` of its file
+//! `studies/thesis/<id>.json` (serde, unknown fields refused); the study then compares its
+//! rows with that file's published numbers (`crate::thesis`). [`entries()`] lists them in
+//! report order; `ctx.rs` holds the calls into `hybrid_ems`, `shared.rs` what several
+//! experiments share.
 
 mod ctx;
 mod shared;
@@ -17,9 +18,12 @@ use ctx::{
 use crate::row::Section;
 use crate::thesis::Data;
 
-/// One experiment of the study.
+/// One experiment of the study, registered by its own file with [`experiment!`].
 #[derive(Debug)]
 pub struct Entry {
+    /// Its place in the report: experiments appear in ascending rank (10, 20, ...; a new
+    /// one takes a free rank between its neighbours').
+    pub rank: u32,
     /// Its id (`5.5`): the prefix of its rows, `--only`'s name for it, its data file's name.
     pub id: &'static str,
     /// Its title in the report.
@@ -32,6 +36,8 @@ pub struct Entry {
     pub check: fn(&Data) -> Result<(), String>,
 }
 
+inventory::collect!(Entry);
+
 /// Whether `data` holds a plan of the experiment `_run` (whose type it reads).
 fn plan_of<T: serde::de::DeserializeOwned>(
     _run: fn(&Ctx<'_>, &T) -> Result<Section, String>,
@@ -40,55 +46,41 @@ fn plan_of<T: serde::de::DeserializeOwned>(
     data.plan::<T>().map(|_| ())
 }
 
-/// The list of experiments: for each line `id, module::function, title`, the module (the
-/// experiment's file `<module>.rs`) and an [`Entry`] in [`EXPERIMENTS`], whose data file is
-/// `studies/thesis/<id>.json` (embedded).
-macro_rules! experiments {
-    ($($id:literal, $module:ident :: $run:ident, $title:literal;)*) => {
-        $(mod $module;)*
-
-        /// Every experiment, in report order.
-        pub const EXPERIMENTS: &[Entry] = &[$(Entry {
-            id: $id,
-            title: $title,
-            data: include_str!(concat!(
-                env!("CARGO_MANIFEST_DIR"),
-                "/../../studies/thesis/",
-                $id,
-                ".json"
-            )),
-            run: |ctx| $module::$run(ctx, &ctx.data.plan()?),
-            check: |data| plan_of($module::$run, data),
-        }),*];
+/// Registers the experiment of the file it is written in:
+/// `experiment!(rank, "id", function, "title");` makes an [`Entry`] whose data file is
+/// `studies/thesis/<id>.json` (embedded) and whose plan is `function`'s second argument.
+macro_rules! experiment {
+    ($rank:literal, $id:literal, $run:ident, $title:literal) => {
+        inventory::submit! {
+            crate::experiments::Entry {
+                rank: $rank,
+                id: $id,
+                title: $title,
+                data: include_str!(concat!(
+                    env!("CARGO_MANIFEST_DIR"),
+                    "/../../studies/thesis/",
+                    $id,
+                    ".json"
+                )),
+                run: |ctx| $run(ctx, &ctx.data.plan()?),
+                check: |data| crate::experiments::plan_of($run, data),
+            }
+        }
     };
 }
 
-// One line per experiment, in report order: its id, its file's module and function, its
-// title. Adding an experiment is a line here, its file, and its `studies/thesis/<id>.json`.
-#[rustfmt::skip]
-experiments! {
-    "3.1",         conventional_3_1::conventional_31, "Conventional Jazz and Civic 1.3, manual (table 3.1)";
-    "3.2",         downsizing_3_2::conventional_32, "Engine downsizing: Civic 1.6 (table 3.2)";
-    "G.1",         cvt_conventional_g1::conventional_g1, "Conventional cars with CVT (table G.1)";
-    "traction",    traction::traction, "Traction energy of the Civic (§5.6)";
-    "5.4",         grid_5_4::grid_54, "Grid step, model I (table 5.4)";
-    "5.5",         components_5_5::components_55, "Influence of the components, models I–V (table 5.5)";
-    "5.7",         eta_s_5_7::eta_s_57, "Constant efficiency of battery + motor, model VI (figure 5.7)";
-    "5.6",         modes_5_6::modes_56, "Hybrid modes, models VII–XI, and FTP-75 (tables 5.2, 5.6)";
-    "6.3",         engine_off_6_3::engine_off_63, "Engine off in motor-only and braking modes (§6.3)";
-    "G.2",         cvt_hybrid_g2::cvt_g2, "CVT hybrid, DP (table G.2)";
-    "G.3",         cvt_no_ber_g3::cvt_g3, "CVT hybrid without BER (table G.3)";
-    "grid",        grid_series::grid_series, "Grid convergence, model V";
-    "beyond",      beyond::beyond, "Beyond the thesis: optimal gears";
-    "states",      states::states, "Beyond the thesis: engine and gear as DP states";
-    "robustness",  robustness::robustness_dp, "DP optimum on other cycles";
-    "6.1",         power_split_6_1::power_split_61, "Power-split rule-based controller (§6.1)";
-    "6.2",         torque_split_6_2::torque_split_62, "Torque-split rules derived from DP (§6.2) and their robustness";
-    "F.ths",       prius::prius, "The Toyota Prius power split (Appendix F): DP, THS baseline, E-CVT efficiency";
-    "F.table3",    appendix_f::table3, "Appendix F's cross-technology exchange (Table 3): fuel steps 1–6 and 0–100 km/h";
-    "sizing",      sizing::sizing, "Component sizing: motor power x battery modules (DP, NEDC)";
-    "strategies",  strategies::strategies, "Strategy comparison: DP, PMP, ECMS, A-ECMS and rules on six cycles";
-    "uncertainty", uncertainty::uncertainty, "What each unknown of the thesis does to each of its numbers";
+// Every `src/experiments/<name>.rs` (and `<name>/mod.rs`) but this file, ctx.rs and
+// shared.rs, declared by build.rs: adding an experiment is its file and its data.
+include!(concat!(env!("OUT_DIR"), "/experiment_modules.rs"));
+
+/// Every experiment, in report order (ascending rank).
+pub fn entries() -> &'static [&'static Entry] {
+    static SORTED: std::sync::OnceLock<Vec<&'static Entry>> = std::sync::OnceLock::new();
+    SORTED.get_or_init(|| {
+        let mut all: Vec<&'static Entry> = inventory::iter::<Entry>.into_iter().collect();
+        all.sort_by_key(|e| e.rank);
+        all
+    })
 }
 
 /// The experiment that runs after the others, on their rows.
@@ -96,14 +88,14 @@ pub const UNCERTAINTY: &str = "uncertainty";
 
 /// Every experiment of the study in report order: (id, title).
 pub fn list() -> Vec<(&'static str, &'static str)> {
-    EXPERIMENTS.iter().map(|e| (e.id, e.title)).collect()
+    entries().iter().map(|e| (e.id, e.title)).collect()
 }
 
 /// The data file of every experiment, read and checked (its numbers, and its `runs` as the
-/// experiment's plan), in [`EXPERIMENTS`] order: a broken file stops the study before any
+/// experiment's plan), in [`entries()`] order: a broken file stops the study before any
 /// experiment runs.
 pub fn data() -> Result<Vec<Data>, String> {
-    EXPERIMENTS
+    entries()
         .iter()
         .map(|e| {
             let d = Data::parse(e.id, e.data)?;
@@ -115,7 +107,7 @@ pub fn data() -> Result<Vec<Data>, String> {
 
 /// The plan of another experiment (the uncertainty experiment reruns the others' runs).
 fn plan<T: serde::de::DeserializeOwned>(id: &str) -> Result<T, String> {
-    let e = EXPERIMENTS
+    let e = entries()
         .iter()
         .find(|e| e.id == id)
         .ok_or_else(|| format!("no experiment {id}"))?;
@@ -126,14 +118,14 @@ fn plan<T: serde::de::DeserializeOwned>(id: &str) -> Result<T, String> {
 /// empty or unknown selection is an error.
 pub fn select(only: Option<&str>, option: &str) -> Result<Vec<&'static Entry>, String> {
     let known = || {
-        EXPERIMENTS
+        entries()
             .iter()
             .map(|e| e.id)
             .collect::<Vec<_>>()
             .join(", ")
     };
     let Some(only) = only else {
-        return Ok(EXPERIMENTS.iter().collect());
+        return Ok(entries().to_vec());
     };
     let wanted: Vec<&str> = only
         .split(',')
@@ -150,15 +142,16 @@ pub fn select(only: Option<&str>, option: &str) -> Result<Vec<&'static Entry>, S
     let picks = |w: &str, e: &str| e == w || e.strip_prefix(w).is_some_and(|r| r.starts_with('.'));
     if let Some(id) = wanted
         .iter()
-        .find(|id| !EXPERIMENTS.iter().any(|e| picks(id, e.id)))
+        .find(|id| !entries().iter().any(|e| picks(id, e.id)))
     {
         return Err(format!(
             "{option}: unknown experiment `{id}` (known: {})",
             known()
         ));
     }
-    Ok(EXPERIMENTS
+    Ok(entries()
         .iter()
+        .copied()
         .filter(|e| wanted.iter().any(|w| picks(w, e.id)))
         .collect())
 }
@@ -173,7 +166,7 @@ mod tests {
 
     #[test]
     fn selection_by_id_by_chapter_letter_and_in_report_order() {
-        assert_eq!(select(None, "--only").unwrap().len(), EXPERIMENTS.len());
+        assert_eq!(select(None, "--only").unwrap().len(), entries().len());
         assert_eq!(ids("6.2, 5.5").unwrap(), ["5.5", "6.2"]);
         assert_eq!(ids("F").unwrap(), ["F.ths", "F.table3"]);
         assert_eq!(ids("G").unwrap(), ["G.1", "G.2", "G.3"]);
@@ -198,17 +191,27 @@ mod tests {
     #[test]
     fn ids_are_unique_and_each_names_its_data_file() {
         let mut seen = std::collections::BTreeSet::new();
-        for e in EXPERIMENTS {
+        for e in entries() {
             assert!(seen.insert(e.id), "{} twice", e.id);
         }
-        assert_eq!(data().unwrap().len(), EXPERIMENTS.len());
+        assert_eq!(data().unwrap().len(), entries().len());
+    }
+
+    /// Each module build.rs declared registers exactly one experiment, at a rank of its own.
+    #[test]
+    fn every_experiment_file_registers_one_experiment_at_its_own_rank() {
+        assert_eq!(entries().len(), MODULES.len(), "modules {MODULES:?}");
+        let ranks: std::collections::BTreeSet<u32> = entries().iter().map(|e| e.rank).collect();
+        assert_eq!(ranks.len(), entries().len(), "two experiments share a rank");
+        assert!(entries().windows(2).all(|w| w[0].rank < w[1].rank));
+        assert_eq!(entries().last().map(|e| e.id), Some(UNCERTAINTY));
     }
 
     /// Every file reads as its experiment's plan, without running anything: a missing or
     /// unknown field of `runs` fails here, naming the file.
     #[test]
     fn every_data_file_holds_its_experiments_plan() {
-        for (e, d) in EXPERIMENTS.iter().zip(data().unwrap()) {
+        for (e, d) in entries().iter().zip(data().unwrap()) {
             (e.check)(&d).unwrap_or_else(|why| panic!("{}: {why}", e.id));
         }
     }
@@ -225,7 +228,7 @@ mod tests {
                 continue;
             };
             assert!(
-                EXPERIMENTS.iter().any(|e| e.id == id),
+                entries().iter().any(|e| e.id == id),
                 "{name}: no experiment {id}"
             );
         }

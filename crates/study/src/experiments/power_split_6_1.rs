@@ -1,6 +1,8 @@
 //! §6.1: the thesis's power-split rules, raw and SOC-corrected, with and without charge
 //! sustaining; the car, cycles, model and controllers are those of `studies/thesis/6.1.json`.
 
+experiment!(160, "6.1", power_split_61, "Power-split rule-based controller (§6.1)");
+
 use super::{cycle, named, rule_run, toggles, Ctx};
 use crate::plots;
 use crate::row::{Row, Section};
@@ -32,7 +34,7 @@ pub fn power_split_61(ctx: &Ctx<'_>, plan: &PowerSplit) -> Result<Section, Strin
     let t = toggles(&plan.model)?;
     let ps = named(&plan.controller)?;
     let cs = named(&plan.charge_sustaining)?;
-    let raw = rule_run(&car, &nedc, ps.as_ref(), &t, 1)?;
+    let raw = rule_run(&car, &nedc, &ps, &t, 1)?;
     s.rows
         .push(Row::fuel("6.1/power_split/nedc_raw", raw.fuel_l_per_100km));
     s.rows.push(Row::fuel(
@@ -45,14 +47,14 @@ pub fn power_split_61(ctx: &Ctx<'_>, plan: &PowerSplit) -> Result<Section, Strin
         "-",
         raw.delta_soc,
     ));
-    let with_cs = rule_run(&car, &nedc, cs.as_ref(), &t, 1)?;
+    let with_cs = rule_run(&car, &nedc, &cs, &t, 1)?;
     s.rows.push(Row::fuel(
         "6.1/power_split/nedc_cs",
         with_cs.fuel_corrected_l_per_100km,
     ));
     let mut traces: Vec<(String, Vec<f64>)> = vec![("power split, NEDC".into(), raw.soc.clone())];
     for &n in &plan.repeats {
-        let r = rule_run(&car, &nedc, cs.as_ref(), &t, n)?;
+        let r = rule_run(&car, &nedc, &cs, &t, n)?;
         s.rows.push(Row::other(
             format!("6.1/power_split_cs/{n}x_nedc/soc_min"),
             "lowest SOC",
@@ -71,7 +73,7 @@ pub fn power_split_61(ctx: &Ctx<'_>, plan: &PowerSplit) -> Result<Section, Strin
         }
     }
     if !ctx.quick {
-        let ftp = rule_run(&car, &cycle(&plan.other_cycle)?, ps.as_ref(), &t, 1)?;
+        let ftp = rule_run(&car, &cycle(&plan.other_cycle)?, &ps, &t, 1)?;
         s.rows.push(Row::fuel(
             "6.1/power_split/ftp",
             ftp.fuel_corrected_l_per_100km,
@@ -102,7 +104,7 @@ pub fn power_split_61(ctx: &Ctx<'_>, plan: &PowerSplit) -> Result<Section, Strin
     ));
     s.csv.push((
         "rules_power_split_nedc.csv".into(),
-        rules::trajectory_csv(&raw).into_bytes(),
+        hybrid_ems::rule_trajectory_csv(&raw),
     ));
     s.notes.push(format!("SOC correction: the energy difference is charged at the most efficient charging point found from the maps (thesis figure 6.4): {:.1} kW of engine power at {:.0} rpm, {:.3e} g per joule stored. The thesis used 10 kW at 0.737 g/s and counted all 10 kW as stored.", raw.charge_point.engine_w / 1e3, raw.charge_point.speed_rad_s * 30.0 / std::f64::consts::PI, raw.charge_point.fuel_g_per_j));
     s.notes.push(format!("Without the wrapper the rules run into the SOC window (lowest SOC {:.3}); the simulator then cuts the battery power back ({} fallback steps), so raw fuel is below the DP's only because the battery ends {:.3} lower.", raw.soc_min_reached, raw.fallback_steps, -raw.delta_soc));

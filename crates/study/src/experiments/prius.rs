@@ -3,12 +3,14 @@
 //! and the E-CVT's efficiency at steady speed against the IMA's CVT (the paper's fig. 10);
 //! the cars, cycles and controller are those of `studies/thesis/F.ths.json`.
 
+experiment!(180, "F.ths", prius, "The Toyota Prius power split (Appendix F): DP, THS baseline, E-CVT efficiency");
+
 use super::{cycle, dp, named, rule_run, steady_curve, toggles, Ctx};
 use crate::figures::Series;
 use crate::plots;
 use crate::row::{Row, Section};
-use drivetrain::EngineSpeed;
-use performance::SteadyCurve;
+use hybrid_ems::EngineSpeed;
+use hybrid_ems::SteadyCurve;
 use serde::Deserialize;
 
 /// `studies/thesis/F.ths.json`.
@@ -52,9 +54,9 @@ pub fn prius(ctx: &Ctx<'_>, plan: &Prius) -> Result<Section, String> {
         let run = dp(&prius, &c, v, ctx.grid_j, m)?;
         s.rows.push(Row::fuel(
             format!("F.ths/{name}/dp"),
-            run.result.fuel_l_per_100km,
+            run.result().fuel_l_per_100km,
         ));
-        let r = rule_run(&prius, &c, named(&plan.controller)?.as_ref(), &v, 1)?;
+        let r = rule_run(&prius, &c, &named(&plan.controller)?, &v, 1)?;
         s.rows.push(Row::fuel(
             format!("F.ths/{name}/ths_baseline"),
             r.fuel_corrected_l_per_100km,
@@ -63,7 +65,7 @@ pub fn prius(ctx: &Ctx<'_>, plan: &Prius) -> Result<Section, String> {
             format!("F.ths/{name}/ths_baseline_vs_dp"),
             "gap",
             "%",
-            (r.fuel_corrected_g / run.result.fuel_g - 1.0) * 100.0,
+            (r.fuel_corrected_g / run.result().fuel_g - 1.0) * 100.0,
         ));
         if *name == plan.compared_on {
             let ima = dp(&civic, &c, v, ctx.grid_j, m)?;
@@ -71,14 +73,14 @@ pub fn prius(ctx: &Ctx<'_>, plan: &Prius) -> Result<Section, String> {
                 format!("F.ths/{name}/dp_vs_civic_ima"),
                 "gap",
                 "%",
-                (run.result.fuel_l_per_100km / ima.result.fuel_l_per_100km - 1.0) * 100.0,
+                (run.result().fuel_l_per_100km / ima.result().fuel_l_per_100km - 1.0) * 100.0,
             ));
             let mut free = v;
             free.engine_speed = EngineSpeed::Optimal;
             let opt = dp(&prius, &c, free, ctx.grid_j, m)?;
             s.rows.push(Row::fuel(
                 format!("F.ths/{name}/dp_engine_speed_optimal"),
-                opt.result.fuel_l_per_100km,
+                opt.result().fuel_l_per_100km,
             ));
         }
     }
@@ -87,7 +89,7 @@ pub fn prius(ctx: &Ctx<'_>, plan: &Prius) -> Result<Section, String> {
     let r = dp(&ctx.car(jpn)?, &cycle(on)?, v, ctx.grid_j, m)?;
     s.rows.push(Row::fuel(
         format!("F.ths/{jpn}/{on}/dp"),
-        r.result.fuel_l_per_100km,
+        r.result().fuel_l_per_100km,
     ));
     ecvt_rows(ctx, plan, &mut s)?;
     s.notes.push("The catalogue gives the (second-generation) Prius 4.3 l/100 km combined. Our DP optimum is lower for reasons the model states: it knows the whole cycle, the engine is warm from the start (type approval starts cold), engine and generator inertias are left out (their speeds are controls here), the 1997 engine map (43 kW, ADVISOR FC_PRIUS_JPN) replaces the 57 kW second-generation engine, and the battery is held SOC-neutral exactly; the THS baseline, a causal controller on the same model, shows how much of the gap is the optimum's foresight.".into());

@@ -1,6 +1,8 @@
 //! The DP optimum on cycles beyond NEDC, the reference of the rules' robustness rows; the car,
 //! model and cycles are those of `studies/thesis/robustness.json`.
 
+experiment!(150, "robustness", robustness_dp, "DP optimum on other cycles");
+
 use super::shared::{Robustness};
 use super::{dp_with, toggles, Ctx};
 use crate::row::{Row, Section};
@@ -17,13 +19,13 @@ pub fn robustness_dp(ctx: &Ctx<'_>, plan: &Robustness) -> Result<Section, String
             Ok(r) => {
                 s.rows.push(Row::fuel(
                     format!("robustness/{name}/dp"),
-                    r.result.fuel_l_per_100km,
+                    r.result().fuel_l_per_100km,
                 ));
-                if !r.result.unmet_steps.is_empty() {
+                if !r.result().unmet_steps.is_empty() {
                     s.notes.push(format!(
                         "{name}: the car cannot follow the trace at t = {:?} s (engine at full load and the motor at its limit in the gear that gives the most); the DP drives those steps at what they give and leaves {:.1} kJ of the demand unmet.",
-                        r.result.unmet_steps,
-                        r.result.unmet_energy_j / 1e3
+                        r.result().unmet_steps,
+                        r.result().unmet_energy_j / 1e3
                     ));
                 }
             }

@@ -175,7 +175,7 @@ pub struct Robustness {
 
 impl Robustness {
     /// The cycles of the table, each loaded (or why not).
-    pub(super) fn cycles(&self, quick: bool) -> Vec<(String, Result<cycles::Cycle, String>)> {
+    pub(super) fn cycles(&self, quick: bool) -> Vec<(String, Result<hybrid_ems::Trace, String>)> {
         let names = if quick {
             &self.quick_cycles
         } else {

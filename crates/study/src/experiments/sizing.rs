@@ -2,6 +2,8 @@
 //! modules for the IMA on NEDC under DP; a heat map of fuel and the Pareto front of fuel
 //! against added mass, the thesis's design (10 kW, 20 modules) marked.
 
+experiment!(200, "sizing", sizing, "Component sizing: motor power x battery modules (DP, NEDC)");
+
 use super::Ctx;
 use crate::colour_map::{self, MapGrid};
 use crate::figures::{chart, Series};
@@ -86,34 +88,34 @@ fn edges(c: &[f64]) -> Vec<f64> {
 pub fn sizing(ctx: &Ctx<'_>, plan: &Sizing) -> Result<Section, String> {
     let (text, how) = sweep_text(ctx, plan)?;
     let dir = crate::outdir::repository().join("sweeps");
-    let s = sweep::Sweep::from_json("sweeps/ima_sizing.json", &text, &dir)
+    let s = hybrid_ems::Sweep::from_json("sweeps/ima_sizing.json", &text, &dir)
         .map_err(|e| e.to_string())?;
-    let results: Vec<sweep::DesignResult> = (0..s.n_designs())
+    let results: Vec<hybrid_ems::DesignResult> = (0..s.n_designs())
         .into_par_iter()
         .map(|id| s.run_design(id))
         .collect();
     // Timings left out, so the study writes the same bytes on every run.
-    let rows: Vec<sweep::Row> = results
+    let rows: Vec<hybrid_ems::Row> = results
         .into_iter()
         .flat_map(|r| r.rows)
-        .map(|r| sweep::Row {
+        .map(|r| hybrid_ems::Row {
             cost_seconds: None,
             solve_seconds: None,
             seconds: 0.0,
             ..r
         })
         .collect();
-    let axes: Vec<String> = s.file.axes.iter().map(|a| a.name.clone()).collect();
-    let (ps, ns) = match &s.designs {
-        sweep::Designs::Grid(v) => (v[0].clone(), v[1].clone()),
-        sweep::Designs::List(_) => return Err("sizing: expected a grid".into()),
+    let axes: Vec<String> = s.axes();
+    let (ps, ns) = match &s.designs() {
+        hybrid_ems::Designs::Grid(v) => (v[0].clone(), v[1].clone()),
+        hybrid_ems::Designs::List(_) => return Err("sizing: expected a grid".into()),
     };
-    let key = |r: &sweep::Row, a: &str| r.inputs.get(a).copied().unwrap_or(f64::NAN);
-    let ok: Vec<&sweep::Row> = rows
+    let key = |r: &hybrid_ems::Row, a: &str| r.inputs.get(a).copied().unwrap_or(f64::NAN);
+    let ok: Vec<&hybrid_ems::Row> = rows
         .iter()
-        .filter(|r| r.status == sweep::Status::Ok)
+        .filter(|r| r.status == hybrid_ems::Status::Ok)
         .collect();
-    let fuel = |r: &sweep::Row| r.fuel_l_per_100km.unwrap_or(f64::NAN);
+    let fuel = |r: &hybrid_ems::Row| r.fuel_l_per_100km.unwrap_or(f64::NAN);
     let [design_w, design_n] = plan.design;
     let design = format!("thesis design ({} kW, {design_n} modules)", design_w / 1e3);
     let thesis = ok
@@ -178,7 +180,7 @@ pub fn sizing(ctx: &Ctx<'_>, plan: &Sizing) -> Result<Section, String> {
     .with_levels(&[], "fuel [l/100 km]", |v| format!("{v:.2}"));
     let refused: Vec<(f64, f64)> = rows
         .iter()
-        .filter(|r| r.status != sweep::Status::Ok)
+        .filter(|r| r.status != hybrid_ems::Status::Ok)
         .map(|r| (key(r, &axes[0]) / 1e3, key(r, &axes[1])))
         .collect();
     let mark =
@@ -199,7 +201,7 @@ pub fn sizing(ctx: &Ctx<'_>, plan: &Sizing) -> Result<Section, String> {
     ));
     // Pareto front: fuel against added mass.
     let pts: Vec<(f64, f64)> = ok.iter().map(|r| (r.added_mass_kg, fuel(r))).collect();
-    let front = sweep::pareto_front(&pts);
+    let front = hybrid_ems::pareto_front(&pts);
     let labels: Vec<String> = front
         .iter()
         .map(|(m, f)| {
@@ -232,6 +234,6 @@ pub fn sizing(ctx: &Ctx<'_>, plan: &Sizing) -> Result<Section, String> {
         "Pareto front of fuel against added mass, the thesis's design marked".into(),
     ));
     sec.csv
-        .push(("sizing.csv".into(), sweep::table::csv(&axes, &rows)?));
+        .push(("sizing.csv".into(), hybrid_ems::sweep_table_csv(&axes, &rows).map_err(|e| e.to_string())?));
     Ok(sec)
 }

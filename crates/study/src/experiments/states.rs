@@ -3,12 +3,14 @@
 //! on the thesis's 100 J grid with the vectorised state-dependent step; the car, cycles,
 //! costs and grids are those of `studies/thesis/states.json`.
 
+experiment!(140, "states", states, "Beyond the thesis: engine and gear as DP states");
+
 use super::{cycle, dp_modes, dp_soc_dependent, toggles, Ctx};
 use crate::figures::Series;
 use crate::plots;
 use crate::row::{Row, Section};
-use drivetrain::{Powertrain, Toggles};
-use problem::{EngineState, GearMode, GearState, ModeSpec, Spec};
+use hybrid_ems::{Powertrain, Toggles};
+use hybrid_ems::{DpSpec, EngineState, GearMode, GearState, ModeSpec};
 use serde::Deserialize;
 
 /// `studies/thesis/states.json`.
@@ -125,7 +127,7 @@ pub fn states(ctx: &Ctx<'_>, plan: &States) -> Result<Section, String> {
 /// The cost sweeps of one cycle.
 struct Fronts<'a> {
     car: &'a Powertrain,
-    cyc: &'a cycles::Cycle,
+    cyc: &'a hybrid_ems::Trace,
     name: &'a str,
     plan: &'a States,
     t: Toggles,
@@ -135,7 +137,7 @@ struct Fronts<'a> {
 impl Fronts<'_> {
     /// Fuel and engine starts at each start cost (the engine off in M and BER).
     fn starts(&self, costs: &[f64], rows: &mut Vec<Row>) -> Result<Series, String> {
-        let spec = Spec {
+        let spec = DpSpec {
             toggles: Toggles {
                 engine_off_unloaded: true,
                 ..self.t
@@ -157,7 +159,7 @@ impl Fronts<'_> {
             };
             let r = dp_modes(self.car, self.cyc, &spec, &m, &self.plan.model)?;
             let id = format!("states/{}/start_cost_{c}g", self.name);
-            let fuel = r.run.result.fuel_l_per_100km;
+            let fuel = r.run.result().fuel_l_per_100km;
             let n = r.modes.engine_starts as f64;
             rows.push(Row::fuel(&id, fuel));
             rows.push(Row::other(
@@ -174,7 +176,7 @@ impl Fronts<'_> {
 
     /// Fuel and gear shifts at each shift cost (optimal gears).
     fn shifts(&self, costs: &[f64], rows: &mut Vec<Row>) -> Result<Series, String> {
-        let spec = Spec {
+        let spec = DpSpec {
             toggles: Toggles {
                 engine_off_unloaded: false,
                 ..self.t
@@ -195,7 +197,7 @@ impl Fronts<'_> {
             };
             let r = dp_modes(self.car, self.cyc, &spec, &m, &self.plan.model)?;
             let id = format!("states/{}/shift_cost_{c}g", self.name);
-            let fuel = r.run.result.fuel_l_per_100km;
+            let fuel = r.run.result().fuel_l_per_100km;
             let n = r.modes.gear_shifts as f64;
             rows.push(Row::fuel(&id, fuel));
             rows.push(Row::other(
@@ -215,7 +217,7 @@ impl Fronts<'_> {
 fn soc_dependent(car: &Powertrain, plan: &States, s: &mut Section) -> Result<(), String> {
     let sd = &plan.soc_dependent;
     let m = plan.model.as_str();
-    let spec = Spec {
+    let spec = DpSpec {
         toggles: toggles(m)?,
         grid_j: sd.grid_j,
         gear: GearMode::Cycle,
@@ -224,11 +226,11 @@ fn soc_dependent(car: &Powertrain, plan: &States, s: &mut Section) -> Result<(),
     let r = dp_soc_dependent(car, &cycle(&sd.cycle)?, &spec, sd.soc_nodes, m)?;
     s.rows.push(Row::fuel(
         format!("states/{m}/battery_soc_dependent/{:.0}J", sd.grid_j),
-        r.result.fuel_l_per_100km,
+        r.result().fuel_l_per_100km,
     ));
     s.notes.push(format!(
         "SOC-dependent battery at {} J ({} SOC nodes): solved in {:.2} s by the vectorised segmented step.",
-        sd.grid_j, sd.soc_nodes, r.result.solve_seconds
+        sd.grid_j, sd.soc_nodes, r.result().solve_seconds
     ));
     Ok(())
 }

@@ -3,11 +3,13 @@
 //! re-solved to end at the SOC the run ended at); the vehicles, controllers, cycles and
 //! settings are those of `studies/thesis/strategies.json`.
 
+experiment!(210, "strategies", strategies, "Strategy comparison: DP, PMP, ECMS, A-ECMS and rules on six cycles");
+
 use super::{cycle, dp_with, named, toggles, Ctx};
 use crate::bars;
 use crate::row::{Row, Section};
 use crate::targets;
-use drivetrain::{OperatingPoint, Powertrain};
+use hybrid_ems::{OperatingPoint, Powertrain};
 use rayon::prelude::*;
 use serde::Deserialize;
 
@@ -102,7 +104,7 @@ fn one_cycle(
     car: &Powertrain,
     (plan, entry): (&Strategies, &Vehicle),
     name: &str,
-    (s_nedc, nedc): (f64, &problem::Run),
+    (s_nedc, nedc): (f64, &hybrid_ems::DpRun),
     grid: f64,
 ) -> CycleOutcome {
     let m = plan.model.as_str();
@@ -116,69 +118,30 @@ fn one_cycle(
         solved = dp_with(car, &cyc, t, grid, m, best_effort)?;
         &solved
     };
-    let end = rules::dp_fuel_by_end_soc(dp).map_err(|e| e.to_string())?;
-    let dp_g = dp.result.fuel_g;
-    let (starts, engine_s) = engine_use(&dp.points);
+    let end = hybrid_ems::dp_fuel_by_end_soc(dp).map_err(|e| e.to_string())?;
+    let dp_g = dp.result().fuel_g;
+    let (starts, engine_s) = engine_use(&dp.points());
     let mut out = vec![Outcome {
         method: "dp".into(),
         label: format!("DP ({grid} J)"),
         fuel_g: dp_g,
-        fuel_l_per_100km: dp.result.fuel_l_per_100km,
-        delta_soc: dp.result.soc_end - dp.result.soc_start,
+        fuel_l_per_100km: dp.result().fuel_l_per_100km,
+        delta_soc: dp.result().soc_end - dp.result().soc_start,
         starts,
         engine_s,
         vs_corrected: 0.0,
         vs_exact: Some(0.0),
-        unmet_kj: dp.result.unmet_energy_j / 1e3,
+        unmet_kj: dp.result().unmet_energy_j / 1e3,
         fallbacks: 0,
     }];
-    let layout = car.layout(&t, drivetrain::GearMode::Cycle);
-    let opts = rules::SimOptions {
+    let opts = hybrid_ems::SimOptions {
         best_effort,
         ..Default::default()
     };
-    let prep =
-        rules::Prepared::new(car, layout.as_ref(), &cyc, &opts).map_err(|e| e.to_string())?;
-    let (s_max, soc_tol) = (plan.pmp_costate_max_g_per_j, plan.pmp_soc_tolerance);
-    let pmp = rules::pmp(&prep, s_max, soc_tol).map_err(|e| format!("PMP: {e}"))?;
-    let mut runs: Vec<(String, String, rules::RuleRun)> =
-        vec![("pmp".into(), "PMP (costate shot per cycle)".into(), pmp.run)];
-    let mut own = rules::Ecms {
-        equivalence_g_per_j: end
-            .price(rules::COSTATE_DELTA_SOC)
-            .map_err(|e| e.to_string())?,
-    };
-    let own_gap = prep
-        .run(&mut own)
-        .map_err(|e| e.to_string())?
-        .fuel_corrected_g
-        / dp_g
-        - 1.0;
-    let mut ecms = rules::Ecms {
-        equivalence_g_per_j: s_nedc,
-    };
-    let mut a_ecms = rules::AEcms::new(s_nedc);
-    for (id, label, c) in [
-        (
-            "ecms",
-            "ECMS (s from the NEDC DP)",
-            &mut ecms as &mut dyn rules::Controller,
-        ),
-        ("a_ecms", "A-ECMS (s0 from the NEDC DP)", &mut a_ecms),
-    ] {
-        runs.push((
-            id.into(),
-            label.into(),
-            prep.run(c).map_err(|e| e.to_string())?,
-        ));
-    }
-    for ctl in &entry.controllers {
-        let mut c = named(&ctl.name)?;
-        let r = prep
-            .run(c.as_mut())
-            .map_err(|e| format!("{}: {e}", ctl.name))?;
-        runs.push((ctl.name.replace('-', "_"), ctl.label.clone(), r));
-    }
+    let (runs, own_gap) = hybrid_ems::with_prepared(car, &cyc, &t, &opts, |prep| {
+        Ok(online_runs(prep, (plan, entry), &end, s_nedc, dp_g))
+    })
+    .map_err(|e| e.to_string())??;
     for (method, label, r) in runs {
         let (starts, engine_s) = engine_use(&r.points);
         out.push(Outcome {
@@ -196,6 +159,52 @@ fn one_cycle(
         });
     }
     Ok((out, own_gap))
+}
+
+/// The online controllers' runs on one prepared cycle: PMP shot on it, ECMS and A-ECMS priced
+/// by the NEDC DP, the plan's controllers; and the gap of ECMS at this cycle's own DP costate.
+fn online_runs(
+    prep: &hybrid_ems::PreparedRuns<'_>,
+    (plan, entry): (&Strategies, &Vehicle),
+    end: &hybrid_ems::DpEndFuel,
+    s_nedc: f64,
+    dp_g: f64,
+) -> Result<(Vec<(String, String, hybrid_ems::RuleRun)>, f64), String> {
+    let (s_max, soc_tol) = (plan.pmp_costate_max_g_per_j, plan.pmp_soc_tolerance);
+    let pmp = prep.pmp(s_max, soc_tol).map_err(|e| format!("PMP: {e}"))?;
+    let mut runs: Vec<(String, String, hybrid_ems::RuleRun)> =
+        vec![("pmp".into(), "PMP (costate shot per cycle)".into(), pmp.run)];
+    let own_s = end
+        .price(hybrid_ems::COSTATE_DELTA_SOC)
+        .map_err(|e| e.to_string())?;
+    let own_gap = prep
+        .run(&mut hybrid_ems::Controller::ecms(own_s))
+        .map_err(|e| e.to_string())?
+        .fuel_corrected_g
+        / dp_g
+        - 1.0;
+    for (id, label, mut c) in [
+        ("ecms", "ECMS (s from the NEDC DP)", hybrid_ems::Controller::ecms(s_nedc)),
+        (
+            "a_ecms",
+            "A-ECMS (s0 from the NEDC DP)",
+            hybrid_ems::Controller::a_ecms(s_nedc),
+        ),
+    ] {
+        runs.push((
+            id.into(),
+            label.into(),
+            prep.run(&mut c).map_err(|e| e.to_string())?,
+        ));
+    }
+    for ctl in &entry.controllers {
+        let mut c = named(&ctl.name)?;
+        let r = prep
+            .run(&mut c)
+            .map_err(|e| format!("{}: {e}", ctl.name))?;
+        runs.push((ctl.name.replace('-', "_"), ctl.label.clone(), r));
+    }
+    Ok((runs, own_gap))
 }
 
 /// The figure's bars: one group per (vehicle, cycle), one series per method.
@@ -240,11 +249,11 @@ fn one_vehicle(
         m,
         false,
     )?;
-    let s_nedc = rules::equivalence_from_dp(&nedc).map_err(|e| e.to_string())?;
+    let s_nedc = hybrid_ems::equivalence_from_dp(&nedc).map_err(|e| e.to_string())?;
     s.notes.push(format!(
         "{}: ECMS s = A-ECMS s₀ = {s_nedc:.4e} g/J, the DP costate on NEDC (central difference over ±{} SOC of the DP ending there); A-ECMS gains k_p = 10, k_i = 0.02 /s (the defaults).",
         entry.preset,
-        rules::COSTATE_DELTA_SOC
+        hybrid_ems::COSTATE_DELTA_SOC
     ));
     let results: Vec<(&str, CycleOutcome)> = ctx
         .pick(&plan.cycles, &plan.quick_cycles)

@@ -2,12 +2,14 @@
 //! and model are those of `studies/thesis/6.2.json` (the robustness cycles those of
 //! `studies/thesis/robustness.json`).
 
+experiment!(170, "6.2", torque_split_62, "Torque-split rules derived from DP (§6.2) and their robustness");
+
 use super::shared::{Robustness};
 use super::{cycle, dp, dp_with, rule_run, rule_run_with, toggles, Ctx};
 use crate::plots;
 use crate::row::{Row, Section};
 use crate::targets;
-use drivetrain::{Powertrain, Toggles};
+use hybrid_ems::{Powertrain, Toggles};
 use serde::Deserialize;
 
 /// `studies/thesis/6.2.json`: the torque split derived from the DP optimum.
@@ -35,7 +37,7 @@ pub fn torque_split_62(ctx: &Ctx<'_>, plan: &TorqueSplit) -> Result<Section, Str
     let t = toggles(m)?;
     let dp_run = dp(&car, &nedc, t, ctx.grid_j, m)?;
     let derived = derive(&car, &nedc, &dp_run, &t)?;
-    let rules_c = derived.controller.as_ref();
+    let rules_c = &derived.0;
     let r = rule_run(&car, &nedc, rules_c, &t, 1)?;
     let above = |rule_g: f64, dp_g: f64| (rule_g / dp_g - 1.0) * 100.0;
     s.rows
@@ -45,17 +47,17 @@ pub fn torque_split_62(ctx: &Ctx<'_>, plan: &TorqueSplit) -> Result<Section, Str
         r.fuel_corrected_l_per_100km,
     ));
     s.rows
-        .push(Row::fuel("6.2/dp/nedc", dp_run.result.fuel_l_per_100km));
+        .push(Row::fuel("6.2/dp/nedc", dp_run.result().fuel_l_per_100km));
     s.rows.push(Row::other(
         "6.2/torque_split/nedc_vs_dp",
         "corrected fuel above DP",
         "%",
-        above(r.fuel_corrected_g, dp_run.result.fuel_g),
+        above(r.fuel_corrected_g, dp_run.result().fuel_g),
     ));
     // The targets table's gaps at the same end SOC (no price of energy involved).
-    let same_soc = |dp: &problem::Run, r: &rules::RuleRun| -> Result<f64, String> {
-        let at = rules::dp_fuel_by_end_soc(dp)
-            .and_then(|e| e.at(r.soc_end))
+    let same_soc = |dp: &hybrid_ems::DpRun, r: &hybrid_ems::RuleRun| -> Result<f64, String> {
+        let at = hybrid_ems::dp_fuel_by_end_soc(dp)
+            .and_then(|e| Ok(e.at(r.soc_end)?))
             .map_err(|e| e.to_string())?;
         Ok((r.fuel_g / at - 1.0) * 100.0)
     };
@@ -91,7 +93,7 @@ pub fn torque_split_62(ctx: &Ctx<'_>, plan: &TorqueSplit) -> Result<Section, Str
             "6.2/torque_split/ftp_vs_dp",
             "corrected fuel above DP",
             "%",
-            above(rf.fuel_corrected_g, dp_ftp.result.fuel_g),
+            above(rf.fuel_corrected_g, dp_ftp.result().fuel_g),
         ));
         measured.push((
             "6.2/torque_split/ftp_vs_dp_same_soc".to_string(),
@@ -103,17 +105,15 @@ pub fn torque_split_62(ctx: &Ctx<'_>, plan: &TorqueSplit) -> Result<Section, Str
     figures_62(ctx, (&dp_run, &r, &r5), n, &mut s)?;
     s.csv.push((
         "rules_torque_split_nedc.csv".into(),
-        rules::trajectory_csv(&r).into_bytes(),
+        hybrid_ems::rule_trajectory_csv(&r),
     ));
     s.csv.push((
         "rules_torque_split.json".into(),
-        serde_json::to_string_pretty(&derived.controller)
-            .map_err(|e| e.to_string())?
-            .into_bytes(),
+        derived.0.to_json().map_err(|e| e.to_string())?.into_bytes(),
     ));
     s.notes.push(format!(
         "The derivation's own report:\n\n```\n{}\n```",
-        derived.report.trim_end()
+        derived.1.trim_end()
     ));
     if ctx.quick {
         // Quick mode: the robustness row of NEDC is the training run itself.
@@ -131,25 +131,18 @@ pub fn torque_split_62(ctx: &Ctx<'_>, plan: &TorqueSplit) -> Result<Section, Str
 /// The torque-split controller derived from the DP optimum `dp_run` of `car` on `cyc`.
 pub(super) fn derive(
     car: &Powertrain,
-    cyc: &cycles::Cycle,
-    dp_run: &problem::Run,
+    cyc: &hybrid_ems::Trace,
+    dp_run: &hybrid_ems::DpRun,
     t: &Toggles,
-) -> Result<rules::Derived, String> {
-    rules::derive(
-        car,
-        cyc,
-        dp_run,
-        rules::RuleKind::TorqueSplit,
-        t,
-        &rules::DeriveOptions::default(),
-    )
-    .map_err(|e| e.to_string())
+) -> Result<(hybrid_ems::Controller, String), String> {
+    hybrid_ems::derive_rules_on(car, cyc, hybrid_ems::DeriveKind::TorqueSplit, t, dp_run)
+        .map_err(|e| e.to_string())
 }
 
 /// 6.2's figures: SOC of the DP and of the rules, the rules' torque split, SOC over repeats.
 fn figures_62(
     ctx: &Ctx<'_>,
-    (dp_run, r, r5): (&problem::Run, &rules::RuleRun, &rules::RuleRun),
+    (dp_run, r, r5): (&hybrid_ems::DpRun, &hybrid_ems::RuleRun, &hybrid_ems::RuleRun),
     n: usize,
     s: &mut Section,
 ) -> Result<(), String> {
@@ -157,7 +150,7 @@ fn figures_62(
         ctx.figures_dir,
         "soc_dp_vs_rules.svg",
         "SOC: DP optimum against the derived torque split (NEDC)",
-        &[("DP model V", &dp_run.soc), ("torque split", &r.soc)],
+        &[("DP model V", &dp_run.soc()), ("torque split", &r.soc)],
     )?;
     s.figures.push((
         "soc_dp_vs_rules.svg".into(),
@@ -207,8 +200,8 @@ fn words(n: usize) -> String {
 fn robustness_62(
     ctx: &Ctx<'_>,
     (car, t, m): (&Powertrain, &Toggles, &str),
-    rules_c: &dyn rules::Controller,
-    cycles: Vec<(String, Result<cycles::Cycle, String>)>,
+    rules_c: &hybrid_ems::Controller,
+    cycles: Vec<(String, Result<hybrid_ems::Trace, String>)>,
     s: &mut Section,
 ) {
     let mut fails = Vec::new();
@@ -232,7 +225,7 @@ fn robustness_62(
                         format!("robustness/{name}/torque_split_vs_dp"),
                         "corrected fuel above DP",
                         "%",
-                        (rr.fuel_corrected_g / d.result.fuel_g - 1.0) * 100.0,
+                        (rr.fuel_corrected_g / d.result().fuel_g - 1.0) * 100.0,
                     ));
                 }
             }

@@ -1,6 +1,8 @@
 //! §5.6: the traction energy of the Civic; the car, cycles and model are those of
 //! `studies/thesis/traction.json`.
 
+experiment!(40, "traction", traction, "Traction energy of the Civic (§5.6)");
+
 use super::{backward, cycle, toggles, Ctx};
 use crate::row::{Row, Section};
 

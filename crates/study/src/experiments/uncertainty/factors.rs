@@ -1,7 +1,7 @@
 //! The unknowns of the thesis and their documented alternatives, each an edit of one part of
 //! the vehicle file (and, for the CVT of runs the thesis made without CVT losses, the model).
 
-use drivetrain::{Powertrain, Toggles, VehicleFile, PRESETS};
+use hybrid_ems::{Powertrain, Toggles};
 use serde::Deserialize;
 use serde_json::{json, Value};
 
@@ -157,17 +157,14 @@ impl Setup {
 
     /// The assembled car (no plausibility warnings: the experiments print them once).
     pub fn car(&self, label: &str) -> Result<Powertrain, String> {
-        let v =
-            VehicleFile::from_json(label, &self.vehicle.to_string()).map_err(|e| e.to_string())?;
-        Powertrain::assemble(v).map_err(|e| format!("{label}: {e}"))
+        hybrid_ems::Vehicle::from_json(&self.vehicle.to_string(), label)
+            .and_then(hybrid_ems::Vehicle::into_powertrain)
+            .map_err(|e| e.to_string())
     }
 }
 
 fn preset_json(name: &str) -> Result<Value, String> {
-    let (_, text) = PRESETS
-        .iter()
-        .find(|(n, _)| *n == name)
-        .ok_or_else(|| format!("no preset {name}"))?;
+    let text = hybrid_ems::preset_text(name).ok_or_else(|| format!("no preset {name}"))?;
     serde_json::from_str(text).map_err(|e| format!("preset {name}: {e}"))
 }
 
@@ -198,9 +195,7 @@ pub fn alternatives(
         }
     }
     if transmission == "cvt"
-        && PRESETS
-            .iter()
-            .any(|(n, _)| *n == format!("{vehicle}_measured"))
+        && hybrid_ems::preset_text(&format!("{vehicle}_measured")).is_some()
     {
         if !toggles.transmission_losses {
             out.push(alt(Factor::Cvt, "lossless", Edit::CvtLossless));

@@ -15,7 +15,7 @@ use super::super::{
 };
 use super::factors::Setup;
 use crate::thesis::Data;
-use drivetrain::{Powertrain, Toggles};
+use hybrid_ems::{Powertrain, Toggles};
 
 /// What a job runs.
 #[derive(Debug, Clone)]
@@ -302,7 +302,8 @@ pub fn run(
             outputs,
         } => {
             let g = own.map_or(grid_j, |g| g.max(grid_j));
-            let r = dp(&car, &cycle(c)?, t, g, &job.vehicle)?.result;
+            let run = dp(&car, &cycle(c)?, t, g, &job.vehicle)?;
+            let r = run.result();
             outputs
                 .iter()
                 .map(|(id, out)| {
@@ -331,8 +332,8 @@ fn power_split(
 ) -> Result<Vec<(String, f64)>, String> {
     let nedc = cycle(&p.cycle)?;
     let (ps, cs) = (named(&p.controller)?, named(&p.charge_sustaining)?);
-    let raw = rule_run(car, &nedc, ps.as_ref(), t, 1)?;
-    let with_cs = rule_run(car, &nedc, cs.as_ref(), t, 1)?;
+    let raw = rule_run(car, &nedc, &ps, t, 1)?;
+    let with_cs = rule_run(car, &nedc, &cs, t, 1)?;
     let mut out = vec![
         ("6.1/power_split/nedc_raw".to_owned(), raw.fuel_l_per_100km),
         (
@@ -345,7 +346,7 @@ fn power_split(
         ),
     ];
     for &n in &p.repeats {
-        let r = rule_run(car, &nedc, cs.as_ref(), t, n)?;
+        let r = rule_run(car, &nedc, &cs, t, n)?;
         out.push((
             format!("6.1/power_split_cs/{n}x_nedc/soc_min"),
             r.soc_min_reached,
@@ -353,7 +354,7 @@ fn power_split(
     }
     if !quick {
         let ftp = cycle(&p.other_cycle)?;
-        let f = rule_run(car, &ftp, ps.as_ref(), t, 1)?;
+        let f = rule_run(car, &ftp, &ps, t, 1)?;
         out.push((
             "6.1/power_split/ftp".to_owned(),
             f.fuel_corrected_l_per_100km,
@@ -373,7 +374,7 @@ fn torque_split(
     let nedc = cycle(&p.cycle)?;
     let d = dp(car, &nedc, *t, grid_j, &p.model)?;
     let derived = derive(car, &nedc, &d, t)?;
-    let c = derived.controller.as_ref();
+    let c = &derived.0;
     let r = rule_run(car, &nedc, c, t, 1)?;
     let above = |rule_g: f64, dp_g: f64| (rule_g / dp_g - 1.0) * 100.0;
     let mut out = vec![
@@ -382,10 +383,10 @@ fn torque_split(
             "6.2/torque_split/nedc_corrected".to_owned(),
             r.fuel_corrected_l_per_100km,
         ),
-        ("6.2/dp/nedc".to_owned(), d.result.fuel_l_per_100km),
+        ("6.2/dp/nedc".to_owned(), d.result().fuel_l_per_100km),
         (
             "6.2/torque_split/nedc_vs_dp".to_owned(),
-            above(r.fuel_corrected_g, d.result.fuel_g),
+            above(r.fuel_corrected_g, d.result().fuel_g),
         ),
     ];
     if !quick {
@@ -398,7 +399,7 @@ fn torque_split(
         ));
         out.push((
             "6.2/torque_split/ftp_vs_dp".to_owned(),
-            above(rf.fuel_corrected_g, d_ftp.result.fuel_g),
+            above(rf.fuel_corrected_g, d_ftp.result().fuel_g),
         ));
     }
     Ok(out)

@@ -5,6 +5,8 @@
 //! of `<id>` plus (alternative − as run), both at the uncertainty grid (250 J by default, the
 //! study's grid under `--fine`), so a coarse grid's offset cancels; rows without a DP are exact.
 
+experiment!(220, "uncertainty", uncertainty, "What each unknown of the thesis does to each of its numbers");
+
 mod factors;
 mod jobs;
 mod report;

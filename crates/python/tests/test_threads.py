@@ -35,12 +35,18 @@ def test_python_threads_run_while_the_dp_solves():
 
 
 CHILD = r"""
-import sys, time, hybrid_ems as he
+import signal, sys, time, numpy as np, hybrid_ems as he
 car, nedc = he.Vehicle.preset("civic_ima_mt"), he.Cycle.builtin("nedc")
+# Three NEDCs on the 10 J grid: a cost matrix, then a solve about twice as long.
+v = np.tile(np.asarray(nedc.speed_m_s), 3)
+long = he.Cycle.from_arrays(np.arange(len(v), dtype=float), v)
+t = time.perf_counter()
+he.optimize(car, long, grid_j=10)
+print(f"uninterrupted {time.perf_counter() - t:.3f}", flush=True)
 print("ready", flush=True)
 t = time.perf_counter()
 try:
-    he.optimize(car, nedc, grid_j=5)
+    he.optimize(car, long, grid_j=10)
 except KeyboardInterrupt:
     print(f"interrupted after {time.perf_counter() - t:.2f}", flush=True)
     # The package still works after an interrupted solve.
@@ -54,15 +60,19 @@ sys.exit(3)
 
 def test_ctrl_c_interrupts_a_long_solve():
     p = subprocess.Popen([sys.executable, "-c", CHILD], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    first = p.stdout.readline().strip()
+    assert first.startswith("uninterrupted "), (first, p.stderr.read() if p.poll() is not None else "")
+    whole = float(first.split()[1])
     assert p.stdout.readline().strip() == "ready"
-    # The 5 J grid's cost matrix takes a few seconds, its solve far longer (about a minute
-    # on 2 cores): a signal while solving must end it within a moment.
-    time.sleep(6.0)
+    # The same run again, signalled halfway through: past its cost matrix (about a third of
+    # the run), inside the solve, which must leave within a moment (it checks every step).
+    time.sleep(whole / 2)
     sent = time.perf_counter()
     p.send_signal(signal.SIGINT)
-    out, err = p.communicate(timeout=60)
+    out, err = p.communicate(timeout=120)
     waited = time.perf_counter() - sent
     assert p.returncode == 0, (out, err)
     assert "interrupted after" in out and "again True" in out, (out, err)
     assert "panicked" not in err, err
-    assert waited < 20, waited
+    # The rest of the run would take half of it; leaving (and the rerun on ECE) takes far less.
+    assert waited < whole / 4, (waited, whole)

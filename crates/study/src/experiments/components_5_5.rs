@@ -25,12 +25,12 @@ pub fn components_55(ctx: &Ctx<'_>, plan: &Models) -> Result<Section, String> {
             ctx.figures_dir,
             &file,
             &format!("Power split, model {m} (DP, NEDC)"),
-            &r.points(),
+            r.points(),
         )?;
         s.figures.push((file, format!("Power split of the DP optimum, model {m}: engine and motor power against the drive power at the gearbox input")));
         s.csv.push((
             format!("dp_{}_model_{tag}.csv", plan.cycle),
-            trajectory_csv(&r.trace(), &r.points(), Some(&r.soc())),
+            trajectory_csv(r.trace(), r.points(), Some(r.soc())),
         ));
         if run.maps {
             maps(ctx, &car, m, &r, &mut s)?;
@@ -73,18 +73,18 @@ fn maps(
         dir,
         &file,
         &format!("Torque split, model {m} (DP, NEDC)"),
-        &r.points(),
+        r.points(),
     )?;
     s.figures.push((file, format!("Torque split of the model-{m} optimum: engine and motor torque against the drive torque at the gearbox input")));
     let file = format!("soc_{m}.svg");
     let label = format!("DP model {m}");
     let title = format!("SOC of the model-{m} optimum on NEDC");
-    plots::soc(dir, &file, &title, &[(label.as_str(), &r.soc())])?;
+    plots::soc(dir, &file, &title, &[(label.as_str(), r.soc())])?;
     s.figures
         .push((file, format!("Battery SOC along the model-{m} optimum")));
     let file = format!("engine_map_{m}.svg");
     let title = format!("Engine operating points, model {m}");
-    plots::engine_map(dir, &file, &title, car, &r.points())?;
+    plots::engine_map(dir, &file, &title, car, r.points())?;
     s.figures.push((
         file,
         format!(
@@ -93,7 +93,7 @@ fn maps(
     ));
     let file = format!("motor_map_{m}.svg");
     let title = format!("Motor operating points, model {m}");
-    plots::motor_map(dir, &file, &title, car, &r.points())?;
+    plots::motor_map(dir, &file, &title, car, r.points())?;
     s.figures.push((
         file,
         format!("Motor operating points of the model-{m} optimum over its efficiency map"),

@@ -28,7 +28,7 @@ pub fn modes_56(ctx: &Ctx<'_>, plan: &Models) -> Result<Section, String> {
         s.rows.push(Row::fuel(&o.id, r.result().fuel_l_per_100km));
         s.csv.push((
             format!("dp_{}_model_{m}.csv", o.cycle),
-            trajectory_csv(&r.trace(), &r.points(), Some(&r.soc())),
+            trajectory_csv(r.trace(), r.points(), Some(r.soc())),
         ));
     }
     s.notes.push("Our auxiliaries draw on the battery, so idle stop alone (VIII: no BER, no CH) cannot hold the SOC and DP does not use it: VIII equals VII. The thesis counts idle stop as free (its saving equals idle fuel × idle time).".into());

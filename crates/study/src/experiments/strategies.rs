@@ -120,7 +120,7 @@ fn one_cycle(
     };
     let end = hybrid_ems::dp_fuel_by_end_soc(dp).map_err(|e| e.to_string())?;
     let dp_g = dp.result().fuel_g;
-    let (starts, engine_s) = engine_use(&dp.points());
+    let (starts, engine_s) = engine_use(dp.points());
     let mut out = vec![Outcome {
         method: "dp".into(),
         label: format!("DP ({grid} J)"),
@@ -161,6 +161,9 @@ fn one_cycle(
     Ok((out, own_gap))
 }
 
+/// A controller's run with its id and its label in the report.
+type Labelled = (String, String, hybrid_ems::RuleRun);
+
 /// The online controllers' runs on one prepared cycle: PMP shot on it, ECMS and A-ECMS priced
 /// by the NEDC DP, the plan's controllers; and the gap of ECMS at this cycle's own DP costate.
 fn online_runs(
@@ -169,11 +172,10 @@ fn online_runs(
     end: &hybrid_ems::DpEndFuel,
     s_nedc: f64,
     dp_g: f64,
-) -> Result<(Vec<(String, String, hybrid_ems::RuleRun)>, f64), String> {
+) -> Result<(Vec<Labelled>, f64), String> {
     let (s_max, soc_tol) = (plan.pmp_costate_max_g_per_j, plan.pmp_soc_tolerance);
     let pmp = prep.pmp(s_max, soc_tol).map_err(|e| format!("PMP: {e}"))?;
-    let mut runs: Vec<(String, String, hybrid_ems::RuleRun)> =
-        vec![("pmp".into(), "PMP (costate shot per cycle)".into(), pmp.run)];
+    let mut runs: Vec<Labelled> = vec![("pmp".into(), "PMP (costate shot per cycle)".into(), pmp.run)];
     let own_s = end
         .price(hybrid_ems::COSTATE_DELTA_SOC)
         .map_err(|e| e.to_string())?;

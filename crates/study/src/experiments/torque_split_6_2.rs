@@ -150,7 +150,7 @@ fn figures_62(
         ctx.figures_dir,
         "soc_dp_vs_rules.svg",
         "SOC: DP optimum against the derived torque split (NEDC)",
-        &[("DP model V", &dp_run.soc()), ("torque split", &r.soc)],
+        &[("DP model V", dp_run.soc()), ("torque split", &r.soc)],
     )?;
     s.figures.push((
         "soc_dp_vs_rules.svg".into(),

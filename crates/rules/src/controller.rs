@@ -3,6 +3,7 @@
 
 use crate::context::{Context, Decision};
 use crate::error::RulesError;
+use crate::simulate::Prepared;
 use drivetrain::StepModel;
 
 /// A rule-based energy-management controller.
@@ -26,6 +27,14 @@ pub trait Controller: Send + Sync + std::fmt::Debug {
     fn decide(&mut self, ctx: &Context, step: &dyn StepModel) -> Decision;
     /// Forgets any state; called before every run.
     fn reset(&mut self) {}
+    /// Reads what it needs of the run ahead; called before every run, after
+    /// [`reset`](Controller::reset). A controller that knows the car (A-ECMS's
+    /// kinetic-energy target) or plans on a preview of the route (the horizon DP) takes it
+    /// from `prep` here; the default reads nothing.
+    fn prepare(&mut self, prep: &Prepared<'_>) -> Result<(), RulesError> {
+        let _ = prep;
+        Ok(())
+    }
     /// Checks the parameters; the simulator refuses a controller that fails.
     fn validate(&self) -> Result<(), RulesError> {
         Ok(())

@@ -26,7 +26,18 @@ use serde::{Deserialize, Serialize};
 pub const CANDIDATES: usize = 41;
 
 /// The candidate that minimises `fuel − s·P_s` at this step; engine on and off as allowed.
-fn minimise(ctx: &Context, step: &dyn StepModel, s_g_per_j: f64) -> Decision {
+pub(crate) fn minimise(ctx: &Context, step: &dyn StepModel, s_g_per_j: f64) -> Decision {
+    minimise_priced(ctx, step, s_g_per_j, None)
+}
+
+/// As [`minimise`], the stored power `P_s` that `s` prices taken with the battery at
+/// `price_soc` where given (the fuel is always the step's own, at the actual SOC).
+pub(crate) fn minimise_priced(
+    ctx: &Context,
+    step: &dyn StepModel,
+    s_g_per_j: f64,
+    price_soc: Option<f64>,
+) -> Decision {
     let (lo, hi) = (ctx.motor_min_w, ctx.motor_max_w);
     let mut powers: Vec<f64> = (0..CANDIDATES)
         .map(|i| lo + (hi - lo) * i as f64 / (CANDIDATES - 1) as f64)
@@ -49,7 +60,10 @@ fn minimise(ctx: &Context, step: &dyn StepModel, s_g_per_j: f64) -> Decision {
             let Ok(p) = step.at(ps, engine_on, ctx.soc) else {
                 continue;
             };
-            let h = p.fuel_g_s - s_g_per_j * ps;
+            let priced = price_soc
+                .and_then(|soc| step.internal_for_machine(m, engine_on, soc).ok())
+                .unwrap_or(ps);
+            let h = p.fuel_g_s - s_g_per_j * priced;
             if best.is_none_or(|(b, _)| h < b) {
                 let d = Decision {
                     mode: p.mode,
@@ -111,10 +125,16 @@ fn check_factor(kind: &'static str, field: &str, s: f64) -> Result<(), RulesErro
     }
 }
 
-/// Adaptive ECMS: `s(t) = s₀ · (1 + k_p (SOC_ref − SOC) + k_i ∫(SOC_ref − SOC) dt)`, the PI
-/// adaptation of Onori, Serrao & Rizzoni written relative to `s₀`, so the gains are
-/// dimensionless per unit of SOC (and per second for `k_i`). It sustains the charge with no
-/// knowledge of the cycle.
+/// Adaptive ECMS: `s(t) = s₀ · (1 + k_p e + k_i ∫e dt)` with the SOC error
+/// `e = SOC_target(v) − SOC`, the PI adaptation of Onori, Serrao & Rizzoni written relative
+/// to `s₀`, so the gains are dimensionless per unit of SOC (and per second for `k_i`).
+///
+/// The target is the reference SOC lowered by the energy a stop from the current speed will
+/// bring back ([`Recovery`](crate::kinetic::Recovery): the car's own brake energy recovery
+/// through a stop at `stop_decel_m_s2`), so the battery keeps room for it and the last stop
+/// of a cycle brings the SOC back to the reference instead of above it (Ambühl & Guzzella
+/// 2009). With `kinetic_target: false` the target is the reference SOC itself. It sustains
+/// the charge with no knowledge of the cycle.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct AEcms {
@@ -129,26 +149,53 @@ pub struct AEcms {
     /// Integral gain per unit of SOC and second.
     #[serde(default = "default_ki")]
     pub ki_per_s: f64,
+    /// Lower the target by the energy a stop from the current speed returns.
+    #[serde(default = "default_kinetic")]
+    pub kinetic_target: bool,
+    /// The deceleration (m/s²) of the nominal stop whose recovery the target keeps room for.
+    #[serde(default = "default_decel")]
+    pub stop_decel_m_s2: f64,
     #[serde(skip)]
     state: Option<(f64, f64)>,
+    /// The recovery by speed and the battery's capacity, read off the car before a run.
+    #[serde(skip)]
+    recovery: Option<(crate::kinetic::Recovery, f64)>,
 }
 
 fn default_kp() -> f64 {
-    10.0
+    40.0
 }
 fn default_ki() -> f64 {
     0.02
 }
+fn default_kinetic() -> bool {
+    true
+}
+fn default_decel() -> f64 {
+    1.0
+}
 
 impl AEcms {
-    /// With the documented default gains (k_p = 10, k_i = 0.02 /s) around `s₀`.
+    /// With the documented defaults (k_p = 40, k_i = 0.02 /s, kinetic-energy target at a
+    /// 1 m/s² stop) around `s₀`.
     pub fn new(equivalence_g_per_j: f64) -> Self {
         Self {
             equivalence_g_per_j,
             soc_ref: None,
             kp: default_kp(),
             ki_per_s: default_ki(),
+            kinetic_target: default_kinetic(),
+            stop_decel_m_s2: default_decel(),
             state: None,
+            recovery: None,
+        }
+    }
+
+    /// The SOC the factor steers to at `speed_m_s`.
+    fn target(&self, soc_ref: f64, speed_m_s: f64) -> f64 {
+        match &self.recovery {
+            Some((r, e_cap)) => soc_ref - r.at(speed_m_s) / e_cap,
+            None => soc_ref,
         }
     }
 }
@@ -156,17 +203,27 @@ impl AEcms {
 #[typetag::serde(name = "a_ecms")]
 impl Controller for AEcms {
     fn decide(&mut self, ctx: &Context, step: &dyn StepModel) -> Decision {
-        let (soc_ref, integral) = self
+        let (soc_ref, integral) = *self
             .state
             .get_or_insert((self.soc_ref.unwrap_or(ctx.soc), 0.0));
-        let error = *soc_ref - ctx.soc;
+        let error = self.target(soc_ref, ctx.speed_m_s) - ctx.soc;
         // 1 s steps: the integral is the sum of the errors so far.
-        let s = self.equivalence_g_per_j * (1.0 + self.kp * error + self.ki_per_s * *integral);
-        *integral += error;
+        let s = self.equivalence_g_per_j * (1.0 + self.kp * error + self.ki_per_s * integral);
+        self.state = Some((soc_ref, integral + error));
         minimise(ctx, step, s.max(0.0))
     }
     fn reset(&mut self) {
         self.state = None;
+    }
+    fn prepare(&mut self, prep: &crate::simulate::Prepared<'_>) -> Result<(), RulesError> {
+        self.recovery = None;
+        if self.kinetic_target {
+            let e_cap = prep.car().battery().map_or(1.0, |b| b.energy_capacity_j);
+            let soc = self.soc_ref.unwrap_or(prep.soc_start());
+            let r = crate::kinetic::Recovery::of(prep, self.stop_decel_m_s2, soc)?;
+            self.recovery = Some((r, e_cap));
+        }
+        Ok(())
     }
     fn validate(&self) -> Result<(), RulesError> {
         check_factor("a_ecms", "equivalence_g_per_j", self.equivalence_g_per_j)?;
@@ -186,6 +243,9 @@ impl Controller for AEcms {
         if !(self.ki_per_s.is_finite() && (0.0..=10.0).contains(&self.ki_per_s)) {
             return Err(bad("ki_per_s", "must be in [0, 10] per second"));
         }
+        if !(self.stop_decel_m_s2.is_finite() && (0.1..=10.0).contains(&self.stop_decel_m_s2)) {
+            return Err(bad("stop_decel_m_s2", "must be in [0.1, 10] m/s²"));
+        }
         Ok(())
     }
     fn clone_box(&self) -> Box<dyn Controller> {
@@ -195,8 +255,16 @@ impl Controller for AEcms {
         "a_ecms"
     }
     fn describe(&self) -> String {
+        let target = if self.kinetic_target {
+            format!(
+                "SOC_ref less what a {} m/s² stop from the current speed recovers",
+                self.stop_decel_m_s2
+            )
+        } else {
+            "SOC_ref".to_string()
+        };
         format!(
-            "A-ECMS: s = s0 (1 + {} (SOC_ref − SOC) + {} ∫(SOC_ref − SOC) dt), s0 = {:.4e} g/J, SOC_ref {}",
+            "A-ECMS: s = s0 (1 + {} e + {} ∫e dt), e = target − SOC, target = {target}; s0 = {:.4e} g/J, SOC_ref {}",
             self.kp,
             self.ki_per_s,
             self.equivalence_g_per_j,

@@ -21,13 +21,15 @@ pub enum RulesError {
     },
     /// Every fallback failed at a step (should not happen on a drivable cycle).
     #[error(
-        "{cycle}: t = {k} s: no feasible operating point near the controller's decision: {reason}"
+        "{cycle}: t = {k} s (SOC {soc:.3}): no feasible operating point near the controller's decision: {reason}"
     )]
     NoFeasiblePoint {
         /// Cycle name.
         cycle: String,
         /// Step.
         k: usize,
+        /// The battery's SOC at the step.
+        soc: f64,
         /// The limit the controller's own decision broke.
         reason: Infeasible,
     },
@@ -65,4 +67,8 @@ pub enum RulesError {
     /// The DP result gives too little to derive rules from.
     #[error("cannot derive rules: {0}")]
     Derive(String),
+    /// PMP's shooting found no costate whose run ends at the start SOC (the message says
+    /// how near it came and why not nearer).
+    #[error("PMP: {0}")]
+    Pmp(String),
 }

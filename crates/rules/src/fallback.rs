@@ -50,6 +50,22 @@ impl Fallback {
 const CLIP_TOL_W: f64 = 1.0;
 /// Battery power step of the last-resort search (W).
 const SEARCH_STEP_W: f64 = 100.0;
+/// Shares of the most a step's view offers that a best-effort step is cut to when no motor
+/// power drives it, largest first: the DP's (`problem`'s best effort), so both drive such a
+/// step at about the same power.
+const UNMET_SHARES: [f64; 11] = [
+    1.0 - 1e-6,
+    0.995,
+    0.99,
+    0.98,
+    0.97,
+    0.95,
+    0.9,
+    0.8,
+    0.7,
+    0.6,
+    0.5,
+];
 
 /// What the resolver needs about the battery.
 pub(crate) struct Resolver<'a> {
@@ -132,7 +148,7 @@ impl Resolver<'_> {
         if let Some(found) = self.search(step) {
             return Ok(found);
         }
-        if self.best_effort && wot {
+        if self.best_effort {
             if let Some(found) = self.unmet(step, range) {
                 return Ok(found);
             }
@@ -142,9 +158,25 @@ impl Resolver<'_> {
 
     /// The demand cut to what the engine at full load and the motor at its most can give
     /// (less where the SOC window holds the motor back), in the gear where they give the
-    /// most (the step's own or a lower one); the point's `shaft_demand_w` then says what
-    /// was delivered.
+    /// most (the step's own or a lower one), or to shares of the step's demand
+    /// ([`Resolver::unmet_at_most`]), whichever delivers more; the point's
+    /// `shaft_demand_w` then says what was delivered.
     fn unmet(
+        &self,
+        step: &dyn StepModel,
+        range: (f64, f64),
+    ) -> Option<(OperatingPoint, Option<Fallback>)> {
+        let by_sources = self.unmet_by_sources(step, range);
+        let by_shares = self.unmet_at_most(step);
+        match (by_sources, by_shares) {
+            (Some(a), Some(b)) if b.0.shaft_demand_w > a.0.shaft_demand_w => Some(b),
+            (Some(a), _) => Some(a),
+            (None, b) => b,
+        }
+    }
+
+    /// The demand cut to shares of the engine's full load plus the motor's most.
+    fn unmet_by_sources(
         &self,
         step: &dyn StepModel,
         range: (f64, f64),
@@ -171,10 +203,28 @@ impl Resolver<'_> {
         None
     }
 
-    /// Last resort: battery powers from zero outwards inside the window and the battery's
-    /// range, engine on, the prescribed gear then lower ones.
-    fn search(&self, step: &dyn StepModel) -> Option<(OperatingPoint, Option<Fallback>)> {
-        let (b_lo, b_hi) = self.battery.internal_range_w(self.soc).ok()?;
+    /// The demand cut to shares of the most the step's view offers, as the DP's best effort
+    /// cuts it, each driven at the battery power nearest zero that works. A power split's
+    /// engine power reaches the wheels through its machines, so engine maximum plus machine
+    /// maximum overstates what they deliver, and [`Resolver::unmet_by_sources`] ends far
+    /// below what the car gives there.
+    fn unmet_at_most(&self, step: &dyn StepModel) -> Option<(OperatingPoint, Option<Fallback>)> {
+        let v = step.view().ok()?;
+        let most = (v.engine_max_w + v.machine_max_w).min(v.drive_w);
+        UNMET_SHARES.iter().find_map(|share| {
+            let capped = step.capped(share * most)?;
+            let s = capped.as_ref();
+            self.nearest_feasible(|p_s| s.at(p_s, true, self.soc))
+                .map(|p| (p, Some(Fallback::Unmet)))
+        })
+    }
+
+    /// The battery powers the last-resort searches try: from zero outwards, in steps of
+    /// [`SEARCH_STEP_W`], inside the SOC window and the battery's range.
+    fn search_powers(&self) -> Vec<f64> {
+        let Ok((b_lo, b_hi)) = self.battery.internal_range_w(self.soc) else {
+            return Vec::new();
+        };
         let lo = b_lo.max(self.window_w.0);
         let hi = b_hi.min(self.window_w.1);
         let n = ((hi - lo).max(0.0) / SEARCH_STEP_W).ceil().min(1e5) as usize;
@@ -182,14 +232,26 @@ impl Resolver<'_> {
             .map(|i| (lo + i as f64 * SEARCH_STEP_W).min(hi))
             .collect();
         powers.sort_by(|a, b| a.abs().total_cmp(&b.abs()));
+        powers
+    }
+
+    /// The first feasible point `eval` gives over [`Resolver::search_powers`].
+    fn nearest_feasible(
+        &self,
+        eval: impl Fn(f64) -> Result<OperatingPoint, Infeasible>,
+    ) -> Option<OperatingPoint> {
+        self.search_powers()
+            .into_iter()
+            .find_map(|p_s| eval(p_s).ok())
+    }
+
+    /// Last resort: battery powers from zero outwards inside the window and the battery's
+    /// range, engine on, the prescribed gear then lower ones.
+    fn search(&self, step: &dyn StepModel) -> Option<(OperatingPoint, Option<Fallback>)> {
         let lower = step.downshifts();
-        for dl in std::iter::once(step).chain(lower.iter().map(|d| d.as_ref())) {
-            for p_s in &powers {
-                if let Ok(p) = dl.at(*p_s, true, self.soc) {
-                    return Some((p, Some(Fallback::Search)));
-                }
-            }
-        }
-        None
+        std::iter::once(step)
+            .chain(lower.iter().map(|d| d.as_ref()))
+            .find_map(|dl| self.nearest_feasible(|p_s| dl.at(p_s, true, self.soc)))
+            .map(|p| (p, Some(Fallback::Search)))
     }
 }

@@ -1,15 +1,15 @@
 //! Forward simulation of a controller over a cycle: the battery SOC stepped with the
 //! battery model, every decision made feasible, fuel raw and SOC-corrected.
 
-use crate::context::Context;
+use crate::context::{Context, Decision};
 use crate::controller::Controller;
 use crate::correction::{soc_correction_g, ChargePoint};
 use crate::error::RulesError;
 use crate::fallback::{Fallback, Resolver};
 use cycles::Cycle;
 use drivetrain::{
-    summarize, GearMode, Layout, Mode, OperatingPoint, Powertrain, SimResult, StepError, StepView,
-    Steps, Toggles,
+    summarize, GearMode, Layout, Mode, OperatingPoint, Powertrain, SimResult, StepError, StepModel,
+    StepView, Steps, Toggles,
 };
 use rayon::prelude::*;
 use serde::Serialize;
@@ -135,6 +135,7 @@ impl RuleRun {
 #[derive(Debug)]
 pub struct Prepared<'a> {
     car: &'a Powertrain,
+    layout: &'a dyn Layout,
     cycle: Cycle,
     steps: Box<dyn Steps + 'a>,
     views: Vec<StepView>,
@@ -188,6 +189,7 @@ impl<'a> Prepared<'a> {
             .collect::<Result<Vec<_>, RulesError>>()?;
         Ok(Self {
             car,
+            layout,
             charge: crate::correction::charging_optimum_of(car, layout)?,
             cycle,
             steps,
@@ -208,13 +210,34 @@ impl<'a> Prepared<'a> {
         &self.cycle
     }
 
+    /// The SOC the runs start from.
+    pub fn soc_start(&self) -> f64 {
+        self.soc0
+    }
+
     /// The charging point that prices the SOC correction.
     pub fn charge_point(&self) -> &ChargePoint {
         &self.charge
     }
 
+    /// The car under the model the cycle was prepared for.
+    pub fn layout(&self) -> &'a dyn Layout {
+        self.layout
+    }
+
+    /// The step models of the prepared cycle (what a controller with a preview of the
+    /// route, the horizon DP, plans on).
+    pub fn steps(&self) -> &dyn Steps {
+        self.steps.as_ref()
+    }
+
+    /// Whether steps the car cannot follow are driven best effort.
+    pub fn best_effort(&self) -> bool {
+        self.best_effort
+    }
+
     /// The SOC window.
-    fn window(&self) -> (f64, f64) {
+    pub fn window(&self) -> (f64, f64) {
         self.car
             .battery()
             .map_or((0.0, 1.0), |b| (b.soc_min, b.soc_max))
@@ -237,6 +260,18 @@ impl<'a> Prepared<'a> {
     pub fn run(&self, controller: &mut dyn Controller) -> Result<RuleRun, RulesError> {
         controller.validate()?;
         controller.reset();
+        controller.prepare(self)?;
+        let tag = controller.tag();
+        self.run_with(tag, &mut |ctx, step| controller.decide(ctx, step))
+    }
+
+    /// One forward run of the decisions `decide` makes, reported under `tag` (what
+    /// [`Prepared::run`] does with a controller, and what PMP's switched runs use).
+    pub(crate) fn run_with(
+        &self,
+        tag: &str,
+        decide: &mut dyn FnMut(&Context, &dyn StepModel) -> Decision,
+    ) -> Result<RuleRun, RulesError> {
         let car = self.car;
         let batt = car
             .battery()
@@ -252,7 +287,7 @@ impl<'a> Prepared<'a> {
         for (k, view) in self.views.iter().enumerate() {
             let step = self.steps.get(k);
             let ctx = Context::new(view, soc, window);
-            let dec = controller.decide(&ctx, step);
+            let dec = decide(&ctx, step);
             let resolver = Resolver {
                 soc,
                 window_w: ((batt.soc_min - soc) * e_cap, (batt.soc_max - soc) * e_cap),
@@ -263,6 +298,7 @@ impl<'a> Prepared<'a> {
                 RulesError::NoFeasiblePoint {
                     cycle: self.cycle.name.clone(),
                     k,
+                    soc,
                     reason,
                 }
             })?;
@@ -278,7 +314,7 @@ impl<'a> Prepared<'a> {
                 unmet_w: (view.drive_w - p.shaft_demand_w).max(0.0),
             });
         }
-        Ok(self.summarize(controller.tag(), points, notes, socs))
+        Ok(self.summarize(tag, points, notes, socs))
     }
 
     fn summarize(

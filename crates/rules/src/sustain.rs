@@ -118,6 +118,9 @@ impl Controller for ChargeSustaining {
         self.recovering = false;
         self.inner.reset();
     }
+    fn prepare(&mut self, prep: &crate::simulate::Prepared<'_>) -> Result<(), RulesError> {
+        self.inner.prepare(prep)
+    }
     fn validate(&self) -> Result<(), RulesError> {
         let err = |field: &str, rule: &str| RulesError::Parameter {
             kind: "charge_sustaining",

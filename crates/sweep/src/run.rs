@@ -332,7 +332,8 @@ fn drive_controller(
                     | rules::RulesError::Setting { .. }
                     | rules::RulesError::Optimize(_)
                     | rules::RulesError::Load { .. }
-                    | rules::RulesError::Derive(_) => Status::Error,
+                    | rules::RulesError::Derive(_)
+                    | rules::RulesError::Pmp(_) => Status::Error,
                 };
                 (status, e.to_string())
             })

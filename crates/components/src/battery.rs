@@ -107,45 +107,33 @@ pub struct BatteryModel {
 impl BatteryModel {
     /// Internal power from terminal power (eq. 2.17 charging, 2.18 discharging).
     pub fn internal_from_terminal(&self, terminal_w: f64, soc: f64) -> Result<f64, BatteryLimit> {
-        let v = self.voc_v.eval(soc);
-        if terminal_w >= 0.0 {
-            let r = self.r_charge_ohm.eval(soc);
-            let i = (-v + (v * v + 4.0 * r * terminal_w).sqrt()) / (2.0 * r);
-            Ok(v * i)
-        } else {
-            let r = self.r_discharge_ohm.eval(soc);
-            let p_out = -terminal_w;
-            let disc = v * v - 4.0 * r * p_out;
-            if disc < 0.0 {
-                return Err(BatteryLimit::Discriminant {
-                    requested_w: p_out,
-                    max_w: v * v / (4.0 * r),
-                    soc,
-                });
-            }
-            let i = (v - disc.sqrt()) / (2.0 * r);
-            Ok(-v * i)
-        }
+        internal_from_terminal(
+            terminal_w,
+            soc,
+            self.voc_v.eval(soc),
+            || self.r_charge_ohm.eval(soc),
+            || self.r_discharge_ohm.eval(soc),
+        )
     }
 
     /// Terminal power from internal power: `P_batt = P_s + R·(P_s/V_oc)²` either way.
     pub fn terminal_from_internal(&self, internal_w: f64, soc: f64) -> Result<f64, BatteryLimit> {
-        let v = self.voc_v.eval(soc);
-        let i = internal_w / v;
-        if internal_w >= 0.0 {
-            Ok(internal_w + self.r_charge_ohm.eval(soc) * i * i)
-        } else {
-            let r = self.r_discharge_ohm.eval(soc);
-            // Past I = V/2R more internal power gives less at the terminals: never useful.
-            let limit = -v * v / (2.0 * r);
-            if internal_w < limit {
-                return Err(BatteryLimit::PastMaxPower {
-                    internal_w,
-                    limit_w: limit,
-                    soc,
-                });
-            }
-            Ok(internal_w + r * i * i)
+        terminal_from_internal(
+            internal_w,
+            soc,
+            self.voc_v.eval(soc),
+            || self.r_charge_ohm.eval(soc),
+            || self.r_discharge_ohm.eval(soc),
+        )
+    }
+
+    /// The battery at one SOC, its voltage and resistances looked up once for many powers.
+    pub fn at_soc(&self, soc: f64) -> BatteryAtSoc {
+        BatteryAtSoc {
+            soc,
+            v: self.voc_v.eval(soc),
+            r_charge: self.r_charge_ohm.eval(soc),
+            r_discharge: self.r_discharge_ohm.eval(soc),
         }
     }
 
@@ -163,6 +151,99 @@ impl BatteryModel {
             self.internal_from_terminal(-self.max_discharge_power_w, soc)?,
             self.internal_from_terminal(self.max_charge_power_w, soc)?,
         ))
+    }
+}
+
+/// A battery at one SOC ([`BatteryModel::at_soc`]): its conversions are the model's, bit
+/// for bit, without looking the voltage and resistances up again for every power.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct BatteryAtSoc {
+    soc: f64,
+    v: f64,
+    r_charge: f64,
+    r_discharge: f64,
+}
+
+impl BatteryAtSoc {
+    /// As [`BatteryModel::internal_from_terminal`] at this SOC.
+    #[inline]
+    pub fn internal_from_terminal(&self, terminal_w: f64) -> Result<f64, BatteryLimit> {
+        internal_from_terminal(
+            terminal_w,
+            self.soc,
+            self.v,
+            || self.r_charge,
+            || self.r_discharge,
+        )
+    }
+
+    /// As [`BatteryModel::terminal_from_internal`] at this SOC.
+    #[inline]
+    pub fn terminal_from_internal(&self, internal_w: f64) -> Result<f64, BatteryLimit> {
+        terminal_from_internal(
+            internal_w,
+            self.soc,
+            self.v,
+            || self.r_charge,
+            || self.r_discharge,
+        )
+    }
+}
+
+/// Internal power from terminal power at open-circuit voltage `v`, the resistance looked up
+/// only for the direction of the flow.
+#[inline]
+fn internal_from_terminal(
+    terminal_w: f64,
+    soc: f64,
+    v: f64,
+    r_charge: impl FnOnce() -> f64,
+    r_discharge: impl FnOnce() -> f64,
+) -> Result<f64, BatteryLimit> {
+    if terminal_w >= 0.0 {
+        let r = r_charge();
+        let i = (-v + (v * v + 4.0 * r * terminal_w).sqrt()) / (2.0 * r);
+        Ok(v * i)
+    } else {
+        let r = r_discharge();
+        let p_out = -terminal_w;
+        let disc = v * v - 4.0 * r * p_out;
+        if disc < 0.0 {
+            return Err(BatteryLimit::Discriminant {
+                requested_w: p_out,
+                max_w: v * v / (4.0 * r),
+                soc,
+            });
+        }
+        let i = (v - disc.sqrt()) / (2.0 * r);
+        Ok(-v * i)
+    }
+}
+
+/// Terminal power from internal power at open-circuit voltage `v`.
+#[inline]
+fn terminal_from_internal(
+    internal_w: f64,
+    soc: f64,
+    v: f64,
+    r_charge: impl FnOnce() -> f64,
+    r_discharge: impl FnOnce() -> f64,
+) -> Result<f64, BatteryLimit> {
+    let i = internal_w / v;
+    if internal_w >= 0.0 {
+        Ok(internal_w + r_charge() * i * i)
+    } else {
+        let r = r_discharge();
+        // Past I = V/2R more internal power gives less at the terminals: never useful.
+        let limit = -v * v / (2.0 * r);
+        if internal_w < limit {
+            return Err(BatteryLimit::PastMaxPower {
+                internal_w,
+                limit_w: limit,
+                soc,
+            });
+        }
+        Ok(internal_w + r * i * i)
     }
 }
 

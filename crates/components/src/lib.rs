@@ -32,17 +32,17 @@ pub mod schema;
 mod table;
 mod transmission;
 
-pub use battery::{Battery, BatteryLimit, BatteryModel, InternalResistanceBattery};
+pub use battery::{Battery, BatteryAtSoc, BatteryLimit, BatteryModel, InternalResistanceBattery};
 pub use clutch::{Clutch, FrictionClutch};
 pub use engine::{
-    AboveWot, BelowMap, Engine, EngineLimit, EngineMap, Ool, OolPoint, TabulatedEngine,
-    WillansEngine,
+    AboveWot, BelowMap, Engine, EngineAtSpeed, EngineLimit, EngineMap, Ool, OolPoint,
+    TabulatedEngine, WillansEngine,
 };
 pub use error::{check, FieldError};
 pub use motor::{LossModelMotor, Motor, MotorAtSpeed, MotorLimit, MotorMap, TabulatedMotor};
 pub use registry::{kinds, Kind};
 pub use scale::{Scale, Scaled};
-pub use table::{cell, Curve, Map2};
+pub use table::{cell, Curve, Map2, Map2Row};
 pub use transmission::{
     Cvt, ManualTransmission, PlanetaryGear, Ratios, TabulatedCvt, Transmission,
 };

@@ -51,6 +51,29 @@ impl Curve {
     }
 }
 
+/// A [`Map2`] at one `x`: the cell and the fraction along it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Map2Row {
+    i: usize,
+    fx: f64,
+}
+
+impl Map2Row {
+    /// `map` at this row's `x` and `y`, bilinear (`map` must be the table the row was
+    /// found in); `None` outside the grid.
+    #[inline]
+    pub fn eval(&self, map: &Map2, y: f64) -> Option<f64> {
+        let (i, fx) = (self.i, self.fx);
+        let j = cell(&map.ys, y)?;
+        let fy = (y - map.ys[j]) / (map.ys[j + 1] - map.ys[j]);
+        let z00 = map.z[(i, j)];
+        let z01 = map.z[(i, j + 1)];
+        let z10 = map.z[(i + 1, j)];
+        let z11 = map.z[(i + 1, j + 1)];
+        Some((1.0 - fx) * ((1.0 - fy) * z00 + fy * z01) + fx * ((1.0 - fy) * z10 + fy * z11))
+    }
+}
+
 /// A 2-D table `z(x, y)` on a rectangular grid (rows = x, columns = y), bilinear inside.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Map2 {
@@ -118,15 +141,16 @@ impl Map2 {
     /// Bilinear interpolation, `None` outside the grid (never clamped).
     #[inline]
     pub fn eval(&self, x: f64, y: f64) -> Option<f64> {
+        self.row(x)?.eval(self, y)
+    }
+
+    /// The table at a fixed `x`, found once for many `y` ([`Map2Row::eval`] gives what
+    /// [`Map2::eval`] gives, bit for bit); `None` outside the grid.
+    #[inline]
+    pub fn row(&self, x: f64) -> Option<Map2Row> {
         let i = cell(&self.xs, x)?;
-        let j = cell(&self.ys, y)?;
         let fx = (x - self.xs[i]) / (self.xs[i + 1] - self.xs[i]);
-        let fy = (y - self.ys[j]) / (self.ys[j + 1] - self.ys[j]);
-        let z00 = self.z[(i, j)];
-        let z01 = self.z[(i, j + 1)];
-        let z10 = self.z[(i + 1, j)];
-        let z11 = self.z[(i + 1, j + 1)];
-        Some((1.0 - fx) * ((1.0 - fy) * z00 + fy * z01) + fx * ((1.0 - fy) * z10 + fy * z11))
+        Some(Map2Row { i, fx })
     }
 
     /// The column profile at a fixed `x`: `z(x, ys[j])` for every `j` (linear in `x`).

@@ -68,6 +68,27 @@ pub(crate) trait ElectricPath: Send + Sync + std::fmt::Debug {
         aux_w: f64,
         soc: f64,
     ) -> Result<f64, Infeasible>;
+    /// For each of `machine_w` (index, result): the internal power
+    /// [`ElectricPath::internal_for_machine`] gives and what [`ElectricPath::deliver`] makes
+    /// of it, bit for bit, what does not depend on the machine power found once.
+    #[allow(clippy::too_many_arguments)]
+    fn sweep(
+        &self,
+        k: usize,
+        at: Option<&Self::AtSpeed>,
+        w: f64,
+        machine_w: &[f64],
+        aux_w: f64,
+        soc: f64,
+        each: &mut dyn FnMut(usize, Result<(f64, Electric), Infeasible>),
+    ) {
+        for (i, &m) in machine_w.iter().enumerate() {
+            let r = self
+                .internal_for_machine(k, w, m, aux_w, soc)
+                .and_then(|p| Ok((p, self.deliver(k, at, w, p, aux_w, soc)?)));
+            each(i, r);
+        }
+    }
     /// The machine's mechanical power range at `w` (W, generating ≤ 0 ≤ motoring) within its
     /// own limits and the battery's terminal limits with `aux_w` on the bus.
     fn machine_range_w(&self, at: Option<&Self::AtSpeed>, w: f64, aux_w: f64) -> (f64, f64);
@@ -80,11 +101,25 @@ pub(crate) trait ElectricPath: Send + Sync + std::fmt::Debug {
 
 /// The battery as a model sees it.
 pub(crate) trait Storage: Send + Sync + std::fmt::Debug {
+    /// The battery at one SOC, for many powers.
+    type AtSoc: Copy + std::fmt::Debug;
     /// Most terminal power out and in (W, both ≥ 0).
     fn power_limits_w(&self) -> (f64, f64);
     fn terminal_from_internal(&self, internal_w: f64, soc: f64) -> Result<f64, BatteryLimit>;
     fn internal_from_terminal(&self, terminal_w: f64, soc: f64) -> Result<f64, BatteryLimit>;
     fn internal_range_w(&self, soc: f64) -> Result<(f64, f64), BatteryLimit>;
+    /// The battery at `soc`: its conversions below are the two above, bit for bit.
+    fn at_soc(&self, soc: f64) -> Self::AtSoc;
+    fn terminal_from_internal_at(
+        &self,
+        at: &Self::AtSoc,
+        internal_w: f64,
+    ) -> Result<f64, BatteryLimit>;
+    fn internal_from_terminal_at(
+        &self,
+        at: &Self::AtSoc,
+        terminal_w: f64,
+    ) -> Result<f64, BatteryLimit>;
 }
 
 /// The battery with its internal resistance (η_batt(P), thesis eq. 2.17–2.19).
@@ -96,6 +131,16 @@ pub(crate) struct Cells<'a>(pub &'a BatteryModel);
 pub(crate) struct LosslessCells<'a>(pub &'a BatteryModel);
 
 impl Storage for Cells<'_> {
+    type AtSoc = components::BatteryAtSoc;
+    fn at_soc(&self, soc: f64) -> Self::AtSoc {
+        self.0.at_soc(soc)
+    }
+    fn terminal_from_internal_at(&self, at: &Self::AtSoc, p: f64) -> Result<f64, BatteryLimit> {
+        at.terminal_from_internal(p)
+    }
+    fn internal_from_terminal_at(&self, at: &Self::AtSoc, p: f64) -> Result<f64, BatteryLimit> {
+        at.internal_from_terminal(p)
+    }
     fn power_limits_w(&self) -> (f64, f64) {
         (self.0.max_discharge_power_w, self.0.max_charge_power_w)
     }
@@ -111,6 +156,14 @@ impl Storage for Cells<'_> {
 }
 
 impl Storage for LosslessCells<'_> {
+    type AtSoc = ();
+    fn at_soc(&self, _soc: f64) {}
+    fn terminal_from_internal_at(&self, _at: &(), p: f64) -> Result<f64, BatteryLimit> {
+        Ok(p)
+    }
+    fn internal_from_terminal_at(&self, _at: &(), p: f64) -> Result<f64, BatteryLimit> {
+        Ok(p)
+    }
     fn power_limits_w(&self) -> (f64, f64) {
         (self.0.max_discharge_power_w, self.0.max_charge_power_w)
     }
@@ -130,6 +183,14 @@ impl Storage for LosslessCells<'_> {
 pub(crate) struct NoCells;
 
 impl Storage for NoCells {
+    type AtSoc = ();
+    fn at_soc(&self, _soc: f64) {}
+    fn terminal_from_internal_at(&self, _at: &(), p: f64) -> Result<f64, BatteryLimit> {
+        Ok(p)
+    }
+    fn internal_from_terminal_at(&self, _at: &(), p: f64) -> Result<f64, BatteryLimit> {
+        Ok(p)
+    }
     fn power_limits_w(&self) -> (f64, f64) {
         (0.0, 0.0)
     }
@@ -199,6 +260,18 @@ pub(crate) trait Machine: Send + Sync + std::fmt::Debug {
     ) -> Result<f64, Infeasible>;
     /// Electrical power for mechanical power `mech_w` at `w`.
     fn electrical_for_mech(&self, k: usize, w: f64, mech_w: f64) -> Result<f64, Infeasible>;
+    /// [`Machine::electrical_for_mech`] bit for bit, the machine prepared at `w` in `at`
+    /// where the model prepares one.
+    fn electrical_for_mech_at(
+        &self,
+        k: usize,
+        at: Option<&Self::AtSpeed>,
+        w: f64,
+        mech_w: f64,
+    ) -> Result<f64, Infeasible> {
+        let _ = at;
+        self.electrical_for_mech(k, w, mech_w)
+    }
     /// Electrical power at torque `torque_nm` and speed `w` > 0, the machine prepared at
     /// `w` in `at` where the model prepares one; the torque limits checked.
     fn electrical_at(
@@ -263,6 +336,22 @@ impl Machine for MapMachine<'_> {
         self.0
             .electrical_power_w(w, mech_w / w)
             .map_err(|e| motor_err(k, e))
+    }
+    fn electrical_for_mech_at(
+        &self,
+        k: usize,
+        at: Option<&MotorAtSpeed>,
+        w: f64,
+        mech_w: f64,
+    ) -> Result<f64, Infeasible> {
+        match at {
+            // Prepared at this very speed: the same arithmetic, the limits and the loss
+            // map's row not looked up again.
+            Some(at) if at.speed_rad_s == w => at
+                .electrical_power_w(self.0, mech_w / w)
+                .map_err(|e| motor_err(k, e)),
+            _ => self.electrical_for_mech(k, w, mech_w),
+        }
     }
     fn electrical_at(
         &self,
@@ -474,6 +563,112 @@ impl<S: Storage, M: Machine> ElectricPath for Bus<S, M> {
         soc: f64,
     ) -> Result<Electric, Infeasible> {
         let terminal_w = terminal(&self.storage, k, internal_w, soc)?;
+        self.at_terminal(k, at, w, terminal_w, aux_w)
+    }
+
+    fn internal_for_machine(
+        &self,
+        k: usize,
+        w: f64,
+        machine_w: f64,
+        aux_w: f64,
+        soc: f64,
+    ) -> Result<f64, Infeasible> {
+        let el = self.electrical_for(k, None, w, machine_w)?;
+        self.storage
+            .internal_from_terminal(-el - aux_w, soc)
+            .map_err(|limit| Infeasible::Battery { k, limit })
+    }
+
+    fn sweep(
+        &self,
+        k: usize,
+        at: Option<&M::AtSpeed>,
+        w: f64,
+        machine_w: &[f64],
+        aux_w: f64,
+        soc: f64,
+        each: &mut dyn FnMut(usize, Result<(f64, Electric), Infeasible>),
+    ) {
+        let cells = self.storage.at_soc(soc);
+        for (i, &m) in machine_w.iter().enumerate() {
+            let r = self.electrical_for(k, at, w, m).and_then(|el| {
+                let internal_w = self
+                    .storage
+                    .internal_from_terminal_at(&cells, -el - aux_w)
+                    .map_err(|limit| Infeasible::Battery { k, limit })?;
+                let terminal_w = self
+                    .storage
+                    .terminal_from_internal_at(&cells, internal_w)
+                    .map_err(|limit| Infeasible::Battery { k, limit })?;
+                let terminal_w = within_limits(&self.storage, k, terminal_w)?;
+                Ok((internal_w, self.at_terminal(k, at, w, terminal_w, aux_w)?))
+            });
+            each(i, r);
+        }
+    }
+
+    fn machine_range_w(&self, at: Option<&M::AtSpeed>, w: f64, aux_w: f64) -> (f64, f64) {
+        if w <= 0.0 {
+            return (0.0, 0.0);
+        }
+        let (out_w, in_w) = self.storage.power_limits_w();
+        // Electrical power the battery terminals allow the machine: terminal = −el − aux.
+        let el_max = out_w - aux_w;
+        let el_min = -in_w - aux_w;
+        let Some((lo, hi)) = self.machine.torque_range_within(at, w, el_min, el_max) else {
+            return (0.0, 0.0);
+        };
+        // A hair inside the limits, so a clamped decision never trips a tolerance.
+        let shrink = 1.0 - 1e-9;
+        (lo.min(0.0) * w * shrink, hi.max(0.0) * w * shrink)
+    }
+
+    fn internal_range_w(&self, soc: f64) -> Result<(f64, f64), BatteryLimit> {
+        self.storage.internal_range_w(soc)
+    }
+
+    fn stored_from_shaft(&self, w: f64, engine_w: f64, soc: f64) -> Option<f64> {
+        let el = self.machine.electrical_for_mech(0, w, -engine_w).ok()?;
+        let terminal = -el;
+        if terminal <= 0.0 || terminal > self.storage.power_limits_w().1 {
+            return None;
+        }
+        self.storage.internal_from_terminal(terminal, soc).ok()
+    }
+}
+
+impl<S: Storage, M: Machine> Bus<S, M> {
+    /// The machine's electrical power for mechanical power `machine_w` at `w` (0 for 0).
+    fn electrical_for(
+        &self,
+        k: usize,
+        at: Option<&M::AtSpeed>,
+        w: f64,
+        machine_w: f64,
+    ) -> Result<f64, Infeasible> {
+        if machine_w == 0.0 {
+            Ok(0.0)
+        } else if w <= 0.0 {
+            Err(Infeasible::MotorStopped {
+                k,
+                electrical_w: machine_w,
+            })
+        } else {
+            self.machine.electrical_for_mech_at(k, at, w, machine_w)
+        }
+    }
+
+    /// Battery and machine for battery terminal power `terminal_w`, machine at `w` (0:
+    /// stopped), `aux_w` on the bus.
+    fn at_terminal(
+        &self,
+        k: usize,
+        at: Option<&M::AtSpeed>,
+        w: f64,
+        terminal_w: f64,
+        aux_w: f64,
+    ) -> Result<Electric, Infeasible> {
         let el = -terminal_w - aux_w;
         if w <= 0.0 {
             if el < -1e-9 {
@@ -509,58 +704,6 @@ impl<S: Storage, M: Machine> ElectricPath for Bus<S, M> {
             unused_w: 0.0,
         })
     }
-
-    fn internal_for_machine(
-        &self,
-        k: usize,
-        w: f64,
-        machine_w: f64,
-        aux_w: f64,
-        soc: f64,
-    ) -> Result<f64, Infeasible> {
-        let el = if machine_w == 0.0 {
-            0.0
-        } else if w <= 0.0 {
-            return Err(Infeasible::MotorStopped {
-                k,
-                electrical_w: machine_w,
-            });
-        } else {
-            self.machine.electrical_for_mech(k, w, machine_w)?
-        };
-        self.storage
-            .internal_from_terminal(-el - aux_w, soc)
-            .map_err(|limit| Infeasible::Battery { k, limit })
-    }
-
-    fn machine_range_w(&self, at: Option<&M::AtSpeed>, w: f64, aux_w: f64) -> (f64, f64) {
-        if w <= 0.0 {
-            return (0.0, 0.0);
-        }
-        let (out_w, in_w) = self.storage.power_limits_w();
-        // Electrical power the battery terminals allow the machine: terminal = −el − aux.
-        let el_max = out_w - aux_w;
-        let el_min = -in_w - aux_w;
-        let Some((lo, hi)) = self.machine.torque_range_within(at, w, el_min, el_max) else {
-            return (0.0, 0.0);
-        };
-        // A hair inside the limits, so a clamped decision never trips a tolerance.
-        let shrink = 1.0 - 1e-9;
-        (lo.min(0.0) * w * shrink, hi.max(0.0) * w * shrink)
-    }
-
-    fn internal_range_w(&self, soc: f64) -> Result<(f64, f64), BatteryLimit> {
-        self.storage.internal_range_w(soc)
-    }
-
-    fn stored_from_shaft(&self, w: f64, engine_w: f64, soc: f64) -> Option<f64> {
-        let el = self.machine.electrical_for_mech(0, w, -engine_w).ok()?;
-        let terminal = -el;
-        if terminal <= 0.0 || terminal > self.storage.power_limits_w().1 {
-            return None;
-        }
-        self.storage.internal_from_terminal(terminal, soc).ok()
-    }
 }
 
 /// The battery's terminal power for internal power `internal_w`, within its power limits.
@@ -573,6 +716,11 @@ pub(crate) fn terminal<S: Storage>(
     let terminal_w = storage
         .terminal_from_internal(internal_w, soc)
         .map_err(|limit| Infeasible::Battery { k, limit })?;
+    within_limits(storage, k, terminal_w)
+}
+
+/// `terminal_w` if the battery's terminal power limits allow it.
+fn within_limits<S: Storage>(storage: &S, k: usize, terminal_w: f64) -> Result<f64, Infeasible> {
     let (out_w, in_w) = storage.power_limits_w();
     let tol = 1e-6;
     if terminal_w < -out_w - tol || terminal_w > in_w + tol {

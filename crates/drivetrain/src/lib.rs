@@ -39,8 +39,8 @@ pub use body::{AuxDrive, Body};
 pub use csv::{trajectory_header, trajectory_row};
 pub use error::{Infeasible, StepError};
 pub use layout::{
-    no_control, Architecture, ChargeRange, CvtOol, Freedoms, Layout, Parallel, PowerSplit, Query,
-    StepModel, StepView, Steps,
+    no_control, Architecture, ChargeRange, CvtOol, Freedoms, Layout, MachineCandidate, Parallel,
+    PowerSplit, Query, StepModel, StepView, Steps,
 };
 pub use model::{EngineSpeed, GearMode, Toggles, UnloadedEngine};
 pub use parts_ref::{PartUse, LIBRARY, SLOTS};

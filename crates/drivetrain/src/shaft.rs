@@ -360,23 +360,12 @@ impl<'a, E: ElectricPath> Shaft<'a, E> {
             d.aux_electric_w,
             soc,
         )?;
-        // A hybrid's belt-driven auxiliaries stop with the engine when nothing turns the crank.
-        let stopped = if !engine_on
-            && d.clutch == ClutchState::Open
-            && self.hybrid()
-            && self.body.aux_drive == AuxDrive::Crank
-        {
-            d.aux_shaft_w
-        } else {
-            0.0
-        };
+        let stopped = self.stopped_aux_w(d, engine_on);
         let raw = d.shaft_demand_w - stopped - el.mech_w;
-        if !self.rules.charging && engine_on && raw > 1e-9 && el.terminal_w > 1e-6 {
-            return Err(Infeasible::ChargingDisabled {
-                k,
-                terminal_w: el.terminal_w,
-            });
-        }
+        self.charging_allowed(d, &el, engine_on, raw)?;
+        let fuel_g_s = self.fuel(d, engine_on, raw, || {
+            self.engine.at_speed(d.shaft_speed_rad_s)
+        })?;
         let mut point = OperatingPoint {
             k,
             mode: crate::Mode::E,
@@ -387,7 +376,7 @@ impl<'a, E: ElectricPath> Shaft<'a, E> {
             engine_speed_rad_s: 0.0,
             engine_torque_nm: 0.0,
             engine_w: 0.0,
-            fuel_g_s: 0.0,
+            fuel_g_s,
             machines: MachinePoint::list(self.bus.slot().map(|slot| MachinePoint {
                 slot,
                 speed_rad_s: w,
@@ -411,27 +400,112 @@ impl<'a, E: ElectricPath> Shaft<'a, E> {
             let we = d.shaft_speed_rad_s;
             point.engine_speed_rad_s = we;
             if raw > 0.0 {
-                let te = raw / we;
-                point.fuel_g_s = self
-                    .engine
-                    .fuel_rate_g_s(we, te)
-                    .map_err(|limit| Infeasible::Engine { k, limit })?;
-                point.engine_torque_nm = te;
+                point.engine_torque_nm = raw / we;
                 point.engine_w = raw;
-            } else {
-                point.fuel_g_s = match self.rules.unloaded {
-                    UnloadedEngine::MapAtZeroTorque => self
-                        .engine
-                        .fuel_rate_g_s(we, 0.0)
-                        .unwrap_or(self.engine.idle_fuel_g_s),
-                    UnloadedEngine::IdleRate => self.engine.idle_fuel_g_s,
-                };
             }
-        } else if raw > 1e-9 {
-            return Err(Infeasible::EngineOffShort { k, short_w: raw });
         }
         point.mode = classify(&point, d.standstill, d.braking);
         Ok(point)
+    }
+
+    /// Auxiliary power the crank stops driving with the engine: a hybrid's belt-driven
+    /// auxiliaries stop with the engine when nothing turns the crank.
+    fn stopped_aux_w(&self, d: &Demand<E::AtSpeed>, engine_on: bool) -> f64 {
+        if !engine_on
+            && d.clutch == ClutchState::Open
+            && self.hybrid()
+            && self.body.aux_drive == AuxDrive::Crank
+        {
+            d.aux_shaft_w
+        } else {
+            0.0
+        }
+    }
+
+    /// Whether the model lets the engine charge the battery here (`raw`: the power left to
+    /// the engine).
+    fn charging_allowed(
+        &self,
+        d: &Demand<E::AtSpeed>,
+        el: &crate::electric::Electric,
+        engine_on: bool,
+        raw: f64,
+    ) -> Result<(), Infeasible> {
+        if !self.rules.charging && engine_on && raw > 1e-9 && el.terminal_w > 1e-6 {
+            return Err(Infeasible::ChargingDisabled {
+                k: d.k,
+                terminal_w: el.terminal_w,
+            });
+        }
+        Ok(())
+    }
+
+    /// The engine's fuel flow with `raw` left to it (the engine at the shaft's speed, made
+    /// by `at_speed` where it is loaded), or why it cannot run so.
+    fn fuel(
+        &self,
+        d: &Demand<E::AtSpeed>,
+        engine_on: bool,
+        raw: f64,
+        at_speed: impl FnOnce() -> Result<components::EngineAtSpeed, components::EngineLimit>,
+    ) -> Result<f64, Infeasible> {
+        let k = d.k;
+        if engine_on {
+            let we = d.shaft_speed_rad_s;
+            if raw > 0.0 {
+                at_speed()
+                    .and_then(|e| e.fuel_rate_g_s(&self.engine, raw / we))
+                    .map_err(|limit| Infeasible::Engine { k, limit })
+            } else {
+                Ok(match self.rules.unloaded {
+                    UnloadedEngine::MapAtZeroTorque => at_speed()
+                        .and_then(|e| e.fuel_rate_g_s(&self.engine, 0.0))
+                        .unwrap_or(self.engine.idle_fuel_g_s),
+                    UnloadedEngine::IdleRate => self.engine.idle_fuel_g_s,
+                })
+            }
+        } else if raw > 1e-9 {
+            Err(Infeasible::EngineOffShort { k, short_w: raw })
+        } else {
+            Ok(0.0)
+        }
+    }
+
+    /// [`Shaft::internal_for_machine`] and the fuel of [`Shaft::evaluate`] at it, for each of
+    /// `machine_w`, bit for bit, into `out` (cleared first); the battery at `soc`, the
+    /// machine and the engine prepared once for all of them.
+    pub fn machine_sweep(
+        &self,
+        d: &Demand<E::AtSpeed>,
+        machine_w: &[f64],
+        engine_on: bool,
+        soc: f64,
+        out: &mut Vec<Option<crate::MachineCandidate>>,
+    ) {
+        out.clear();
+        if !engine_on && !self.engine_off_allowed(d.standstill) {
+            out.resize(machine_w.len(), None);
+            return;
+        }
+        let w = Self::machine_speed(d, engine_on);
+        let stopped = self.stopped_aux_w(d, engine_on);
+        let engine = engine_on.then(|| self.engine.at_speed(d.shaft_speed_rad_s));
+        let at_speed = || engine.unwrap_or_else(|| self.engine.at_speed(d.shaft_speed_rad_s));
+        let aux = d.aux_electric_w;
+        let at = d.machine_at.as_ref();
+        self.bus
+            .sweep(d.k, at, w, machine_w, aux, soc, &mut |_, r| {
+                let candidate = r.ok().and_then(|(internal_w, el)| {
+                    let raw = d.shaft_demand_w - stopped - el.mech_w;
+                    self.charging_allowed(d, &el, engine_on, raw).ok()?;
+                    let fuel_g_s = self.fuel(d, engine_on, raw, at_speed).ok()?;
+                    Some(crate::MachineCandidate {
+                        internal_w,
+                        fuel_g_s,
+                    })
+                });
+                out.push(candidate);
+            });
     }
 
     /// The battery internal power that makes the machine put `machine_w` on the shaft at

@@ -32,6 +32,10 @@ pub(crate) fn minimise(ctx: &Context, step: &dyn StepModel, s_g_per_j: f64) -> D
 
 /// As [`minimise`], the stored power `P_s` that `s` prices taken with the battery at
 /// `price_soc` where given (the fuel is always the step's own, at the actual SOC).
+///
+/// The candidates are evaluated in one [`StepModel::machine_sweep`] per engine state (bit
+/// for bit what `internal_for_machine` then `at` give), and only the chosen one again, for
+/// the mode it drives in.
 pub(crate) fn minimise_priced(
     ctx: &Context,
     step: &dyn StepModel,
@@ -48,33 +52,38 @@ pub(crate) fn minimise_priced(
         powers.push(ctx.drive_w + 1e-6 * ctx.drive_w.abs() + 1e-3);
         powers.push(ctx.drive_w);
     }
-    let mut best: Option<(f64, Decision)> = None;
+    // (H, machine power, engine on, internal power) of the best so far.
+    let mut best: Option<(f64, f64, bool, f64)> = None;
+    let mut evaluated = Vec::with_capacity(powers.len());
     for engine_on in [true, false] {
         if !engine_on && !ctx.engine_off_allowed {
             continue;
         }
-        for &m in &powers {
-            let Ok(ps) = step.internal_for_machine(m, engine_on, ctx.soc) else {
-                continue;
-            };
-            let Ok(p) = step.at(ps, engine_on, ctx.soc) else {
+        step.machine_sweep(&powers, engine_on, ctx.soc, &mut evaluated);
+        for (&m, c) in powers.iter().zip(&evaluated) {
+            let Some(c) = c else {
                 continue;
             };
             let priced = price_soc
                 .and_then(|soc| step.internal_for_machine(m, engine_on, soc).ok())
-                .unwrap_or(ps);
-            let h = p.fuel_g_s - s_g_per_j * priced;
-            if best.is_none_or(|(b, _)| h < b) {
-                let d = Decision {
-                    mode: p.mode,
-                    motor_w: m,
-                    engine_on,
-                };
-                best = Some((h, d));
+                .unwrap_or(c.internal_w);
+            let h = c.fuel_g_s - s_g_per_j * priced;
+            if best.is_none_or(|(b, ..)| h < b) {
+                best = Some((h, m, engine_on, c.internal_w));
             }
         }
     }
-    best.map_or_else(|| Decision::engine(ctx), |(_, d)| d)
+    let Some((_, motor_w, engine_on, internal_w)) = best else {
+        return Decision::engine(ctx);
+    };
+    let mode = step
+        .at(internal_w, engine_on, ctx.soc)
+        .map_or(drivetrain::Mode::E, |p| p.mode);
+    Decision {
+        mode,
+        motor_w,
+        engine_on,
+    }
 }
 
 /// ECMS with a constant equivalence factor.

@@ -1,6 +1,6 @@
 //! The tabulated engine: fuel map, wide-open-throttle and drag curves, BSFC and the OOL.
 
-use crate::table::{Curve, Map2};
+use crate::table::{Curve, Map2, Map2Row};
 
 /// Why an engine operating point cannot be run.
 #[derive(Debug, Clone, Copy, PartialEq, thiserror::Error)]
@@ -131,30 +131,21 @@ impl EngineMap {
     /// Fuel flow in g/s at a brake torque and speed; infeasible points say which limit.
     #[inline]
     pub fn fuel_rate_g_s(&self, speed_rad_s: f64, torque_nm: f64) -> Result<f64, EngineLimit> {
+        self.at_speed(speed_rad_s)?.fuel_rate_g_s(self, torque_nm)
+    }
+
+    /// The engine at one speed, its WOT torque and fuel-map row looked up once for many
+    /// torques ([`EngineAtSpeed::fuel_rate_g_s`] gives what [`EngineMap::fuel_rate_g_s`]
+    /// gives, bit for bit); the error where the speed is off the map.
+    #[inline]
+    pub fn at_speed(&self, speed_rad_s: f64) -> Result<EngineAtSpeed, EngineLimit> {
         self.speed_ok(speed_rad_s)?;
         let speed_rad_s = speed_rad_s.clamp(self.min_speed_rad_s(), self.max_speed_rad_s());
-        let wot = self.wot_nm.eval(speed_rad_s);
-        if torque_nm > wot + WOT_TOL_NM {
-            return Err(EngineLimit::AboveWot {
-                torque_nm,
-                wot_nm: wot,
-                speed_rad_s,
-            });
-        }
-        let ts = self.fuel_g_s.ys();
-        let (lo, hi) = (ts[0], ts[ts.len() - 1]);
-        let t = if torque_nm > hi && torque_nm <= hi + WOT_TOL_NM {
-            hi
-        } else {
-            torque_nm
-        };
-        self.fuel_g_s
-            .eval(speed_rad_s, t)
-            .ok_or(EngineLimit::OutsideMap {
-                torque_nm,
-                min_nm: lo,
-                max_nm: hi,
-            })
+        Ok(EngineAtSpeed {
+            speed_rad_s,
+            wot_nm: self.wot_nm.eval(speed_rad_s),
+            row: self.fuel_g_s.row(speed_rad_s),
+        })
     }
 
     /// Brake-specific fuel consumption in g/kWh (infinite at zero torque).
@@ -252,5 +243,43 @@ impl Ool {
         }
         let (i, f) = interp::segment(&self.powers_w, power_w);
         interp::lerp(pts[i].speed_rad_s, pts[i + 1].speed_rad_s, f)
+    }
+}
+
+/// An engine at one speed inside its map ([`EngineMap::at_speed`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct EngineAtSpeed {
+    /// The speed, held inside the map's range.
+    speed_rad_s: f64,
+    wot_nm: f64,
+    row: Option<Map2Row>,
+}
+
+impl EngineAtSpeed {
+    /// Fuel flow in g/s at a brake torque, as [`EngineMap::fuel_rate_g_s`] at this speed
+    /// (`map` must be the engine this was made from).
+    #[inline]
+    pub fn fuel_rate_g_s(&self, map: &EngineMap, torque_nm: f64) -> Result<f64, EngineLimit> {
+        if torque_nm > self.wot_nm + WOT_TOL_NM {
+            return Err(EngineLimit::AboveWot {
+                torque_nm,
+                wot_nm: self.wot_nm,
+                speed_rad_s: self.speed_rad_s,
+            });
+        }
+        let ts = map.fuel_g_s.ys();
+        let (lo, hi) = (ts[0], ts[ts.len() - 1]);
+        let t = if torque_nm > hi && torque_nm <= hi + WOT_TOL_NM {
+            hi
+        } else {
+            torque_nm
+        };
+        self.row
+            .and_then(|r| r.eval(&map.fuel_g_s, t))
+            .ok_or(EngineLimit::OutsideMap {
+                torque_nm,
+                min_nm: lo,
+                max_nm: hi,
+            })
     }
 }

@@ -4,7 +4,7 @@ mod map;
 mod tabulated;
 mod willans;
 
-pub use map::{EngineLimit, EngineMap, Ool, OolPoint};
+pub use map::{EngineAtSpeed, EngineLimit, EngineMap, Ool, OolPoint};
 pub use tabulated::{AboveWot, BelowMap, TabulatedEngine};
 pub use willans::WillansEngine;
 

@@ -1,6 +1,6 @@
 //! The tabulated motor: loss power over speed × torque, torque and power limits, inversion.
 
-use crate::table::{Curve, Map2};
+use crate::table::{Curve, Map2, Map2Row};
 
 /// Why a motor operating point cannot be run.
 #[derive(Debug, Clone, Copy, PartialEq, thiserror::Error)]
@@ -83,31 +83,31 @@ impl MotorMap {
 
     /// The torque range at this speed after checking `torque_nm` against it.
     fn limited(&self, speed_rad_s: f64, torque_nm: f64) -> Result<(f64, f64), MotorLimit> {
-        let (lo, hi) = self.torque_range_nm(speed_rad_s)?;
-        let tol = 1e-9;
-        if torque_nm > hi + tol {
-            return Err(MotorLimit::TorqueAbove {
-                torque_nm,
-                max_nm: hi,
-                speed_rad_s,
-            });
-        }
-        if torque_nm < lo - tol {
-            return Err(MotorLimit::TorqueBelow {
-                torque_nm,
-                min_nm: lo,
-                speed_rad_s,
-            });
-        }
-        Ok((lo, hi))
+        let range = self.torque_range_nm(speed_rad_s)?;
+        within(speed_rad_s, torque_nm, range)
     }
 
     /// Electrical power drawn (> 0) or returned (< 0) at a torque, losses included.
     pub fn electrical_power_w(&self, speed_rad_s: f64, torque_nm: f64) -> Result<f64, MotorLimit> {
-        let (lo, hi) = self.limited(speed_rad_s, torque_nm)?;
+        let range = self.torque_range_nm(speed_rad_s)?;
+        let row = self.loss_w.row(speed_rad_s.max(0.0));
+        self.electrical_within(speed_rad_s, torque_nm, range, row)
+    }
+
+    /// [`MotorMap::electrical_power_w`] with the torque range and the loss map's row at this
+    /// speed already found.
+    #[inline]
+    fn electrical_within(
+        &self,
+        speed_rad_s: f64,
+        torque_nm: f64,
+        range: (f64, f64),
+        row: Option<Map2Row>,
+    ) -> Result<f64, MotorLimit> {
+        let (lo, hi) = within(speed_rad_s, torque_nm, range)?;
         let mech = torque_nm * speed_rad_s;
         let t = torque_nm.clamp(lo, hi);
-        Ok(mech + self.loss_w.eval(speed_rad_s.max(0.0), t).unwrap_or(0.0))
+        Ok(mech + row.and_then(|r| r.eval(&self.loss_w, t)).unwrap_or(0.0))
     }
 
     /// Efficiency: mechanical / electrical when motoring, electrical / mechanical when
@@ -170,13 +170,41 @@ impl MotorMap {
         ts.push(hi);
         ps.push(hi * w + end_loss(hi));
         let zero = ts.partition_point(|t| *t < 0.0);
+        let monotone = ps.windows(2).all(|p| p[0] <= p[1]);
         Ok(MotorAtSpeed {
             speed_rad_s: w,
             torques_nm: ts,
             electrical_w: ps,
             zero,
+            loss_row: self.loss_w.row(w),
+            monotone,
         })
     }
+}
+
+/// `range` after checking `torque_nm` against it (10⁻⁹ N·m of slack).
+#[inline]
+fn within(
+    speed_rad_s: f64,
+    torque_nm: f64,
+    (lo, hi): (f64, f64),
+) -> Result<(f64, f64), MotorLimit> {
+    let tol = 1e-9;
+    if torque_nm > hi + tol {
+        return Err(MotorLimit::TorqueAbove {
+            torque_nm,
+            max_nm: hi,
+            speed_rad_s,
+        });
+    }
+    if torque_nm < lo - tol {
+        return Err(MotorLimit::TorqueBelow {
+            torque_nm,
+            min_nm: lo,
+            speed_rad_s,
+        });
+    }
+    Ok((lo, hi))
 }
 
 /// A motor at one speed: electrical power at the torque nodes, piecewise linear between them
@@ -188,9 +216,22 @@ pub struct MotorAtSpeed {
     torques_nm: Vec<f64>,
     electrical_w: Vec<f64>,
     zero: usize,
+    /// The loss map's row at this speed, for [`MotorAtSpeed::electrical_power_w`].
+    loss_row: Option<Map2Row>,
+    /// Whether the electrical power never falls as the torque rises.
+    monotone: bool,
 }
 
 impl MotorAtSpeed {
+    /// [`MotorMap::electrical_power_w`] at this speed (> 0), bit for bit, the torque range
+    /// and the loss map's row not looked up again (`map` must be the motor this was made
+    /// from).
+    #[inline]
+    pub fn electrical_power_w(&self, map: &MotorMap, torque_nm: f64) -> Result<f64, MotorLimit> {
+        let range = self.torque_range_nm();
+        map.electrical_within(self.speed_rad_s, torque_nm, range, self.loss_row)
+    }
+
     /// Lowest and highest electrical power reachable at this speed.
     pub fn electrical_range_w(&self) -> (f64, f64) {
         let lo = self
@@ -241,18 +282,23 @@ impl MotorAtSpeed {
                 None
             }
         };
-        if electrical_w >= ps[z] {
-            for i in z..ts.len() - 1 {
-                if let Some(t) = solve(i) {
-                    return Ok(t);
-                }
+        // Outwards from zero torque, the first segment holding the power. Where the power
+        // never falls with torque (most speeds), that segment is the one a bisection finds:
+        // above zero the first whose upper end reaches the power, below it the last whose
+        // lower end does.
+        let last = ts.len() - 1;
+        let segment = match (electrical_w >= ps[z], self.monotone) {
+            (true, true) => {
+                Some(z + ps[z + 1..].partition_point(|p| *p < electrical_w)).filter(|i| *i < last)
             }
-        } else {
-            for i in (0..z).rev() {
-                if let Some(t) = solve(i) {
-                    return Ok(t);
-                }
-            }
+            (false, true) => ps[..z]
+                .partition_point(|p| *p <= electrical_w)
+                .checked_sub(1),
+            (true, false) => (z..last).find(|&i| solve(i).is_some()),
+            (false, false) => (0..z).rev().find(|&i| solve(i).is_some()),
+        };
+        if let Some(t) = segment.and_then(solve) {
+            return Ok(t);
         }
         if electrical_w == ps[z] {
             return Ok(ts[z]);
@@ -264,5 +310,75 @@ impl MotorAtSpeed {
             min_w,
             max_w,
         })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The search `torque_for_electrical` replaced where the power rises with the torque:
+    /// outwards from zero torque, the first segment holding the power.
+    fn by_scan(at: &MotorAtSpeed, el: f64) -> Option<f64> {
+        let (ts, ps) = (&at.torques_nm, &at.electrical_w);
+        let z = at.zero.min(ts.len() - 1);
+        let solve = |i: usize| {
+            let (p0, p1) = (ps[i], ps[i + 1]);
+            let (lo, hi) = if p0 <= p1 { (p0, p1) } else { (p1, p0) };
+            (el >= lo && el <= hi).then(|| {
+                let f = if p1 != p0 { (el - p0) / (p1 - p0) } else { 0.0 };
+                ts[i] + f * (ts[i + 1] - ts[i])
+            })
+        };
+        let found = if el >= ps[z] {
+            (z..ts.len() - 1).find_map(solve)
+        } else {
+            (0..z).rev().find_map(solve)
+        };
+        found.or_else(|| (el == ps[z]).then(|| ts[z]))
+    }
+
+    /// A machine whose copper loss grows fast enough with torque that at low speeds its
+    /// electrical power falls as the generating torque grows (a map that is not monotone),
+    /// and rises everywhere at high speeds.
+    fn lossy() -> MotorMap {
+        let speeds: Vec<f64> = (0..12).map(|i| 600.0 * f64::from(i) / 11.0).collect();
+        let torques: Vec<f64> = (0..41).map(|j| -120.0 + 6.0 * f64::from(j)).collect();
+        MotorMap {
+            loss_w: Map2::from_fn(speeds, torques, |w, t| 1.2 * t * t + 0.4 * w + 30.0),
+            max_torque_nm: Curve::new("t", vec![0.0, 600.0], vec![110.0, 60.0]).unwrap(),
+            max_generating_torque_nm: Curve::new("g", vec![0.0, 600.0], vec![115.0, 65.0]).unwrap(),
+            max_power_w: 20_000.0,
+            inertia_kg_m2: 0.01,
+        }
+    }
+
+    #[test]
+    fn the_bisected_segment_is_the_scanned_one() {
+        let m = lossy();
+        let (mut monotone, mut not) = (0, 0);
+        for i in 1..=40 {
+            let at = m.at_speed(15.0 * f64::from(i)).unwrap();
+            if at.monotone {
+                monotone += 1;
+            } else {
+                not += 1;
+            }
+            let ps = at.electrical_w.clone();
+            let mut probes: Vec<f64> = ps.clone();
+            probes.extend(ps.windows(2).map(|p| 0.5 * (p[0] + p[1])));
+            probes.extend(ps.windows(2).map(|p| 0.9 * p[0] + 0.1 * p[1]));
+            probes.extend([ps[0] - 1.0, ps[ps.len() - 1] + 1.0, f64::NAN]);
+            for el in probes {
+                let got = at.torque_for_electrical(el).ok();
+                assert_eq!(
+                    got.map(f64::to_bits),
+                    by_scan(&at, el).map(f64::to_bits),
+                    "speed {} el {el}",
+                    at.speed_rad_s
+                );
+            }
+        }
+        assert!(monotone > 0 && not > 0, "{monotone} monotone, {not} not");
     }
 }

@@ -3,7 +3,7 @@
 //! (for the engine power after the split); a controller sees the ratio chosen before the
 //! split, for the engine covering the whole drive power.
 
-use super::{collect_steps, ChargeRange, Query, StepModel, StepView, Steps};
+use super::{collect_steps, ChargeRange, MachineCandidate, Query, StepModel, StepView, Steps};
 use super::{engine_states, with_electric, Architecture, Cheapest, Layout, LayoutFactory};
 use crate::electric::ElectricPath;
 use crate::model::{GearMode, Toggles};
@@ -243,6 +243,27 @@ impl<E: ElectricPath> StepModel for CvtStep<'_, '_, E> {
         self.layout
             .shaft
             .internal_for_machine(d, machine_w, on, soc)
+    }
+
+    /// One pass on the shaft: the battery at `soc`, the machine and the engine at the
+    /// shaft's speed looked up once for every machine power.
+    fn machine_sweep(
+        &self,
+        machine_w: &[f64],
+        engine_on: bool,
+        soc: f64,
+        out: &mut Vec<Option<MachineCandidate>>,
+    ) {
+        match &self.natural {
+            Ok(d) => self
+                .layout
+                .shaft
+                .machine_sweep(d, machine_w, engine_on, soc, out),
+            Err(_) => {
+                out.clear();
+                out.resize(machine_w.len(), None);
+            }
+        }
     }
 
     /// The controller's ratio and ratios evenly across the whole range.

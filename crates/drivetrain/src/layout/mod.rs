@@ -187,6 +187,28 @@ pub trait StepModel: Send + Sync + std::fmt::Debug {
         engine_on: bool,
         soc: f64,
     ) -> Result<f64, Infeasible>;
+    /// For each of `machine_w`, what [`StepModel::internal_for_machine`] gives and the fuel
+    /// flow [`StepModel::at`] gives at that internal power, engine `engine_on`, battery at
+    /// `soc` (`None` where either fails), into `out` (cleared first): bit for bit the two
+    /// calls, in one pass that does once per step what does not depend on the machine power
+    /// (what an equivalent-consumption controller evaluates at every step).
+    fn machine_sweep(
+        &self,
+        machine_w: &[f64],
+        engine_on: bool,
+        soc: f64,
+        out: &mut Vec<Option<MachineCandidate>>,
+    ) {
+        out.clear();
+        out.extend(machine_w.iter().map(|&m| {
+            let internal_w = self.internal_for_machine(m, engine_on, soc).ok()?;
+            let p = self.at(internal_w, engine_on, soc).ok()?;
+            Some(MachineCandidate {
+                internal_w,
+                fuel_g_s: p.fuel_g_s,
+            })
+        }));
+    }
     /// What a driver tries when the engine cannot deliver in the view's gear: the step in
     /// lower gears, highest first (empty for a gearless layout).
     fn downshifts(&self) -> Vec<Box<dyn StepModel + '_>>;
@@ -207,6 +229,15 @@ pub trait StepModel: Send + Sync + std::fmt::Debug {
     fn gears(&self) -> Vec<Box<dyn StepModel + '_>> {
         Vec::new()
     }
+}
+
+/// One machine power evaluated by [`StepModel::machine_sweep`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct MachineCandidate {
+    /// The battery internal power that makes the machine deliver it (W, > 0 charging).
+    pub internal_w: f64,
+    /// The fuel flow at that internal power (g/s).
+    pub fuel_g_s: f64,
 }
 
 /// The steps of one cycle, stored together.

@@ -94,11 +94,25 @@ pub const MAX_GRID_BYTES: f64 = 8e9;
 /// The grid `spec` gives on `cycle` (states, controls, steps) and its estimated peak memory
 /// and time; the same arithmetic [`build`] uses, so it can refuse before allocating.
 pub fn grid_size(car: &Powertrain, cycle: &Cycle, spec: &Spec) -> Result<GridSize, ProblemError> {
+    grid_size_on(
+        car,
+        car.layout(&spec.toggles, spec.gear).as_ref(),
+        cycle,
+        spec,
+    )
+}
+
+/// [`grid_size`] on a layout already assembled.
+fn grid_size_on(
+    car: &Powertrain,
+    layout: &dyn Layout,
+    cycle: &Cycle,
+    spec: &Spec,
+) -> Result<GridSize, ProblemError> {
     let Some(batt) = car.battery().filter(|_| car.is_hybrid()) else {
         return Err(ProblemError::NotHybrid(car.name().to_string()));
     };
-    let layout = car.layout(&spec.toggles, spec.gear);
-    let (u_lo, u_hi) = control_range(layout.as_ref(), batt, spec)?;
+    let (u_lo, u_hi) = control_range(layout, batt, spec)?;
     let e_cap = batt.energy_capacity_j;
     let n_cells = ((batt.soc_max - batt.soc_min) * e_cap / spec.grid_j).round();
     let n_x = n_cells + 1.0;
@@ -339,15 +353,8 @@ pub fn build(car: &Powertrain, cycle: &Cycle, spec: &Spec) -> Result<EmsProblem,
     let Some(batt) = car.battery().filter(|_| car.is_hybrid()) else {
         return Err(ProblemError::NotHybrid(car.name().to_string()));
     };
-    let t = &spec.toggles;
-    if !(spec.grid_j.is_finite() && spec.grid_j >= 1.0 && spec.grid_j <= 100_000.0) {
-        return Err(ProblemError::Setting {
-            field: "grid_j",
-            rule: "must be in [1, 100000] J",
-            value: spec.grid_j,
-        });
-    }
-    if let Some(eta) = t.constant_eta_s {
+    check_grid_j(spec)?;
+    if let Some(eta) = spec.toggles.constant_eta_s {
         if !(0.0..=1.0).contains(&eta) {
             return Err(ProblemError::Setting {
                 field: "eta_s",
@@ -356,11 +363,54 @@ pub fn build(car: &Powertrain, cycle: &Cycle, spec: &Spec) -> Result<EmsProblem,
             });
         }
     }
-    let size = grid_size(car, cycle, spec)?;
+    let soc = batt.soc_initial;
+    build_on(
+        car,
+        car.layout(&spec.toggles, spec.gear).as_ref(),
+        cycle,
+        spec,
+        soc,
+    )
+}
+
+fn check_grid_j(spec: &Spec) -> Result<(), ProblemError> {
+    if spec.grid_j.is_finite() && spec.grid_j >= 1.0 && spec.grid_j <= 100_000.0 {
+        Ok(())
+    } else {
+        Err(ProblemError::Setting {
+            field: "grid_j",
+            rule: "must be in [1, 100000] J",
+            value: spec.grid_j,
+        })
+    }
+}
+
+/// [`build`] on a layout already assembled (`car.layout(&spec.toggles, spec.gear)`: the
+/// toggles are not read again), the costs evaluated and the grid started (and ended) with
+/// the battery at `soc`, snapped to the grid: the problem a controller that plans on a
+/// preview of the route solves windows of.
+pub fn build_on(
+    car: &Powertrain,
+    layout: &dyn Layout,
+    cycle: &Cycle,
+    spec: &Spec,
+    soc: f64,
+) -> Result<EmsProblem, ProblemError> {
+    let Some(batt) = car.battery().filter(|_| car.is_hybrid()) else {
+        return Err(ProblemError::NotHybrid(car.name().to_string()));
+    };
+    check_grid_j(spec)?;
+    if !(soc.is_finite() && soc >= batt.soc_min && soc <= batt.soc_max) {
+        return Err(ProblemError::Setting {
+            field: "soc",
+            rule: "must lie in the battery's SOC window",
+            value: soc,
+        });
+    }
+    let size = grid_size_on(car, layout, cycle, spec)?;
     if size.bytes > MAX_GRID_BYTES {
         return Err(ProblemError::TooBig { size });
     }
-    let layout = car.layout(t, spec.gear);
     let cycle = layout
         .prepare_cycle(cycle)
         .map_err(|e| ProblemError::Cycle(e.to_string()))?;
@@ -375,20 +425,13 @@ pub fn build(car: &Powertrain, cycle: &Cycle, spec: &Spec) -> Result<EmsProblem,
         });
     }
     let n_states = n_cells as usize + 1;
-    let x0 = ((batt.soc_initial - batt.soc_min) * e_cap / spec.grid_j).round() as usize;
-    let (u_lo, u_hi) = control_range(layout.as_ref(), batt, spec)?;
+    let x0 = ((soc - batt.soc_min) * e_cap / spec.grid_j).round() as usize;
+    let (u_lo, u_hi) = control_range(layout, batt, spec)?;
     let u_steps: Vec<i64> = (u_lo..=u_hi).collect();
     let controls_w: Vec<f64> = u_steps.iter().map(|u| *u as f64 * spec.grid_j).collect();
     let n_u = u_steps.len();
     let n_t = cycle.n_steps();
-    let rows = cost_rows(
-        layout.as_ref(),
-        &cycle,
-        &controls_w,
-        &u_steps,
-        spec,
-        batt.soc_initial,
-    );
+    let rows = cost_rows(layout, &cycle, &controls_w, &u_steps, spec, soc);
     let mut data = Vec::with_capacity(n_t * n_u);
     let mut choices = Vec::with_capacity(n_t * n_u);
     let mut unmet = Vec::new();

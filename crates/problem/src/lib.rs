@@ -22,7 +22,8 @@ mod optimize;
 mod soc;
 
 pub use build::{
-    build, grid_size, Choice, EmsProblem, GearMode, GridSize, ProblemError, Spec, MAX_GRID_BYTES,
+    build, build_on, grid_size, Choice, EmsProblem, GearMode, GridSize, ProblemError, Spec,
+    MAX_GRID_BYTES,
 };
 pub use modes::{
     EngineState, GearState, ModeSet, ModeSpec, DEFAULT_SHIFT_COST_G, DEFAULT_START_IDLE_S,

@@ -122,7 +122,7 @@ impl Controller for Ecms {
     }
 }
 
-fn check_factor(kind: &'static str, field: &str, s: f64) -> Result<(), RulesError> {
+pub(crate) fn check_factor(kind: &'static str, field: &str, s: f64) -> Result<(), RulesError> {
     if s.is_finite() && (0.0..=1e-2).contains(&s) {
         Ok(())
     } else {
@@ -200,6 +200,41 @@ impl AEcms {
         }
     }
 
+    /// The factor for this step (the SOC and speed now), the error integrated: one call per
+    /// 1 s step, in order (the first call fixes the reference SOC where none is given).
+    pub(crate) fn factor(&mut self, soc: f64, speed_m_s: f64) -> f64 {
+        let (soc_ref, integral) = *self.state.get_or_insert((self.soc_ref.unwrap_or(soc), 0.0));
+        let error = self.target(soc_ref, speed_m_s) - soc;
+        // 1 s steps: the integral is the sum of the errors so far.
+        let s = self.equivalence_g_per_j * (1.0 + self.kp * error + self.ki_per_s * integral);
+        self.state = Some((soc_ref, integral + error));
+        s.max(0.0)
+    }
+
+    /// The terminal cost this law prices the end of a receding-horizon DP's window with:
+    /// the factor integrated over the stored energy,
+    /// `s₀ (1 + k_i ∫e dt) Δ + s₀ k_p Δ² / (2 E_cap)` (g) for the energy `Δ` (J) short of the
+    /// target at the window end's speed, so the marginal price of the window's last joule
+    /// is the factor this law would set there. The error now is integrated as
+    /// [`AEcms::factor`] integrates it.
+    pub(crate) fn terminal(
+        &mut self,
+        soc: f64,
+        speed_m_s: f64,
+        end_speed_m_s: f64,
+        energy_capacity_j: f64,
+    ) -> crate::horizon_plan::Terminal {
+        let (soc_ref, integral) = *self.state.get_or_insert((self.soc_ref.unwrap_or(soc), 0.0));
+        let error = self.target(soc_ref, speed_m_s) - soc;
+        self.state = Some((soc_ref, integral + error));
+        let s0 = self.equivalence_g_per_j;
+        crate::horizon_plan::Terminal {
+            target_soc: self.target(soc_ref, end_speed_m_s),
+            linear_g_per_j: (s0 * (1.0 + self.ki_per_s * integral)).max(0.0),
+            curvature_g_per_j2: s0 * self.kp / (2.0 * energy_capacity_j),
+        }
+    }
+
     /// The SOC the factor steers to at `speed_m_s`.
     fn target(&self, soc_ref: f64, speed_m_s: f64) -> f64 {
         match &self.recovery {
@@ -212,14 +247,8 @@ impl AEcms {
 #[typetag::serde(name = "a_ecms")]
 impl Controller for AEcms {
     fn decide(&mut self, ctx: &Context, step: &dyn StepModel) -> Decision {
-        let (soc_ref, integral) = *self
-            .state
-            .get_or_insert((self.soc_ref.unwrap_or(ctx.soc), 0.0));
-        let error = self.target(soc_ref, ctx.speed_m_s) - ctx.soc;
-        // 1 s steps: the integral is the sum of the errors so far.
-        let s = self.equivalence_g_per_j * (1.0 + self.kp * error + self.ki_per_s * integral);
-        self.state = Some((soc_ref, integral + error));
-        minimise(ctx, step, s.max(0.0))
+        let s = self.factor(ctx.soc, ctx.speed_m_s);
+        minimise(ctx, step, s)
     }
     fn reset(&mut self) {
         self.state = None;

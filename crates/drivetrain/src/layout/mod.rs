@@ -187,6 +187,13 @@ pub trait StepModel: Send + Sync + std::fmt::Debug {
         engine_on: bool,
         soc: f64,
     ) -> Result<f64, Infeasible>;
+    /// The machine power of an operating point of this step in the sense
+    /// [`StepModel::internal_for_machine`] takes it (what turns a point planned in battery
+    /// power, a DP's, into a controller's decision). The default: the first machine's
+    /// mechanical power, as for a single machine on the shaft.
+    fn machine_w_of(&self, p: &OperatingPoint) -> f64 {
+        p.machines.as_slice().first().map_or(0.0, |m| m.mech_w)
+    }
     /// For each of `machine_w`, what [`StepModel::internal_for_machine`] gives and the fuel
     /// flow [`StepModel::at`] gives at that internal power, engine `engine_on`, battery at
     /// `soc` (`None` where either fails), into `out` (cleared first): bit for bit the two

@@ -436,6 +436,19 @@ impl<S: Storage, M: Machine> StepModel for SplitStep<'_, '_, S, M> {
             .map_err(|limit| Infeasible::Battery { k: d.k, limit })
     }
 
+    /// With the engine loaded on its line, the ring's demand less the engine's power (the
+    /// rest of the demand the engine covers in `internal_for_machine`); with it idling,
+    /// motored or stopped, what EM2 and the unfuelled engine's share put on the ring.
+    fn machine_w_of(&self, p: &OperatingPoint) -> f64 {
+        let d = &self.ring;
+        if p.engine_on && p.engine_w > 0.0 {
+            return d.ring_w - p.engine_w;
+        }
+        let t_m = p.machines.as_slice().first().map_or(0.0, |m| m.torque_nm);
+        let (to_ring, _) = self.split.ring_share(p.engine_torque_nm, d.w_ring);
+        (t_m + to_ring) * d.w_ring
+    }
+
     fn downshifts(&self) -> Vec<Box<dyn StepModel + '_>> {
         Vec::new()
     }

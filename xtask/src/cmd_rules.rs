@@ -19,6 +19,9 @@ pub struct SimulateArgs {
     /// torque-split-cs, honda-ima, or a controller JSON file (e.g. from `derive`).
     #[arg(long)]
     pub controller: Option<String>,
+    /// The preview (s) of a `horizon_dp` controller, in place of its file's `horizon_s`.
+    #[arg(long)]
+    pub horizon_s: Option<f64>,
     /// Drive the cycle this many times back to back, the SOC carried over.
     #[arg(long, default_value_t = 1)]
     pub repeat: usize,
@@ -54,6 +57,9 @@ impl SimulateArgs {
 
 pub fn simulate(a: &SimulateArgs) -> Result<(), String> {
     let Some(name) = &a.controller else {
+        if a.horizon_s.is_some() {
+            return Err("--horizon-s sets a horizon_dp controller's preview: give the controller with --controller FILE.json".into());
+        }
         a.options().check_without_controller()?;
         return crate::cmd_basic::simulate(&a.vehicle, &a.cycle, a.json, a.trajectory.as_deref());
     };
@@ -62,6 +68,9 @@ pub fn simulate(a: &SimulateArgs) -> Result<(), String> {
     let cycle = cycles::resolve(&a.cycle).map_err(|e| e.to_string())?;
     let (t, opts) = a.options().with_controller()?;
     let mut controller = rules::controller_by_name_or_path(name).map_err(|e| e.to_string())?;
+    if let Some(h) = a.horizon_s {
+        controller.set_horizon_s(h).map_err(|e| e.to_string())?;
+    }
     let run =
         rules::simulate(&car, &cycle, controller.as_mut(), &t, &opts).map_err(|e| e.to_string())?;
     crate::checks::finite_points("simulate", &run.points)?;
@@ -75,7 +84,10 @@ pub fn simulate(a: &SimulateArgs) -> Result<(), String> {
             eprintln!("note: {note}");
         }
         let inputs = api::optimize::Inputs::given(&a.vehicle, &a.cycle);
-        let controller = api::simulate::controller_settings(name);
+        let mut controller = api::simulate::controller_settings(name);
+        if let (Some(h), Some(c)) = (a.horizon_s, controller.as_object_mut()) {
+            c.insert("horizon_s".into(), h.into());
+        }
         let s = a.options().settings(&t, controller, &inputs);
         let v = crate::settings::wrap(&json, s)?;
         say!(

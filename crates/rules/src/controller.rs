@@ -35,6 +35,17 @@ pub trait Controller: Send + Sync + std::fmt::Debug {
         let _ = prep;
         Ok(())
     }
+    /// Sets the preview horizon (s) of a controller that plans over one (the horizon DP,
+    /// `--horizon-s` on the command line); the others refuse, naming their kind. The value
+    /// is checked by [`validate`](Controller::validate).
+    fn set_horizon_s(&mut self, horizon_s: f64) -> Result<(), RulesError> {
+        let _ = horizon_s;
+        Err(RulesError::Parameter {
+            kind: self.tag(),
+            field: "horizon_s".to_string(),
+            rule: "only a horizon_dp controller takes a preview horizon".to_string(),
+        })
+    }
     /// Checks the parameters; the simulator refuses a controller that fails.
     fn validate(&self) -> Result<(), RulesError> {
         Ok(())

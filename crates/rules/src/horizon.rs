@@ -245,6 +245,10 @@ impl Controller for HorizonDp {
         self.plan = Some(Planner::new(problem, self.steps(), self.reuse_tail));
         Ok(())
     }
+    fn set_horizon_s(&mut self, horizon_s: f64) -> Result<(), RulesError> {
+        self.horizon_s = horizon_s;
+        self.validate()
+    }
     fn validate(&self) -> Result<(), RulesError> {
         let bad = |field: &str, rule: &str| RulesError::Parameter {
             kind: "horizon_dp",

@@ -171,7 +171,8 @@ fn sweep_throughput(runs: usize) -> Result<(), String> {
 }
 
 /// The online controllers deciding a whole NEDC on a prepared cycle (step models built once,
-/// as in a car whose models are compiled in): the target is 20 ms a cycle.
+/// as in a car whose models are compiled in): the target is 4 ms a cycle for ECMS and
+/// A-ECMS (issue 28), 20 ms for the rules.
 fn online(runs: usize) -> Result<(), String> {
     let car = load("civic_ima_mt")?;
     let nedc = cycles::by_name("nedc").map_err(|e| e.to_string())?;
@@ -194,6 +195,7 @@ fn online(runs: usize) -> Result<(), String> {
     ];
     let n = runs * 5;
     for (name, c) in controllers {
+        let target_ms = if name.contains("ECMS") { 4 } else { 20 };
         let mut times = Vec::with_capacity(n);
         for _ in 0..n {
             let mut c = c.clone();
@@ -203,12 +205,39 @@ fn online(runs: usize) -> Result<(), String> {
         }
         let min = times.iter().copied().fold(f64::INFINITY, f64::min);
         say!(
-            "online controller {name} deciding a whole NEDC: {:.2} ms median, {:.2} ms min ({n} runs; target 20 ms)",
+            "online controller {name} deciding a whole NEDC: {:.2} ms median, {:.2} ms min ({n} runs; target {target_ms} ms)",
             median(times) * 1e3,
             min * 1e3
         );
     }
     Ok(())
+}
+
+/// The receding-horizon DP (`horizon_dp`, 30 s preview on the DP's 100 J grid) driving a
+/// whole NEDC forward, a DP of the window ahead at every step: the seconds a cycle (min over
+/// the runs) and what one step costs.
+fn horizon(runs: usize) -> Result<f64, String> {
+    let car = load("civic_ima_mt")?;
+    let nedc = cycles::by_name("nedc").map_err(|e| e.to_string())?;
+    let t = Toggles::model("V").unwrap_or_default();
+    let layout = car.layout(&t, drivetrain::GearMode::Cycle);
+    let prepared = rules::Prepared::new(&car, layout.as_ref(), &nedc, &Default::default())
+        .map_err(|e| e.to_string())?;
+    let horizon_s = 30.0;
+    let mut times = Vec::with_capacity(runs);
+    for _ in 0..runs {
+        let mut c = rules::HorizonDp::new(horizon_s, 6.99e-5);
+        let t0 = Instant::now();
+        prepared.run(&mut c).map_err(|e| e.to_string())?;
+        times.push(t0.elapsed().as_secs_f64());
+    }
+    let min = times.iter().copied().fold(f64::INFINITY, f64::min);
+    say!(
+        "horizon DP ({horizon_s} s preview, 100 J) driving a whole NEDC: {:.2} s median, {min:.2} s min ({runs} runs; {:.2} ms a step)",
+        median(times),
+        min * 1e3 / nedc.n_steps() as f64
+    );
+    Ok(min)
 }
 
 pub fn bench(fine: bool, runs: usize) -> Result<(), String> {
@@ -228,5 +257,7 @@ pub fn bench(fine: bool, runs: usize) -> Result<(), String> {
     crate::cmd_bench_modes::bench(runs)?;
     forward(runs)?;
     full_throttle(runs)?;
-    online(runs)
+    online(runs)?;
+    horizon(runs.min(3))?;
+    Ok(())
 }

@@ -38,8 +38,8 @@ pub mod drivetrain {
 /// The online controllers and the forward simulation.
 pub mod rules {
     pub use ::rules::{
-        controller_by_name_or_path, simulate, AEcms, Controller, Ecms, HondaIma, Prepared,
-        SimOptions, TorqueSplit,
+        controller_by_name_or_path, simulate, AEcms, Controller, Ecms, HondaIma, HorizonDp,
+        Prepared, SimOptions, TorqueSplit,
     };
 }
 

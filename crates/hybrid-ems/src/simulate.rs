@@ -33,6 +33,9 @@ pub struct SimulateRequest {
     pub engine_off: bool,
     /// Under a controller: deliver what the car can where it cannot follow the trace.
     pub best_effort: bool,
+    /// Under a `horizon_dp` controller: its preview (s) in place of its own `horizon_s`;
+    /// `None`: the controller's. Any other controller refuses one.
+    pub horizon_s: Option<f64>,
     /// Make the per-step CSV ([`SimulateOutcome::trajectory_csv`]; the CLI's
     /// `--trajectory`): it is the one part of the outcome whose memory grows with the run.
     pub trajectory: bool,
@@ -47,6 +50,7 @@ impl Default for SimulateRequest {
             label: None,
             engine_off: false,
             best_effort: false,
+            horizon_s: None,
             trajectory: false,
         }
     }
@@ -65,7 +69,12 @@ impl SimulateRequest {
     /// model VI.
     pub fn check(&self) -> Result<()> {
         if self.controller.is_none() {
-            return check_without_controller(self.repeat, self.engine_off, self.best_effort);
+            return check_without_controller(
+                self.repeat,
+                self.engine_off,
+                self.best_effort,
+                self.horizon_s,
+            );
         }
         check_repeat(self.repeat)?;
         if matches!(self.model, Model::VI { .. }) {
@@ -90,7 +99,19 @@ impl SimulateRequest {
     }
 }
 
-fn check_without_controller(repeat: usize, engine_off: bool, best_effort: bool) -> Result<()> {
+fn check_without_controller(
+    repeat: usize,
+    engine_off: bool,
+    best_effort: bool,
+    horizon_s: Option<f64>,
+) -> Result<()> {
+    if horizon_s.is_some() {
+        return Err(Error::Option(
+            "--horizon-s sets a horizon_dp controller's preview: give the controller with \
+             --controller FILE.json"
+                .into(),
+        ));
+    }
     if repeat != 1 || engine_off || best_effort {
         return Err(Error::Option(
             "--repeat, --engine-off and --best-effort need --controller (a hybrid under rules)"
@@ -123,6 +144,8 @@ pub struct SimulateFlags {
     pub engine_off: bool,
     /// `--best-effort`.
     pub best_effort: bool,
+    /// `--horizon-s`: a `horizon_dp` controller's preview (s); `None`: its file's.
+    pub horizon_s: Option<f64>,
     /// `--trajectory` given: the per-step CSV is made.
     pub trajectory: bool,
 }
@@ -135,6 +158,7 @@ impl Default for SimulateFlags {
             model: defaults::MODEL.into(),
             engine_off: false,
             best_effort: false,
+            horizon_s: None,
             trajectory: false,
         }
     }
@@ -145,7 +169,12 @@ impl SimulateFlags {
     /// its options is given; with one, the repeat count.
     pub fn check_early(&self) -> Result<()> {
         match self.controller {
-            None => check_without_controller(self.repeat, self.engine_off, self.best_effort),
+            None => check_without_controller(
+                self.repeat,
+                self.engine_off,
+                self.best_effort,
+                self.horizon_s,
+            ),
             Some(_) => check_repeat(self.repeat),
         }
     }
@@ -165,6 +194,7 @@ impl SimulateFlags {
             label: self.controller.as_ref().map(|_| self.model.clone()),
             engine_off: self.engine_off,
             best_effort: self.best_effort,
+            horizon_s: self.horizon_s,
             trajectory: self.trajectory,
         })
     }
@@ -221,7 +251,7 @@ pub fn simulate_plan<'a>(
     let controller = request
         .controller
         .as_ref()
-        .map(ControllerChoice::resolve)
+        .map(|c| with_horizon(c.resolve()?, request.horizon_s))
         .transpose()?;
     let (t, repeat) = match controller {
         None => (Toggles::CONVENTIONAL, 1),
@@ -237,6 +267,21 @@ pub fn simulate_plan<'a>(
         size,
         notes,
     })
+}
+
+/// The controller with its preview set to `horizon_s` where one is given (a `horizon_dp`;
+/// the others refuse it), the settings recording it.
+fn with_horizon(
+    (mut controller, mut source): (Controller, Value),
+    horizon_s: Option<f64>,
+) -> Result<(Controller, Value)> {
+    if let Some(h) = horizon_s {
+        controller.0.set_horizon_s(h)?;
+        if let Some(obj) = source.as_object_mut() {
+            obj.insert("horizon_s".into(), h.into());
+        }
+    }
+    Ok((controller, source))
 }
 
 /// Drives `cycle` with `vehicle` as `request` says: [`simulate_plan`], then

@@ -137,6 +137,7 @@ pub fn simulate<'py>(
         model,
         engine_off,
         best_effort,
+        horizon_s: None,
         // The package always returns the per-step columns.
         trajectory: true,
     };

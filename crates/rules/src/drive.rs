@@ -4,7 +4,7 @@
 //! chunk at a time ([`simulate_streamed`]): then what a run holds does not grow with the
 //! steps it drives, but for the SOC series its result carries.
 
-use crate::context::Context;
+use crate::context::{Context, Decision};
 use crate::controller::{Controller, LayoutFacts};
 use crate::correction::{charging_optimum_of, soc_correction_g, ChargePoint};
 use crate::error::RulesError;
@@ -44,6 +44,54 @@ pub(crate) struct Setup {
     pub soc0: f64,
     pub charge: ChargePoint,
     pub facts: LayoutFacts,
+}
+
+/// What a controller reads of a run before it starts ([`Controller::prepare`]): the car
+/// under the model it is driven on, the cycle laid out (gears filled, repeats), the start
+/// SOC and whether steps the car cannot follow are driven best effort. A controller that
+/// knows the car (A-ECMS's kinetic-energy target) or plans on a preview of the route (the
+/// horizon DP) takes it from here.
+#[derive(Debug, Clone, Copy)]
+pub struct RunStart<'a> {
+    pub(crate) car: &'a Powertrain,
+    pub(crate) layout: &'a dyn Layout,
+    pub(crate) cycle: &'a Cycle,
+    pub(crate) soc0: f64,
+    pub(crate) best_effort: bool,
+}
+
+impl<'a> RunStart<'a> {
+    /// The vehicle.
+    pub fn car(&self) -> &'a Powertrain {
+        self.car
+    }
+
+    /// The car under the model the run drives.
+    pub fn layout(&self) -> &'a dyn Layout {
+        self.layout
+    }
+
+    /// The cycle as driven (gears filled, repeated).
+    pub fn cycle(&self) -> &'a Cycle {
+        self.cycle
+    }
+
+    /// The SOC the run starts from.
+    pub fn soc_start(&self) -> f64 {
+        self.soc0
+    }
+
+    /// Whether steps the car cannot follow are driven best effort.
+    pub fn best_effort(&self) -> bool {
+        self.best_effort
+    }
+
+    /// The battery's SOC window.
+    pub fn window(&self) -> (f64, f64) {
+        self.car
+            .battery()
+            .map_or((0.0, 1.0), |b| (b.soc_min, b.soc_max))
+    }
 }
 
 /// Checks the car, the options and the cycle's length, and lays the cycle out.
@@ -123,9 +171,11 @@ pub(crate) struct Drive<'c> {
 }
 
 impl<'c> Drive<'c> {
-    /// A run of `controller` (checked against the layout and reset) from the setup's SOC.
+    /// A run of `controller` from the setup's SOC: checked against the layout `layout`
+    /// (the one the setup was made on), reset, and prepared for the run.
     pub fn start(
         car: &'c Powertrain,
+        layout: &dyn Layout,
         setup: &'c Setup,
         best_effort: bool,
         controller: &mut dyn Controller,
@@ -139,6 +189,22 @@ impl<'c> Drive<'c> {
                 reason,
             })?;
         controller.reset();
+        controller.prepare(&RunStart {
+            car,
+            layout,
+            cycle: &setup.cycle,
+            soc0: setup.soc0,
+            best_effort,
+        })?;
+        Self::new(car, setup, best_effort)
+    }
+
+    /// A run from the setup's SOC of decisions made by no controller (PMP's shooting).
+    pub fn new(
+        car: &'c Powertrain,
+        setup: &'c Setup,
+        best_effort: bool,
+    ) -> Result<Self, RulesError> {
         let batt = car
             .battery()
             .ok_or_else(|| RulesError::NotHybrid(car.name().to_string()))?;
@@ -160,10 +226,11 @@ impl<'c> Drive<'c> {
         })
     }
 
-    /// Step `k`: the controller's decision made feasible, the SOC carried on.
+    /// Step `k`: the decision `decide` makes (a controller's) made feasible, the SOC
+    /// carried on.
     pub fn step(
         &mut self,
-        controller: &mut dyn Controller,
+        decide: &mut dyn FnMut(&Context, &dyn StepModel) -> Decision,
         k: usize,
         step: &dyn StepModel,
         view: &StepView,
@@ -171,7 +238,7 @@ impl<'c> Drive<'c> {
         let batt = self.batt;
         let e_cap = batt.energy_capacity_j;
         let ctx = Context::new(view, self.soc, (batt.soc_min, batt.soc_max));
-        let dec = controller.decide(&ctx, step);
+        let dec = decide(&ctx, step);
         let resolver = Resolver {
             soc: self.soc,
             window_w: (
@@ -187,6 +254,7 @@ impl<'c> Drive<'c> {
                 .map_err(|reason| RulesError::NoFeasiblePoint {
                     cycle: self.setup.cycle.name.clone(),
                     k,
+                    soc: self.soc,
                     reason,
                 })?;
         // Energy-based SOC, as the DP: ΔSOC = P_s · 1 s / E_cap; the window was enforced
@@ -291,7 +359,7 @@ pub fn simulate_streamed(
     let layout = car.layout(t, GearMode::Cycle);
     let setup = setup(car, layout.as_ref(), cycle, opts)?;
     let c = &setup.cycle;
-    let mut drive = Drive::start(car, &setup, opts.best_effort, controller)?;
+    let mut drive = Drive::start(car, layout.as_ref(), &setup, opts.best_effort, controller)?;
     for lo in (0..c.n_steps()).step_by(CHUNK) {
         let hi = (lo + CHUNK).min(c.n_steps());
         // Steps are independent here: both cores make them, and the order is kept.
@@ -304,7 +372,8 @@ pub fn simulate_streamed(
             .collect::<Result<Vec<_>, RulesError>>()?;
         for (i, (step, view)) in chunk.iter().enumerate() {
             let k = lo + i;
-            let (point, note) = drive.step(controller, k, step.as_ref(), view)?;
+            let (point, note) =
+                drive.step(&mut |c, s| controller.decide(c, s), k, step.as_ref(), view)?;
             on_step(StepRecord {
                 k,
                 speed_m_s: view.speed_m_s,

@@ -26,7 +26,22 @@ use serde::{Deserialize, Serialize};
 pub const CANDIDATES: usize = 41;
 
 /// The candidate that minimises `fuel − s·P_s` at this step; engine on and off as allowed.
-fn minimise(ctx: &Context, step: &dyn StepModel, s_g_per_j: f64) -> Decision {
+pub(crate) fn minimise(ctx: &Context, step: &dyn StepModel, s_g_per_j: f64) -> Decision {
+    minimise_priced(ctx, step, s_g_per_j, None)
+}
+
+/// As [`minimise`], the stored power `P_s` that `s` prices taken with the battery at
+/// `price_soc` where given (the fuel is always the step's own, at the actual SOC).
+///
+/// The candidates are evaluated in one [`StepModel::machine_sweep`] per engine state (bit
+/// for bit what `internal_for_machine` then `at` give), and only the chosen one again, for
+/// the mode it drives in.
+pub(crate) fn minimise_priced(
+    ctx: &Context,
+    step: &dyn StepModel,
+    s_g_per_j: f64,
+    price_soc: Option<f64>,
+) -> Decision {
     let (lo, hi) = (ctx.motor_min_w, ctx.motor_max_w);
     let mut powers: Vec<f64> = (0..CANDIDATES)
         .map(|i| lo + (hi - lo) * i as f64 / (CANDIDATES - 1) as f64)
@@ -37,30 +52,38 @@ fn minimise(ctx: &Context, step: &dyn StepModel, s_g_per_j: f64) -> Decision {
         powers.push(ctx.drive_w + 1e-6 * ctx.drive_w.abs() + 1e-3);
         powers.push(ctx.drive_w);
     }
-    let mut best: Option<(f64, Decision)> = None;
+    // (H, machine power, engine on, internal power) of the best so far.
+    let mut best: Option<(f64, f64, bool, f64)> = None;
+    let mut evaluated = Vec::with_capacity(powers.len());
     for engine_on in [true, false] {
         if !engine_on && !ctx.engine_off_allowed {
             continue;
         }
-        for &m in &powers {
-            let Ok(ps) = step.internal_for_machine(m, engine_on, ctx.soc) else {
+        step.machine_sweep(&powers, engine_on, ctx.soc, &mut evaluated);
+        for (&m, c) in powers.iter().zip(&evaluated) {
+            let Some(c) = c else {
                 continue;
             };
-            let Ok(p) = step.at(ps, engine_on, ctx.soc) else {
-                continue;
-            };
-            let h = p.fuel_g_s - s_g_per_j * ps;
-            if best.is_none_or(|(b, _)| h < b) {
-                let d = Decision {
-                    mode: p.mode,
-                    motor_w: m,
-                    engine_on,
-                };
-                best = Some((h, d));
+            let priced = price_soc
+                .and_then(|soc| step.internal_for_machine(m, engine_on, soc).ok())
+                .unwrap_or(c.internal_w);
+            let h = c.fuel_g_s - s_g_per_j * priced;
+            if best.is_none_or(|(b, ..)| h < b) {
+                best = Some((h, m, engine_on, c.internal_w));
             }
         }
     }
-    best.map_or_else(|| Decision::engine(ctx), |(_, d)| d)
+    let Some((_, motor_w, engine_on, internal_w)) = best else {
+        return Decision::engine(ctx);
+    };
+    let mode = step
+        .at(internal_w, engine_on, ctx.soc)
+        .map_or(drivetrain::Mode::E, |p| p.mode);
+    Decision {
+        mode,
+        motor_w,
+        engine_on,
+    }
 }
 
 /// ECMS with a constant equivalence factor.
@@ -99,7 +122,7 @@ impl Controller for Ecms {
     }
 }
 
-fn check_factor(kind: &'static str, field: &str, s: f64) -> Result<(), RulesError> {
+pub(crate) fn check_factor(kind: &'static str, field: &str, s: f64) -> Result<(), RulesError> {
     if s.is_finite() && (0.0..=1e-2).contains(&s) {
         Ok(())
     } else {
@@ -114,10 +137,16 @@ fn check_factor(kind: &'static str, field: &str, s: f64) -> Result<(), RulesErro
     }
 }
 
-/// Adaptive ECMS: `s(t) = s₀ · (1 + k_p (SOC_ref − SOC) + k_i ∫(SOC_ref − SOC) dt)`, the PI
-/// adaptation of Onori, Serrao & Rizzoni written relative to `s₀`, so the gains are
-/// dimensionless per unit of SOC (and per second for `k_i`). It sustains the charge with no
-/// knowledge of the cycle.
+/// Adaptive ECMS: `s(t) = s₀ · (1 + k_p e + k_i ∫e dt)` with the SOC error
+/// `e = SOC_target(v) − SOC`, the PI adaptation of Onori, Serrao & Rizzoni written relative
+/// to `s₀`, so the gains are dimensionless per unit of SOC (and per second for `k_i`).
+///
+/// The target is the reference SOC lowered by the energy a stop from the current speed will
+/// bring back ([`Recovery`](crate::kinetic::Recovery): the car's own brake energy recovery
+/// through a stop at `stop_decel_m_s2`), so the battery keeps room for it and the last stop
+/// of a cycle brings the SOC back to the reference instead of above it (Ambühl & Guzzella
+/// 2009). With `kinetic_target: false` the target is the reference SOC itself. It sustains
+/// the charge with no knowledge of the cycle.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct AEcms {
@@ -132,26 +161,88 @@ pub struct AEcms {
     /// Integral gain per unit of SOC and second.
     #[serde(default = "default_ki")]
     pub ki_per_s: f64,
+    /// Lower the target by the energy a stop from the current speed returns.
+    #[serde(default = "default_kinetic")]
+    pub kinetic_target: bool,
+    /// The deceleration (m/s²) of the nominal stop whose recovery the target keeps room for.
+    #[serde(default = "default_decel")]
+    pub stop_decel_m_s2: f64,
     #[serde(skip)]
     state: Option<(f64, f64)>,
+    /// The recovery by speed and the battery's capacity, read off the car before a run.
+    #[serde(skip)]
+    recovery: Option<(crate::kinetic::Recovery, f64)>,
 }
 
 fn default_kp() -> f64 {
-    10.0
+    40.0
 }
 fn default_ki() -> f64 {
     0.02
 }
+fn default_kinetic() -> bool {
+    true
+}
+fn default_decel() -> f64 {
+    1.0
+}
 
 impl AEcms {
-    /// With the documented default gains (k_p = 10, k_i = 0.02 /s) around `s₀`.
+    /// With the documented defaults (k_p = 40, k_i = 0.02 /s, kinetic-energy target at a
+    /// 1 m/s² stop) around `s₀`.
     pub fn new(equivalence_g_per_j: f64) -> Self {
         Self {
             equivalence_g_per_j,
             soc_ref: None,
             kp: default_kp(),
             ki_per_s: default_ki(),
+            kinetic_target: default_kinetic(),
+            stop_decel_m_s2: default_decel(),
             state: None,
+            recovery: None,
+        }
+    }
+
+    /// The factor for this step (the SOC and speed now), the error integrated: one call per
+    /// 1 s step, in order (the first call fixes the reference SOC where none is given).
+    pub(crate) fn factor(&mut self, soc: f64, speed_m_s: f64) -> f64 {
+        let (soc_ref, integral) = *self.state.get_or_insert((self.soc_ref.unwrap_or(soc), 0.0));
+        let error = self.target(soc_ref, speed_m_s) - soc;
+        // 1 s steps: the integral is the sum of the errors so far.
+        let s = self.equivalence_g_per_j * (1.0 + self.kp * error + self.ki_per_s * integral);
+        self.state = Some((soc_ref, integral + error));
+        s.max(0.0)
+    }
+
+    /// The terminal cost this law prices the end of a receding-horizon DP's window with:
+    /// the factor integrated over the stored energy,
+    /// `s₀ (1 + k_i ∫e dt) Δ + s₀ k_p Δ² / (2 E_cap)` (g) for the energy `Δ` (J) short of the
+    /// target at the window end's speed, so the marginal price of the window's last joule
+    /// is the factor this law would set there. The error now is integrated as
+    /// [`AEcms::factor`] integrates it.
+    pub(crate) fn terminal(
+        &mut self,
+        soc: f64,
+        speed_m_s: f64,
+        end_speed_m_s: f64,
+        energy_capacity_j: f64,
+    ) -> crate::horizon_plan::Terminal {
+        let (soc_ref, integral) = *self.state.get_or_insert((self.soc_ref.unwrap_or(soc), 0.0));
+        let error = self.target(soc_ref, speed_m_s) - soc;
+        self.state = Some((soc_ref, integral + error));
+        let s0 = self.equivalence_g_per_j;
+        crate::horizon_plan::Terminal {
+            target_soc: self.target(soc_ref, end_speed_m_s),
+            linear_g_per_j: (s0 * (1.0 + self.ki_per_s * integral)).max(0.0),
+            curvature_g_per_j2: s0 * self.kp / (2.0 * energy_capacity_j),
+        }
+    }
+
+    /// The SOC the factor steers to at `speed_m_s`.
+    fn target(&self, soc_ref: f64, speed_m_s: f64) -> f64 {
+        match &self.recovery {
+            Some((r, e_cap)) => soc_ref - r.at(speed_m_s) / e_cap,
+            None => soc_ref,
         }
     }
 }
@@ -159,17 +250,21 @@ impl AEcms {
 #[typetag::serde(name = "a_ecms")]
 impl Controller for AEcms {
     fn decide(&mut self, ctx: &Context, step: &dyn StepModel) -> Decision {
-        let (soc_ref, integral) = self
-            .state
-            .get_or_insert((self.soc_ref.unwrap_or(ctx.soc), 0.0));
-        let error = *soc_ref - ctx.soc;
-        // 1 s steps: the integral is the sum of the errors so far.
-        let s = self.equivalence_g_per_j * (1.0 + self.kp * error + self.ki_per_s * *integral);
-        *integral += error;
-        minimise(ctx, step, s.max(0.0))
+        let s = self.factor(ctx.soc, ctx.speed_m_s);
+        minimise(ctx, step, s)
     }
     fn reset(&mut self) {
         self.state = None;
+    }
+    fn prepare(&mut self, start: &crate::RunStart<'_>) -> Result<(), RulesError> {
+        self.recovery = None;
+        if self.kinetic_target {
+            let e_cap = start.car().battery().map_or(1.0, |b| b.energy_capacity_j);
+            let soc = self.soc_ref.unwrap_or(start.soc_start());
+            let r = crate::kinetic::Recovery::of(start, self.stop_decel_m_s2, soc)?;
+            self.recovery = Some((r, e_cap));
+        }
+        Ok(())
     }
     fn validate(&self) -> Result<(), RulesError> {
         check_factor("a_ecms", "equivalence_g_per_j", self.equivalence_g_per_j)?;
@@ -189,6 +284,9 @@ impl Controller for AEcms {
         if !(self.ki_per_s.is_finite() && (0.0..=10.0).contains(&self.ki_per_s)) {
             return Err(bad("ki_per_s", "must be in [0, 10] per second"));
         }
+        if !(self.stop_decel_m_s2.is_finite() && (0.1..=10.0).contains(&self.stop_decel_m_s2)) {
+            return Err(bad("stop_decel_m_s2", "must be in [0.1, 10] m/s²"));
+        }
         Ok(())
     }
     fn clone_box(&self) -> Box<dyn Controller> {
@@ -198,8 +296,16 @@ impl Controller for AEcms {
         "a_ecms"
     }
     fn describe(&self) -> String {
+        let target = if self.kinetic_target {
+            format!(
+                "SOC_ref less what a {} m/s² stop from the current speed recovers",
+                self.stop_decel_m_s2
+            )
+        } else {
+            "SOC_ref".to_string()
+        };
         format!(
-            "A-ECMS: s = s0 (1 + {} (SOC_ref − SOC) + {} ∫(SOC_ref − SOC) dt), s0 = {:.4e} g/J, SOC_ref {}",
+            "A-ECMS: s = s0 (1 + {} e + {} ∫e dt), e = target − SOC, target = {target}; s0 = {:.4e} g/J, SOC_ref {}",
             self.kp,
             self.ki_per_s,
             self.equivalence_g_per_j,

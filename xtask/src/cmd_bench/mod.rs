@@ -142,29 +142,40 @@ fn sweep_throughput(r: &mut Report, runs: usize) -> Result<(), String> {
 }
 
 /// The online controllers deciding a whole NEDC on a prepared cycle (step models built once,
-/// as in a car whose models are compiled in): the target is 20 ms a cycle.
-fn online(r: &Report, runs: usize) -> Result<(), String> {
+/// as in a car whose models are compiled in): the target is 4 ms a cycle for ECMS and
+/// A-ECMS (issue 28), 20 ms for the rules. Records `{key}_nedc_ms` (the minimum over the
+/// runs) of each: `ecms`, `a_ecms`, `honda_ima`, `torque_split`.
+fn online(r: &mut Report, runs: usize) -> Result<(), String> {
     let car = load("civic_ima_mt")?;
     let nedc = cycles::by_name("nedc").map_err(|e| e.to_string())?;
     let t = Toggles::model("V").unwrap_or_default();
     let layout = car.layout(&t, drivetrain::GearMode::Cycle);
     let prepared = rules::Prepared::new(&car, layout.as_ref(), &nedc, &Default::default())
         .map_err(|e| e.to_string())?;
-    // The NEDC costate of the 100 J DP (`derive --kind ecms`).
-    let s = 6.99e-5;
-    let controllers: [(&str, Box<dyn rules::Controller>); 4] = [
+    let s = NEDC_COSTATE_G_PER_J;
+    let controllers: [(&str, &str, Box<dyn rules::Controller>); 4] = [
         (
             "ECMS",
+            "ecms",
             Box::new(rules::Ecms {
                 equivalence_g_per_j: s,
             }),
         ),
-        ("A-ECMS", Box::new(rules::AEcms::new(s))),
-        ("Honda IMA", Box::new(rules::HondaIma::default())),
-        ("torque split", Box::new(rules::TorqueSplit::default())),
+        ("A-ECMS", "a_ecms", Box::new(rules::AEcms::new(s))),
+        (
+            "Honda IMA",
+            "honda_ima",
+            Box::new(rules::HondaIma::default()),
+        ),
+        (
+            "torque split",
+            "torque_split",
+            Box::new(rules::TorqueSplit::default()),
+        ),
     ];
     let n = runs * 5;
-    for (name, c) in controllers {
+    for (name, key, c) in controllers {
+        let target_ms = if name.contains("ECMS") { 4 } else { 20 };
         let mut times = Vec::with_capacity(n);
         for _ in 0..n {
             let mut c = c.clone();
@@ -174,11 +185,46 @@ fn online(r: &Report, runs: usize) -> Result<(), String> {
         }
         let min = times.iter().copied().fold(f64::INFINITY, f64::min);
         r.line(&format!(
-            "online controller {name} deciding a whole NEDC: {:.2} ms median, {:.2} ms min ({n} runs; target 20 ms)",
+            "online controller {name} deciding a whole NEDC: {:.2} ms median, {:.2} ms min ({n} runs; target {target_ms} ms)",
             median(times) * 1e3,
             min * 1e3
         ));
+        r.set(&format!("{key}_nedc_ms"), min * 1e3);
     }
+    Ok(())
+}
+
+/// The NEDC costate of the 100 J DP (`derive --kind ecms`), g/J: the online entries' `s₀`.
+const NEDC_COSTATE_G_PER_J: f64 = 6.99e-5;
+
+/// The preview of the horizon DP's entry (s).
+const HORIZON_S: f64 = 30.0;
+
+/// The receding-horizon DP (`horizon_dp`, 30 s preview on the DP's 100 J grid) driving a
+/// whole NEDC forward, a DP of the window ahead at every step: the seconds a cycle (min over
+/// the runs, `horizon_dp_30s_nedc_s`) and what one step costs (`horizon_dp_30s_step_ms`).
+fn horizon(r: &mut Report, runs: usize) -> Result<(), String> {
+    let car = load("civic_ima_mt")?;
+    let nedc = cycles::by_name("nedc").map_err(|e| e.to_string())?;
+    let t = Toggles::model("V").unwrap_or_default();
+    let layout = car.layout(&t, drivetrain::GearMode::Cycle);
+    let prepared = rules::Prepared::new(&car, layout.as_ref(), &nedc, &Default::default())
+        .map_err(|e| e.to_string())?;
+    let mut times = Vec::with_capacity(runs);
+    for _ in 0..runs {
+        let mut c = rules::HorizonDp::new(HORIZON_S, NEDC_COSTATE_G_PER_J);
+        let t0 = Instant::now();
+        prepared.run(&mut c).map_err(|e| e.to_string())?;
+        times.push(t0.elapsed().as_secs_f64());
+    }
+    let min = times.iter().copied().fold(f64::INFINITY, f64::min);
+    let step_ms = min * 1e3 / nedc.n_steps() as f64;
+    r.line(&format!(
+        "horizon DP ({HORIZON_S} s preview, 100 J) driving a whole NEDC: {:.2} s median, {min:.2} s min ({runs} runs; {step_ms:.2} ms a step)",
+        median(times),
+    ));
+    r.set("horizon_dp_30s_nedc_s", min);
+    r.set("horizon_dp_30s_step_ms", step_ms);
     Ok(())
 }
 
@@ -196,6 +242,8 @@ fn settings(fine: bool, runs: usize) -> Map<String, Value> {
         "gear": "cycle",
         "dp": grids,
         "sweep": {"designs": SWEEP_DESIGNS, "runs": runs.min(3)},
+        "online": {"vehicle": "civic_ima_mt", "equivalence_g_per_j": NEDC_COSTATE_G_PER_J, "runs": runs * 5},
+        "horizon_dp": {"vehicle": "civic_ima_mt", "horizon_s": HORIZON_S, "grid_j": 100, "runs": horizon_runs(runs)},
         "statistic": "seconds are the minimum over the runs (the machine may be shared); the \
                       reference kernel is timed in the same runs, alternating with the convex one",
     });
@@ -207,6 +255,11 @@ fn settings(fine: bool, runs: usize) -> Map<String, Value> {
 
 fn fine_runs(runs: usize) -> usize {
     1.max(runs / 5)
+}
+
+/// Runs of the horizon DP's entry: at most 3 (a run takes seconds).
+fn horizon_runs(runs: usize) -> usize {
+    runs.clamp(1, 3)
 }
 
 pub fn bench(fine: bool, runs: usize, json: bool) -> Result<(), String> {
@@ -233,6 +286,7 @@ pub fn bench(fine: bool, runs: usize, json: bool) -> Result<(), String> {
     modes::bench(&mut r, runs)?;
     forward(&r, runs)?;
     full_throttle(&r, runs)?;
-    online(&r, runs)?;
+    online(&mut r, runs)?;
+    horizon(&mut r, horizon_runs(runs))?;
     r.finish(settings(fine, runs))
 }

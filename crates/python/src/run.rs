@@ -105,11 +105,12 @@ pub fn optimize<'py>(
 }
 
 /// A forward run: a conventional car (or a hybrid with its battery idle) without a
-/// controller, else under `controller` (a built-in name or a file) or `controller_json`.
+/// controller, else under `controller` (a built-in name or a file) or `controller_json`;
+/// `horizon_s` a `horizon_dp` controller's preview in place of its own.
 #[pyfunction]
 #[pyo3(signature = (vehicle, cycle, controller = None, controller_json = None,
     repeat = defaults::REPEAT, model = defaults::MODEL.to_owned(), engine_off = false,
-    best_effort = false))]
+    best_effort = false, horizon_s = None))]
 #[allow(clippy::too_many_arguments)]
 pub fn simulate<'py>(
     py: Python<'py>,
@@ -121,6 +122,7 @@ pub fn simulate<'py>(
     model: String,
     engine_off: bool,
     best_effort: bool,
+    horizon_s: Option<f64>,
 ) -> PyResult<Returned<'py>> {
     let (v, c) = (vehicle.get(), cycle.get());
     let controller = match (controller, controller_json) {
@@ -137,7 +139,7 @@ pub fn simulate<'py>(
         model,
         engine_off,
         best_effort,
-        horizon_s: None,
+        horizon_s,
         // The package always returns the per-step columns.
         trajectory: true,
     };

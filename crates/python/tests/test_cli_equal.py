@@ -86,6 +86,31 @@ def test_simulate_equals_the_cli(tmp_path, vehicle, controller, extra):
     assert r.trajectory_csv() == csv.read_bytes()
 
 
+def test_simulate_horizon_s_equals_the_cli(tmp_path):
+    path = tmp_path / "h.json"
+    path.write_text(
+        json.dumps(
+            {"type": "horizon_dp", "horizon_s": 10, "grid_j": 1000, "price": {"equivalence_g_per_j": 7.0e-5}}
+        )
+    )
+    csv = tmp_path / "traj.csv"
+    base = ["simulate", "--vehicle", "civic_ima_mt", "--cycle", "ece", "--controller", str(path)]
+    cli = cli_json(base + ["--horizon-s", "20", "--trajectory", str(csv)])
+    r = he.simulate(CIVIC, he.Cycle.builtin("ece"), str(path), horizon_s=20)
+    assert comparable(r.to_dict()) == comparable(cli)
+    assert r.settings["controller"]["horizon_s"] == 20.0
+    assert r.trajectory_csv() == csv.read_bytes()
+    # Refused as the CLI refuses it: a horizon for a controller without one, and none given.
+    expected = cli_error(["simulate", "--vehicle", "civic_ima_mt", "--cycle", "nedc", "--controller", "power-split", "--horizon-s", "20"])
+    with pytest.raises(he.HybridEmsError) as e:
+        he.simulate(CIVIC, NEDC, "power-split", horizon_s=20)
+    assert str(e.value) == expected and "only a horizon_dp" in expected
+    expected = cli_error(["simulate", "--vehicle", "civic_ima_mt", "--cycle", "nedc", "--horizon-s", "20"])
+    with pytest.raises(he.HybridEmsError) as e:
+        he.simulate(CIVIC, NEDC, horizon_s=20)
+    assert str(e.value) == expected
+
+
 @pytest.mark.parametrize("kind", ["torque-split", "ecms"])
 def test_derive_writes_the_cli_controller_and_runs_the_same(tmp_path, kind):
     out = tmp_path / "c.json"

@@ -531,10 +531,12 @@ def simulate(
     model: str = "V",
     engine_off: bool = False,
     best_effort: bool = False,
+    horizon_s: Optional[float] = None,
 ) -> SimulateResult:
     """A forward run, as ``cargo xtask simulate``: without ``controller`` a conventional car
     (a hybrid with its battery idle); else under a built-in (:func:`controllers`), a file, a
-    :class:`Controller` or a dict."""
+    :class:`Controller` or a dict. ``horizon_s`` (``--horizon-s``) sets a ``horizon_dp``
+    controller's preview (s) in place of its own."""
     name, text = None, None
     if isinstance(controller, Controller):
         text = controller.to_json()
@@ -542,8 +544,9 @@ def simulate(
         text = _json_text(controller)
     elif controller is not None:
         name = os.fspath(controller)
+    horizon = None if horizon_s is None else float(horizon_s)
     out, csv, notes = _core.simulate(
-        vehicle._v, cycle._c, name, text, repeat, model, engine_off, best_effort
+        vehicle._v, cycle._c, name, text, repeat, model, engine_off, best_effort, horizon
     )
     _warn(notes)
     return SimulateResult(out, csv)

@@ -93,6 +93,7 @@ def simulate(
     model: str = "V",
     engine_off: bool = False,
     best_effort: bool = False,
+    horizon_s: Optional[float] = None,
 ) -> Tuple[str, bytes, List[str]]: ...
 def derive(
     vehicle: Vehicle,

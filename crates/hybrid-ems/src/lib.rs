@@ -118,7 +118,5 @@ pub use performance::{
     SteadyPoint, WHEEL_SPEEDS_RAD_S,
 };
 pub use problem::{DpResult, GridInfo, GridSize, ModeSummary, MAX_GRID_BYTES};
-pub use rules::{
-    ChargePoint, DpEndFuel, PmpRun, RuleRun, RunSize, SimOptions, COSTATE_DELTA_SOC,
-};
+pub use rules::{ChargePoint, DpEndFuel, PmpRun, RuleRun, RunSize, SimOptions, COSTATE_DELTA_SOC};
 pub use sweep::{DesignResult, Designs, Merged, Row, Shard, Status};

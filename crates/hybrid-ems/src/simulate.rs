@@ -6,8 +6,8 @@ use crate::checks::{
 };
 use crate::settings::{effective_model, model, wrap};
 use crate::{
-    defaults, Context, Controller, ControllerChoice, Cycle, Error, Model, Note, Powertrain,
-    Result, RuleRun, RunSize, SimResult, Toggles, Trace, Vehicle,
+    defaults, Context, Controller, ControllerChoice, Cycle, Error, Model, Note, Powertrain, Result,
+    RuleRun, RunSize, SimResult, Toggles, Trace, Vehicle,
 };
 use serde_json::{Map, Value};
 
@@ -311,7 +311,9 @@ impl SimulatePlan<'_> {
         let (vehicle, cycle, request) = (self.vehicle, self.cycle, self.request);
         let mut out = match self.controller {
             None => conventional(vehicle, cycle, request.trajectory, ctx)?,
-            Some((mut c, source)) => with_controller(vehicle, cycle, request, (&mut c, source), ctx)?,
+            Some((mut c, source)) => {
+                with_controller(vehicle, cycle, request, (&mut c, source), ctx)?
+            }
         };
         let mut notes = self.notes;
         notes.append(&mut out.notes);
@@ -514,7 +516,12 @@ fn check_run(
 
 /// The size of a PMP run (`optimize --method pmp`) of `car` on `cycle`, refused past the
 /// memory limit.
-pub(crate) fn check_pmp(car: &Powertrain, cycle: &Trace, t: &Toggles, csv: bool) -> Result<RunSize> {
+pub(crate) fn check_pmp(
+    car: &Powertrain,
+    cycle: &Trace,
+    t: &Toggles,
+    csv: bool,
+) -> Result<RunSize> {
     let steps = rules::steps_driven(cycle, 1)?;
     refuse_past_limit(rules::pmp_size(steps, csv.then(|| csv_columns(car, t))))
 }

@@ -34,7 +34,10 @@ pub fn plan<'a>(
         // The engine and gear states counted, their settings checked.
         Method::DpModes(o) => {
             let mspec = run::mode_spec(vehicle, o);
-            (Some(problem::mode_grid_size(car, trace, &spec, &mspec)?), vec![])
+            (
+                Some(problem::mode_grid_size(car, trace, &spec, &mspec)?),
+                vec![],
+            )
         }
         Method::DpSocDependent(o) => {
             let size = problem::soc_dependent_size(car, trace, &spec, o.soc_nodes)
@@ -46,7 +49,12 @@ pub fn plan<'a>(
             (None, run_note("pmp", &size).into_iter().collect())
         }
     };
-    let notes: Vec<Note> = grid.as_ref().and_then(grid_note).into_iter().chain(notes).collect();
+    let notes: Vec<Note> = grid
+        .as_ref()
+        .and_then(grid_note)
+        .into_iter()
+        .chain(notes)
+        .collect();
     Ok(Plan {
         vehicle,
         cycle,
@@ -137,7 +145,10 @@ pub(crate) fn check_grid(
     cycle: &Cycle,
     spec: &problem::Spec,
 ) -> Result<GridSize> {
-    Ok(problem::grid_size(vehicle.powertrain(), cycle.trace(), spec).and_then(problem::refuse_too_big)?)
+    Ok(
+        problem::grid_size(vehicle.powertrain(), cycle.trace(), spec)
+            .and_then(problem::refuse_too_big)?,
+    )
 }
 
 /// What a grid that takes long or much memory will need, said up front.

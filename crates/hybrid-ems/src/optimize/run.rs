@@ -5,9 +5,7 @@ use super::plan::Plan;
 use super::{DpOptions, ModeOptions, PmpOptions, SocDependentOptions};
 use crate::checks::{best_effort_line, finite, finite_points, per_100km, undefined_per_distance};
 use crate::settings::{effective_model, model, wrap};
-use crate::{
-    Context, DpResult, ModeSummary, Note, OperatingPoint, PmpRun, Result, Trace, Vehicle,
-};
+use crate::{Context, DpResult, ModeSummary, Note, OperatingPoint, PmpRun, Result, Trace, Vehicle};
 use serde_json::{json, Map, Value};
 
 /// A solved one-state DP: the summary, the SOC and the operating point of every step.

@@ -18,6 +18,9 @@ pub struct SimulateArgs {
     /// torque-split-cs, honda-ima, or a controller JSON file (e.g. from `derive`).
     #[arg(long)]
     pub controller: Option<String>,
+    /// The preview (s) of a `horizon_dp` controller, in place of its file's `horizon_s`.
+    #[arg(long)]
+    pub horizon_s: Option<f64>,
     /// Drive the cycle this many times back to back, the SOC carried over.
     #[arg(long, default_value_t = defaults::REPEAT)]
     pub repeat: usize,
@@ -48,6 +51,7 @@ impl SimulateArgs {
             model: self.model.clone(),
             engine_off: self.engine_off,
             best_effort: self.best_effort,
+            horizon_s: self.horizon_s,
             trajectory: self.trajectory.is_some(),
         }
     }

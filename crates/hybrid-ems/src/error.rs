@@ -137,7 +137,7 @@ impl From<rules::RulesError> for Error {
                 Error::Input(message)
             }
             R::Setting { .. } => Error::Option(message),
-            R::Cycle(_) | R::Step { .. } | R::NoFeasiblePoint { .. } | R::Derive(_) => {
+            R::Cycle(_) | R::Step { .. } | R::NoFeasiblePoint { .. } | R::Derive(_) | R::Pmp(_) => {
                 Error::Infeasible(message)
             }
             R::Optimize(_) => Error::Internal(message),

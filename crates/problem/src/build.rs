@@ -4,7 +4,7 @@ use cycles::Cycle;
 use drivetrain::{no_control, Layout, Powertrain, Query, StepError, StepModel, Toggles};
 use rayon::prelude::*;
 
-use crate::size::{grid_size, GridSize, MAX_GRID_BYTES};
+use crate::size::{GridSize, MAX_GRID_BYTES};
 
 pub use drivetrain::GearMode;
 
@@ -286,15 +286,8 @@ pub fn build(car: &Powertrain, cycle: &Cycle, spec: &Spec) -> Result<EmsProblem,
     let Some(batt) = car.battery().filter(|_| car.is_hybrid()) else {
         return Err(ProblemError::NotHybrid(car.name().to_string()));
     };
-    let t = &spec.toggles;
-    if !(spec.grid_j.is_finite() && spec.grid_j >= 1.0 && spec.grid_j <= 100_000.0) {
-        return Err(ProblemError::Setting {
-            field: "grid_j",
-            rule: "must be in [1, 100000] J",
-            value: spec.grid_j,
-        });
-    }
-    if let Some(eta) = t.constant_eta_s {
+    check_grid_j(spec)?;
+    if let Some(eta) = spec.toggles.constant_eta_s {
         if !(0.0..=1.0).contains(&eta) {
             return Err(ProblemError::Setting {
                 field: "eta_s",
@@ -303,8 +296,51 @@ pub fn build(car: &Powertrain, cycle: &Cycle, spec: &Spec) -> Result<EmsProblem,
             });
         }
     }
-    crate::size::refuse_too_big(grid_size(car, cycle, spec)?)?;
-    let layout = car.layout(t, spec.gear);
+    let soc = batt.soc_initial;
+    build_on(
+        car,
+        car.layout(&spec.toggles, spec.gear).as_ref(),
+        cycle,
+        spec,
+        soc,
+    )
+}
+
+fn check_grid_j(spec: &Spec) -> Result<(), ProblemError> {
+    if spec.grid_j.is_finite() && spec.grid_j >= 1.0 && spec.grid_j <= 100_000.0 {
+        Ok(())
+    } else {
+        Err(ProblemError::Setting {
+            field: "grid_j",
+            rule: "must be in [1, 100000] J",
+            value: spec.grid_j,
+        })
+    }
+}
+
+/// [`build`] on a layout already assembled (`car.layout(&spec.toggles, spec.gear)`: the
+/// toggles are not read again), the costs evaluated and the grid started (and ended) with
+/// the battery at `soc`, snapped to the grid: the problem a controller that plans on a
+/// preview of the route solves windows of.
+pub fn build_on(
+    car: &Powertrain,
+    layout: &dyn Layout,
+    cycle: &Cycle,
+    spec: &Spec,
+    soc: f64,
+) -> Result<EmsProblem, ProblemError> {
+    let Some(batt) = car.battery().filter(|_| car.is_hybrid()) else {
+        return Err(ProblemError::NotHybrid(car.name().to_string()));
+    };
+    check_grid_j(spec)?;
+    if !(soc.is_finite() && soc >= batt.soc_min && soc <= batt.soc_max) {
+        return Err(ProblemError::Setting {
+            field: "soc",
+            rule: "must lie in the battery's SOC window",
+            value: soc,
+        });
+    }
+    crate::size::refuse_too_big(crate::size::grid_size_on(car, layout, cycle, spec)?)?;
     let cycle = layout
         .prepare_cycle(cycle)
         .map_err(|e| ProblemError::Cycle(e.to_string()))?;
@@ -319,20 +355,13 @@ pub fn build(car: &Powertrain, cycle: &Cycle, spec: &Spec) -> Result<EmsProblem,
         });
     }
     let n_states = n_cells as usize + 1;
-    let x0 = ((batt.soc_initial - batt.soc_min) * e_cap / spec.grid_j).round() as usize;
-    let (u_lo, u_hi) = control_range(layout.as_ref(), batt, spec)?;
+    let x0 = ((soc - batt.soc_min) * e_cap / spec.grid_j).round() as usize;
+    let (u_lo, u_hi) = control_range(layout, batt, spec)?;
     let u_steps: Vec<i64> = (u_lo..=u_hi).collect();
     let controls_w: Vec<f64> = u_steps.iter().map(|u| *u as f64 * spec.grid_j).collect();
     let n_u = u_steps.len();
     let n_t = cycle.n_steps();
-    let rows = cost_rows(
-        layout.as_ref(),
-        &cycle,
-        &controls_w,
-        &u_steps,
-        spec,
-        batt.soc_initial,
-    );
+    let rows = cost_rows(layout, &cycle, &controls_w, &u_steps, spec, soc);
     let mut data = Vec::with_capacity(n_t * n_u);
     let mut choices = Vec::with_capacity(n_t * n_u);
     let mut unmet = Vec::new();

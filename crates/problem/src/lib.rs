@@ -22,7 +22,7 @@ mod optimize;
 mod size;
 mod soc;
 
-pub use build::{build, Choice, EmsProblem, GearMode, ProblemError, Spec};
+pub use build::{build, build_on, Choice, EmsProblem, GearMode, ProblemError, Spec};
 pub use modes::{
     EngineState, GearState, ModeSet, ModeSpec, DEFAULT_SHIFT_COST_G, DEFAULT_START_IDLE_S,
     MAX_MODES,

@@ -7,7 +7,7 @@
 use crate::build::{control_range, Choice, ProblemError, Spec};
 use crate::modes::{ModeSet, ModeSpec};
 use cycles::Cycle;
-use drivetrain::Powertrain;
+use drivetrain::{Layout, Powertrain};
 
 /// The size of the DP a spec gives, and what it will cost, known before anything is
 /// allocated.
@@ -78,11 +78,25 @@ const SOLVE_PER_S: f64 = 5e10;
 
 /// The one-state grid's dimensions on `cycle`: states, controls, steps.
 fn dims(car: &Powertrain, cycle: &Cycle, spec: &Spec) -> Result<(f64, f64, f64), ProblemError> {
+    dims_on(
+        car,
+        car.layout(&spec.toggles, spec.gear).as_ref(),
+        cycle,
+        spec,
+    )
+}
+
+/// [`dims`] on a layout already assembled.
+fn dims_on(
+    car: &Powertrain,
+    layout: &dyn Layout,
+    cycle: &Cycle,
+    spec: &Spec,
+) -> Result<(f64, f64, f64), ProblemError> {
     let Some(batt) = car.battery().filter(|_| car.is_hybrid()) else {
         return Err(ProblemError::NotHybrid(car.name().to_string()));
     };
-    let layout = car.layout(&spec.toggles, spec.gear);
-    let (u_lo, u_hi) = control_range(layout.as_ref(), batt, spec)?;
+    let (u_lo, u_hi) = control_range(layout, batt, spec)?;
     let e_cap = batt.energy_capacity_j;
     let n_cells = ((batt.soc_max - batt.soc_min) * e_cap / spec.grid_j).round();
     Ok((
@@ -116,7 +130,22 @@ fn count(x: f64) -> usize {
 /// and time; the same arithmetic [`build`](crate::build) uses, so it can refuse before
 /// allocating.
 pub fn grid_size(car: &Powertrain, cycle: &Cycle, spec: &Spec) -> Result<GridSize, ProblemError> {
-    let (n_x, n_u, n_t) = dims(car, cycle, spec)?;
+    grid_size_on(
+        car,
+        car.layout(&spec.toggles, spec.gear).as_ref(),
+        cycle,
+        spec,
+    )
+}
+
+/// [`grid_size`] on a layout already assembled (what [`build_on`](crate::build_on) sizes).
+pub(crate) fn grid_size_on(
+    car: &Powertrain,
+    layout: &dyn Layout,
+    cycle: &Cycle,
+    spec: &Spec,
+) -> Result<GridSize, ProblemError> {
+    let (n_x, n_u, n_t) = dims_on(car, layout, cycle, spec)?;
     Ok(GridSize {
         n_x: count(n_x),
         n_u: count(n_u),

@@ -2,6 +2,7 @@
 //! [`Decision`] each step.
 
 use crate::context::{Context, Decision};
+use crate::drive::RunStart;
 use crate::error::RulesError;
 use drivetrain::{Freedoms, Layout, Powertrain, StepModel};
 
@@ -46,6 +47,25 @@ pub trait Controller: Send + Sync + std::fmt::Debug {
     fn decide(&mut self, ctx: &Context, step: &dyn StepModel) -> Decision;
     /// Forgets any state; called before every run.
     fn reset(&mut self) {}
+    /// Reads what it needs of the run ahead; called before every run, after
+    /// [`fits`](Controller::fits) and [`reset`](Controller::reset). A controller that knows the car (A-ECMS's
+    /// kinetic-energy target) or plans on a preview of the route (the horizon DP) takes it
+    /// from `start` here; the default reads nothing.
+    fn prepare(&mut self, start: &RunStart<'_>) -> Result<(), RulesError> {
+        let _ = start;
+        Ok(())
+    }
+    /// Sets the preview horizon (s) of a controller that plans over one (the horizon DP,
+    /// `--horizon-s` on the command line); the others refuse, naming their kind. The value
+    /// is checked by [`validate`](Controller::validate).
+    fn set_horizon_s(&mut self, horizon_s: f64) -> Result<(), RulesError> {
+        let _ = horizon_s;
+        Err(RulesError::Parameter {
+            kind: self.tag(),
+            field: "horizon_s".to_string(),
+            rule: "only a horizon_dp controller takes a preview horizon".to_string(),
+        })
+    }
     /// Checks the parameters; the simulator refuses a controller that fails.
     fn validate(&self) -> Result<(), RulesError> {
         Ok(())

@@ -1,14 +1,16 @@
 //! Forward simulation of a controller over a cycle: the battery SOC stepped with the
 //! battery model, every decision made feasible, fuel raw and SOC-corrected.
 
-use crate::context::Context;
+use crate::context::{Context, Decision};
 use crate::controller::Controller;
 use crate::correction::ChargePoint;
-use crate::drive::{setup, view_of, Drive, Setup};
+use crate::drive::{setup, view_of, Drive, RunStart, Setup};
 use crate::error::RulesError;
 use crate::fallback::Fallback;
 use cycles::Cycle;
-use drivetrain::{Layout, Mode, OperatingPoint, Powertrain, SimResult, StepView, Steps, Toggles};
+use drivetrain::{
+    Layout, Mode, OperatingPoint, Powertrain, SimResult, StepModel, StepView, Steps, Toggles,
+};
 use rayon::prelude::*;
 use serde::Serialize;
 use std::collections::BTreeMap;
@@ -142,6 +144,7 @@ pub(crate) fn mode_label(p: &OperatingPoint, n: &StepNote) -> String {
 #[derive(Debug)]
 pub struct Prepared<'a> {
     car: &'a Powertrain,
+    layout: &'a dyn Layout,
     setup: Setup,
     steps: Box<dyn Steps + 'a>,
     views: Vec<StepView>,
@@ -167,6 +170,7 @@ impl<'a> Prepared<'a> {
             .collect::<Result<Vec<_>, RulesError>>()?;
         Ok(Self {
             car,
+            layout,
             setup,
             steps,
             views,
@@ -185,13 +189,46 @@ impl<'a> Prepared<'a> {
         &self.setup.cycle
     }
 
+    /// The SOC the runs start from.
+    pub fn soc_start(&self) -> f64 {
+        self.setup.soc0
+    }
+
     /// The charging point that prices the SOC correction.
     pub fn charge_point(&self) -> &ChargePoint {
         &self.setup.charge
     }
 
+    /// The car under the model the cycle was prepared for.
+    pub fn layout(&self) -> &'a dyn Layout {
+        self.layout
+    }
+
+    /// The step models of the prepared cycle (what a controller with a preview of the
+    /// route, the horizon DP, plans on).
+    pub fn steps(&self) -> &dyn Steps {
+        self.steps.as_ref()
+    }
+
+    /// Whether steps the car cannot follow are driven best effort.
+    pub fn best_effort(&self) -> bool {
+        self.best_effort
+    }
+
+    /// What a controller reads of a run on this cycle before it starts
+    /// ([`Controller::prepare`]).
+    pub fn start(&self) -> RunStart<'_> {
+        RunStart {
+            car: self.car,
+            layout: self.layout,
+            cycle: &self.setup.cycle,
+            soc0: self.setup.soc0,
+            best_effort: self.best_effort,
+        }
+    }
+
     /// The SOC window.
-    fn window(&self) -> (f64, f64) {
+    pub fn window(&self) -> (f64, f64) {
         self.car
             .battery()
             .map_or((0.0, 1.0), |b| (b.soc_min, b.soc_max))
@@ -213,16 +250,44 @@ impl<'a> Prepared<'a> {
     /// One forward run of `controller` (reset first); a controller that cannot drive this
     /// layout ([`Controller::fits`]) is refused.
     pub fn run(&self, controller: &mut dyn Controller) -> Result<RuleRun, RulesError> {
-        let mut drive = Drive::start(self.car, &self.setup, self.best_effort, controller)?;
+        let drive = Drive::start(
+            self.car,
+            self.layout,
+            &self.setup,
+            self.best_effort,
+            controller,
+        )?;
+        let tag = controller.tag();
+        self.drive(drive, tag, &mut |ctx, step| controller.decide(ctx, step))
+    }
+
+    /// One forward run of the decisions `decide` makes, reported under `tag` (what
+    /// [`Prepared::run`] does with a controller, and what PMP's switched runs use).
+    pub(crate) fn run_with(
+        &self,
+        tag: &str,
+        decide: &mut dyn FnMut(&Context, &dyn StepModel) -> Decision,
+    ) -> Result<RuleRun, RulesError> {
+        let drive = Drive::new(self.car, &self.setup, self.best_effort)?;
+        self.drive(drive, tag, decide)
+    }
+
+    /// The run `drive` over every stored step, each decided by `decide`.
+    fn drive(
+        &self,
+        mut drive: Drive<'_>,
+        tag: &str,
+        decide: &mut dyn FnMut(&Context, &dyn StepModel) -> Decision,
+    ) -> Result<RuleRun, RulesError> {
         let n = self.views.len();
         let (mut points, mut notes) = (Vec::with_capacity(n), Vec::with_capacity(n));
         for (k, view) in self.views.iter().enumerate() {
-            let (p, note) = drive.step(controller, k, self.steps.get(k), view)?;
+            let (p, note) = drive.step(decide, k, self.steps.get(k), view)?;
             points.push(p);
             notes.push(note);
         }
         let speeds = self.views.iter().map(|v| v.speed_m_s).collect();
-        Ok(drive.finish(controller.tag(), self.slots, (points, notes, speeds)))
+        Ok(drive.finish(tag, self.slots, (points, notes, speeds)))
     }
 }
 

@@ -9,8 +9,9 @@
 //! thousands of them pays for no JSON.
 
 use crate::{
-    AccelRun, AccelSettings, Controller, DeriveKind, DpEndFuel, DpRun, GearMode, ModesRun,
-    OperatingPoint, PmpRun, Powertrain, Result, RuleRun, SimOptions, SimResult, Toggles, Trace,
+    AccelRun, AccelSettings, Controller, DeriveKind, DpEndFuel, DpRun, GearMode, HorizonGridRun,
+    ModesRun, OperatingPoint, PmpRun, Powertrain, Result, RuleRun, SimOptions, SimResult, Toggles,
+    Trace,
 };
 use problem::ModeSpec;
 
@@ -148,6 +149,22 @@ impl PreparedRuns<'_> {
     /// the start SOC, and the run at the costate found.
     pub fn pmp(&self, s_max_g_per_j: f64, soc_tol: f64) -> Result<PmpRun> {
         Ok(rules::pmp(&self.prep, s_max_g_per_j, soc_tol)?)
+    }
+
+    /// The receding-horizon DP (previews of `horizon_s`, A-ECMS's terminal price around
+    /// `s0_g_per_j`) driven on the DP's own model of this cycle on the `grid_j` grid: the
+    /// state moves as the controls say and each step costs what the DP's cost matrix says,
+    /// so its fuel compares exactly with the DP's on that grid (equal when the preview
+    /// covers the cycle).
+    pub fn horizon_on_grid(
+        &self,
+        horizon_s: f64,
+        grid_j: f64,
+        s0_g_per_j: f64,
+    ) -> Result<HorizonGridRun> {
+        let mut h = rules::HorizonDp::new(horizon_s, s0_g_per_j);
+        h.grid_j = grid_j;
+        Ok(h.on_grid(&self.prep)?)
     }
 
     /// The cycle as prepared.

@@ -121,5 +121,8 @@ pub use performance::{
 pub use problem::{
     DpResult, EngineState, GearState, GridInfo, GridSize, ModeSpec, ModeSummary, MAX_GRID_BYTES,
 };
-pub use rules::{ChargePoint, DpEndFuel, PmpRun, RuleRun, RunSize, SimOptions, COSTATE_DELTA_SOC};
+pub use rules::{
+    ChargePoint, DpEndFuel, HorizonGridRun, HorizonTrace, PmpRun, RuleRun, RunSize, SimOptions,
+    COSTATE_DELTA_SOC,
+};
 pub use sweep::{pareto_front, DesignResult, Designs, Merged, Row, Shard, Status};

@@ -331,6 +331,11 @@ pub fn strategies(ctx: &Ctx<'_>, plan: &Strategies) -> Result<Section, String> {
     for entry in plan.vehicles.iter().filter(|e| e.by_default || ctx.fine) {
         one_vehicle(ctx, (plan, entry), grid, (&mut s, &mut measured), &mut fig)?;
     }
+    for entry in plan.vehicles.iter().filter(|e| e.by_default || ctx.fine) {
+        if let Some(note) = constant_s_note(&s.rows, &entry.preset) {
+            s.notes.push(note);
+        }
+    }
     measured.extend(s.rows.iter().map(|r| (r.id.clone(), r.ours)));
     s.notes.extend(targets::note("strategies", &measured)?);
     let skipped: Vec<&str> = plan
@@ -362,6 +367,30 @@ pub fn strategies(ctx: &Ctx<'_>, plan: &Strategies) -> Result<Section, String> {
         format!("Raw fuel of each method above the DP optimum ({grid} J) re-solved to end at the SOC the method ended at"),
     ));
     Ok(s)
+}
+
+/// What a constant s does, said beside A-ECMS: the cycle where ECMS (s from the NEDC DP)
+/// ends farthest from its start SOC, its end on NEDC, and the farthest A-ECMS ends.
+fn constant_s_note(rows: &[Row], preset: &str) -> Option<String> {
+    let worst = |method: &str| {
+        rows.iter()
+            .filter_map(|r| {
+                let rest = r.id.strip_prefix(&format!("strategies/{preset}/"))?;
+                let cycle = rest.strip_suffix(&format!("/{method}/delta_soc"))?;
+                Some((cycle.to_owned(), r.ours))
+            })
+            .max_by(|a, b| a.1.abs().total_cmp(&b.1.abs()))
+    };
+    let (ecms_cycle, ecms) = worst("ecms")?;
+    let (_, a_ecms) = worst("a_ecms")?;
+    let on_nedc = rows
+        .iter()
+        .find(|r| r.id == format!("strategies/{preset}/nedc/ecms/delta_soc"))
+        .map_or_else(String::new, |r| format!(" (on NEDC, where s was priced, {:+.3})", r.ours));
+    Some(format!(
+        "{preset}: ECMS with a constant s, the NEDC DP's costate, does not hold the charge: it ends {ecms_cycle} at ΔSOC {ecms:+.3}{on_nedc}, and the SOC correction carries the difference. A-ECMS exists to fix that: with its speed-dependent SOC target it ends every cycle here within |ΔSOC| ≤ {:.3}.",
+        a_ecms.abs()
+    ))
 }
 
 fn push_rows(rows: &mut Vec<Row>, vehicle: &str, cycle: &str, o: &Outcome) {

@@ -12,6 +12,13 @@ use components::{Clutch, EngineMap, Transmission};
 use cycles::Step;
 use std::borrow::Cow;
 
+/// Power (W) left to the engine that is rounding, not load: the sums of a braking step (the
+/// share through the drivetrain scaled to what drag and the crank's auxiliaries take) leave
+/// about 1e-13 W where there is exactly nothing. Below it the engine is unloaded (idle fuel,
+/// the mode "brake", not "E" at 1e-15 N·m of map fuel) and an engine off is not short of
+/// power; 1 nW is what [`Infeasible::EngineOffShort`] always allowed.
+pub(crate) const ROUNDING_W: f64 = 1e-9;
+
 /// One step's demand on the shaft for one gear (or CVT ratio); independent of the control.
 #[derive(Debug, Clone)]
 pub(crate) struct Demand<A> {
@@ -399,7 +406,7 @@ impl<'a, E: ElectricPath> Shaft<'a, E> {
         if engine_on {
             let we = d.shaft_speed_rad_s;
             point.engine_speed_rad_s = we;
-            if raw > 0.0 {
+            if raw > ROUNDING_W {
                 point.engine_torque_nm = raw / we;
                 point.engine_w = raw;
             }
@@ -431,7 +438,7 @@ impl<'a, E: ElectricPath> Shaft<'a, E> {
         engine_on: bool,
         raw: f64,
     ) -> Result<(), Infeasible> {
-        if !self.rules.charging && engine_on && raw > 1e-9 && el.terminal_w > 1e-6 {
+        if !self.rules.charging && engine_on && raw > ROUNDING_W && el.terminal_w > 1e-6 {
             return Err(Infeasible::ChargingDisabled {
                 k: d.k,
                 terminal_w: el.terminal_w,
@@ -452,7 +459,7 @@ impl<'a, E: ElectricPath> Shaft<'a, E> {
         let k = d.k;
         if engine_on {
             let we = d.shaft_speed_rad_s;
-            if raw > 0.0 {
+            if raw > ROUNDING_W {
                 at_speed()
                     .and_then(|e| e.fuel_rate_g_s(&self.engine, raw / we))
                     .map_err(|limit| Infeasible::Engine { k, limit })
@@ -464,7 +471,7 @@ impl<'a, E: ElectricPath> Shaft<'a, E> {
                     UnloadedEngine::IdleRate => self.engine.idle_fuel_g_s,
                 })
             }
-        } else if raw > 1e-9 {
+        } else if raw > ROUNDING_W {
             Err(Infeasible::EngineOffShort { k, short_w: raw })
         } else {
             Ok(0.0)

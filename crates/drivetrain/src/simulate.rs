@@ -65,7 +65,8 @@ pub struct SimResult {
     /// Wheel energy in kJ (incl. lumped rotating inertia).
     pub traction_energy_kj: TractionEnergy,
     /// The thesis's "drive power" energy (§3.1, §5.6): positive = wheel energy plus the
-    /// auxiliaries over the whole cycle; negative = the BER share of the braking energy.
+    /// auxiliaries over the whole cycle; negative = the BER share of the braking energy
+    /// (`body.ber_fraction` of it; 0 for a car without a battery, which recovers nothing).
     pub drive_energy_kj: TractionEnergy,
     /// Seconds per mode.
     pub mode_seconds: BTreeMap<String, usize>,
@@ -183,9 +184,15 @@ impl<'a> Summary<'a> {
         }
         let whole = PhaseResult::new(self.fuel, total_d, rho);
         let b = car.body();
+        // A car without a battery recovers nothing, whatever its body's BER share says.
+        let recoverable = if car.battery().is_some() {
+            b.ber_fraction
+        } else {
+            0.0
+        };
         let drive = TractionEnergy {
             positive: (self.pos + b.aux_power_w * self.n as f64) / 1e3,
-            negative: b.ber_fraction * self.neg / 1e3,
+            negative: recoverable * self.neg / 1e3,
         };
         SimResult {
             vehicle: car.name().to_string(),

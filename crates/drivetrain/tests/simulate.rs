@@ -103,3 +103,23 @@ fn civic_ima_traction_energy_matches_the_thesis() {
         max_relative = 1e-12
     );
 }
+
+/// A car without a battery recovers nothing: its drive energy's negative part is 0, not the
+/// body's BER share of its braking energy (issue 26), while its wheels still brake.
+#[test]
+fn a_car_without_battery_recovers_no_drive_energy() {
+    let car = common::car("jazz_1.4_mt");
+    assert!(car.battery().is_none());
+    let (r, _) = simulate_conventional(
+        &car,
+        &cycles::by_name("nedc").unwrap(),
+        &Toggles::CONVENTIONAL,
+    )
+    .unwrap();
+    assert!(
+        r.traction_energy_kj.negative < -100.0,
+        "{:?}",
+        r.traction_energy_kj
+    );
+    assert_eq!(r.drive_energy_kj.negative, 0.0);
+}

@@ -32,8 +32,10 @@ pub fn traction(ctx: &Ctx<'_>, plan: &Traction) -> Result<Section, String> {
         };
         s.rows
             .push(kj("positive", "drive energy", r.drive_energy_kj.positive));
-        s.rows
-            .push(kj("negative", "drive energy", r.drive_energy_kj.negative));
+        // The thesis's convention on a car that may have no battery: the body's BER share
+        // of the braking energy, whether or not this car recovers it.
+        let share = car.body().ber_fraction * r.traction_energy_kj.negative;
+        s.rows.push(kj("negative", "drive energy", share));
         let wheel = &r.traction_energy_kj;
         s.rows
             .push(kj("wheel_positive", "wheel energy", wheel.positive));

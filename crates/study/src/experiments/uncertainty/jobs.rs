@@ -290,10 +290,11 @@ pub fn run(
         }
         Kind::Traction(name) => {
             let (r, _) = backward(&car, &cycle(name)?, &t)?;
-            let e = &r.drive_energy_kj;
+            // The thesis's convention, as the traction experiment has it.
+            let negative = car.body().ber_fraction * r.traction_energy_kj.negative;
             vec![
-                (format!("traction/{name}/positive"), e.positive),
-                (format!("traction/{name}/negative"), e.negative),
+                (format!("traction/{name}/positive"), r.drive_energy_kj.positive),
+                (format!("traction/{name}/negative"), negative),
             ]
         }
         Kind::Dp {

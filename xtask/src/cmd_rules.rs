@@ -31,6 +31,11 @@ pub struct SimulateArgs {
     /// Switch the engine off in motor-only and braking modes (thesis §6.3).
     #[arg(long)]
     pub engine_off: bool,
+    /// Override one toggle of the model (of model VII without a controller): NAME=on|off
+    /// (battery_efficiency, motor_efficiency, engine_drag, auxiliaries, idle_stop, ber,
+    /// charging, engine_off_unloaded, transmission_losses, clutch_slip).
+    #[arg(long = "set", value_name = "NAME=on|off")]
+    pub set: Vec<String>,
     /// Where the car cannot follow the trace, deliver what it can and report the shortfall.
     #[arg(long)]
     pub best_effort: bool,
@@ -50,6 +55,7 @@ impl SimulateArgs {
             repeat: self.repeat,
             model: self.model.clone(),
             engine_off: self.engine_off,
+            set: self.set.clone(),
             best_effort: self.best_effort,
             horizon_s: self.horizon_s,
             trajectory: self.trajectory.is_some(),

@@ -119,6 +119,45 @@ fn simulate_json_has_phases_and_traction_energy() {
     assert!(r["traction_energy_kj"]["negative"].as_f64().unwrap() < 0.0);
 }
 
+/// `simulate --set` overrides a toggle of the conventional run (model VII) as of a run under
+/// a controller, says so in the settings and the text, and refuses what `optimize` refuses.
+#[test]
+fn simulate_set_overrides_a_toggle_with_or_without_controller() {
+    let run = |extra: &[&str]| {
+        let mut args = vec!["simulate", "--vehicle", "jazz_1.4_mt", "--cycle", "nedc"];
+        args.extend_from_slice(extra);
+        let (ok, out, err) = xtask(&args);
+        assert!(ok, "{err}");
+        out
+    };
+    let json = |extra: &[&str]| -> serde_json::Value {
+        serde_json::from_str(&run(&[extra, &["--json"][..]].concat())).unwrap()
+    };
+    let (plain, launch_off) = (json(&[]), json(&["--set", "clutch_slip=off"]));
+    let s = &launch_off["settings"];
+    assert_eq!(s["toggles"]["clutch_slip"], false);
+    assert_eq!(s["toggles_changed_from_model"]["clutch_slip"], false);
+    assert_eq!(plain["settings"]["toggles"]["clutch_slip"], true);
+    // No launch slip: less fuel, the same wheels.
+    let fuel = |v: &serde_json::Value| v["fuel_g"].as_f64().unwrap();
+    assert!(fuel(&launch_off) < fuel(&plain));
+    assert_eq!(
+        plain["traction_energy_kj"],
+        launch_off["traction_energy_kj"]
+    );
+    assert!(run(&["--set", "clutch_slip=off"]).contains("model VII + clutch slip off"));
+    let (ok, _, err) = xtask(&[
+        "simulate",
+        "--vehicle",
+        "jazz_1.4_mt",
+        "--cycle",
+        "nedc",
+        "--set",
+        "clutch_slip=maybe",
+    ]);
+    assert!(!ok && err.contains("--set clutch_slip=maybe"), "{err}");
+}
+
 #[test]
 fn kinds_and_cycles_list_as_json() {
     let (ok, out, _) = xtask(&["kinds", "--json"]);

@@ -6,8 +6,8 @@ use crate::checks::{
 };
 use crate::settings::{effective_model, model, wrap};
 use crate::{
-    defaults, Context, Controller, ControllerChoice, Cycle, Error, Model, Note, Powertrain, Result,
-    RuleRun, RunSize, SimResult, Toggles, Trace, Vehicle,
+    defaults, Context, Controller, ControllerChoice, Cycle, Error, Model, Note, Override,
+    Powertrain, Result, RuleRun, RunSize, SimResult, Toggles, Trace, Vehicle,
 };
 use serde_json::{Map, Value};
 
@@ -31,6 +31,10 @@ pub struct SimulateRequest {
     pub label: Option<String>,
     /// Under a controller: the engine off in motor-only and braking modes.
     pub engine_off: bool,
+    /// Toggles set on or off over the model's (`--set NAME=on|off`), with or without a
+    /// controller: without one over model VII, the conventional car's (e.g.
+    /// `clutch_slip=off` for a launch without clutch losses, as FASTSim drives).
+    pub set: Vec<Override>,
     /// Under a controller: deliver what the car can where it cannot follow the trace.
     pub best_effort: bool,
     /// Under a `horizon_dp` controller: its preview (s) in place of its own `horizon_s`;
@@ -49,6 +53,7 @@ impl Default for SimulateRequest {
             model: Model::V,
             label: None,
             engine_off: false,
+            set: Vec::new(),
             best_effort: false,
             horizon_s: None,
             trajectory: false,
@@ -68,6 +73,7 @@ impl SimulateRequest {
     /// Refuses options that need a controller without one, a repeat count out of range, and
     /// model VI.
     pub fn check(&self) -> Result<()> {
+        crate::options::check_overrides(&self.set, self.engine_off)?;
         if self.controller.is_none() {
             return check_without_controller(
                 self.repeat,
@@ -87,9 +93,12 @@ impl SimulateRequest {
 
     /// The toggles of a run under a controller.
     pub fn toggles(&self) -> Toggles {
-        let mut t = self.model.toggles();
-        t.engine_off_unloaded |= self.engine_off;
-        t
+        crate::options::apply(self.model.toggles(), self.engine_off, &self.set)
+    }
+
+    /// The toggles of a run without controller: model VII's with the overrides.
+    pub fn conventional_toggles(&self) -> Toggles {
+        crate::options::apply(Toggles::CONVENTIONAL, false, &self.set)
     }
 
     fn model_label(&self) -> String {
@@ -142,6 +151,8 @@ pub struct SimulateFlags {
     pub model: String,
     /// `--engine-off`.
     pub engine_off: bool,
+    /// `--set NAME=on|off`, in order.
+    pub set: Vec<String>,
     /// `--best-effort`.
     pub best_effort: bool,
     /// `--horizon-s`: a `horizon_dp` controller's preview (s); `None`: its file's.
@@ -157,6 +168,7 @@ impl Default for SimulateFlags {
             repeat: defaults::REPEAT,
             model: defaults::MODEL.into(),
             engine_off: false,
+            set: Vec::new(),
             best_effort: false,
             horizon_s: None,
             trajectory: false,
@@ -183,6 +195,7 @@ impl SimulateFlags {
     /// the CLI does after reading the vehicle and the cycle.
     pub fn request(&self) -> Result<SimulateRequest> {
         self.check_early()?;
+        let set = crate::options::parse_overrides(&self.set, self.engine_off)?;
         let model = match self.controller {
             None => Model::default(),
             Some(_) => Model::parse_for_rules(&self.model)?,
@@ -193,6 +206,7 @@ impl SimulateFlags {
             model,
             label: self.controller.as_ref().map(|_| self.model.clone()),
             engine_off: self.engine_off,
+            set,
             best_effort: self.best_effort,
             horizon_s: self.horizon_s,
             trajectory: self.trajectory,
@@ -254,7 +268,7 @@ pub fn simulate_plan<'a>(
         .map(|c| with_horizon(c.resolve()?, request.horizon_s))
         .transpose()?;
     let (t, repeat) = match controller {
-        None => (Toggles::CONVENTIONAL, 1),
+        None => (request.conventional_toggles(), 1),
         Some(_) => (request.toggles(), request.repeat),
     };
     let size = check_run(vehicle, cycle, (&t, repeat), request.trajectory)?;
@@ -310,7 +324,7 @@ impl SimulatePlan<'_> {
     pub fn run(self, ctx: &Context<'_>) -> Result<SimulateOutcome> {
         let (vehicle, cycle, request) = (self.vehicle, self.cycle, self.request);
         let mut out = match self.controller {
-            None => conventional(vehicle, cycle, request.trajectory, ctx)?,
+            None => conventional(vehicle, cycle, request, ctx)?,
             Some((mut c, source)) => {
                 with_controller(vehicle, cycle, request, (&mut c, source), ctx)?
             }
@@ -325,26 +339,31 @@ impl SimulatePlan<'_> {
 fn conventional(
     vehicle: &Vehicle,
     cycle: &Cycle,
-    csv: bool,
+    request: &SimulateRequest,
     ctx: &Context<'_>,
 ) -> Result<SimulateOutcome> {
     let car = vehicle.powertrain();
-    let (res, csv) = run_conventional(car, cycle.trace(), csv)?;
+    let t = request.conventional_toggles();
+    let (res, csv) = run_conventional(car, cycle.trace(), &t, request.trajectory)?;
     let mut json = finite("simulate", &res)?;
-    let how = if car.is_hybrid() {
+    let mut how = if car.is_hybrid() {
         NO_CONTROLLER
     } else {
         CONVENTIONAL
-    };
+    }
+    .to_string();
+    if !request.set.is_empty() {
+        how = format!("{how}; {}", effective_model("VII", &t, false));
+    }
     let notes = undefined_per_distance(&mut json, res.distance_km)
         .into_iter()
         .collect();
-    let mut s = model("VII", &Toggles::CONVENTIONAL, false);
+    let mut s = model("VII", &t, false);
     s.insert("command".into(), "simulate".into());
     s.insert("vehicle".into(), vehicle.source().clone());
     s.insert("cycle".into(), cycle.source().clone());
     s.insert("controller".into(), Value::Null);
-    s.insert("mode".into(), how.into());
+    s.insert("mode".into(), how.clone().into());
     s.insert("program".into(), ctx.program().record());
     let mut lines = vec![format!(
         "{} on {} ({how}): {:.1} g, {} over {:.3} km",
@@ -462,13 +481,13 @@ fn run_controller(
 pub(crate) fn run_conventional(
     car: &Powertrain,
     cycle: &Trace,
+    t: &Toggles,
     csv: bool,
 ) -> Result<(SimResult, Option<Vec<u8>>)> {
-    let t = Toggles::CONVENTIONAL;
-    let slots = car.layout(&t, drivetrain::GearMode::Cycle).machine_slots();
+    let slots = car.layout(t, drivetrain::GearMode::Cycle).machine_slots();
     let mut rows = csv.then(|| format!("{}\n", drivetrain::trajectory_header(slots)));
     let mut bad = None;
-    let res = drivetrain::simulate_conventional_with(car, cycle, &t, &mut |k, p| {
+    let res = drivetrain::simulate_conventional_with(car, cycle, t, &mut |k, p| {
         if bad.is_none() {
             bad = finite_point("simulate", k, p).err();
         }

@@ -110,7 +110,7 @@ pub fn optimize<'py>(
 #[pyfunction]
 #[pyo3(signature = (vehicle, cycle, controller = None, controller_json = None,
     repeat = defaults::REPEAT, model = defaults::MODEL.to_owned(), engine_off = false,
-    best_effort = false, horizon_s = None))]
+    set = Vec::new(), best_effort = false, horizon_s = None))]
 #[allow(clippy::too_many_arguments)]
 pub fn simulate<'py>(
     py: Python<'py>,
@@ -121,6 +121,7 @@ pub fn simulate<'py>(
     repeat: usize,
     model: String,
     engine_off: bool,
+    set: Vec<String>,
     best_effort: bool,
     horizon_s: Option<f64>,
 ) -> PyResult<Returned<'py>> {
@@ -138,6 +139,7 @@ pub fn simulate<'py>(
         repeat,
         model,
         engine_off,
+        set,
         best_effort,
         horizon_s,
         // The package always returns the per-step columns.

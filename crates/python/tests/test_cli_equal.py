@@ -68,6 +68,8 @@ def test_optimize_options_equal_the_cli(tmp_path, args, kwargs):
         ("civic_ima_mt", "torque-split-cs", ["--repeat", "2"]),
         ("civic_ima_mt", "honda-ima", ["--engine-off"]),
         ("prius_ths", "ths", []),
+        ("jazz_1.4_mt", None, ["--set", "clutch_slip=off"]),
+        ("civic_ima_mt", "torque-split", ["--set", "auxiliaries=off"]),
     ],
 )
 def test_simulate_equals_the_cli(tmp_path, vehicle, controller, extra):
@@ -81,6 +83,8 @@ def test_simulate_equals_the_cli(tmp_path, vehicle, controller, extra):
         kw["repeat"] = 2
     if "--engine-off" in extra:
         kw["engine_off"] = True
+    if "--set" in extra:
+        kw["set"] = [extra[extra.index("--set") + 1]]
     r = he.simulate(he.Vehicle.preset(vehicle), he.Cycle.builtin("ftp75"), controller, **kw)
     assert comparable(r.to_dict()) == comparable(cli)
     assert r.trajectory_csv() == csv.read_bytes()

@@ -532,13 +532,16 @@ def simulate(
     repeat: int = 1,
     model: str = "V",
     engine_off: bool = False,
+    set: Union[None, Mapping[str, bool], Iterable[str]] = None,
     best_effort: bool = False,
     horizon_s: Optional[float] = None,
 ) -> SimulateResult:
     """A forward run, as ``cargo xtask simulate``: without ``controller`` a conventional car
     (a hybrid with its battery idle); else under a built-in (:func:`controllers`), a file, a
     :class:`Controller` or a dict. ``horizon_s`` (``--horizon-s``) sets a ``horizon_dp``
-    controller's preview (s) in place of its own."""
+    controller's preview (s) in place of its own. ``set`` (``--set``) overrides toggles of
+    the model (of model VII without a controller), as a dict (``{"clutch_slip": False}``) or
+    ``["clutch_slip=off"]``."""
     name, text = None, None
     if isinstance(controller, Controller):
         text = controller.to_json()
@@ -548,7 +551,16 @@ def simulate(
         name = os.fspath(controller)
     horizon = None if horizon_s is None else float(horizon_s)
     out, csv, notes = _core.simulate(
-        vehicle._v, cycle._c, name, text, repeat, model, engine_off, best_effort, horizon
+        vehicle._v,
+        cycle._c,
+        name,
+        text,
+        repeat,
+        model,
+        engine_off,
+        _set_list(set),
+        best_effort,
+        horizon,
     )
     _warn(notes)
     return SimulateResult(out, csv)

@@ -92,6 +92,7 @@ def simulate(
     repeat: int = 1,
     model: str = "V",
     engine_off: bool = False,
+    set: List[str] = ...,
     best_effort: bool = False,
     horizon_s: Optional[float] = None,
 ) -> Tuple[str, bytes, List[str]]: ...

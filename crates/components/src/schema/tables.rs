@@ -41,7 +41,7 @@ inventory::submit! { Schema { role: "engine", tag: "tabulated_engine", notes: &[
         "Idle speed.").rule("within the speed breakpoints"),
     F::new("idle_fuel_g_s", S::Number, "g/s", B::NonNegative,
         P::Computed("the map at zero torque and idle speed; required if the map has no zero-torque point there"),
-        "Fuel flow while idling (clutch open, no load)."),
+        "Fuel flow of the running engine with no load on it, at whatever speed it turns: what the models (the default unloaded-engine rule, thesis §2.1) burn where nothing is asked of the engine, i.e. braking with the clutch closed, a hybrid's motor-only driving with the engine running, and a standstill whose auxiliaries are on the battery. Where the crank drives the auxiliaries (a conventional car), a standstill loads the engine with them: its fuel there is the map's at idle speed and the auxiliaries' torque, not this."),
     F::new("fuel_above_wot", S::Text, "-", B::None, P::Value("\"as_given\""),
         "\"as_given\" or \"extrapolated\": cells above the full-load torque are placeholders (some ADVISOR maps repeat the full-load fuel rate there), replaced by the row's linear trend from its two highest cells at or below full load."),
     F::new("fuel_below_map", S::Text, "-", B::None, P::Value("\"as_given\""),

@@ -89,6 +89,20 @@ pub(super) struct Flow {
     pub surplus_w: f64,
 }
 
+/// The engine unfuelled at one speed, and EM1 holding the sun ([`Split::unfuelled`]).
+#[derive(Debug, Clone, Copy)]
+pub(super) struct Unfuelled {
+    w_e: f64,
+    t_e: f64,
+    w_g: f64,
+    t_g: f64,
+    /// EM1's electrical draw, or the limit it breaks.
+    e_g: Result<f64, Infeasible>,
+    /// Ring torque the engine's torque gives.
+    to_ring: f64,
+    pg_loss_w: f64,
+}
+
 /// A line the engine may run on at one step: Ω (parameter: power) or one speed
 /// (parameter: torque), tabulated as the machines' total electrical draw.
 #[derive(Debug, Clone)]
@@ -97,8 +111,9 @@ pub(super) struct Line {
     s: Vec<f64>,
     /// Electrical draw of both machines at each node; NaN where a limit is broken.
     h: Vec<f64>,
-    /// Why the top node fails, if it does.
-    top_err: Option<Infeasible>,
+    /// The engine point at each node (its flow and fuel) or why it cannot run: every
+    /// battery power's search starts from two nodes, so they are evaluated once per step.
+    at: Vec<Result<(Flow, f64), Infeasible>>,
 }
 
 /// A solved engine-on point: its flow, fuel and the electrical power left unused.
@@ -241,20 +256,33 @@ impl<S: Storage, M: Machine> Split<'_, S, M> {
     }
 
     /// The engine unfuelled at `w_e` (0: stopped; idling; or motored, turned by the
-    /// planetary set against its drag `-t_e`): EM1 holds the sun, EM2 converts the rest of
-    /// the electrical power `el_w` the bus gives the machines; the ring gets at least its
-    /// demand, a surplus is braked.
+    /// planetary set against its drag `-t_e`): EM1 holds the sun. None of it depends on the
+    /// battery power, so a step finds it once for every control.
+    pub fn unfuelled(&self, d: &Ring<M::AtSpeed>, w_e: f64, t_e: f64) -> Unfuelled {
+        let w_g = self.sun_speed(w_e, d.w_ring);
+        let t_g = -t_e / (1.0 + self.z);
+        let (to_ring, pg_loss_w) = self.ring_share(t_e, d.w_ring);
+        Unfuelled {
+            w_e,
+            t_e,
+            w_g,
+            t_g,
+            e_g: self.generator_el(d.k, w_g, t_g),
+            to_ring,
+            pg_loss_w,
+        }
+    }
+
+    /// The unfuelled engine `u` with EM2 converting the rest of the electrical power `el_w`
+    /// the bus gives the machines; the ring gets at least its demand, a surplus is braked.
     pub fn electric(
         &self,
         d: &Ring<M::AtSpeed>,
-        w_e: f64,
-        t_e: f64,
+        u: &Unfuelled,
         el_w: f64,
     ) -> Result<Flow, Infeasible> {
         let k = d.k;
-        let w_g = self.sun_speed(w_e, d.w_ring);
-        let t_g = -t_e / (1.0 + self.z);
-        let e_g = self.generator_el(k, w_g, t_g)?;
+        let e_g = u.e_g?;
         let e_m = el_w - e_g;
         let t_m = if d.w_ring > 0.0 {
             self.motor
@@ -268,8 +296,7 @@ impl<S: Storage, M: Machine> Split<'_, S, M> {
             }
             0.0
         };
-        let (to_ring, pg_loss_w) = self.ring_share(t_e, d.w_ring);
-        let surplus_w = (t_m + to_ring - d.t_ring) * d.w_ring;
+        let surplus_w = (t_m + u.to_ring - d.t_ring) * d.w_ring;
         if surplus_w < -1e-6 {
             return Err(Infeasible::EngineOffShort {
                 k,
@@ -277,14 +304,14 @@ impl<S: Storage, M: Machine> Split<'_, S, M> {
             });
         }
         Ok(Flow {
-            w_e,
-            t_e,
-            w_g,
-            t_g,
+            w_e: u.w_e,
+            t_e: u.t_e,
+            w_g: u.w_g,
+            t_g: u.t_g,
             e_g,
             t_m,
             e_m: if d.w_ring > 0.0 { e_m } else { 0.0 },
-            pg_loss_w,
+            pg_loss_w: u.pg_loss_w,
             surplus_w: surplus_w.max(0.0),
         })
     }
@@ -359,34 +386,22 @@ impl<S: Storage, M: Machine> Split<'_, S, M> {
         let s: Vec<f64> = (0..n)
             .map(|i| a + (b - a) * i as f64 / (n - 1) as f64)
             .collect();
-        let mut line = Line {
-            speed,
-            s,
-            h: Vec::with_capacity(n),
-            top_err: None,
-        };
-        for i in 0..n {
-            match self.on_line(d, &line, line.s[i]) {
-                Ok((f, _)) => line.h.push(f.e_g + f.e_m),
-                Err(e) => {
-                    line.h.push(f64::NAN);
-                    if i == n - 1 {
-                        line.top_err = Some(e);
-                    }
-                }
-            }
-        }
-        line
+        let at: Vec<_> = s.iter().map(|&x| self.on_line(d, speed, x)).collect();
+        let h = at
+            .iter()
+            .map(|r| r.as_ref().map_or(f64::NAN, |(f, _)| f.e_g + f.e_m))
+            .collect();
+        Line { speed, s, h, at }
     }
 
     /// The engine point at parameter `s` of a line, its flow and fuel.
     fn on_line(
         &self,
         d: &Ring<M::AtSpeed>,
-        line: &Line,
+        speed: Option<f64>,
         s: f64,
     ) -> Result<(Flow, f64), Infeasible> {
-        let (w, t) = match line.speed {
+        let (w, t) = match speed {
             None => {
                 let w = self.omega.speed_rad_s(s);
                 (w, s / w)
@@ -412,21 +427,20 @@ impl<S: Storage, M: Machine> Split<'_, S, M> {
         let Some(j) = (0..line.s.len()).find(|&j| line.h[j] <= target_w) else {
             return Err(self.short(d, line, target_w));
         };
-        let eval = |s: f64| {
-            self.on_line(d, line, s)
-                .map(|(f, fuel)| (f, fuel, f.e_g + f.e_m - target_w))
-        };
+        let balance = |(f, fuel): (Flow, f64)| (f, fuel, f.e_g + f.e_m - target_w);
+        let eval = |s: f64| self.on_line(d, line.speed, s).map(balance);
         let done = |(f, fuel, g): (Flow, f64, f64)| Solved {
             flow: f,
             fuel_g_s: fuel,
             unused_w: -g,
         };
-        let hi = eval(line.s[j])?;
+        let hi = line.at[j].map(balance)?;
         if j == 0 {
             return Ok(done(hi));
         }
         let mut a = line.s[j - 1];
-        if line.h[j - 1].is_nan() {
+        let below = line.at[j - 1].ok().filter(|_| !line.h[j - 1].is_nan());
+        let Some(below) = below else {
             // The lower node breaks a limit: find where the line becomes feasible first.
             let mut b = line.s[j];
             for _ in 0..40 {
@@ -441,23 +455,26 @@ impl<S: Storage, M: Machine> Split<'_, S, M> {
             if first.2 <= 0.0 {
                 return Ok(done(first));
             }
-            a = b;
-        }
-        Ok(done(self.illinois(&eval, a, line.s[j], hi)))
+            return Ok(done(self.illinois(&eval, (b, first.2), line.s[j], hi)));
+        };
+        Ok(done(self.illinois(
+            &eval,
+            (a, balance(below).2),
+            line.s[j],
+            hi,
+        )))
     }
 
-    /// Regula falsi (Illinois) on g = draw − target between `a` (g > 0) and `b` (g ≤ 0),
-    /// returning a point with g in (−tol, 0]: the machines never draw more than the bus has.
+    /// Regula falsi (Illinois) on g = draw − target between `a` (g = `ga` > 0) and `b`
+    /// (g ≤ 0), returning a point with g in (−tol, 0]: the machines never draw more than the
+    /// bus has.
     fn illinois(
         &self,
         eval: &dyn Fn(f64) -> Result<(Flow, f64, f64), Infeasible>,
-        mut a: f64,
+        (mut a, mut ga): (f64, f64),
         mut b: f64,
         mut hi: (Flow, f64, f64),
     ) -> (Flow, f64, f64) {
-        let Ok((_, _, mut ga)) = eval(a) else {
-            return hi;
-        };
         let mut gb = hi.2;
         let mut side = 0i8;
         for _ in 0..60 {
@@ -500,10 +517,10 @@ impl<S: Storage, M: Machine> Split<'_, S, M> {
 
     /// Why no point of a line meets the target.
     fn short(&self, d: &Ring<M::AtSpeed>, line: &Line, target_w: f64) -> Infeasible {
-        if let Some(e) = line.top_err {
+        let n = line.s.len();
+        if let Err(e) = line.at[n - 1] {
             return e;
         }
-        let n = line.s.len();
         let top = line.s[n - 1];
         Infeasible::SplitShort {
             k: d.k,

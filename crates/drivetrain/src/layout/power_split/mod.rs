@@ -19,7 +19,7 @@ use crate::shaft::{Gearing, Lossless, Lossy};
 use crate::Infeasible;
 use components::{FieldError, Kind, MotorMap, Ratios};
 use cycles::{Cycle, CycleError, Step};
-use flow::{Line, Ring, Split};
+use flow::{Line, Ring, Split, Unfuelled};
 use omega::Omega;
 use serde::{Deserialize, Serialize};
 use std::sync::OnceLock;
@@ -158,13 +158,7 @@ struct SplitLayout<'a, S, M>(Split<'a, S, M>);
 
 impl<S: Storage, M: Machine> SplitLayout<'_, S, M> {
     fn make(&self, step: Step) -> SplitStep<'_, '_, S, M> {
-        let ring = self.0.ring(&step);
-        SplitStep {
-            split: &self.0,
-            lines: self.0.lines(&ring),
-            full_load: OnceLock::new(),
-            ring,
-        }
+        SplitStep::new(&self.0, self.0.ring(&step))
     }
 }
 
@@ -230,6 +224,26 @@ struct SplitStep<'s, 'a, S: Storage, M: Machine> {
     lines: Vec<Line>,
     /// The full-throttle line, made when first asked for.
     full_load: OnceLock<Option<Line>>,
+    /// The engine idling, and stopped (or motored, braking fast).
+    idle: Unfuelled,
+    off: Unfuelled,
+}
+
+impl<'s, 'a, S: Storage, M: Machine> SplitStep<'s, 'a, S, M> {
+    fn new(split: &'s Split<'a, S, M>, ring: Ring<M::AtSpeed>) -> Self {
+        let (w_off, t_off) = split
+            .motored(ring.w_ring)
+            .filter(|_| ring.braking)
+            .unwrap_or((0.0, 0.0));
+        SplitStep {
+            split,
+            lines: split.lines(&ring),
+            full_load: OnceLock::new(),
+            idle: split.unfuelled(&ring, split.engine.idle_speed_rad_s, 0.0),
+            off: split.unfuelled(&ring, w_off, t_off),
+            ring,
+        }
+    }
 }
 
 impl<S: Storage, M: Machine> SplitStep<'_, '_, S, M> {
@@ -244,12 +258,14 @@ impl<S: Storage, M: Machine> SplitStep<'_, '_, S, M> {
         }
     }
 
-    /// The cheapest point with the engine in state `on`, on the step's lines and `extra`.
+    /// The cheapest point with the engine in state `on`, on the step's lines and `extra`,
+    /// `bus` the battery's terminal power and the machines' target for `internal_w`
+    /// ([`Split::bus_target`]).
     fn point(
         &self,
         internal_w: f64,
         on: bool,
-        soc: f64,
+        bus: Result<(f64, f64), Infeasible>,
         max_waste_w: f64,
         extra: Option<&Line>,
     ) -> Result<OperatingPoint, Infeasible> {
@@ -267,9 +283,9 @@ impl<S: Storage, M: Machine> SplitStep<'_, '_, S, M> {
                 },
             });
         }
-        let (terminal_w, target_w) = s.bus_target(d.k, internal_w, soc)?;
-        let electric = |w_e: f64, t_e: f64, fuel: f64| {
-            s.electric(d, w_e, t_e, target_w).map(|f| {
+        let (terminal_w, target_w) = bus?;
+        let electric = |u: &Unfuelled, fuel: f64| {
+            s.electric(d, u, target_w).map(|f| {
                 let unused = if d.w_ring > 0.0 {
                     0.0
                 } else {
@@ -283,11 +299,9 @@ impl<S: Storage, M: Machine> SplitStep<'_, '_, S, M> {
             if d.standstill && !s.idle_stop {
                 return Err(Infeasible::EngineOffNotAllowed { k: d.k });
             }
-            // Braking too fast for a stopped engine, the fuel is cut and the engine turned.
-            if let Some((w, t)) = s.motored(d.w_ring).filter(|_| d.braking) {
-                return electric(w, t, 0.0);
-            }
-            return electric(0.0, 0.0, 0.0);
+            // Braking too fast for a stopped engine, the fuel is cut and the engine turned
+            // (`off` is motored then).
+            return electric(&self.off, 0.0);
         }
         if !s.charging && terminal_w > 1e-6 {
             return Err(Infeasible::ChargingDisabled { k: d.k, terminal_w });
@@ -303,10 +317,7 @@ impl<S: Storage, M: Machine> SplitStep<'_, '_, S, M> {
             });
             cheapest.consider(res, max_waste_w);
         }
-        cheapest.consider(
-            electric(s.engine.idle_speed_rad_s, 0.0, s.engine.idle_fuel_g_s),
-            max_waste_w,
-        );
+        cheapest.consider(electric(&self.idle, s.engine.idle_fuel_g_s), max_waste_w);
         cheapest.finish(Infeasible::SplitShort {
             k: d.k,
             engine_max_w: 0.0,
@@ -368,9 +379,11 @@ impl<S: Storage, M: Machine> StepModel for SplitStep<'_, '_, S, M> {
 
     fn best(&self, internal_w: f64, q: &Query) -> Result<OperatingPoint, Infeasible> {
         let mut cheapest = Cheapest::default();
+        // Both engine states put the same battery power on the bus.
+        let bus = self.split.bus_target(self.ring.k, internal_w, q.soc);
         for on in engine_states(q, self.engine_off_allowed()) {
             cheapest.consider(
-                self.point(internal_w, on, q.soc, q.max_waste_w, None),
+                self.point(internal_w, on, bus, q.max_waste_w, None),
                 q.max_waste_w,
             );
         }
@@ -378,7 +391,8 @@ impl<S: Storage, M: Machine> StepModel for SplitStep<'_, '_, S, M> {
     }
 
     fn at(&self, internal_w: f64, engine_on: bool, soc: f64) -> Result<OperatingPoint, Infeasible> {
-        self.point(internal_w, engine_on, soc, f64::INFINITY, None)
+        let bus = self.split.bus_target(self.ring.k, internal_w, soc);
+        self.point(internal_w, engine_on, bus, f64::INFINITY, None)
     }
 
     /// The engine on its lines and at full load at its most powerful speed EM1 allows.
@@ -386,7 +400,8 @@ impl<S: Storage, M: Machine> StepModel for SplitStep<'_, '_, S, M> {
         let extra = self
             .full_load
             .get_or_init(|| self.split.full_load_line(&self.ring));
-        self.point(internal_w, true, soc, f64::INFINITY, extra.as_ref())
+        let bus = self.split.bus_target(self.ring.k, internal_w, soc);
+        self.point(internal_w, true, bus, f64::INFINITY, extra.as_ref())
     }
 
     fn internal_for_machine(&self, machine_w: f64, on: bool, soc: f64) -> Result<f64, Infeasible> {
@@ -461,11 +476,6 @@ impl<S: Storage, M: Machine> StepModel for SplitStep<'_, '_, S, M> {
         } else {
             0.0
         };
-        Some(Box::new(SplitStep {
-            split: self.split,
-            lines: self.split.lines(&ring),
-            full_load: OnceLock::new(),
-            ring,
-        }))
+        Some(Box::new(SplitStep::new(self.split, ring)))
     }
 }

@@ -3,6 +3,7 @@
 use cycles::Cycle;
 use drivetrain::{no_control, Layout, Powertrain, Query, StepError, StepModel, Toggles};
 use rayon::prelude::*;
+use std::collections::HashMap;
 
 use crate::size::{GridSize, MAX_GRID_BYTES};
 
@@ -257,7 +258,11 @@ pub(crate) fn cost_row(
 }
 
 /// The cost rows of every step of a prepared cycle, the battery at `soc`, in parallel; each
-/// depends only on its step, so the matrix is the same whatever the thread count.
+/// depends only on its step, so the matrix is the same whatever the thread count. A cycle
+/// repeats its phases, stands and cruises (NEDC has 185 distinct steps in 1180), and a step
+/// model depends on the step's values and gear, not on its index: each distinct step is
+/// evaluated once and its row copied. An error names its step, so a step whose row failed
+/// is evaluated again itself.
 pub(crate) fn cost_rows(
     layout: &dyn Layout,
     cycle: &Cycle,
@@ -266,18 +271,63 @@ pub(crate) fn cost_rows(
     spec: &Spec,
     soc: f64,
 ) -> Vec<RowResult> {
-    (0..cycle.n_steps())
-        .into_par_iter()
-        .map(|k| {
-            cost_row(
-                layout.step(cycle, k).as_ref(),
-                controls_w,
-                u_steps,
-                spec,
-                soc,
-            )
+    let row = |k: usize| {
+        cost_row(
+            layout.step(cycle, k).as_ref(),
+            controls_w,
+            u_steps,
+            spec,
+            soc,
+        )
+    };
+    let (first, of_step) = distinct_steps(cycle);
+    let rows: Vec<RowResult> = first.par_iter().map(|&k| row(k)).collect();
+    of_step
+        .iter()
+        .enumerate()
+        .map(|(k, &i)| match &rows[i] {
+            Ok(r) => Ok(r.clone()),
+            Err(_) => row(k),
         })
         .collect()
+}
+
+/// The first step of each distinct step in order, and for every step the index of its
+/// distinct one. Steps are the same when every value a step model reads is, bit for bit:
+/// the step without its index, and the gear it prescribes for traction.
+fn distinct_steps(cycle: &Cycle) -> (Vec<usize>, Vec<usize>) {
+    type Key = ([u64; 6], Option<u8>, Option<u8>);
+    let mut seen: HashMap<Key, usize> = HashMap::new();
+    let mut first = Vec::new();
+    let of_step = (0..cycle.n_steps())
+        .map(|k| {
+            // Every field named, so a new one cannot be left out of the key.
+            let cycles::Step {
+                k: _,
+                speed_m_s,
+                accel_m_s2,
+                v_start_m_s,
+                v_end_m_s,
+                grade,
+                gear,
+                distance_m,
+            } = cycle.step(k);
+            let values = [
+                speed_m_s,
+                accel_m_s2,
+                v_start_m_s,
+                v_end_m_s,
+                grade,
+                distance_m,
+            ];
+            let key = (values.map(f64::to_bits), gear, cycle.traction_gear(k));
+            *seen.entry(key).or_insert_with(|| {
+                first.push(k);
+                first.len() - 1
+            })
+        })
+        .collect();
+    (first, of_step)
 }
 
 /// Builds grid and costs. Rows are computed in parallel; each depends only on its step, so
@@ -389,4 +439,23 @@ pub fn build_on(
         cycle,
         unmet,
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_distinct_step_stands_for_steps_equal_to_it() {
+        let nedc = cycles::by_name("nedc").expect("built in");
+        let (first, of_step) = distinct_steps(&nedc);
+        assert_eq!((first.len(), of_step.len()), (185, nedc.n_steps()));
+        for (k, &i) in of_step.iter().enumerate() {
+            let j = first[i];
+            assert!(j <= k);
+            let (a, b) = (nedc.step(k), nedc.step(j));
+            assert_eq!(cycles::Step { k: 0, ..a }, cycles::Step { k: 0, ..b });
+            assert_eq!(nedc.traction_gear(k), nedc.traction_gear(j));
+        }
+    }
 }

@@ -122,6 +122,8 @@ pub trait Layout: Send + Sync + std::fmt::Debug {
     }
     /// A step given directly, `gear` the gear it prescribes for traction (`None`: neutral;
     /// gearless layouts ignore it). `step.gear` is `None` when its cycle prescribes no gears.
+    /// The model depends on the step's values and `gear` only; `step.k` just labels its
+    /// points and errors (the cost matrix evaluates each distinct step once).
     fn step_of(&self, step: cycles::Step, gear: Option<u8>) -> Box<dyn StepModel + '_>;
     /// Every step of a prepared cycle, built in parallel and stored together (what a
     /// forward simulation that runs the cycle many times keeps).

@@ -147,6 +147,10 @@ fn main() -> ExitCode {
     // What killed runs of this program left, wherever it is (their journals list it).
     outputs::set_note_sink(|note| eprintln!("note: {note}"));
     outputs::clean_journals();
+    if let Err(e) = hybrid_ems::dp_kernel() {
+        eprintln!("error: {e}");
+        return ExitCode::FAILURE;
+    }
     let result = match cli.command {
         Command::Study(a) => cmd_study::study(&a),
         Command::Bench { fine, runs, json } => cmd_bench::bench(fine, runs, json),

@@ -383,3 +383,20 @@ fn rules_simulate_and_derive_round_trip_through_a_file() {
         assert!(!ok && !err.contains("panicked"), "{bad:?}: {err}");
     }
 }
+
+/// A DP kernel the environment names that is not one is refused before anything runs.
+#[test]
+fn an_unknown_dp_kernel_in_the_environment_is_an_error() {
+    let res = std::process::Command::new(env!("CARGO_BIN_EXE_xtask"))
+        .args(["optimize", "--cycle", "ece", "--json"])
+        .env("HYBRID_EMS_DP_KERNEL", "fastest")
+        .output()
+        .unwrap();
+    assert!(!res.status.success());
+    let err = String::from_utf8_lossy(&res.stderr);
+    assert!(
+        err.contains("HYBRID_EMS_DP_KERNEL=fastest") && err.contains("`reference`"),
+        "{err}"
+    );
+    assert!(res.stdout.is_empty());
+}

@@ -1,6 +1,7 @@
 //! The `--quick` study against a checked-in snapshot of its summary: a change that moves a
-//! headline number shows up here, in review, not later. Also: two runs write byte-identical
-//! `summary.json` (timings go to `timings.json`).
+//! headline number shows up here, in review, not later. Also: two runs, the second with every
+//! DP solved on the reference kernel, write byte-identical `summary.json` (timings go to
+//! `timings.json`, which names the kernel).
 //!
 //! After an intended change: `UPDATE_SNAPSHOT=1 cargo test -p xtask --release --test snapshot`
 //! rewrites `tests/fixtures/quick_summary.json` and prints every id that moved (old -> new),
@@ -11,9 +12,11 @@ use std::io::Write as _;
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
-fn quick_study(out: &Path) -> Vec<u8> {
+/// The quick study into `out`, every DP solve on `kernel` (`dp::KERNEL_ENV`).
+fn quick_study(out: &Path, kernel: &str) -> Vec<u8> {
     let res = Command::new(env!("CARGO_BIN_EXE_xtask"))
         .args(["study", "--quick", "--out", out.to_str().unwrap()])
+        .env("HYBRID_EMS_DP_KERNEL", kernel)
         .output()
         .unwrap();
     assert!(
@@ -31,15 +34,21 @@ fn fixture() -> PathBuf {
 #[test]
 fn quick_study_matches_its_snapshot_and_repeats_byte_for_byte() {
     let base = std::env::temp_dir().join(format!("study-snapshot-{}", std::process::id()));
-    let first = quick_study(&base.join("a"));
-    let second = quick_study(&base.join("b"));
+    // The second run solves every DP on the reference kernel (issue 27): the convex one
+    // must give the whole study's results bit for bit.
+    let first = quick_study(&base.join("a"), "convex");
+    let second = quick_study(&base.join("b"), "reference");
     assert!(
         first == second,
-        "two --quick runs wrote different summary.json"
+        "two --quick runs, on the convex and the reference DP kernel, wrote different summary.json"
     );
     let timings: serde_json::Value =
         serde_json::from_slice(&std::fs::read(base.join("a/timings.json")).unwrap()).unwrap();
     assert!(timings["total_seconds"].as_f64().is_some_and(|s| s > 0.0));
+    assert_eq!(timings["dp_kernel"], "convex");
+    let reference: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(base.join("b/timings.json")).unwrap()).unwrap();
+    assert_eq!(reference["dp_kernel"], "reference");
     // The maps read as maps: rpm, labelled iso-lines, a colour bar with its unit.
     let svg = |f: &str| {
         let text = std::fs::read_to_string(base.join("a/figures").join(f)).unwrap();

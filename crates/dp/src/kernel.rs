@@ -51,6 +51,37 @@ impl Default for Kernel {
     }
 }
 
+/// The environment variable that sets the kernel of every solve that names none:
+/// `reference` or `convex` (the default). The results are the same, bit for bit, on either;
+/// it is there to measure what the convex kernel saves a whole study
+/// (`HYBRID_EMS_DP_KERNEL=reference cargo xtask study`) and to test that it changes nothing.
+pub const KERNEL_ENV: &str = "HYBRID_EMS_DP_KERNEL";
+
+impl Kernel {
+    /// The kernel [`KERNEL_ENV`] names (unset or empty: the default), or why its value is
+    /// not one.
+    pub fn from_env() -> Result<Kernel, String> {
+        match std::env::var(KERNEL_ENV) {
+            Err(std::env::VarError::NotPresent) => Ok(Kernel::default()),
+            Ok(v) if v.trim().is_empty() || v.trim() == "convex" => Ok(Kernel::default()),
+            Ok(v) if v.trim() == "reference" => Ok(Kernel::Reference),
+            Ok(v) => Err(format!(
+                "{KERNEL_ENV}={v}: must be `convex` (the default) or `reference`"
+            )),
+            Err(std::env::VarError::NotUnicode(_)) => Err(format!(
+                "{KERNEL_ENV}: not valid UTF-8; must be `convex` or `reference`"
+            )),
+        }
+    }
+
+    /// The kernel of solves that name none: [`Kernel::from_env`], read once per process,
+    /// the default where its value is not valid (a front end refuses that value first).
+    pub fn configured() -> Kernel {
+        static CONFIGURED: std::sync::OnceLock<Kernel> = std::sync::OnceLock::new();
+        *CONFIGURED.get_or_init(|| Kernel::from_env().unwrap_or_default())
+    }
+}
+
 /// How the forward pass of a solve stepped, counted per step and per convex piece.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub struct KernelStats {

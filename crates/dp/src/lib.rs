@@ -69,7 +69,7 @@ pub use brute_modes::brute_force_modes;
 pub use cost::{CostMatrix, StateCost, StateCostFn};
 pub use error::DpError;
 pub use grid::{End, Grid};
-pub use kernel::{Kernel, KernelStats};
+pub use kernel::{Kernel, KernelStats, KERNEL_ENV};
 pub use modes::{ModeCost, ModeGraph, ModeSolution, Transition};
 pub use multi::{solve_modes, solve_modes_with_kernel, solve_modes_with_progress};
 pub use reach::{end_costs, EndCosts};

@@ -70,7 +70,7 @@ pub fn solve_modes_with_progress(
             grid.n_controls()
         )));
     }
-    let p = Problem::new(grid, modes, cost, Kernel::default());
+    let p = Problem::new(grid, modes, cost, Kernel::configured());
     rayon::scope(|_| p.run(progress, None)).map(|(s, _)| s)
 }
 

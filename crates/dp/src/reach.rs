@@ -35,7 +35,7 @@ impl EndCosts {
 /// As [`solve`](crate::solve): [`DpError::InvalidGrid`] for a malformed grid or cost width,
 /// [`DpError::Infeasible`] when no end state is reachable.
 pub fn end_costs(grid: &Grid, cost: &CostMatrix) -> Result<EndCosts, DpError> {
-    end_costs_with(grid, cost, Kernel::default())
+    end_costs_with(grid, cost, Kernel::configured())
 }
 
 fn end_costs_with(grid: &Grid, cost: &CostMatrix, kernel: Kernel) -> Result<EndCosts, DpError> {

@@ -58,7 +58,7 @@ pub fn solve_with_progress(
     cost: &CostMatrix,
     progress: &(dyn Fn(usize) + Sync),
 ) -> Result<Solution, DpError> {
-    solve_matrix(grid, cost, Kernel::default(), progress).map(|(s, _)| s)
+    solve_matrix(grid, cost, Kernel::configured(), progress).map(|(s, _)| s)
 }
 
 /// [`solve`] on the step kernel `kernel`, with how its forward pass stepped: the same

@@ -105,6 +105,17 @@ pub fn wrap(result: &impl serde::Serialize, settings: Map<String, Value>) -> Res
     Ok(v)
 }
 
+/// The DP kernel this process's solves run on, by name: `convex` (the default) or
+/// `reference` as the environment variable [`dp::KERNEL_ENV`] says, or why its value is not
+/// one (the front ends refuse that before a run). Results are the same on either, bit for
+/// bit; the study's `timings.json` records it beside the seconds it measures.
+pub fn dp_kernel() -> Result<&'static str> {
+    match dp::Kernel::from_env().map_err(crate::Error::Option)? {
+        dp::Kernel::Reference => Ok("reference"),
+        dp::Kernel::Convex { .. } => Ok("convex"),
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

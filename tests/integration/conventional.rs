@@ -176,11 +176,10 @@ fn traction_rows_are_wheel_energy_plus_auxiliaries_and_the_ber_share() {
         pos / 1e3 + aux_kj,
         max_relative = 1e-12
     );
-    assert_relative_eq!(
-        r.drive_energy_kj.negative,
-        car.body().ber_fraction * neg / 1e3,
-        max_relative = 1e-12
-    );
+    // This car has no battery, so it recovers nothing (issue 26); the thesis's convention,
+    // the body's BER share of the wheels' braking energy above, is what the traction
+    // experiment computes.
+    assert_eq!(r.drive_energy_kj.negative, 0.0);
 }
 
 fn steps_file() -> Value {

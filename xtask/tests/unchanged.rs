@@ -1,6 +1,7 @@
 //! The layouts refactor changed no result: every summary id of `cargo xtask study` as it was
 //! before (`tests/fixtures/summary_before_layouts.json`, written by the study at commit
-//! 7daf074) is reproduced to a relative 1e-9, timings aside.
+//! 7daf074) is reproduced to a relative 1e-9, timings aside, but for the ids a later fix
+//! moved on purpose ([`MOVED_BY_FIX`], with the fix and how much).
 
 use std::process::Command;
 
@@ -18,6 +19,42 @@ const MOVED: [(&str, f64); 6] = [
     ("G.1/ima_cvt/city", 1e-7),
     ("G.1/ima_cvt/highway", 1e-7),
     ("G.1/ima_cvt/combined", 1e-7),
+];
+
+/// Ids a later fix moved on purpose, not compared here; the quick study's snapshot
+/// (`snapshot.rs`) pins their new values and the commit that moved them names them.
+///
+/// Issue 26's rounding fix (commit af6b0ac, "a rounding leftover no longer loads the
+/// engine"): a running engine left about 1e-13 W by the sums of a step burned the map's fuel
+/// at 1e-15 N·m instead of the unloaded engine's idle rate whenever the rounding came out
+/// positive. That moved the rule-based IMA runs (the power split of 6.1, the derived torque
+/// split of 6.2 and of the robustness rows) by 0.05–2.3 % (measured against this file's
+/// values by `cargo xtask study`; their gaps to the DP, differences of two close numbers,
+/// by more); no DP optimum moved.
+const MOVED_BY_FIX: [&str; 23] = [
+    "6.1/power_split/ftp",
+    "6.1/power_split/ftp_raw",
+    "6.1/power_split/nedc_corrected",
+    "6.1/power_split/nedc_cs",
+    "6.1/power_split/nedc_raw",
+    "6.1/power_split_cs/3x_nedc",
+    "6.1/power_split_cs/5x_nedc",
+    "6.2/torque_split/5x_nedc/soc_max",
+    "6.2/torque_split/5x_nedc/soc_min",
+    "6.2/torque_split/ftp",
+    "6.2/torque_split/ftp_raw",
+    "6.2/torque_split/ftp_vs_dp",
+    "6.2/torque_split/nedc",
+    "6.2/torque_split/nedc_corrected",
+    "6.2/torque_split/nedc_vs_dp",
+    "robustness/ftp75/torque_split",
+    "robustness/ftp75/torque_split_vs_dp",
+    "robustness/hwfet/torque_split",
+    "robustness/hwfet/torque_split_vs_dp",
+    "robustness/udds/torque_split",
+    "robustness/udds/torque_split_vs_dp",
+    "robustness/wltc_3b/torque_split",
+    "robustness/wltc_3b/torque_split_vs_dp",
 ];
 
 fn by_id(text: &str) -> Vec<(String, Option<f64>)> {
@@ -52,7 +89,7 @@ fn every_study_result_is_as_before_the_layouts_refactor() {
     let non_finite = test_support::finite::non_finite_in_files(&out);
     let _ = std::fs::remove_dir_all(&out);
     assert!(non_finite.is_empty(), "{}", non_finite.join("\n"));
-    let mut checked = 0;
+    let (mut checked, mut skipped) = (0, 0);
     for (id, old) in before.iter().filter(|(id, _)| !id.ends_with("_seconds")) {
         let new = after
             .iter()
@@ -63,9 +100,17 @@ fn every_study_result_is_as_before_the_layouts_refactor() {
             assert_eq!(old.is_some(), new.is_some(), "{id}");
             continue;
         };
+        if MOVED_BY_FIX.contains(&id.as_str()) {
+            assert!(new.is_finite(), "{id}");
+            skipped += 1;
+            continue;
+        }
         let tol = MOVED.iter().find(|(m, _)| m == id).map_or(1e-9, |m| m.1);
         approx::assert_relative_eq!(new, *old, max_relative = tol, epsilon = 1e-12);
         checked += 1;
     }
-    assert!(checked > 100, "{checked} ids compared");
+    // Every id the list names is one of the file's (no typo hides a comparison), and the
+    // rest are compared (86 at the rounding fix).
+    assert_eq!(skipped, MOVED_BY_FIX.len());
+    assert!(checked > 80, "{checked} ids compared");
 }

@@ -26,6 +26,7 @@ mod engine;
 mod error;
 mod motor;
 pub mod plausible;
+mod power_curve;
 mod registry;
 pub mod scale;
 pub mod schema;
@@ -36,7 +37,7 @@ pub use battery::{Battery, BatteryAtSoc, BatteryLimit, BatteryModel, InternalRes
 pub use clutch::{Clutch, FrictionClutch};
 pub use engine::{
     AboveWot, BelowMap, Engine, EngineAtSpeed, EngineLimit, EngineMap, Ool, OolPoint,
-    TabulatedEngine, WillansEngine,
+    PowerEfficiencyEngine, TabulatedEngine, WillansEngine,
 };
 pub use error::{check, serde_message, FieldError};
 pub use motor::{LossModelMotor, Motor, MotorAtSpeed, MotorLimit, MotorMap, TabulatedMotor};

@@ -1,10 +1,12 @@
 //! The engine role: the serialized trait and the tabulated map the power-flow code uses.
 
 mod map;
+mod power_efficiency;
 mod tabulated;
 mod willans;
 
 pub use map::{EngineAtSpeed, EngineLimit, EngineMap, Ool, OolPoint};
+pub use power_efficiency::PowerEfficiencyEngine;
 pub use tabulated::{AboveWot, BelowMap, TabulatedEngine};
 pub use willans::WillansEngine;
 

@@ -65,3 +65,31 @@ pub fn small_motor() -> Value {
         "rated_voltage_v": 144.0
     })
 }
+
+/// FASTSim 3.1's 2012 Ford Fusion engine (`fc.pwr_out_max_watts`, `eff_interp_from_pwr_out`)
+/// as a `power_efficiency_engine`; speeds and torque limit are this test's assumptions.
+pub fn fusion_engine() -> Value {
+    json!({
+        "type": "power_efficiency_engine",
+        "source": "FASTSim 3.1.0 2012_Ford_Fusion.yaml",
+        "max_power_w": 130500.0,
+        "power_fractions": [0.0, 0.005, 0.015, 0.04, 0.06, 0.1, 0.14, 0.2, 0.4, 0.6, 0.8, 1.0],
+        "efficiencies": [0.1, 0.12, 0.16, 0.22, 0.28, 0.33, 0.35, 0.36, 0.35, 0.34, 0.32, 0.3],
+        "min_speed_rad_s": 20.0,
+        "idle_speed_rad_s": 20.0,
+        "max_speed_rad_s": 1000.0,
+        "max_torque_nm": 6525.0,
+        "idle_fuel_g_s": 0.0,
+        "drag_torque_nm": 0.0,
+        "inertia_kg_m2": 0.0,
+        "lhv_j_g": 43200.0,
+        "fuel_density_kg_l": 0.745,
+        "map_step": 0.02
+    })
+}
+
+/// One example of each kind no preset uses (FASTSim's curves over power), by role.
+#[allow(dead_code)]
+pub fn power_efficiency_examples() -> Vec<(String, Value)> {
+    vec![("engine".into(), fusion_engine())]
+}

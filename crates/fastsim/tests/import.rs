@@ -1,0 +1,156 @@
+//! FASTSim 3.1 files into vehicle files: FASTSim's values land where they belong, the shipped
+//! copies are FASTSim's files, and what cannot be represented is refused with the field.
+
+use serde_json::Value;
+
+fn shipped(name: &str) -> String {
+    std::fs::read_to_string(test_support::project_file(&format!("data/fastsim/{name}")))
+        .expect("shipped FASTSim file")
+}
+
+fn fusion() -> Value {
+    fastsim::vehicle_json(&shipped("2012_Ford_Fusion.yaml"), "2012_Ford_Fusion.yaml").unwrap()
+}
+
+#[test]
+fn the_fusion_keeps_fastsims_values() {
+    let v = fusion();
+    let b = &v["body"];
+    assert_eq!(b["mass_kg"], 1644.2724500334996, "FASTSim's mass_kilograms");
+    assert_eq!(b["drag_coefficient"], 0.393);
+    assert_eq!(b["frontal_area_m2"], 2.12);
+    assert_eq!(b["rolling_resistance"], 0.007);
+    assert_eq!(b["wheel_radius_m"], 0.326);
+    assert_eq!(b["wheel_inertia_kg_m2"].as_f64().unwrap(), 0.82 * 4.0);
+    assert_eq!(b["aux_power_w"], 700.0);
+    assert_eq!(b["aux_drive"], "crank");
+    assert_eq!(b["air_density_kg_m3"], 1.17285);
+    assert_eq!(b["gravity_m_s2"], 9.8);
+    let e = &v["engine"];
+    assert_eq!(e["type"], "power_efficiency_engine");
+    assert_eq!(e["max_power_w"], 130500.0);
+    assert_eq!(e["lhv_j_g"], 43200.0);
+    assert_eq!(e["efficiencies"][7], 0.36);
+    assert_eq!(e["power_fractions"][11], 1.0);
+    assert_eq!(v["transmission"]["gearbox_efficiency"], 0.875);
+    assert_eq!(v["transmission"]["gear_ratios"], serde_json::json!([1.0]));
+    assert!(v.get("battery").is_none() && v.get("motor").is_none());
+    let notes = v["notes"].as_array().unwrap();
+    assert!(notes[0].as_str().unwrap().contains("2012_Ford_Fusion.yaml"));
+    assert!(notes
+        .iter()
+        .any(|n| n.as_str().unwrap().contains("no speed")));
+    assert_eq!(v["name"], "2012 Ford Fusion (FASTSim 3.1)");
+}
+
+#[test]
+fn the_shipped_copies_are_fastsims_files() {
+    for name in [
+        "2012_Ford_Fusion.yaml",
+        "2016_TOYOTA_Prius_Two.yaml",
+        "LICENSE",
+        "NOTICE",
+    ] {
+        let Some(path) = test_support::shared(&format!("fastsim/{name}")) else {
+            return;
+        };
+        let theirs = std::fs::read(path).unwrap();
+        let ours =
+            std::fs::read(test_support::project_file(&format!("data/fastsim/{name}"))).unwrap();
+        assert!(
+            theirs == ours,
+            "data/fastsim/{name} differs from ../shared/fastsim/{name}"
+        );
+    }
+}
+
+/// The Fusion's text with `from` replaced by `to` (which must occur once).
+fn edited(from: &str, to: &str) -> String {
+    let text = shipped("2012_Ford_Fusion.yaml");
+    assert_eq!(text.matches(from).count(), 1, "{from}");
+    text.replacen(from, to, 1)
+}
+
+fn error_of(yaml: &str) -> String {
+    fastsim::vehicle_json(yaml, "x.yaml")
+        .unwrap_err()
+        .to_string()
+}
+
+#[test]
+fn a_bev_is_refused_with_the_reason() {
+    let bev = "name: tiny BEV\npt_type:\n  BEV:\n    res: {}\n    em: {}\n    transmission: {eff_interp: 0.98}\nchassis: {}\nmass_kilograms: 1000.0\npwr_aux_base_watts: 500.0\n";
+    let e = error_of(bev);
+    assert!(
+        e.starts_with("x.yaml: `pt_type`")
+            && e.contains("BEV")
+            && e.contains("cannot be represented"),
+        "{e}"
+    );
+}
+
+#[test]
+fn unknown_powertrains_bad_yaml_and_missing_fields_name_the_field() {
+    let e = error_of(&edited("  Conv:\n", "  Steam:\n"));
+    assert!(e.contains("`pt_type`") && e.contains("Steam"), "{e}");
+    let e = error_of("name: [unclosed\n");
+    assert!(
+        e.starts_with("x.yaml: is not a FASTSim vehicle (YAML)"),
+        "{e}"
+    );
+    let e = error_of("- a list\n");
+    assert!(e.contains("not a mapping"), "{e}");
+    let e = error_of(&edited("  drag_coef: 0.393\n", ""));
+    assert_eq!(e, "x.yaml: `chassis.drag_coef` is missing (or null)");
+    let e = error_of(&edited("  drag_coef: 0.393\n", "  drag_coef: fast\n"));
+    assert!(
+        e.contains("`chassis.drag_coef` must be a number, got fast"),
+        "{e}"
+    );
+    let e = error_of(&edited(
+        "pwr_out_max_watts: 130500.0",
+        "pwr_out_max_watts: .nan",
+    ));
+    assert!(
+        e.contains("`pt_type.Conv.fc.pwr_out_max_watts` must be a finite number"),
+        "{e}"
+    );
+    let e = error_of(&edited(
+        "mass_kilograms: 1644.2724500334996",
+        "mass_kilograms: ~",
+    ));
+    assert!(
+        e.contains("`mass_kilograms`") && e.contains("total mass"),
+        "{e}"
+    );
+    let e = error_of(&edited("eff_interp: 0.875", "eff_interp: {data: {}}"));
+    assert!(
+        e.contains("`pt_type.Conv.transmission.eff_interp` must be one constant"),
+        "{e}"
+    );
+    let e = error_of(&edited(
+        "        strategy: Linear\n",
+        "        strategy: Nearest\n",
+    ));
+    assert!(
+        e.contains("eff_interp_from_pwr_out.strategy` must be `Linear`"),
+        "{e}"
+    );
+}
+
+#[test]
+fn thermal_cabin_and_hvac_models_are_refused() {
+    let e = error_of(&edited(
+        "      thrml: None\n",
+        "      thrml:\n        FuelConverterThermal: {}\n",
+    ));
+    assert!(
+        e.contains("`pt_type.Conv.fc.thrml`") && e.contains("FuelConverterThermal"),
+        "{e}"
+    );
+    let e = error_of(&edited("cabin: None\n", "cabin:\n  LumpedCabin: {}\n"));
+    assert!(
+        e.contains("`cabin`") && e.contains("cannot be represented"),
+        "{e}"
+    );
+}

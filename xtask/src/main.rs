@@ -36,6 +36,20 @@ struct Cli {
     command: Command,
 }
 
+/// The formats `import` reads.
+#[derive(Debug, Subcommand)]
+enum ImportFrom {
+    /// A FASTSim 3.1 vehicle file (YAML, `pt_type` Conv or HEV): prints the equivalent vehicle
+    /// JSON, FASTSim's values with every assumption in its `notes`.
+    Fastsim {
+        /// The FASTSim vehicle file (`.yaml` or `.yml`).
+        file: PathBuf,
+        /// Write the vehicle JSON to this file instead of stdout.
+        #[arg(long)]
+        out: Option<PathBuf>,
+    },
+}
+
 #[derive(Debug, Subcommand)]
 enum Command {
     /// Run the whole thesis study and write the report.
@@ -73,7 +87,12 @@ enum Command {
         #[arg(long)]
         json: bool,
     },
-    /// Check a vehicle or component JSON file.
+    /// Convert another tool's vehicle file into this project's vehicle file.
+    Import {
+        #[command(subcommand)]
+        from: ImportFrom,
+    },
+    /// Check a vehicle or component JSON file (or a FASTSim 3.1 vehicle YAML).
     Validate {
         /// The file.
         file: PathBuf,
@@ -161,6 +180,9 @@ fn main() -> ExitCode {
         },
         Command::Cycles { json } => cmd_basic::cycles(json),
         Command::Validate { file } => cmd_basic::validate(&file),
+        Command::Import {
+            from: ImportFrom::Fastsim { file, out },
+        } => cmd_basic::import_fastsim(&file, out.as_deref()),
         Command::Optimize(a) => cmd_optimize::optimize(&a),
         Command::Accelerate(a) => accelerate::accelerate(&a),
         Command::Engine { vehicle, json } => cmd_basic::engine(&vehicle, json),

@@ -7,10 +7,11 @@ use std::collections::BTreeSet;
 use std::path::{Path, PathBuf};
 
 /// The crates below the front door: a front end names none of them.
-const LOWER: [&str; 10] = [
+const LOWER: [&str; 11] = [
     "api",
     "components",
     "cycles",
+    "fastsim",
     "drivetrain",
     "interp",
     "problem",

@@ -116,7 +116,10 @@ fn falls(m: &EngineMap, z: impl Fn(usize, usize) -> f64) -> usize {
             if j + 1 < ys.len() && below(i, j + 1) && z(i, j + 1) <= z(i, j) {
                 n += 1;
             }
-            if i + 1 < xs.len() && below(i + 1, j) && z(i + 1, j) <= z(i, j) {
+            // A no-load fuel held constant over speed is a model's statement, not a
+            // measurement error (FASTSim's engines have no speed: `power_efficiency_engine`).
+            let flat_no_load = ys[j] == 0.0 && i + 1 < xs.len() && z(i + 1, j) == z(i, j);
+            if i + 1 < xs.len() && below(i + 1, j) && z(i + 1, j) <= z(i, j) && !flat_no_load {
                 n += 1;
             }
         }

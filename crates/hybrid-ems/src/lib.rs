@@ -104,7 +104,7 @@ pub use sweeps::{
 };
 pub use trajectory::trajectory_csv;
 pub use validate::{validate, Validated};
-pub use vehicle::Vehicle;
+pub use vehicle::{import_fastsim, Vehicle};
 pub use warnings::Warning;
 
 // The plain data of the library crates the outcomes hold, re-exported as this API's

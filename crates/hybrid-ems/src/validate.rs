@@ -17,7 +17,12 @@ pub struct Validated {
 /// Checks a vehicle, component or controller file (against the current directory; part
 /// files a vehicle names against its own directory).
 pub fn validate(file: &Path) -> Result<Validated> {
-    let text = drivetrain::read_text(file)?;
+    // A FASTSim file is checked as the vehicle file it imports to.
+    let text = if fastsim::is_fastsim_path(file) {
+        crate::import_fastsim(file)?
+    } else {
+        drivetrain::read_text(file)?
+    };
     let name = file.display().to_string();
     let tag = serde_json::from_str::<serde_json::Value>(&text)
         .ok()

@@ -65,8 +65,12 @@ impl Vehicle {
         )
     }
 
-    /// A vehicle JSON file; part files it names resolve against its directory.
+    /// A vehicle JSON file; part files it names resolve against its directory. A `.yaml` or
+    /// `.yml` file is a FASTSim 3.1 vehicle, imported as [`import_fastsim`] does.
     pub fn from_file(path: &Path) -> Result<Self> {
+        if fastsim::is_fastsim_path(path) {
+            return Self::from_fastsim(path);
+        }
         let text = read_text(path)?;
         let shown = path.display().to_string();
         let mut files = vec![File {
@@ -84,6 +88,22 @@ impl Vehicle {
                 }),
         );
         let source = json!({"file": shown, "sha256": settings::sha256(text.as_bytes())});
+        let dir = Some(dir_of(path).to_path_buf());
+        Self::assembled(text, shown.clone(), dir, shown, source, files)
+    }
+
+    /// A FASTSim 3.1 vehicle file (YAML), through the JSON vehicle file it is equivalent to;
+    /// the settings' source gives the YAML's SHA-256.
+    fn from_fastsim(path: &Path) -> Result<Self> {
+        let yaml = read_text(path)?;
+        let shown = path.display().to_string();
+        let text = fastsim_json(&yaml, &shown)?;
+        let files = vec![File {
+            slot: None,
+            shown: path.to_path_buf(),
+            absolute: absolute(path),
+        }];
+        let source = json!({"file": shown, "format": "fastsim", "sha256": settings::sha256(yaml.as_bytes())});
         let dir = Some(dir_of(path).to_path_buf());
         Self::assembled(text, shown.clone(), dir, shown, source, files)
     }
@@ -208,4 +228,19 @@ impl Vehicle {
 /// `p` against the current directory now (a later change of directory does not move it).
 fn absolute(p: &Path) -> PathBuf {
     std::path::absolute(p).unwrap_or_else(|_| p.to_path_buf())
+}
+
+/// The vehicle file (JSON text, as `cargo xtask import fastsim` writes it) equivalent to the
+/// FASTSim 3.1 vehicle file at `path`: FASTSim's values, every assumption in its `notes`.
+pub fn import_fastsim(path: &Path) -> Result<String> {
+    let yaml = read_text(path)?;
+    fastsim_json(&yaml, &path.display().to_string())
+}
+
+fn fastsim_json(yaml: &str, shown: &str) -> Result<String> {
+    let value = fastsim::vehicle_json(yaml, shown).map_err(|e| Error::Input(e.to_string()))?;
+    let mut text =
+        serde_json::to_string_pretty(&value).map_err(|e| Error::Input(format!("{shown}: {e}")))?;
+    text.push('\n');
+    Ok(text)
 }

@@ -46,7 +46,8 @@ impl Vehicle {
     }
 
     /// A vehicle JSON file (relative paths against the current directory; part files it
-    /// names against its own directory).
+    /// names against its own directory), or a FASTSim 3.1 vehicle file (`.yaml`/`.yml`),
+    /// imported as `cargo xtask import fastsim` does.
     #[staticmethod]
     fn from_file(path: PathBuf) -> PyResult<Self> {
         made(hybrid_ems::Vehicle::from_file(&path))

@@ -74,3 +74,11 @@ def test_results_carry_numpy_columns_and_a_dict():
     pd = pytest.importorskip("pandas")
     df = r.to_pandas()
     assert isinstance(df, pd.DataFrame) and list(df.columns) == list(t)
+
+
+def test_a_fastsim_yaml_loads_as_its_import():
+    """Issue 26: `Vehicle.from_file` takes a FASTSim 3.1 file as every `--vehicle` does."""
+    from conftest import REPO
+
+    v = he.Vehicle.from_file(REPO / "data" / "fastsim" / "2012_Ford_Fusion.yaml")
+    assert v.name == "2012 Ford Fusion (FASTSim 3.1)" and not v.is_hybrid

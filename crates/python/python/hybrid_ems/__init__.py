@@ -121,7 +121,8 @@ class Vehicle:
 
     @classmethod
     def from_file(cls, path: Union[str, "os.PathLike[str]"]) -> "Vehicle":
-        """A vehicle JSON file; part files it names resolve against its directory."""
+        """A vehicle JSON file (part files it names resolve against its directory), or a FASTSim
+        3.1 vehicle file (`.yaml`/`.yml`), imported as `cargo xtask import fastsim` does."""
         return cls(_core.Vehicle.from_file(os.fspath(path)))
 
     @classmethod

@@ -1,0 +1,105 @@
+//! Issue 26, FASTSim vehicles through the front door: every `--vehicle` takes a FASTSim 3.1
+//! YAML file, `import fastsim` writes the equivalent vehicle JSON, and the two give the same
+//! result; what cannot be imported fails with the field and the reason.
+
+mod common;
+
+use common::{xtask, xtask_at};
+use serde_json::Value;
+use std::path::PathBuf;
+
+fn data(name: &str) -> String {
+    let root = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("..");
+    root.join("data/fastsim").join(name).display().to_string()
+}
+
+fn simulate(vehicle: &str, cycle: &str) -> Value {
+    let (ok, out, err) = xtask(&[
+        "simulate",
+        "--vehicle",
+        vehicle,
+        "--cycle",
+        cycle,
+        "--json",
+        "--set",
+        "clutch_slip=off",
+    ]);
+    assert!(ok, "simulate {vehicle} on {cycle}: {err}");
+    serde_json::from_str(&out).expect("simulate --json prints JSON")
+}
+
+#[test]
+fn the_imported_fusion_drives_nedc_udds_and_hwfet_sanely() {
+    let fusion = data("2012_Ford_Fusion.yaml");
+    // The cycles' distances (`cargo xtask cycles`), and the road-load energy a mid-size car
+    // needs per km: about 0.4 MJ/km on these cycles.
+    for (cycle, km) in [("nedc", 11.028), ("udds", 11.990), ("hwfet", 16.507)] {
+        let r = simulate(&fusion, cycle);
+        let d = r["distance_km"].as_f64().unwrap();
+        assert!((d - km).abs() < 1e-3, "{cycle}: {d} km");
+        let wheel_kj_km = r["traction_energy_kj"]["positive"].as_f64().unwrap() / d;
+        assert!(
+            (300.0..600.0).contains(&wheel_kj_km),
+            "{cycle}: {wheel_kj_km} kJ/km"
+        );
+        let l = r["fuel_l_per_100km"].as_f64().unwrap();
+        assert!((3.5..12.0).contains(&l), "{cycle}: {l} l/100km");
+        assert_eq!(r["settings"]["vehicle"]["format"], "fastsim");
+        assert_eq!(r["vehicle"], "2012 Ford Fusion (FASTSim 3.1)");
+    }
+}
+
+#[test]
+fn import_then_load_the_json_gives_the_same_result_as_the_yaml() {
+    let dir = test_support::TempDir::new("fastsim-round-trip");
+    let fusion = data("2012_Ford_Fusion.yaml");
+    let (ok, stdout, err) = xtask(&["import", "fastsim", &fusion]);
+    assert!(ok, "{err}");
+    let printed: Value = serde_json::from_str(&stdout).expect("import prints the vehicle JSON");
+    let json = dir.0.join("fusion.json").display().to_string();
+    let (ok, _, err) = xtask_at(&dir.0, &["import", "fastsim", &fusion, "--out", &json]);
+    assert!(ok && err.contains("wrote"), "{err}");
+    let written: Value = serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap();
+    assert_eq!(printed, written, "stdout and --out hold the same vehicle");
+    let (mut a, mut b) = (simulate(&fusion, "udds"), simulate(&json, "udds"));
+    for r in [&mut a, &mut b] {
+        r["settings"]["vehicle"] = Value::Null;
+    }
+    assert_eq!(a, b, "the YAML and its import simulate alike");
+}
+
+#[test]
+fn import_refuses_to_write_over_its_input_and_bad_files_say_why() {
+    let dir = test_support::TempDir::new("fastsim-refusals");
+    let yaml = dir.0.join("car.yaml");
+    std::fs::copy(data("2012_Ford_Fusion.yaml"), &yaml).unwrap();
+    let y = yaml.display().to_string();
+    let (ok, _, err) = xtask_at(&dir.0, &["import", "fastsim", &y, "--out", &y]);
+    assert!(!ok, "--out onto the input must be refused");
+    assert_eq!(
+        std::fs::read(&yaml).unwrap(),
+        std::fs::read(data("2012_Ford_Fusion.yaml")).unwrap(),
+        "{err}"
+    );
+    let bev = dir.0.join("bev.yml");
+    std::fs::write(
+        &bev,
+        "name: tiny BEV\npt_type:\n  BEV:\n    res: {}\n    em: {}\nchassis: {}\nmass_kilograms: 1000.0\n",
+    )
+    .unwrap();
+    let b = bev.display().to_string();
+    for args in [
+        vec!["import", "fastsim", b.as_str()],
+        vec!["simulate", "--vehicle", b.as_str(), "--cycle", "nedc"],
+        vec!["validate", b.as_str()],
+    ] {
+        let (ok, out, err) = xtask_at(&dir.0, &args);
+        assert!(!ok && out.is_empty(), "{args:?}");
+        assert!(
+            err.contains("bev.yml: `pt_type`") && err.contains("BEV") && !err.contains("panicked"),
+            "{args:?}: {err}"
+        );
+    }
+    let (ok, _, err) = xtask(&["validate", &data("2012_Ford_Fusion.yaml")]);
+    assert!(ok && err.contains("2012 Ford Fusion"), "{err}");
+}

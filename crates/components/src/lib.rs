@@ -40,7 +40,9 @@ pub use engine::{
     PowerEfficiencyEngine, TabulatedEngine, WillansEngine,
 };
 pub use error::{check, serde_message, FieldError};
-pub use motor::{LossModelMotor, Motor, MotorAtSpeed, MotorLimit, MotorMap, TabulatedMotor};
+pub use motor::{
+    LossModelMotor, Motor, MotorAtSpeed, MotorLimit, MotorMap, PowerEfficiencyMotor, TabulatedMotor,
+};
 pub use registry::{kinds, Kind};
 pub use scale::{Scale, Scaled};
 pub use table::{cell, Curve, Map2, Map2Row};

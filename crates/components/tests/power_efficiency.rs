@@ -147,3 +147,57 @@ fn bad_values_are_refused_with_their_field() {
     v["unknown_w"] = Value::from(1.0);
     assert!(engine(&v).unwrap_err().contains("unknown field"));
 }
+
+fn motor(v: &Value) -> Result<components::MotorMap, String> {
+    let m: Box<dyn components::Motor> =
+        serde_json::from_value(v.clone()).map_err(|e| e.to_string())?;
+    m.map().map_err(|e| e.to_string())
+}
+
+#[test]
+fn the_machine_draws_p_over_eta_and_returns_p_times_eta_at_the_curve_nodes() {
+    let v = common::prius_motor();
+    let m = motor(&v).unwrap();
+    let (xs, es) = (curve(&v, "power_fractions"), curve(&v, "efficiencies"));
+    for w in [30.0, 120.0, 600.0] {
+        for (x, e) in xs.iter().zip(&es).skip(1) {
+            let p = x * 53000.0;
+            let drawn = m.electrical_power_w(w, p / w).unwrap();
+            let back = m.electrical_power_w(w, -p / w).unwrap();
+            // Bilinear between grid nodes of step 0.05: within 0.3 % of the loss-free power.
+            assert!(
+                (drawn * e / p - 1.0).abs() < 3e-3,
+                "ω {w}, x {x}: {drawn} W drawn"
+            );
+            assert!(
+                (-back / (p * e) - 1.0).abs() < 3e-3,
+                "ω {w}, x {x}: {back} W back"
+            );
+        }
+    }
+    // The power limit and the torque limit.
+    let (lo, hi) = m.torque_range_nm(500.0).unwrap();
+    assert!(
+        (hi - 106.0).abs() < 1e-9 && (lo + 106.0).abs() < 1e-9,
+        "{lo} {hi}"
+    );
+    assert_eq!(m.torque_range_nm(10.0).unwrap().1, 2650.0);
+}
+
+#[test]
+fn bad_machine_values_are_refused_with_their_field() {
+    for (field, value) in [
+        ("max_power_w", Value::from(0.0)),
+        ("max_speed_rad_s", Value::from(1e5)),
+        ("rated_voltage_v", Value::from(-1.0)),
+        (
+            "efficiencies",
+            serde_json::json!([0.85, 1.2, 0.87, 0.89, 0.9, 0.91, 0.93, 0.94, 0.94, 0.93, 0.92]),
+        ),
+    ] {
+        let mut v = common::prius_motor();
+        v[field] = value;
+        let e = motor(&v).expect_err(field);
+        assert!(e.contains(field), "{field}: {e}");
+    }
+}

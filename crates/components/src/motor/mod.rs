@@ -3,10 +3,12 @@
 mod limits;
 mod loss_model;
 mod map;
+mod power_efficiency;
 mod tabulated;
 
 pub use loss_model::LossModelMotor;
 pub use map::{MotorAtSpeed, MotorLimit, MotorMap};
+pub use power_efficiency::PowerEfficiencyMotor;
 pub use tabulated::TabulatedMotor;
 
 use crate::error::FieldError;

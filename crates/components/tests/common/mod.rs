@@ -91,5 +91,25 @@ pub fn fusion_engine() -> Value {
 /// One example of each kind no preset uses (FASTSim's curves over power), by role.
 #[allow(dead_code)]
 pub fn power_efficiency_examples() -> Vec<(String, Value)> {
-    vec![("engine".into(), fusion_engine())]
+    vec![
+        ("engine".into(), fusion_engine()),
+        ("motor".into(), prius_motor()),
+    ]
+}
+
+/// FASTSim 3.1's 2016 Toyota Prius Two machine (`em.pwr_out_max_watts`,
+/// `eff_interp_achieved`) as a `power_efficiency_motor`; speed, torque and voltage assumed.
+pub fn prius_motor() -> Value {
+    json!({
+        "type": "power_efficiency_motor",
+        "source": "FASTSim 3.1.0 2016_TOYOTA_Prius_Two.yaml",
+        "max_power_w": 53000.0,
+        "power_fractions": [0.0, 0.02, 0.04, 0.06, 0.08, 0.1, 0.2, 0.4, 0.6, 0.8, 1.0],
+        "efficiencies": [0.85, 0.85, 0.87, 0.89, 0.9, 0.91, 0.93, 0.94, 0.94, 0.93, 0.92],
+        "max_speed_rad_s": 1000.0,
+        "max_torque_nm": 2650.0,
+        "inertia_kg_m2": 0.0,
+        "rated_voltage_v": 201.6,
+        "map_step": 0.05
+    })
 }

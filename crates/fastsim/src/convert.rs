@@ -56,7 +56,12 @@ pub(crate) fn vehicle(root: &Found<'_>, file: &str) -> Result<Value, ImportError
     )];
     let out = match pt {
         "Conv" => conventional(root, &pt_fields, &mut notes)?,
-        "HEV" => return Err(refused("pt_type", "`HEV` import is not available yet")),
+        "HEV" => {
+            return Err(refused(
+                "pt_type",
+                "`HEV` cannot be imported yet: its battery (res: constant efficiency eff_interp, energy_capacity_joules, min_soc/max_soc, pwr_out_max_watts) has no kind here, and approximating it by an internal-resistance battery would not be FASTSim's car",
+            ))
+        }
         "BEV" => {
             return Err(refused(
                 "pt_type",

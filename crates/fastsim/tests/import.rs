@@ -154,3 +154,12 @@ fn thermal_cabin_and_hvac_models_are_refused() {
         "{e}"
     );
 }
+
+#[test]
+fn an_hev_is_refused_until_its_battery_can_be_represented() {
+    let e = error_of(&shipped("2016_TOYOTA_Prius_Two.yaml"));
+    assert!(
+        e.starts_with("x.yaml: `pt_type` `HEV` cannot be imported yet") && e.contains("battery"),
+        "{e}"
+    );
+}

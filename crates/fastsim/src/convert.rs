@@ -130,6 +130,12 @@ fn conventional(
         "Auxiliaries: pwr_aux_base_watts / alt_eff = {:.1} W on the crank, paid by the engine at every step (FASTSim: fuel power = (propulsion + auxiliaries) / η). No battery: every braking joule goes to the friction brakes, as in FASTSim.",
         aux / alt_eff
     ));
+    let braking_g_s = braking_fuel_g_s(&engine, aux / alt_eff);
+    notes.push(format!(
+        "FASTSim's engine carries the auxiliaries while braking, so braking burns their fuel; here a braking step with the clutch closed burns the engine's idle_fuel_g_s, set to that fuel: max(fc.pwr_idle_fuel_watts, P_aux / η(P_aux / P_max)) / LHV = {braking_g_s:.6} g/s."
+    ));
+    let mut engine = engine;
+    engine["idle_fuel_g_s"] = json!(braking_g_s);
     let dfco = pt
         .opt("dfco_cntrl")
         .and_then(|d| d.opt("dfco_enabled"))
@@ -307,4 +313,28 @@ fn clutch(gear: &Gearing, notes: &mut Vec<String>) -> Value {
         "Clutch: closes at {engage} rad/s at the wheels, where the engine reaches its lowest speed (FASTSim has none: `--set clutch_slip=off` drops its slip loss)."
     ));
     json!({"type": "friction_clutch", "engage_wheel_speed_rad_s": engage})
+}
+
+/// The fuel (g/s) of the engine of `engine` (its JSON) carrying only `aux_w`: FASTSim's fuel
+/// while braking, `max(P_idle, P_aux / η(P_aux / P_max)) / LHV` (FASTSim's `Linear` curve,
+/// held at its ends).
+fn braking_fuel_g_s(engine: &Value, aux_w: f64) -> f64 {
+    let nums = |k: &str| -> Vec<f64> {
+        engine[k]
+            .as_array()
+            .map(|a| a.iter().filter_map(Value::as_f64).collect())
+            .unwrap_or_default()
+    };
+    let (xs, es) = (nums("power_fractions"), nums("efficiencies"));
+    let num = |k: &str| engine[k].as_f64().unwrap_or(0.0);
+    let (p_max, lhv, idle_g_s) = (num("max_power_w"), num("lhv_j_g"), num("idle_fuel_g_s"));
+    let x = (aux_w / p_max).clamp(0.0, 1.0);
+    let k = xs
+        .partition_point(|v| *v <= x)
+        .clamp(1, xs.len().max(2) - 1);
+    let eta = match (xs.get(k - 1), xs.get(k), es.get(k - 1), es.get(k)) {
+        (Some(x0), Some(x1), Some(e0), Some(e1)) => e0 + (x - x0) / (x1 - x0) * (e1 - e0),
+        _ => return idle_g_s,
+    };
+    (aux_w / eta / lhv).max(idle_g_s)
 }

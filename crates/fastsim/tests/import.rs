@@ -32,6 +32,13 @@ fn the_fusion_keeps_fastsims_values() {
     assert_eq!(e["lhv_j_g"], 43200.0);
     assert_eq!(e["efficiencies"][7], 0.36);
     assert_eq!(e["power_fractions"][11], 1.0);
+    // Braking fuels the 700 W of auxiliaries: η(700 / 130 500) on the 0.005-0.015 segment.
+    let eta = 0.12 + (700.0 / 130500.0 - 0.005) / 0.01 * 0.04;
+    let idle = e["idle_fuel_g_s"].as_f64().unwrap();
+    assert!(
+        (idle * 43200.0 * eta / 700.0 - 1.0).abs() < 1e-12,
+        "{idle} g/s"
+    );
     assert_eq!(v["transmission"]["gearbox_efficiency"], 0.875);
     assert_eq!(v["transmission"]["gear_ratios"], serde_json::json!([1.0]));
     assert!(v.get("battery").is_none() && v.get("motor").is_none());

@@ -26,6 +26,7 @@ mod engine;
 mod error;
 mod motor;
 pub mod plausible;
+mod power_curve;
 mod registry;
 pub mod scale;
 pub mod schema;
@@ -36,10 +37,12 @@ pub use battery::{Battery, BatteryAtSoc, BatteryLimit, BatteryModel, InternalRes
 pub use clutch::{Clutch, FrictionClutch};
 pub use engine::{
     AboveWot, BelowMap, Engine, EngineAtSpeed, EngineLimit, EngineMap, Ool, OolPoint,
-    TabulatedEngine, WillansEngine,
+    PowerEfficiencyEngine, TabulatedEngine, WillansEngine,
 };
 pub use error::{check, serde_message, FieldError};
-pub use motor::{LossModelMotor, Motor, MotorAtSpeed, MotorLimit, MotorMap, TabulatedMotor};
+pub use motor::{
+    LossModelMotor, Motor, MotorAtSpeed, MotorLimit, MotorMap, PowerEfficiencyMotor, TabulatedMotor,
+};
 pub use registry::{kinds, Kind};
 pub use scale::{Scale, Scaled};
 pub use table::{cell, Curve, Map2, Map2Row};

@@ -93,7 +93,7 @@ pub use optimize::{
 };
 pub use options::{parse_overrides, EngineSpeedMode, GearMode, Model, Override, Toggle};
 pub use parts::{library_parts, LibraryPart};
-pub use settings::{dp_kernel, effective_model, sha256};
+pub use settings::{dp_kernel, dp_kernel_in_use, effective_model, sha256};
 pub use simulate::{
     simulate, simulate_plan, SimulateFlags, SimulateOutcome, SimulatePlan, SimulateRequest,
     Simulated, CONVENTIONAL, NO_CONTROLLER,

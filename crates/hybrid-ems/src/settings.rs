@@ -110,9 +110,21 @@ pub fn wrap(result: &impl serde::Serialize, settings: Map<String, Value>) -> Res
 /// one (the front ends refuse that before a run). Results are the same on either, bit for
 /// bit; the study's `timings.json` records it beside the seconds it measures.
 pub fn dp_kernel() -> Result<&'static str> {
-    match dp::Kernel::from_env().map_err(crate::Error::Option)? {
-        dp::Kernel::Reference => Ok("reference"),
-        dp::Kernel::Convex { .. } => Ok("convex"),
+    dp::Kernel::from_env()
+        .map(kernel_name)
+        .map_err(crate::Error::Option)
+}
+
+/// The DP kernel this process's solves do run on ([`dp::Kernel::configured`]), by name: what
+/// a result's record says.
+pub fn dp_kernel_in_use() -> &'static str {
+    kernel_name(dp::Kernel::configured())
+}
+
+fn kernel_name(k: dp::Kernel) -> &'static str {
+    match k {
+        dp::Kernel::Reference => "reference",
+        dp::Kernel::Convex { .. } => "convex",
     }
 }
 

@@ -241,7 +241,7 @@ fn write(
         .iter()
         .map(|(id, _, _, secs)| serde_json::json!({ "id": id, "seconds": secs }))
         .collect();
-    let timings = serde_json::json!({ "total_seconds": total, "dp_kernel": hybrid_ems::dp_kernel().unwrap_or("convex"), "experiments": timings, "rows": timed });
+    let timings = serde_json::json!({ "total_seconds": total, "dp_kernel": hybrid_ems::dp_kernel_in_use(), "experiments": timings, "rows": timed });
     let timings = serde_json::to_string_pretty(&timings).map_err(|e| e.to_string())?;
     std::fs::write(tmp.path().join("timings.json"), timings).map_err(|e| e.to_string())?;
     let md = report::markdown(&sections, run, results.len(), total);

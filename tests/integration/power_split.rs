@@ -45,9 +45,16 @@ pub(crate) fn check(p: &OperatingPoint) {
         g.speed_rad_s + Z * w_r,
         epsilon = 1e-9 * scale
     );
+    // Eq. 2.3: T_sun + T_ring = η·T_carrier (1/η while a motored engine takes power from
+    // the set), T_ring = Z·T_sun.
+    let eta = if p.engine_torque_nm >= 0.0 {
+        ETA
+    } else {
+        1.0 / ETA
+    };
     assert_abs_diff_eq!(
         g.torque_nm,
-        -p.engine_torque_nm / (1.0 + Z),
+        -eta * p.engine_torque_nm / (1.0 + Z),
         epsilon = 1e-9 * (1.0 + p.engine_torque_nm.abs())
     );
     // The ring gets at least its demand; what it gets beyond is braked.
@@ -77,9 +84,14 @@ pub(crate) fn check(p: &OperatingPoint) {
         0.0,
         epsilon = 1e-9 * (1.0 + p.battery_terminal_w.abs())
     );
-    // Engine power = what the sun takes + the ring's share before the planetary loss.
-    let split = -g.mech_w + Z / (1.0 + Z) * p.engine_torque_nm * w_r;
-    assert_abs_diff_eq!(p.engine_w, split, epsilon = 1e-9 * (1.0 + p.engine_w.abs()));
+    // The set's power balance: η·P_e = what the sun takes + what the ring takes, the set
+    // losing (1 − η)·P_e whichever way the sun's power goes.
+    let split = -g.mech_w + to_ring * w_r;
+    assert_abs_diff_eq!(
+        eta * p.engine_w,
+        split,
+        epsilon = 1e-9 * (1.0 + p.engine_w.abs())
+    );
     assert!(p.unused_electrical_w >= 0.0);
 }
 
@@ -325,4 +337,29 @@ fn us06_drives_best_effort_where_the_prius_cannot_follow() {
     );
     assert!(run.result.unmet_energy_j > 0.0 && run.result.fuel_l_per_100km.is_finite());
     run.points.iter().for_each(check);
+}
+
+/// A battery-less power split whose engine on its line is short of power at a step (Appendix
+/// F's diesel E-CVT at t = 60 s of NEDC, with eq. 2.3's loss on the sun's path) is driven
+/// there at an engine speed off the line, as the driver's foot would, and on the line
+/// elsewhere: the run completes, the step gets more engine power than the line's top.
+#[test]
+fn a_split_short_of_power_on_its_line_leaves_the_line_at_that_step() {
+    let path = test_support::project_file("studies/appendix_f/t2_p3_vstar_s0.json");
+    let car = car(path.to_str().unwrap());
+    let t = Toggles::CONVENTIONAL;
+    let nedc = cycle("nedc");
+    let (_, points) = drivetrain::simulate_conventional(&car, &nedc, &t).expect("drives NEDC");
+    // On the line alone the step is infeasible, and says by how much.
+    let layout = car.layout(&t, GearMode::Cycle);
+    let step = layout.step(&nedc, 60);
+    let query = drivetrain::Query {
+        engine_on: Some(true),
+        ..drivetrain::Query::at_soc(0.5)
+    };
+    let Err(Infeasible::SplitShort { engine_max_w, .. }) = step.best(0.0, &query) else {
+        panic!("step 60 is drivable on the line");
+    };
+    assert!(points[60].engine_w > engine_max_w);
+    assert!(points[60].fuel_g_s > 0.0);
 }

@@ -214,7 +214,10 @@ impl<'a> Summary<'a> {
 
 /// Drives the cycle with the battery idle (internal power 0; the machine, if any, only
 /// covers the auxiliaries) and the engine running: the conventional benchmark. Where the
-/// engine cannot deliver in the prescribed gear a lower one is tried, as a driver would.
+/// engine cannot deliver in the prescribed gear a lower one is tried, as a driver would, and
+/// where the control cannot drive a step at all (a power split's engine on its line short of
+/// power), the cheapest point at any engine speed the hardware allows
+/// ([`StepModel::full_throttle`](crate::StepModel::full_throttle)).
 /// Returns the summary and the per-step points.
 pub fn simulate_conventional(
     car: &Powertrain,
@@ -244,8 +247,12 @@ pub fn simulate_conventional_with(
     let mut summary = Summary::new(car, &cycle);
     for k in 0..cycle.n_steps() {
         let step = layout.step(&cycle, k);
+        // Where the control cannot drive the step (a power split's engine on its line short
+        // of power), the driver's foot goes down: the cheapest point the hardware drives the
+        // step with, at any engine speed it allows (the run fails only where none does).
         let p = step
             .best(0.0, &query)
+            .or_else(|reason| step.full_throttle(0.0, soc).map_err(|_| reason))
             .map_err(|reason| SimError::Infeasible {
                 cycle: cycle.name.clone(),
                 source: no_reason(step.as_ref(), reason),

@@ -179,11 +179,11 @@ inventory::submit! { Schema { role: "clutch", tag: "friction_clutch", notes: &[]
 
 inventory::submit! { Schema { role: "transmission", tag: "planetary_gear", notes: &[
     "z = ring_teeth / sun_teeth; the power_split layout puts the engine on the carrier, the generator on the sun and the motor and final drive on the ring: ω_carrier·(1+z) = ω_sun + z·ω_ring.",
-    "The engine's torque splits T_sun = T_e/(1+z), T_ring = T_e·z/(1+z); planetary_efficiency applies to the ring share in the direction of the power flow.",
+    "The engine's torque splits by the paper's eq. 2.3, T_sun + T_ring = η·T_carrier with T_ring = z·T_sun: T_sun = η·T_e/(1+z), T_ring = η·T_e·z/(1+z), η = planetary_efficiency in the direction of the power flow (1/η while a motored engine takes power from the set), so the set loses (1−η)·P_e whichever way the sun's power goes.",
 ], fields: &[
     F::new("ring_teeth", S::Integer, "teeth", B::Closed(8.0, 400.0), P::Required, "Teeth of the ring gear.").rule("> sun_teeth"),
     F::new("sun_teeth", S::Integer, "teeth", B::Closed(8.0, 400.0), P::Required, "Teeth of the sun gear."),
-    F::new("planetary_efficiency", S::Number, "-", B::Closed(0.5, 1.0), P::Required, "Carrier-to-ring efficiency in the direction of the power flow (the paper: 0.95)."),
+    F::new("planetary_efficiency", S::Number, "-", B::Closed(0.5, 1.0), P::Required, "Efficiency of the set, T_sun + T_ring = η·T_carrier (paper eq. 2.3), in the direction of the power flow (the paper: 0.95)."),
     F::new("final_drive_ratio", S::Number, "-", B::Closed(0.1, 50.0), P::Required, "Ring-gear to wheel speed ratio."),
     F::new("final_drive_efficiency", S::Number, "-", B::Closed(0.5, 1.0), P::Required, "Final drive and differential efficiency."),
     F::new("ring_inertia_kg_m2", S::Number, "kg·m²", B::Closed(0.0, 10.0), P::Required, "Inertia of the ring gear (the motor's own is the motor's)."),

@@ -19,8 +19,9 @@ pub struct PlanetaryGear {
     pub ring_teeth: u32,
     /// Teeth of the sun gear.
     pub sun_teeth: u32,
-    /// Efficiency of the engine's torque path from carrier to ring, taken in the direction
-    /// of the power flow (the paper: 95 %).
+    /// Efficiency of the set by the paper's eq. 2.3, T_sun + T_ring = η·T_carrier, taken in
+    /// the direction of the power flow (the paper: 95 %): the set loses (1−η) of the
+    /// engine's power whichever way the sun's power goes.
     pub planetary_efficiency: f64,
     /// Ring-gear (motor shaft) to wheel speed ratio.
     pub final_drive_ratio: f64,

@@ -3,9 +3,11 @@
 //! that closes that balance for a given battery power (paper §2.1, eq. 2.6).
 //!
 //! Engine on the carrier, generator (EM1) on the sun, motor (EM2) and final drive on the
-//! ring: ω_c·(1+z) = ω_s + z·ω_r; the engine's torque T_e splits into T_s = T_e/(1+z) on the
-//! sun, which EM1 holds, and η·T_e·z/(1+z) on the ring (η in the direction of the flow);
-//! EM2 adds what the ring still needs. The machines' electrical powers and the auxiliaries
+//! ring: ω_c·(1+z) = ω_s + z·ω_r; the engine's torque T_e splits by eq. 2.3,
+//! T_s + T_r = η·T_c with T_r = z·T_s: T_s = η·T_e/(1+z) on the sun, which EM1 holds, and
+//! η·T_e·z/(1+z) on the ring (η in the direction of the flow, 1/η while a motored engine
+//! takes power from the set), so the set loses (1−η)·P_e whichever way the sun's power
+//! goes; EM2 adds what the ring still needs. The machines' electrical powers and the auxiliaries
 //! balance the battery's terminal power: P_batt + P_EM1,el + P_EM2,el + P_aux = 0 (powers
 //! drawn positive, the battery's charging positive).
 
@@ -54,6 +56,17 @@ pub(super) struct Split<'a, S, M> {
     /// Whether a motored engine drags (the model's engine drag toggle).
     pub engine_drag: bool,
     pub engine_speed: EngineSpeed,
+}
+
+/// The engine's torque through the planetary set (eq. 2.3).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(super) struct Carrier {
+    /// On the sun, which EM1 holds with the opposite torque.
+    pub sun_nm: f64,
+    /// On the ring.
+    pub ring_nm: f64,
+    /// What the set loses, (1−η)·P_e (W, ≥ 0).
+    pub loss_w: f64,
 }
 
 /// What one step asks of the ring gear; independent of the control.
@@ -222,11 +235,11 @@ impl<S: Storage, M: Machine> Split<'_, S, M> {
 
     /// The engine at (`w_e`, `t_e`) delivering: EM1 holds the sun, EM2 tops up the ring.
     pub fn flow(&self, d: &Ring<M::AtSpeed>, w_e: f64, t_e: f64) -> Result<Flow, Infeasible> {
-        let z = self.z;
         let w_g = self.sun_speed(w_e, d.w_ring);
-        let t_g = -t_e / (1.0 + z);
+        let c = self.carrier(t_e, w_e);
+        let t_g = -c.sun_nm;
         let e_g = self.generator_el(d.k, w_g, t_g)?;
-        let (to_ring, pg_loss_w) = self.ring_share(t_e, d.w_ring);
+        let (to_ring, pg_loss_w) = (c.ring_nm, c.loss_w);
         let t_m = d.t_ring - to_ring;
         let e_m = self.motor_el(d, t_m)?;
         Ok(Flow {
@@ -242,17 +255,27 @@ impl<S: Storage, M: Machine> Split<'_, S, M> {
         })
     }
 
-    /// The ring torque the engine's torque `t_e` gives, the planetary efficiency taken in
-    /// the direction of the flow (carrier to ring while the engine drives, back while a
-    /// motored engine brakes), and the planetary loss.
-    pub fn ring_share(&self, t_e: f64, w_ring: f64) -> (f64, f64) {
-        let share = self.z / (1.0 + self.z) * t_e;
-        let to_ring = if t_e >= 0.0 {
-            self.eta_pg * share
-        } else {
-            share / self.eta_pg
+    /// What the engine's torque `t_e` at `w_e` puts on the sun and the ring, and what the set
+    /// loses (paper eq. 2.3).
+    pub fn carrier(&self, t_e: f64, w_e: f64) -> Carrier {
+        // The efficiency in the direction of the flow: carrier to sun and ring while the
+        // engine drives, back while a motored engine brakes.
+        let with_flow = |torque: f64| {
+            if t_e >= 0.0 {
+                self.eta_pg * torque
+            } else {
+                torque / self.eta_pg
+            }
         };
-        (to_ring, ((share - to_ring) * w_ring).abs())
+        let sun_nm = with_flow(t_e / (1.0 + self.z));
+        let ring_nm = with_flow(self.z / (1.0 + self.z) * t_e);
+        // P_c − T_s·ω_s − T_r·ω_r with ω_s + z·ω_r = (1+z)·ω_c: (T_e − (1+z)·T_s)·ω_c.
+        let loss_w = ((t_e - (1.0 + self.z) * sun_nm) * w_e).abs();
+        Carrier {
+            sun_nm,
+            ring_nm,
+            loss_w,
+        }
     }
 
     /// The engine unfuelled at `w_e` (0: stopped; idling; or motored, turned by the
@@ -260,8 +283,8 @@ impl<S: Storage, M: Machine> Split<'_, S, M> {
     /// battery power, so a step finds it once for every control.
     pub fn unfuelled(&self, d: &Ring<M::AtSpeed>, w_e: f64, t_e: f64) -> Unfuelled {
         let w_g = self.sun_speed(w_e, d.w_ring);
-        let t_g = -t_e / (1.0 + self.z);
-        let (to_ring, pg_loss_w) = self.ring_share(t_e, d.w_ring);
+        let c = self.carrier(t_e, w_e);
+        let (t_g, to_ring, pg_loss_w) = (-c.sun_nm, c.ring_nm, c.loss_w);
         Unfuelled {
             w_e,
             t_e,

@@ -420,9 +420,10 @@ impl<S: Storage, M: Machine> StepModel for SplitStep<'_, '_, S, M> {
             };
             // The machines together put `machine_w` on the ring: EM2 gives what the
             // engine's share does not.
-            let (to_ring, _) = s.ring_share(t_e, d.w_ring);
+            let c = s.carrier(t_e, w_e);
+            let to_ring = c.ring_nm;
             let w_g = s.sun_speed(w_e, d.w_ring);
-            let e_g = s.generator_el(d.k, w_g, -t_e / (1.0 + s.z))?;
+            let e_g = s.generator_el(d.k, w_g, -c.sun_nm)?;
             let t_m = if d.w_ring > 0.0 {
                 machine_w / d.w_ring - to_ring
             } else {
@@ -460,7 +461,9 @@ impl<S: Storage, M: Machine> StepModel for SplitStep<'_, '_, S, M> {
             return d.ring_w - p.engine_w;
         }
         let t_m = p.machines.as_slice().first().map_or(0.0, |m| m.torque_nm);
-        let (to_ring, _) = self.split.ring_share(p.engine_torque_nm, d.w_ring);
+        let to_ring = (self.split)
+            .carrier(p.engine_torque_nm, p.engine_speed_rad_s)
+            .ring_nm;
         (t_m + to_ring) * d.w_ring
     }
 

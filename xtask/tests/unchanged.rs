@@ -89,6 +89,7 @@ fn every_study_result_is_as_before_the_layouts_refactor() {
     let non_finite = test_support::finite::non_finite_in_files(&out);
     let _ = std::fs::remove_dir_all(&out);
     assert!(non_finite.is_empty(), "{}", non_finite.join("\n"));
+    every_strategy_row_is_there(&after);
     let (mut checked, mut skipped) = (0, 0);
     for (id, old) in before.iter().filter(|(id, _)| !id.ends_with("_seconds")) {
         let new = after
@@ -113,4 +114,37 @@ fn every_study_result_is_as_before_the_layouts_refactor() {
     // rest are compared (86 at the rounding fix).
     assert_eq!(skipped, MOVED_BY_FIX.len());
     assert!(checked > 80, "{checked} ids compared");
+}
+
+/// Issue 28: the default study's strategy comparison drives every vehicle of its plan on every
+/// cycle, the DP and each online controller (a run that cannot drive a cycle would drop the
+/// cycle's rows and only leave a note).
+fn every_strategy_row_is_there(after: &[(String, Option<f64>)]) {
+    let plan = test_support::project_file("studies/thesis/strategies.json");
+    let plan: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(plan).unwrap()).unwrap();
+    let runs = &plan["runs"];
+    for v in runs["vehicles"].as_array().unwrap() {
+        let preset = v["preset"].as_str().unwrap();
+        let own: Vec<String> = v["controllers"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|c| c["name"].as_str().unwrap().replace('-', "_"))
+            .collect();
+        for cycle in runs["cycles"].as_array().unwrap() {
+            let cycle = cycle.as_str().unwrap();
+            for method in ["dp", "pmp", "ecms", "a_ecms"]
+                .into_iter()
+                .chain(own.iter().map(String::as_str))
+            {
+                let id = format!("strategies/{preset}/{cycle}/{method}/fuel");
+                let found = after.iter().find(|(i, _)| *i == id);
+                assert!(
+                    found.is_some_and(|(_, v)| v.is_some_and(f64::is_finite)),
+                    "{id} is missing from the default study"
+                );
+            }
+        }
+    }
 }

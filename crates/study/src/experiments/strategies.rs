@@ -95,8 +95,9 @@ fn grid_j(ctx: &Ctx<'_>, plan: &Strategies) -> f64 {
     }
 }
 
-/// Every method on one cycle, and the SOC-corrected gap of ECMS at the cycle's own costate.
-type CycleOutcome = Result<(Vec<Outcome>, f64), String>;
+/// Every method on one cycle, and the SOC-corrected gap of ECMS at the cycle's own costate
+/// (or why that run could not drive the cycle).
+type CycleOutcome = Result<(Vec<Outcome>, Result<f64, String>), String>;
 
 /// Every method on one cycle: the DP, then each controller against it; and, for the targets
 /// table only, ECMS at this cycle's own DP costate: its SOC-corrected gap to the DP.
@@ -172,19 +173,19 @@ fn online_runs(
     end: &hybrid_ems::DpEndFuel,
     s_nedc: f64,
     dp_g: f64,
-) -> Result<(Vec<Labelled>, f64), String> {
+) -> Result<(Vec<Labelled>, Result<f64, String>), String> {
     let (s_max, soc_tol) = (plan.pmp_costate_max_g_per_j, plan.pmp_soc_tolerance);
     let pmp = prep.pmp(s_max, soc_tol).map_err(|e| format!("PMP: {e}"))?;
     let mut runs: Vec<Labelled> = vec![("pmp".into(), "PMP (costate shot per cycle)".into(), pmp.run)];
     let own_s = end
         .price(hybrid_ems::COSTATE_DELTA_SOC)
         .map_err(|e| e.to_string())?;
+    // A constant s below what the cycle needs empties the battery, and the car may then
+    // be unable to follow it (the Prius on WLTC 3b): that run alone is noted, not the cycle.
     let own_gap = prep
         .run(&mut hybrid_ems::Controller::ecms(own_s))
-        .map_err(|e| e.to_string())?
-        .fuel_corrected_g
-        / dp_g
-        - 1.0;
+        .map(|r| r.fuel_corrected_g / dp_g - 1.0)
+        .map_err(|e| format!("ECMS at this cycle's own DP costate (s = {own_s:.4e} g/J): {e}"));
     for (id, label, mut c) in [
         ("ecms", "ECMS (s from the NEDC DP)", hybrid_ems::Controller::ecms(s_nedc)),
         (
@@ -272,13 +273,18 @@ fn one_vehicle(
     for (name, res) in results {
         let outcomes = match res {
             Ok((o, own_gap)) => {
-                measured.push((
-                    format!(
-                        "strategies/{}/{name}/ecms_own_costate/vs_dp_corrected",
-                        entry.preset
-                    ),
-                    own_gap * 100.0,
-                ));
+                match own_gap {
+                    Ok(gap) => measured.push((
+                        format!(
+                            "strategies/{}/{name}/ecms_own_costate/vs_dp_corrected",
+                            entry.preset
+                        ),
+                        gap * 100.0,
+                    )),
+                    Err(e) => s
+                        .notes
+                        .push(format!("{} on {name}: not run: {e}", entry.preset)),
+                }
                 o
             }
             Err(e) => {

@@ -10,3 +10,4 @@ mod gearboxes;
 mod kinds;
 mod power_split;
 mod trends;
+mod weak_battery;

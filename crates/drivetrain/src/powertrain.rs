@@ -36,8 +36,10 @@ impl Parts {
         w / (ratio * self.transmission.final_drive_ratio()) * self.body.wheel_radius_m * 3.6
     }
 
-    /// A single-machine layout's check: no second machine, and the battery can feed the
-    /// whole machine.
+    /// A single-machine layout's check: no second machine, and a machine rated for the
+    /// battery's voltage. A battery weaker than its machine is a valid car: the step models
+    /// hold the machine to what the battery gives or takes (see
+    /// [`Powertrain::battery_limits_motor_w`]).
     pub fn check_single_machine(&self) -> Result<(), FieldError> {
         if self.generator.is_some() {
             return Err(FieldError::new(
@@ -46,8 +48,8 @@ impl Parts {
                 "a generator",
             ));
         }
-        let (mm, b) = match (&self.motor, &self.battery) {
-            (Some(m), Some(b)) => (m, b),
+        let b = match (&self.motor, &self.battery) {
+            (Some(_), Some(b)) => b,
             // No battery (the paper's S*): nothing feeds the motor, which turns idle with
             // the shaft (its rotor's inertia stays).
             (Some(_), None) | (None, _) => return Ok(()),
@@ -61,22 +63,6 @@ impl Parts {
                     vm,
                 ));
             }
-        }
-        let p_motor = mm.max_power_w;
-        let v_lo = b.voc_v.eval(b.soc_min);
-        let r_lo = b.r_discharge_ohm.eval(b.soc_min);
-        let p_batt = b.max_discharge_power_w.min(v_lo * v_lo / (4.0 * r_lo));
-        if p_motor.is_finite() && p_batt < p_motor * (1.0 - 1e-9) {
-            return Err(FieldError::new(
-                "drivetrain.motor",
-                format!(
-                    "battery cannot deliver the motor's {:.1} kW: max {:.1} kW at SOC {}",
-                    p_motor / 1e3,
-                    p_batt / 1e3,
-                    b.soc_min
-                ),
-                p_motor,
-            ));
         }
         Ok(())
     }
@@ -199,6 +185,19 @@ impl Powertrain {
     /// The battery.
     pub fn battery(&self) -> Option<&BatteryModel> {
         self.parts.battery.as_ref()
+    }
+
+    /// Where the battery cannot feed the whole motor: the motor's rated power and the most
+    /// the battery delivers at its lowest SOC (the lesser of its power limit and V_oc²/4R
+    /// there), both in W. The car is valid; the machine is held, step by step, to the
+    /// intersection of its own range and the battery's at the step's SOC.
+    pub fn battery_limits_motor_w(&self) -> Option<(f64, f64)> {
+        let (m, b) = (self.parts.motor.as_ref()?, self.parts.battery.as_ref()?);
+        let v_lo = b.voc_v.eval(b.soc_min);
+        let r_lo = b.r_discharge_ohm.eval(b.soc_min);
+        let p_batt = b.max_discharge_power_w.min(v_lo * v_lo / (4.0 * r_lo));
+        (m.max_power_w.is_finite() && p_batt < m.max_power_w * (1.0 - 1e-9))
+            .then_some((m.max_power_w, p_batt))
     }
 
     /// Gearbox and final drive.

@@ -172,11 +172,10 @@ fn assembly_cross_checks_name_the_slot() {
 
     let mut v = common::json("civic_ima_mt");
     v["battery"]["max_discharge_power_w"] = json!(8000.0);
-    let err = assembly_error(&v);
-    assert_eq!(
-        err.to_string(),
-        "drivetrain.motor: battery cannot deliver the motor's 10.0 kW: max 8.0 kW at SOC 0.3, got 10000"
-    );
+    // A battery weaker than its motor is a car, not an error (issue 29): the machine is
+    // held to what the battery gives, and the car says by how much.
+    let car = Powertrain::assemble(common::parse(&v)).expect("assembles");
+    assert_eq!(car.battery_limits_motor_w(), Some((10_000.0, 8000.0)));
 
     let mut v = common::json("civic_ima_cvt");
     v["architecture"] = json!({"type": "parallel"});

@@ -131,6 +131,17 @@ pub(crate) fn car(
                     .into(),
         });
     }
+    if let Some((motor_w, battery_w)) = car.battery_limits_motor_w() {
+        out.push(Found {
+            path: "battery".into(),
+            message: format!(
+                "delivers at most {:.1} kW at SOC {} (its power limit or V_oc²/4R), less than the motor's {:.1} kW: the motor is held to what the battery gives",
+                battery_w / 1e3,
+                car.battery().map_or(f64::NAN, |b| b.soc_min),
+                motor_w / 1e3
+            ),
+        });
+    }
     if let Some(b) = car.battery() {
         out.extend(
             plausible::battery(b, battery_capacity_ah)

@@ -68,7 +68,10 @@ def test_a_sweep_file_gives_the_cli_tables(tmp_path, monkeypatch):
     assert t["design"].dtype == np.int64 and t["design"].tolist() == [int(x) for x in col("design")]
     fuel = num(col("fuel_g"))
     assert np.array_equal(t["fuel_g"], fuel, equal_nan=True)
-    assert t["status"].tolist() == col("status") and "invalid" in col("status")
+    assert t["status"].tolist() == col("status")
+    # Empty cells (a DP row has no fallback count) are NaN in the numpy column.
+    assert "" in col("fallback_steps")
+    assert np.array_equal(t["fallback_steps"], num(col("fallback_steps")), equal_nan=True)
     assert t["soc_min_hit"].dtype == bool and t["soc_min_hit"].tolist() == [x == "true" for x in col("soc_min_hit")]
     assert [row["fuel_g"] for row in r.rows] == [None if np.isnan(x) else x for x in fuel]
     assert r.settings["sweep_file"] == EXAMPLE and r.settings["program"]["name"] == "hybrid-ems sweep"

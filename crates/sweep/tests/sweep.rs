@@ -205,18 +205,34 @@ fn bad_axis_paths_and_values_name_the_axis() {
 
 #[test]
 fn a_design_whose_parts_do_not_fit_is_an_invalid_row_not_an_error() {
-    // A 15 kW motor needs 30 modules at the IMA's 0.5 kW per module: with 20 it is refused
-    // by the loader, and the row says why.
-    let text = SWEEP.replace("[5000, 10000]", "[15000]");
+    // Without `scale_also` the motor keeps its 144 V while 30 and 40 modules raise the
+    // battery's nominal voltage by half and double: the loader refuses the mismatch (±20 %),
+    // and the row says why.
+    let text = SWEEP.replace(
+        r#",
+     "scale_also": ["/motor/rated_voltage_v"]"#,
+        "",
+    );
     let s = load(&text).unwrap();
-    let r = s.run_design(0);
+    assert_eq!(s.design(1), vec![5000.0, 30.0]);
+    let r = s.run_design(1);
     assert_eq!(r.rows[0].status, sweep::Status::Invalid);
     assert!(
-        r.rows[0].reason.contains("battery cannot deliver"),
+        r.rows[0].reason.contains("does not match"),
         "{}",
         r.rows[0].reason
     );
-    assert_eq!(s.run_design(1).rows[0].status, sweep::Status::Ok);
+    assert_eq!(s.run_design(0).rows[0].status, sweep::Status::Ok);
+}
+
+#[test]
+fn a_battery_weaker_than_its_motor_is_a_design_that_runs() {
+    // A 15 kW motor on 20 modules (0.5 kW each at the IMA's cells): the battery binds the
+    // motor at every step, which the row's fuel shows, instead of an invalid row (issue 29).
+    let text = SWEEP.replace("[5000, 10000]", "[15000]");
+    let s = load(&text).unwrap();
+    let r = s.run_design(0);
+    assert_eq!(r.rows[0].status, sweep::Status::Ok, "{}", r.rows[0].reason);
 }
 
 #[test]

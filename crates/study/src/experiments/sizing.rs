@@ -127,7 +127,7 @@ pub fn sizing(ctx: &Ctx<'_>, plan: &Sizing) -> Result<Section, String> {
         .min_by(|a, b| fuel(a).total_cmp(&fuel(b)))
         .ok_or("sizing: no design solved")?;
     let mut sec = Section {
-        what: format!("The sizing sweep `sweeps/ima_sizing.json` (`cargo xtask sweep` runs the same file): the IMA's motor re-rated at equal speed range and its battery built of more or fewer modules in series, DP model V on NEDC, {how}. {} designs, {} solved; the others are refused by the vehicle loader because the battery cannot feed the motor (with the IMA's cells, 0.5 kW per module: a P kW motor needs 2P modules).", s.n_designs(), ok.len()),
+        what: format!("The sizing sweep `sweeps/ima_sizing.json` (`cargo xtask sweep` runs the same file): the IMA's motor re-rated at equal speed range and its battery built of more or fewer modules in series, DP model V on NEDC, {how}. {} designs, {} solved. A battery weaker than its motor (with the IMA's cells 0.5 kW per module: a P kW motor needs 2P modules to be fed whole) is a valid design: the motor is held, step by step, to what the battery gives or takes; the heat map's rings mark the designs whose optimum drives the battery at its power limit at some step, where the battery is the binding limit.", s.n_designs(), ok.len()),
         ..Section::default()
     };
     sec.rows
@@ -185,18 +185,35 @@ pub fn sizing(ctx: &Ctx<'_>, plan: &Sizing) -> Result<Section, String> {
         .collect();
     let mark =
         Series::dots(&design, vec![(design_w / 1e3, design_n)]).labelled(vec!["thesis".into()]);
-    let refused = Series::dots("refused: the battery cannot feed the motor", refused);
+    // Where the battery, not the motor, is the binding limit: the optimum drives the
+    // battery at its terminal power limit at some step.
+    let bound: Vec<(f64, f64)> = ok
+        .iter()
+        .filter(|r| r.limits.battery_power_steps > 0)
+        .map(|r| (key(r, &axes[0]) / 1e3, key(r, &axes[1])))
+        .collect();
+    sec.rows.push(Row::other(
+        "sizing/battery_bound_designs",
+        "designs whose optimum drives the battery at its power limit at some step",
+        "-",
+        bound.len() as f64,
+    ));
+    // A legend names only what the map shows.
+    let over: Vec<Series> = std::iter::once(mark)
+        .chain((!bound.is_empty()).then(|| Series::dots("battery at its power limit", bound)))
+        .chain((!refused.is_empty()).then(|| Series::dots("refused by the loader", refused)))
+        .collect();
     colour_map::map(
         &ctx.figures_dir.join("sizing_heatmap.svg"),
         "DP fuel on NEDC against motor power and battery modules",
         "motor power [kW]",
         "battery modules",
         &grid,
-        &[mark, refused],
+        &over,
     )?;
     sec.figures.push((
         "sizing_heatmap.svg".into(),
-        "Fuel of the DP optimum over the design grid; blank cells are designs the loader refuses"
+        "Fuel of the DP optimum over the design grid, the designs where the battery binds marked; blank cells are designs the loader refuses"
             .into(),
     ));
     // Pareto front: fuel against added mass.

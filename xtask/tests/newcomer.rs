@@ -198,6 +198,22 @@ fn plausibility_warnings_on_validate_and_on_every_load() {
     );
     let (ok, _, err) = xtask(&["validate", file]);
     assert!(ok && !err.contains("warning"), "{err}");
+    // A battery weaker than its motor is a car (issue 29): one warning, with both powers.
+    let mut weak = v.clone();
+    weak["engine"] =
+        serde_json::from_str::<serde_json::Value>(&std::fs::read_to_string(file).unwrap()).unwrap()
+            ["engine"]
+            .clone();
+    weak["battery"]["max_discharge_power_w"] = serde_json::json!(4000.0);
+    let weak_file = tmp("weak_battery.json");
+    std::fs::write(&weak_file, weak.to_string()).unwrap();
+    let (ok, _, err) = xtask(&["validate", weak_file.to_str().unwrap()]);
+    assert!(ok, "{err}");
+    assert_eq!(err.matches("warning").count(), 1, "{err}");
+    assert!(
+        err.contains("battery: delivers at most 4.0 kW") && err.contains("motor's"),
+        "{err}"
+    );
     let _ = std::fs::remove_dir_all(engine.parent().unwrap());
 }
 

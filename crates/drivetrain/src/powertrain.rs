@@ -187,17 +187,28 @@ impl Powertrain {
         self.parts.battery.as_ref()
     }
 
-    /// Where the battery cannot feed the whole motor: the motor's rated power and the most
+    /// Where the battery cannot feed the whole motor: the motor's peak power and the most
     /// the battery delivers at its lowest SOC (the lesser of its power limit and V_oc²/4R
-    /// there), both in W. The car is valid; the machine is held, step by step, to the
+    /// there), both in W, for a single-machine layout whose battery gives less than 99 % of
+    /// its motor's peak. The car is valid; the machine is held, step by step, to the
     /// intersection of its own range and the battery's at the step's SOC.
     pub fn battery_limits_motor_w(&self) -> Option<(f64, f64)> {
         let (m, b) = (self.parts.motor.as_ref()?, self.parts.battery.as_ref()?);
         let v_lo = b.voc_v.eval(b.soc_min);
         let r_lo = b.r_discharge_ohm.eval(b.soc_min);
         let p_batt = b.max_discharge_power_w.min(v_lo * v_lo / (4.0 * r_lo));
-        (m.max_power_w.is_finite() && p_batt < m.max_power_w * (1.0 - 1e-9))
-            .then_some((m.max_power_w, p_batt))
+        // The motor's peak: its power limit, or where it has none (a measured map) the most
+        // its torque curve gives at a node.
+        let curve = &m.max_torque_nm;
+        let peak = curve
+            .xs()
+            .iter()
+            .zip(curve.ys())
+            .map(|(w, t)| (w * t).min(m.max_power_w))
+            .fold(0.0, f64::max);
+        // A battery within 1 % of its motor feeds it for any practical purpose; a power
+        // split's battery is not meant to feed the whole of EM2 (EM1 feeds it too).
+        (self.parts.generator.is_none() && p_batt < 0.99 * peak).then_some((peak, p_batt))
     }
 
     /// Gearbox and final drive.

@@ -220,7 +220,11 @@ fn free_speed_rows(
     fuel: &mut FuelCache,
     s: &mut Section,
 ) -> Result<(), String> {
-    for st in def.steps.iter().filter(|st| st.swap == "T") {
+    for st in def
+        .steps
+        .iter()
+        .filter(|st| st.kind == Kind::Fuel && st.swap == "T")
+    {
         let (a, _) = fuel.get(ctx, &st.vehicle, false)?;
         let (b, _) = fuel.get(ctx, &st.against, true)?;
         s.rows.push(Row::other(
@@ -412,6 +416,6 @@ const NOTES: &[&str] = &[
     "Step 6's savings are smaller than the paper's because the car without battery is already frugal here: our conventional CVT cars come out 13–18 % below the thesis's own (G.1; the CVT's loss map, thesis fig. G.5, was lost and ours is an assumption), so the hybrid has less to save against them.",
     "Steps 7–10 are full-throttle runs from standstill (`cargo xtask accelerate --vehicle studies/appendix_f/NAME.json` runs one; crates/performance): each 0.1 s step takes the largest acceleration the drivetrain can drive, the engine at full load at the speed the transmission allows, the machines at their limits, the battery at its power limit until its SOC floor; no tyre-grip limit, ratio changes take no time, the clutch launch is ideal (engine held at the lowest speed that covers the torque).",
     "The Prius is 35 % slower than the catalogue's 10.9 s because its parts are the 1997 car's (ADVISOR): a 43 kW engine (the second generation's has 57 kW), a generator limited to 5500 rpm that holds the engine near 1528 rpm at launch (the second generation's runs to about 10 000 rpm), and 28 modules giving 15.1 kW at the terminals (the paper's 20.9 kW belongs to the second-generation pack); the battery reaches its SOC floor at about 37 m/s. So the conventional 2.0 l CVT car is well ahead of it here, while the paper finds the two about equal.",
-    "The IMA (10.2 s) beats the conventional 1.6 l CVT Civic, as the paper says, and is quicker than the catalogue's 12.9 s: no grip limit, an ideal launch and no ratio-change time, and the 1.339 l Willans engine's 61 kW is reached early by the CVT.",
+    "The CVT IMA (`F.accel/ima`) beats the conventional 1.6 l CVT Civic, as the paper says. The catalogue's 12.9 s stands in the column of the paper's 4.9 l/100 km, the manual IMA's, so it is set beside `F.accel/ima_mt`: the same engine, body and battery with the `civic_ima_mt` preset's 5-speed box (not a car of Table 3). Both are quicker than the catalogue: no grip limit, an ideal launch, no shift or ratio-change time, and no payload (the body's mass alone, no driver); the CVT reaches the 1.339 l Willans engine's 61 kW earliest.",
     "Step 6 splits the hybrid's saving as the paper does: the DP with the battery but the engine idling at standstill (brake energy recovery, the optimal split and charging) against the car without battery, then idle stop on top. Our IMA body V1 is Table 2's (rolling resistance 0.0054, air 1.19 kg/m³), not the thesis's (0.009, 1.22) that the `civic_ima_cvt` preset uses.",
 ];

@@ -363,3 +363,33 @@ fn a_split_short_of_power_on_its_line_leaves_the_line_at_that_step() {
     assert!(points[60].engine_w > engine_max_w);
     assert!(points[60].fuel_g_s > 0.0);
 }
+
+/// The battery-less power split (Appendix F's S*) brakes as a conventional car does (issue
+/// 29): its running engine is unloaded, burning the idle rate, EM2 feeding the auxiliaries from
+/// the braking power and the friction brakes taking the rest, nothing thrown away electrically,
+/// even where EM1's speed limit keeps the engine turning above idle; and with the engine free
+/// (the fuel cut) a braking step burns nothing.
+#[test]
+fn a_split_without_battery_brakes_with_its_engine_unloaded_or_its_fuel_cut() {
+    let path = test_support::project_file("studies/appendix_f/t2_pstar_vstar_s0.json");
+    let car = car(path.to_str().unwrap());
+    let t = Toggles::CONVENTIONAL;
+    let nedc = cycle("nedc");
+    let (_, points) = drivetrain::simulate_conventional(&car, &nedc, &t).expect("drives NEDC");
+    let idle = car.engine().idle_fuel_g_s;
+    let layout = car.layout(&t, GearMode::Cycle);
+    let free = drivetrain::Query::at_soc(0.5);
+    let mut above_idle = 0;
+    for p in points.iter().filter(|p| p.wheel_w < 0.0) {
+        assert_abs_diff_eq!(p.fuel_g_s, idle, epsilon = 1e-12);
+        assert_eq!(p.engine_w, 0.0, "t = {} s", p.k);
+        assert!(p.unused_electrical_w <= 1e-6, "t = {} s", p.k);
+        assert!(p.friction_brake_w >= 0.0);
+        check(p);
+        above_idle += usize::from(p.engine_speed_rad_s > car.engine().idle_speed_rad_s + 1.0);
+        let cut = layout.step(&nedc, p.k).best(0.0, &free).expect("brakes");
+        assert!(!cut.engine_on && cut.fuel_g_s == 0.0, "t = {} s", p.k);
+    }
+    // EUDC's fast braking turns the engine above idle (EM1 at its speed limit).
+    assert!(above_idle > 0);
+}

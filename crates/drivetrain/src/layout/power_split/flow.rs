@@ -51,6 +51,9 @@ pub(super) struct Split<'a, S, M> {
     pub storage: S,
     pub aux_w: f64,
     pub ber_fraction: f64,
+    /// A car without battery: braking with its engine unloaded, the whole wheel power may
+    /// come back through the ring, EM2 taking what the bus uses ([`Split::braked_to_bus`]).
+    pub brakes_to_bus: bool,
     pub idle_stop: bool,
     pub charging: bool,
     /// Whether a motored engine drags (the model's engine drag toggle).
@@ -187,6 +190,24 @@ impl<S: Storage, M: Machine> Split<'_, S, M> {
                 None
             },
         }
+    }
+
+    /// A braking step of a car without battery as its unloaded engine sees it: the whole
+    /// wheel power comes back to the ring, EM2 takes what the bus's auxiliaries use and the
+    /// friction brakes the rest, as a conventional car's wheels drive its crank
+    /// auxiliaries (`None` where the step does not brake or the car has a battery). The
+    /// engine's lines keep [`Split::ring`]'s demand: a loaded engine feeds the bus itself.
+    pub fn braked_to_bus(&self, d: &Ring<M::AtSpeed>) -> Option<Ring<M::AtSpeed>> {
+        (self.brakes_to_bus && d.braking && d.w_ring > 0.0).then(|| {
+            let ring_w = self.gearing.input_power_w(d.wheel_w, d.w_ring, 1.0);
+            Ring {
+                ring_w,
+                t_ring: ring_w / d.w_ring,
+                wheel_brake_w: 0.0,
+                fd_loss_w: ring_w - d.wheel_w,
+                ..d.clone()
+            }
+        })
     }
 
     /// Sun (EM1) speed for engine speed `w_e`.

@@ -123,6 +123,11 @@ fn build<'a, S: Storage + 'a, M: Machine + 'a>(
     let motor = parts.motor.as_ref().expect("checked: a motor");
     let generator = parts.generator.as_ref().expect("checked: a generator");
     let tr = parts.transmission.as_ref();
+    let aux_w = if t.auxiliaries {
+        parts.body.aux_power_w
+    } else {
+        0.0
+    };
     let gearing: Box<dyn Gearing + 'a> = if t.transmission_losses {
         Box::new(Lossy(tr))
     } else {
@@ -140,12 +145,12 @@ fn build<'a, S: Storage + 'a, M: Machine + 'a>(
         motor: machine(motor),
         generator: machine(generator),
         storage,
-        aux_w: if t.auxiliaries {
-            parts.body.aux_power_w
-        } else {
-            0.0
-        },
+        aux_w,
         ber_fraction: if t.ber { parts.body.ber_fraction } else { 0.0 },
+        // As a conventional car's wheels drive its crank auxiliaries: without a battery the
+        // braking power may feed the bus through EM2, whatever the BER toggle (nothing is
+        // stored), the friction brakes taking the rest.
+        brakes_to_bus: parts.battery.is_none(),
         idle_stop: t.idle_stop,
         charging: t.charging,
         engine_drag: t.engine_drag,
@@ -227,20 +232,26 @@ struct SplitStep<'s, 'a, S: Storage, M: Machine> {
     /// The engine idling, and stopped (or motored, braking fast).
     idle: Unfuelled,
     off: Unfuelled,
+    /// Braking too fast for the engine to idle (EM1's speed limit), the running engine
+    /// unloaded at the slowest speed EM1 allows: what a shaft's unloaded engine is while
+    /// the wheels turn it.
+    overrun: Option<Unfuelled>,
+    /// The ring as an unloaded engine brakes on it without a battery.
+    to_bus: Option<Ring<M::AtSpeed>>,
 }
 
 impl<'s, 'a, S: Storage, M: Machine> SplitStep<'s, 'a, S, M> {
     fn new(split: &'s Split<'a, S, M>, ring: Ring<M::AtSpeed>) -> Self {
-        let (w_off, t_off) = split
-            .motored(ring.w_ring)
-            .filter(|_| ring.braking)
-            .unwrap_or((0.0, 0.0));
+        let motored = split.motored(ring.w_ring).filter(|_| ring.braking);
+        let (w_off, t_off) = motored.unwrap_or((0.0, 0.0));
         SplitStep {
             split,
             lines: split.lines(&ring),
             full_load: OnceLock::new(),
             idle: split.unfuelled(&ring, split.engine.idle_speed_rad_s, 0.0),
             off: split.unfuelled(&ring, w_off, t_off),
+            overrun: motored.map(|(w, _)| split.unfuelled(&ring, w, 0.0)),
+            to_bus: split.braked_to_bus(&ring),
             ring,
         }
     }
@@ -284,14 +295,25 @@ impl<S: Storage, M: Machine> SplitStep<'_, '_, S, M> {
             });
         }
         let (terminal_w, target_w) = bus?;
+        // An unfuelled or unloaded engine brakes on the ring that feeds the bus, where the
+        // car has one ([`Split::braked_to_bus`]).
+        let e_ring = self.to_bus.as_ref().unwrap_or(d);
         let electric = |u: &Unfuelled, fuel: f64| {
-            s.electric(d, u, target_w).map(|f| {
+            s.electric(e_ring, u, target_w).map(|f| {
                 let unused = if d.w_ring > 0.0 {
                     0.0
                 } else {
                     target_w - f.e_g
                 };
-                s.point(d, &f, on, fuel, internal_w, terminal_w, unused.max(0.0))
+                s.point(
+                    e_ring,
+                    &f,
+                    on,
+                    fuel,
+                    internal_w,
+                    terminal_w,
+                    unused.max(0.0),
+                )
             })
         };
         if !on {
@@ -318,6 +340,9 @@ impl<S: Storage, M: Machine> SplitStep<'_, '_, S, M> {
             cheapest.consider(res, max_waste_w);
         }
         cheapest.consider(electric(&self.idle, s.engine.idle_fuel_g_s), max_waste_w);
+        if let Some(u) = &self.overrun {
+            cheapest.consider(electric(u, s.engine.idle_fuel_g_s), max_waste_w);
+        }
         cheapest.finish(Infeasible::SplitShort {
             k: d.k,
             engine_max_w: 0.0,

@@ -4,7 +4,7 @@
 
 mod common;
 
-use common::{xtask, xtask_at};
+use common::{xtask, xtask_at, xtask_json};
 use serde_json::Value;
 use std::path::PathBuf;
 
@@ -14,7 +14,7 @@ fn data(name: &str) -> String {
 }
 
 fn simulate(vehicle: &str, cycle: &str) -> Value {
-    let (ok, out, err) = xtask(&[
+    xtask_json(&[
         "simulate",
         "--vehicle",
         vehicle,
@@ -23,9 +23,7 @@ fn simulate(vehicle: &str, cycle: &str) -> Value {
         "--json",
         "--set",
         "clutch_slip=off",
-    ]);
-    assert!(ok, "simulate {vehicle} on {cycle}: {err}");
-    serde_json::from_str(&out).expect("simulate --json prints JSON")
+    ])
 }
 
 #[test]
@@ -100,6 +98,12 @@ fn import_refuses_to_write_over_its_input_and_bad_files_say_why() {
             "{args:?}: {err}"
         );
     }
-    let (ok, _, err) = xtask(&["validate", &data("2012_Ford_Fusion.yaml")]);
+    let (ok, out, err) = xtask(&["validate", &data("2012_Ford_Fusion.yaml")]);
     assert!(ok && err.contains("2012 Ford Fusion"), "{err}");
+    // Its no-load fuel (the braking auxiliaries) lies above the curve's fuel at 13 W: a
+    // power-only engine states it apart, so nothing is implausible.
+    assert!(
+        !out.contains("warning") && !err.contains("warning"),
+        "{out}{err}"
+    );
 }

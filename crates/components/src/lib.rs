@@ -36,7 +36,7 @@ mod transmission;
 pub use battery::{Battery, BatteryAtSoc, BatteryLimit, BatteryModel, InternalResistanceBattery};
 pub use clutch::{Clutch, FrictionClutch};
 pub use engine::{
-    AboveWot, BelowMap, Engine, EngineAtSpeed, EngineLimit, EngineMap, Ool, OolPoint,
+    AboveWot, BelowMap, Engine, EngineAtSpeed, EngineLimit, EngineMap, FuelBasis, Ool, OolPoint,
     PowerEfficiencyEngine, TabulatedEngine, WillansEngine,
 };
 pub use error::{check, serde_message, FieldError};

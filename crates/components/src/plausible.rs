@@ -2,7 +2,7 @@
 //! 1000, a fuel map no engine has, a table the wrong way round). Run once after loading, never
 //! in the optimiser's loops; callers print them and go on.
 
-use crate::{BatteryModel, EngineMap, MotorMap};
+use crate::{BatteryModel, EngineMap, FuelBasis, MotorMap};
 use std::fmt;
 
 /// One warning: the field (relative to the component until a caller prefixes it) and why.
@@ -104,22 +104,29 @@ fn best_efficiency(m: &EngineMap) -> Option<(f64, f64, f64)> {
 
 /// Neighbouring grid points below WOT where fuel does not rise with torque (same speed) or
 /// with speed (same torque), reading the value at `(i, j)` from `z(i, j)`. A real map has none.
+///
+/// A map of fuel over power only ([`FuelBasis::PowerOnly`]) states its zero-torque column
+/// apart, as the no-load fuel at any speed: that column is flat over speed and may lie above
+/// the curve's fuel at the lowest loads (a braking engine that fuels its auxiliaries burns
+/// more than one delivering 13 W), so its neighbours are not compared with it. Its loaded
+/// nodes are checked as any map's: more torque or speed is more power, and so more fuel.
 fn falls(m: &EngineMap, z: impl Fn(usize, usize) -> f64) -> usize {
     let (xs, ys) = (m.fuel_g_s.xs(), m.fuel_g_s.ys());
     let below = |i: usize, j: usize| m.max_torque_nm(xs[i]).is_ok_and(|wot| ys[j] <= wot);
+    let stated_apart = |j: usize| match m.fuel_basis {
+        FuelBasis::PowerOnly => ys[j] == 0.0,
+        FuelBasis::SpeedTorque => false,
+    };
     let mut n = 0;
     for i in 0..xs.len() {
         for j in 0..ys.len() {
-            if !below(i, j) {
+            if !below(i, j) || stated_apart(j) {
                 continue;
             }
             if j + 1 < ys.len() && below(i, j + 1) && z(i, j + 1) <= z(i, j) {
                 n += 1;
             }
-            // A no-load fuel held constant over speed is a model's statement, not a
-            // measurement error (FASTSim's engines have no speed: `power_efficiency_engine`).
-            let flat_no_load = ys[j] == 0.0 && i + 1 < xs.len() && z(i + 1, j) == z(i, j);
-            if i + 1 < xs.len() && below(i + 1, j) && z(i + 1, j) <= z(i, j) && !flat_no_load {
+            if i + 1 < xs.len() && below(i + 1, j) && z(i + 1, j) <= z(i, j) {
                 n += 1;
             }
         }

@@ -9,6 +9,7 @@
 //! (a uniform torque grid would be coarse at high speed and light load).
 
 use crate::error::{check, FieldError};
+use crate::table::Map2;
 
 /// Efficiency η over the fraction of peak power `x = |P| / P_max`, linear between nodes.
 #[derive(Debug, Clone, PartialEq)]
@@ -100,6 +101,47 @@ pub(crate) fn geometric(lo: f64, hi: f64, step: f64) -> Vec<f64> {
     xs
 }
 
+/// Which side of zero torque a tabulated curve covers.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) enum Torques {
+    /// Zero and driving torques only (an engine).
+    Driving,
+    /// Braking and driving torques, mirrored about zero (a machine).
+    BothWays,
+}
+
+/// Tabulates a function of power on `speeds` × a geometric torque grid of relative `step`
+/// from the torque of [`LOWEST_POWER_SHARE`] of `max_power_w` at the top speed up to
+/// `max_torque_nm` (mirrored below zero for [`Torques::BothWays`]), with zero torque as a node
+/// whose value is `at_zero_torque` (an engine's idle fuel is not its curve's value at zero
+/// power). Every other node is `at_power(ω·T)`.
+pub(crate) fn tabulate(
+    speeds: Vec<f64>,
+    max_power_w: f64,
+    max_torque_nm: f64,
+    step: f64,
+    sides: Torques,
+    at_zero_torque: f64,
+    at_power: impl Fn(f64) -> f64,
+) -> Map2 {
+    let top_speed = speeds.last().copied().unwrap_or(1.0);
+    let t_lo = (LOWEST_POWER_SHARE * max_power_w / top_speed).min(0.5 * max_torque_nm);
+    let up = geometric(t_lo, max_torque_nm, step);
+    let mut torques: Vec<f64> = match sides {
+        Torques::Driving => Vec::new(),
+        Torques::BothWays => up.iter().rev().map(|t| -t).collect(),
+    };
+    torques.push(0.0);
+    torques.extend(up);
+    Map2::from_fn(speeds, torques, |w, t| {
+        if t == 0.0 {
+            at_zero_torque
+        } else {
+            at_power(w * t)
+        }
+    })
+}
+
 /// Range of the grid step (relative): below, maps of millions of nodes; above, cells so coarse
 /// that the curve's shape is lost.
 pub(crate) fn check_step(step: f64) -> Result<(), FieldError> {
@@ -109,7 +151,7 @@ pub(crate) fn check_step(step: f64) -> Result<(), FieldError> {
 /// Power of the lowest non-zero torque node at the highest speed, as a share of peak power:
 /// below it a map is linear from zero torque, which misses how η changes over that range
 /// (13 W of a 130 kW engine: FASTSim's first node above zero is at 0.5 %).
-pub(crate) const LOWEST_POWER_SHARE: f64 = 1e-4;
+const LOWEST_POWER_SHARE: f64 = 1e-4;
 
 /// A node's power is clamped here (a multiple of peak power): any cell with a node beyond it
 /// lies wholly above full load for a step up to 0.2 (its lowest corner is above

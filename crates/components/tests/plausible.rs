@@ -97,6 +97,43 @@ fn transposed_square_map_is_named() {
 }
 
 #[test]
+fn a_power_only_engines_no_load_fuel_is_no_falling_map_but_a_tabulated_one_is() {
+    // FASTSim's Fusion braking with 700 W of auxiliaries: 0.125 g/s at no load, far above the
+    // curve's fuel at the first torque node (13 W). Stated apart, so no warning.
+    let mut e = common::fusion_engine();
+    e["idle_fuel_g_s"] = json!(0.125);
+    assert_eq!(engine_warnings(&e), Vec::<String>::new());
+    // The same map written out point by point: its zero-torque column above the next is a
+    // map whose fuel falls with torque, and says so.
+    let fusion: Box<dyn Engine> = serde_json::from_value(e).unwrap();
+    let m = fusion.map().unwrap();
+    let (xs, ys) = (m.fuel_g_s.xs(), m.fuel_g_s.ys());
+    let rows: Vec<Vec<f64>> = (0..xs.len())
+        .map(|i| (0..ys.len()).map(|j| m.fuel_g_s.values()[(i, j)]).collect())
+        .collect();
+    let wot: Vec<f64> = xs.iter().map(|&w| m.max_torque_nm(w).unwrap()).collect();
+    let tabulated = json!({
+        "type": "tabulated_engine",
+        "speed_breakpoints_rad_s": xs,
+        "torque_breakpoints_nm": ys,
+        "fuel_map_g_s": rows,
+        "wot_torque_nm": wot,
+        "drag_torque_nm": vec![0.0; xs.len()],
+        "inertia_kg_m2": 0.1,
+        "idle_speed_rad_s": xs[0],
+        "lhv_j_g": 43200.0
+    });
+    // Every speed's first torque step falls, and the flat column counts again along speed.
+    let w = engine_warnings(&tabulated);
+    let falls = format!("at {} neighbouring grid points", 2 * xs.len() - 1);
+    assert!(
+        w.iter()
+            .any(|m| m.contains("fuel falls with rising torque") && m.contains(&falls)),
+        "{w:?}"
+    );
+}
+
+#[test]
 fn bsfc_outside_what_engines_do_is_named() {
     let scaled = |k: f64| {
         let mut e = advisor::insight_engine(true);

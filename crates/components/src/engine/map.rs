@@ -54,6 +54,19 @@ pub struct EngineMap {
     pub idle_speed_rad_s: f64,
     /// Fuel flow while idling unloaded.
     pub idle_fuel_g_s: f64,
+    /// What the fuel map states; checks that read the map (plausibility) need it.
+    pub fuel_basis: FuelBasis,
+}
+
+/// What an engine's fuel map is a function of.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum FuelBasis {
+    /// Fuel over speed and torque, measured or modelled point by point.
+    SpeedTorque,
+    /// Fuel a function of brake power only (FASTSim's engines), tabulated over speed ×
+    /// torque; its zero-torque column is a separate statement, the no-load fuel
+    /// (`idle_fuel_g_s`), which may exceed the curve's fuel at the lowest loads.
+    PowerOnly,
 }
 
 /// Tolerance on WOT so a point computed exactly on the curve stays feasible.

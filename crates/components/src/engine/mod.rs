@@ -5,7 +5,7 @@ mod power_efficiency;
 mod tabulated;
 mod willans;
 
-pub use map::{EngineAtSpeed, EngineLimit, EngineMap, Ool, OolPoint};
+pub use map::{EngineAtSpeed, EngineLimit, EngineMap, FuelBasis, Ool, OolPoint};
 pub use power_efficiency::PowerEfficiencyEngine;
 pub use tabulated::{AboveWot, BelowMap, TabulatedEngine};
 pub use willans::WillansEngine;

@@ -6,16 +6,14 @@
 //! so any speed in the range burns the same at the same power.
 
 use super::tabulated::{
-    check_fuel, gasoline_density, gasoline_lhv, MAX_SPEED_RAD_S, MAX_TORQUE_NM,
+    check_fuel, check_speed_range, gasoline_density, gasoline_lhv, MAX_TORQUE_NM,
 };
-use super::{Engine, EngineMap};
+use super::{Engine, EngineMap, FuelBasis};
 use crate::error::{check, FieldError};
-use crate::power_curve::{
-    check_step, geometric, PowerCurve, CLAMP_POWER_SHARE, LOWEST_POWER_SHARE,
-};
+use crate::power_curve::{check_step, geometric, tabulate, PowerCurve, Torques, CLAMP_POWER_SHARE};
 use crate::registry::Kind;
 use crate::schema::{Bound as B, Field as F, Presence as P, Schema, Shape as S};
-use crate::table::{Curve, Map2};
+use crate::table::Curve;
 use serde::{Deserialize, Serialize};
 
 /// An engine given by its peak power and an efficiency curve over the fraction of it.
@@ -86,32 +84,11 @@ impl PowerEfficiencyEngine {
 
     fn check_scalars(&self) -> Result<(), FieldError> {
         check::positive_up_to("max_power_w", self.max_power_w, 2e6, "W")?;
-        check::range(
-            "min_speed_rad_s",
+        check_speed_range(
             self.min_speed_rad_s,
-            1.0,
-            MAX_SPEED_RAD_S,
-            "rad/s",
-        )?;
-        check::range(
-            "max_speed_rad_s",
-            self.max_speed_rad_s,
-            1.0,
-            MAX_SPEED_RAD_S,
-            "rad/s",
-        )?;
-        if self.max_speed_rad_s <= self.min_speed_rad_s {
-            return Err(FieldError::new(
-                "max_speed_rad_s",
-                format!("must exceed min_speed_rad_s ({})", self.min_speed_rad_s),
-                self.max_speed_rad_s,
-            ));
-        }
-        check::within(
-            "idle_speed_rad_s",
             self.idle_speed_rad_s,
-            self.min_speed_rad_s,
             self.max_speed_rad_s,
+            1.0,
         )?;
         check::positive_up_to("max_torque_nm", self.max_torque_nm, MAX_TORQUE_NM, "N·m")?;
         check::range("idle_fuel_g_s", self.idle_fuel_g_s, 0.0, 1000.0, "g/s")?;
@@ -144,18 +121,16 @@ impl Engine for PowerEfficiencyEngine {
         self.check_scalars()?;
         let curve = self.curve()?;
         let speeds = geometric(self.min_speed_rad_s, self.max_speed_rad_s, self.map_step);
-        let t_max = self.max_torque_nm;
-        let mut torques = vec![0.0];
-        let t_lo = (LOWEST_POWER_SHARE * self.max_power_w / self.max_speed_rad_s).min(0.5 * t_max);
-        torques.extend(geometric(t_lo, t_max, self.map_step));
-        let (p_max, lhv, idle) = (self.max_power_w, self.lhv_j_g, self.idle_fuel_g_s);
-        let fuel = Map2::from_fn(speeds.clone(), torques, |w, t| {
-            if t == 0.0 {
-                idle
-            } else {
-                fuel_at(&curve, p_max, lhv, w * t)
-            }
-        });
+        let (t_max, p_max, lhv) = (self.max_torque_nm, self.max_power_w, self.lhv_j_g);
+        let fuel = tabulate(
+            speeds.clone(),
+            p_max,
+            t_max,
+            self.map_step,
+            Torques::Driving,
+            self.idle_fuel_g_s,
+            |p| fuel_at(&curve, p_max, lhv, p),
+        );
         let wot: Vec<f64> = speeds.iter().map(|w| t_max.min(p_max / w)).collect();
         let wot = Curve::new("max_torque_nm", speeds.clone(), wot)?;
         let drag = Curve::new(
@@ -173,6 +148,7 @@ impl Engine for PowerEfficiencyEngine {
             fuel_density_kg_l: self.fuel_density_kg_l,
             idle_speed_rad_s: self.idle_speed_rad_s,
             idle_fuel_g_s: self.idle_fuel_g_s,
+            fuel_basis: FuelBasis::PowerOnly,
         })
     }
 }

@@ -1,6 +1,6 @@
 //! `tabulated_engine`: an engine given as measured tables (ADVISOR-style fuel map).
 
-use super::{Engine, EngineMap};
+use super::{Engine, EngineMap, FuelBasis};
 use crate::error::{check, FieldError};
 use crate::registry::Kind;
 use crate::scale::{check_factor, times, times2, Scale, Scaled};
@@ -157,6 +157,39 @@ pub(crate) const MAX_FUEL_G_S: f64 = 1000.0;
 pub(crate) fn check_fuel(lhv_j_g: f64, density_kg_l: f64) -> Result<(), FieldError> {
     check::range("lhv_j_g", lhv_j_g, 1000.0, 200_000.0, "J/g")?;
     check::range("fuel_density_kg_l", density_kg_l, 0.05, 2.0, "kg/l")
+}
+
+/// An engine's speed range: `min_speed_rad_s` from `lowest_rad_s` (where the kind's map may
+/// start) to [`MAX_SPEED_RAD_S`], `max_speed_rad_s` above it and no higher, the idle speed
+/// within. One check for the kinds given by a speed range instead of breakpoints.
+pub(crate) fn check_speed_range(
+    min_rad_s: f64,
+    idle_rad_s: f64,
+    max_rad_s: f64,
+    lowest_rad_s: f64,
+) -> Result<(), FieldError> {
+    check::range(
+        "min_speed_rad_s",
+        min_rad_s,
+        lowest_rad_s,
+        MAX_SPEED_RAD_S,
+        "rad/s",
+    )?;
+    check::range(
+        "max_speed_rad_s",
+        max_rad_s,
+        lowest_rad_s,
+        MAX_SPEED_RAD_S,
+        "rad/s",
+    )?;
+    if max_rad_s <= min_rad_s {
+        return Err(FieldError::new(
+            "max_speed_rad_s",
+            format!("must exceed min_speed_rad_s ({min_rad_s})"),
+            max_rad_s,
+        ));
+    }
+    check::within("idle_speed_rad_s", idle_rad_s, min_rad_s, max_rad_s)
 }
 
 fn one() -> f64 {
@@ -347,6 +380,7 @@ impl Engine for TabulatedEngine {
             fuel_density_kg_l: self.fuel_density_kg_l,
             idle_speed_rad_s: self.idle_speed_rad_s,
             idle_fuel_g_s: idle_fuel,
+            fuel_basis: FuelBasis::SpeedTorque,
         })
     }
 }

@@ -19,9 +19,9 @@
 //! the same design is the same file with another `displacement_l` (`scale_wot_with_displacement`).
 
 use super::tabulated::{
-    check_fuel, gasoline_density, gasoline_lhv, MAX_SPEED_RAD_S, MAX_TORQUE_NM,
+    check_fuel, check_speed_range, gasoline_density, gasoline_lhv, MAX_SPEED_RAD_S, MAX_TORQUE_NM,
 };
-use super::{Engine, EngineMap};
+use super::{Engine, EngineMap, FuelBasis};
 use crate::error::{check, FieldError};
 use crate::registry::Kind;
 use crate::scale::{check_factor, Scale, Scaled};
@@ -149,19 +149,6 @@ impl WillansEngine {
         if let Some(r) = self.reference_displacement_l {
             check::range("reference_displacement_l", r, 0.01, 30.0, "l")?;
         }
-        check::positive_up_to(
-            "max_speed_rad_s",
-            self.max_speed_rad_s,
-            MAX_SPEED_RAD_S,
-            "rad/s",
-        )?;
-        check::range(
-            "min_speed_rad_s",
-            self.min_speed_rad_s,
-            10.0,
-            MAX_SPEED_RAD_S,
-            "rad/s",
-        )?;
         check::positive_up_to("max_torque_nm", self.max_torque_nm, MAX_TORQUE_NM, "N·m")?;
         // Efficiencies of real engines: a tiny positive one divides fuel into infinity.
         check::range(
@@ -212,12 +199,12 @@ impl WillansEngine {
         if let Some(r) = self.reference_displacement_l {
             check::positive("reference_displacement_l", r)?;
         }
-        check::positive("min_speed_rad_s", self.min_speed_rad_s)?;
-        check::within(
-            "idle_speed_rad_s",
-            self.idle_speed_rad_s,
+        // The floor this kind always had: below 10 rad/s (95 rpm) no SI engine runs.
+        check_speed_range(
             self.min_speed_rad_s,
+            self.idle_speed_rad_s,
             self.max_speed_rad_s,
+            10.0,
         )?;
         check::within(
             "max_torque_speed_rad_s",
@@ -346,6 +333,7 @@ impl Engine for WillansEngine {
             fuel_density_kg_l: self.fuel_density_kg_l,
             idle_speed_rad_s: self.idle_speed_rad_s,
             idle_fuel_g_s: self.fuel_g_s(self.idle_speed_rad_s, 0.0),
+            fuel_basis: FuelBasis::SpeedTorque,
         })
     }
 }

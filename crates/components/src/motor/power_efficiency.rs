@@ -8,12 +8,10 @@
 use super::limits::{MAX_POWER_W, MAX_SPEED_RAD_S, MAX_TORQUE_NM};
 use super::{Motor, MotorMap};
 use crate::error::{check, FieldError};
-use crate::power_curve::{
-    check_step, geometric, PowerCurve, CLAMP_POWER_SHARE, LOWEST_POWER_SHARE,
-};
+use crate::power_curve::{check_step, geometric, tabulate, PowerCurve, Torques, CLAMP_POWER_SHARE};
 use crate::registry::Kind;
 use crate::schema::{Bound as B, Field as F, Presence as P, Schema, Shape as S};
-use crate::table::{Curve, Map2};
+use crate::table::Curve;
 use serde::{Deserialize, Serialize};
 
 /// A machine given by its peak power and an efficiency curve over the fraction of it.
@@ -102,14 +100,15 @@ impl Motor for PowerEfficiencyMotor {
         let (w_max, t_max, p_max) = (self.max_speed_rad_s, self.max_torque_nm, self.max_power_w);
         let mut speeds = vec![0.0];
         speeds.extend(geometric(LOWEST_SPEED_SHARE * w_max, w_max, self.map_step));
-        let t_lo = (LOWEST_POWER_SHARE * p_max / w_max).min(0.5 * t_max);
-        let up = geometric(t_lo, t_max, self.map_step);
-        let mut torques: Vec<f64> = up.iter().rev().map(|t| -t).collect();
-        torques.push(0.0);
-        torques.extend(up);
-        let loss = Map2::from_fn(speeds.clone(), torques, |w, t| {
-            loss_at(&curve, p_max, w * t)
-        });
+        let loss = tabulate(
+            speeds,
+            p_max,
+            t_max,
+            self.map_step,
+            Torques::BothWays,
+            0.0,
+            |p| loss_at(&curve, p_max, p),
+        );
         let limit = Curve::new("max_torque_nm", vec![0.0, w_max], vec![t_max, t_max])?;
         Ok(MotorMap {
             loss_w: loss,

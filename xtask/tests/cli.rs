@@ -1,7 +1,7 @@
 //! The command line as a user meets it: JSON schemas, the exported cost matrix, errors.
 
 mod common;
-use common::xtask;
+use common::{xtask, xtask_env, xtask_json};
 
 fn tmp(name: &str) -> std::path::PathBuf {
     let dir = std::env::temp_dir().join(format!("xtask-cli-{}", std::process::id()));
@@ -22,7 +22,7 @@ fn the_power_split_optimum_is_reproduced_by_its_cost_matrix() {
 fn json_and_cost_matrix(vehicle: &str, grid_j: &str) {
     let cost = tmp(&format!("cost-{vehicle}.json"));
     let traj = tmp(&format!("traj-{vehicle}.csv"));
-    let (ok, out, err) = xtask(&[
+    let r = xtask_json(&[
         "optimize",
         "--vehicle",
         vehicle,
@@ -38,8 +38,6 @@ fn json_and_cost_matrix(vehicle: &str, grid_j: &str) {
         "--trajectory",
         traj.to_str().unwrap(),
     ]);
-    assert!(ok, "{err}");
-    let r: serde_json::Value = serde_json::from_str(&out).expect("stdout is only JSON");
     for key in [
         "fuel_g",
         "fuel_l_per_100km",
@@ -98,7 +96,7 @@ fn json_and_cost_matrix(vehicle: &str, grid_j: &str) {
 
 #[test]
 fn simulate_json_has_phases_and_traction_energy() {
-    let (ok, out, err) = xtask(&[
+    let r = xtask_json(&[
         "simulate",
         "--vehicle",
         "jazz_1.4_mt",
@@ -106,8 +104,6 @@ fn simulate_json_has_phases_and_traction_energy() {
         "nedc",
         "--json",
     ]);
-    assert!(ok, "{err}");
-    let r: serde_json::Value = serde_json::from_str(&out).unwrap();
     for key in ["fuel_g", "fuel_l_per_100km", "distance_km"] {
         assert!(r[key].is_number(), "{key}");
         assert!(
@@ -313,7 +309,7 @@ fn rules_simulate_and_derive_round_trip_through_a_file() {
         serde_json::from_str(&std::fs::read_to_string(&rules_file).unwrap()).unwrap();
     assert_eq!(json["type"], "torque_split");
     let traj = tmp("rules.csv");
-    let (ok, out, err) = xtask(&[
+    let r = xtask_json(&[
         "simulate",
         "--vehicle",
         "civic_ima_mt",
@@ -325,8 +321,6 @@ fn rules_simulate_and_derive_round_trip_through_a_file() {
         "--trajectory",
         traj.to_str().unwrap(),
     ]);
-    assert!(ok, "{err}");
-    let r: serde_json::Value = serde_json::from_str(&out).unwrap();
     for key in [
         "fuel_g",
         "fuel_corrected_g",
@@ -343,7 +337,7 @@ fn rules_simulate_and_derive_round_trip_through_a_file() {
         std::fs::read_to_string(&traj).unwrap().lines().count(),
         1181
     );
-    let (ok, out, err) = xtask(&[
+    let r = xtask_json(&[
         "simulate",
         "--vehicle",
         "civic_ima_mt",
@@ -355,8 +349,6 @@ fn rules_simulate_and_derive_round_trip_through_a_file() {
         "3",
         "--json",
     ]);
-    assert!(ok, "{err}");
-    let r: serde_json::Value = serde_json::from_str(&out).unwrap();
     assert!(r["soc_min_reached"].as_f64().unwrap() >= 0.3 - 1e-9);
     for bad in [
         &[
@@ -387,16 +379,14 @@ fn rules_simulate_and_derive_round_trip_through_a_file() {
 /// A DP kernel the environment names that is not one is refused before anything runs.
 #[test]
 fn an_unknown_dp_kernel_in_the_environment_is_an_error() {
-    let res = std::process::Command::new(env!("CARGO_BIN_EXE_xtask"))
-        .args(["optimize", "--cycle", "ece", "--json"])
-        .env("HYBRID_EMS_DP_KERNEL", "fastest")
-        .output()
-        .unwrap();
-    assert!(!res.status.success());
-    let err = String::from_utf8_lossy(&res.stderr);
+    let (ok, out, err) = xtask_env(
+        &["optimize", "--cycle", "ece", "--json"],
+        &[("HYBRID_EMS_DP_KERNEL", "fastest")],
+    );
+    assert!(!ok);
     assert!(
         err.contains("HYBRID_EMS_DP_KERNEL=fastest") && err.contains("`reference`"),
         "{err}"
     );
-    assert!(res.stdout.is_empty());
+    assert!(out.is_empty());
 }

@@ -76,3 +76,68 @@ pub fn vehicle_json(yaml: &str, file: &str) -> Result<Value, ImportError> {
     }
     convert::vehicle(&yaml::Found::root(&root), file).map_err(named)
 }
+
+/// The vehicle file's text: [`vehicle_json`] pretty-printed with its keys in the order of the
+/// project's own files (`name`, a component's `type`, `source` and `notes` first, then the
+/// vehicle's parts from body to clutch, the rest alphabetical), so that a reader finds what
+/// the file is at its top instead of after `architecture` and `body`.
+pub fn vehicle_text(yaml: &str, file: &str) -> Result<String, ImportError> {
+    let value = vehicle_json(yaml, file)?;
+    let mut text = serde_json::to_string_pretty(&Ordered(&value)).map_err(|e| {
+        let mut err = ImportError::field("", &format!("could not be written as JSON: {e}"));
+        err.file = file.to_owned();
+        err
+    })?;
+    text.push('\n');
+    Ok(text)
+}
+
+/// Keys written first, in this order, where an object has them.
+const FIRST_KEYS: [&str; 12] = [
+    "name",
+    "type",
+    "source",
+    "notes",
+    "body",
+    "architecture",
+    "engine",
+    "motor",
+    "generator",
+    "battery",
+    "transmission",
+    "clutch",
+];
+
+/// A JSON value serialized with its objects' keys in [`FIRST_KEYS`] order (serde_json's map
+/// is sorted, and its `preserve_order` would change every other file the workspace writes).
+struct Ordered<'a>(&'a Value);
+
+impl serde::Serialize for Ordered<'_> {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        use serde::ser::{SerializeMap, SerializeSeq};
+        match self.0 {
+            Value::Object(m) => {
+                let first = FIRST_KEYS.iter().copied().filter(|k| m.contains_key(*k));
+                let rest = m
+                    .keys()
+                    .map(String::as_str)
+                    .filter(|k| !FIRST_KEYS.contains(k));
+                let mut out = s.serialize_map(Some(m.len()))?;
+                for k in first.chain(rest) {
+                    out.serialize_entry(k, &Ordered(&m[k]))?;
+                }
+                out.end()
+            }
+            Value::Array(a) => {
+                let mut out = s.serialize_seq(Some(a.len()))?;
+                for x in a {
+                    out.serialize_element(&Ordered(x))?;
+                }
+                out.end()
+            }
+            Value::Null | Value::Bool(_) | Value::Number(_) | Value::String(_) => {
+                self.0.serialize(s)
+            }
+        }
+    }
+}

@@ -96,10 +96,16 @@ fn a_bev_is_refused_with_the_reason() {
     );
 }
 
+/// Each edit of the Fusion (`from` -> `to`) and the words its error must hold.
+fn refused_edits(edits: &[(&str, &str, &[&str])]) {
+    for (from, to, wants) in edits {
+        let e = error_of(&edited(from, to));
+        assert!(wants.iter().all(|w| e.contains(w)), "{from} -> {to}: {e}");
+    }
+}
+
 #[test]
 fn unknown_powertrains_bad_yaml_and_missing_fields_name_the_field() {
-    let e = error_of(&edited("  Conv:\n", "  Steam:\n"));
-    assert!(e.contains("`pt_type`") && e.contains("Steam"), "{e}");
     let e = error_of("name: [unclosed\n");
     assert!(
         e.starts_with("x.yaml: is not a FASTSim vehicle (YAML)"),
@@ -109,57 +115,76 @@ fn unknown_powertrains_bad_yaml_and_missing_fields_name_the_field() {
     assert!(e.contains("not a mapping"), "{e}");
     let e = error_of(&edited("  drag_coef: 0.393\n", ""));
     assert_eq!(e, "x.yaml: `chassis.drag_coef` is missing (or null)");
-    let e = error_of(&edited("  drag_coef: 0.393\n", "  drag_coef: fast\n"));
-    assert!(
-        e.contains("`chassis.drag_coef` must be a number, got fast"),
-        "{e}"
-    );
-    let e = error_of(&edited(
-        "pwr_out_max_watts: 130500.0",
-        "pwr_out_max_watts: .nan",
-    ));
-    assert!(
-        e.contains("`pt_type.Conv.fc.pwr_out_max_watts` must be a finite number"),
-        "{e}"
-    );
-    let e = error_of(&edited(
-        "mass_kilograms: 1644.2724500334996",
-        "mass_kilograms: ~",
-    ));
-    assert!(
-        e.contains("`mass_kilograms`") && e.contains("total mass"),
-        "{e}"
-    );
-    let e = error_of(&edited("eff_interp: 0.875", "eff_interp: {data: {}}"));
-    assert!(
-        e.contains("`pt_type.Conv.transmission.eff_interp` must be one constant"),
-        "{e}"
-    );
-    let e = error_of(&edited(
-        "        strategy: Linear\n",
-        "        strategy: Nearest\n",
-    ));
-    assert!(
-        e.contains("eff_interp_from_pwr_out.strategy` must be `Linear`"),
-        "{e}"
-    );
+    refused_edits(&[
+        ("  Conv:\n", "  Steam:\n", &["`pt_type`", "Steam"]),
+        (
+            "  drag_coef: 0.393\n",
+            "  drag_coef: fast\n",
+            &["`chassis.drag_coef` must be a number, got fast"],
+        ),
+        (
+            "pwr_out_max_watts: 130500.0",
+            "pwr_out_max_watts: .nan",
+            &["`pt_type.Conv.fc.pwr_out_max_watts` must be a finite number"],
+        ),
+        (
+            "mass_kilograms: 1644.2724500334996",
+            "mass_kilograms: ~",
+            &["`mass_kilograms`", "total mass"],
+        ),
+        (
+            "eff_interp: 0.875",
+            "eff_interp: {data: {}}",
+            &["`pt_type.Conv.transmission.eff_interp` must be one constant"],
+        ),
+        (
+            "        strategy: Linear\n",
+            "        strategy: Nearest\n",
+            &["eff_interp_from_pwr_out.strategy` must be `Linear`"],
+        ),
+    ]);
 }
 
 #[test]
 fn thermal_cabin_and_hvac_models_are_refused() {
-    let e = error_of(&edited(
-        "      thrml: None\n",
-        "      thrml:\n        FuelConverterThermal: {}\n",
-    ));
+    refused_edits(&[
+        (
+            "      thrml: None\n",
+            "      thrml:\n        FuelConverterThermal: {}\n",
+            &["`pt_type.Conv.fc.thrml`", "FuelConverterThermal"],
+        ),
+        (
+            "cabin: None\n",
+            "cabin:\n  LumpedCabin: {}\n",
+            &["`cabin`", "cannot be represented"],
+        ),
+    ]);
+}
+
+#[test]
+fn the_written_file_starts_with_its_name_and_each_part_with_its_kind() {
+    let text =
+        fastsim::vehicle_text(&shipped("2012_Ford_Fusion.yaml"), "2012_Ford_Fusion.yaml").unwrap();
     assert!(
-        e.contains("`pt_type.Conv.fc.thrml`") && e.contains("FuelConverterThermal"),
-        "{e}"
+        text.starts_with("{\n  \"name\": \"2012 Ford Fusion (FASTSim 3.1)\",\n  \"notes\": ["),
+        "{text}"
     );
-    let e = error_of(&edited("cabin: None\n", "cabin:\n  LumpedCabin: {}\n"));
     assert!(
-        e.contains("`cabin`") && e.contains("cannot be represented"),
-        "{e}"
+        text.contains("\"engine\": {\n    \"type\": \"power_efficiency_engine\",\n    \"source\":")
     );
+    let order: Vec<usize> = [
+        "\"body\"",
+        "\"architecture\"",
+        "\"engine\"",
+        "\"transmission\"",
+        "\"clutch\"",
+    ]
+    .iter()
+    .map(|k| text.find(k).unwrap())
+    .collect();
+    assert!(order.windows(2).all(|w| w[0] < w[1]), "{order:?}");
+    let back: Value = serde_json::from_str(&text).unwrap();
+    assert_eq!(back, fusion(), "the same vehicle, only the keys reordered");
 }
 
 #[test]

@@ -238,9 +238,5 @@ pub fn import_fastsim(path: &Path) -> Result<String> {
 }
 
 fn fastsim_json(yaml: &str, shown: &str) -> Result<String> {
-    let value = fastsim::vehicle_json(yaml, shown).map_err(|e| Error::Input(e.to_string()))?;
-    let mut text =
-        serde_json::to_string_pretty(&value).map_err(|e| Error::Input(format!("{shown}: {e}")))?;
-    text.push('\n');
-    Ok(text)
+    fastsim::vehicle_text(yaml, shown).map_err(|e| Error::Input(e.to_string()))
 }

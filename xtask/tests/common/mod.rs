@@ -20,6 +20,25 @@ pub fn xtask_at(dir: &std::path::Path, args: &[&str]) -> (bool, String, String) 
     )
 }
 
+/// Runs the built `xtask` with `args` and the environment variables `env` set.
+#[allow(dead_code)]
+pub fn xtask_env(args: &[&str], env: &[(&str, &str)]) -> (bool, String, String) {
+    let mut cmd = Command::new(env!("CARGO_BIN_EXE_xtask"));
+    cmd.args(args);
+    for (k, v) in env {
+        cmd.env(k, v);
+    }
+    outcome(&mut cmd)
+}
+
+/// Runs the built `xtask` with `args`, which must succeed and print JSON: the JSON.
+#[allow(dead_code)]
+pub fn xtask_json(args: &[&str]) -> serde_json::Value {
+    let (ok, out, err) = xtask(args);
+    assert!(ok, "xtask {}: {err}", args.join(" "));
+    serde_json::from_str(&out).unwrap_or_else(|e| panic!("xtask {}: not JSON: {e}", args.join(" ")))
+}
+
 fn outcome(cmd: &mut Command) -> (bool, String, String) {
     let out = cmd.output().expect("xtask runs");
     (

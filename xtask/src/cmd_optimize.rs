@@ -42,7 +42,8 @@ pub struct OptimizeArgs {
     #[arg(long)]
     pub engine_off: bool,
     /// Override one toggle: NAME=on|off (battery_efficiency, motor_efficiency, engine_drag,
-    /// auxiliaries, idle_stop, ber, charging, engine_off_unloaded, transmission_losses, clutch_slip).
+    /// auxiliaries, idle_stop, ber, charging, engine_off_unloaded, transmission_losses, clutch_slip,
+    /// braking_drives_auxiliaries).
     #[arg(long = "set", value_name = "NAME=on|off")]
     pub set: Vec<String>,
     /// Print only the result, as JSON.

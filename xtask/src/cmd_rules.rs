@@ -33,7 +33,9 @@ pub struct SimulateArgs {
     pub engine_off: bool,
     /// Override one toggle of the model (of model VII without a controller): NAME=on|off
     /// (battery_efficiency, motor_efficiency, engine_drag, auxiliaries, idle_stop, ber,
-    /// charging, engine_off_unloaded, transmission_losses, clutch_slip).
+    /// charging, engine_off_unloaded, transmission_losses, clutch_slip,
+    /// braking_drives_auxiliaries: off, a car without battery fuels its auxiliaries while
+    /// braking as FASTSim does).
     #[arg(long = "set", value_name = "NAME=on|off")]
     pub set: Vec<String>,
     /// Where the car cannot follow the trace, deliver what it can and report the shortfall.

@@ -63,9 +63,19 @@ pub struct Toggles {
     pub transmission_losses: bool,
     /// Clutch slip losses at launch.
     pub clutch_slip: bool,
+    /// A car without a battery brakes through its closed clutch first: the wheels drive the
+    /// crank's auxiliaries and the engine's drag, the friction brakes take the rest. Off: the
+    /// friction brakes take every braking joule and the engine keeps fuelling its auxiliaries,
+    /// as FASTSim 3.1 drives a conventional car. Hybrids recover by `ber` instead.
+    #[serde(default = "on")]
+    pub braking_drives_auxiliaries: bool,
     /// Engine speed choice where the layout leaves it free (ignored by the others).
     #[serde(default)]
     pub engine_speed: EngineSpeed,
+}
+
+fn on() -> bool {
+    true
 }
 
 impl Default for Toggles {
@@ -98,6 +108,7 @@ impl Toggles {
         unloaded_engine: UnloadedEngine::IdleRate,
         transmission_losses: true,
         clutch_slip: true,
+        braking_drives_auxiliaries: true,
         engine_speed: EngineSpeed::Ool,
     };
 

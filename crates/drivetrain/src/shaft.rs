@@ -139,7 +139,8 @@ impl<'a, E: ElectricPath> Shaft<'a, E> {
                 0.0
             },
             ber_fraction: match (hybrid, t.ber) {
-                (false, _) => 1.0,
+                (false, _) if t.braking_drives_auxiliaries => 1.0,
+                (false, _) => 0.0,
                 (true, true) => parts.body.ber_fraction,
                 (true, false) => 0.0,
             },

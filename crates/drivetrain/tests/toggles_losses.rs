@@ -3,7 +3,7 @@
 mod common;
 
 use approx::assert_relative_eq;
-use common::toggled::{points, run, same_demands, v};
+use common::toggled::{fields, points, run, same_demands, v};
 use drivetrain::Toggles;
 
 #[test]
@@ -171,4 +171,47 @@ fn transmission_losses_and_clutch_slip() {
     for ((da, _), (db, _)) in a.iter().zip(&b) {
         assert_eq!(da.wheel_w, db.wheel_w);
     }
+}
+
+/// `braking_drives_auxiliaries=off` (FASTSim's conventional car): a car without a battery
+/// sends no braking power through its clutch, so the friction brakes take every braking joule
+/// and the engine carries its auxiliaries; driving steps are unchanged.
+#[test]
+fn braking_drives_auxiliaries() {
+    let car = common::car("jazz_1.4_mt");
+    let on = Toggles::CONVENTIONAL;
+    let off = Toggles {
+        braking_drives_auxiliaries: false,
+        ..on
+    };
+    let (a, b) = (run(&car, &on, 0.0), run(&car, &off, 0.0));
+    // What reaches the shaft (2), the transmission (3), drag (5) and the brakes (6) differ.
+    same_demands(&a, &b, &[2, 3, 5, 6]);
+    let carried = |d: &drivetrain::StepView| d.braking && d.wheel_brake_w < -d.wheel_w - 1.0;
+    assert!(
+        a.iter().filter(|(d, _)| carried(d)).count() > 20,
+        "on: braking wheels drive the crank's auxiliaries and drag"
+    );
+    let mut braking = 0;
+    for ((da, _), (db, pb)) in a.iter().zip(&b) {
+        if !db.braking {
+            assert_eq!(
+                fields(da),
+                fields(db),
+                "step {}: driving is unchanged",
+                db.k
+            );
+            continue;
+        }
+        braking += 1;
+        assert_eq!(db.wheel_brake_w, -db.wheel_w, "step {}", db.k);
+        assert_eq!(db.drag_w, 0.0, "step {}", db.k);
+        let p = pb.as_ref().expect("a braking step is feasible");
+        assert!(
+            p.fuel_g_s > 0.0,
+            "step {}: the engine fuels its auxiliaries",
+            db.k
+        );
+    }
+    assert!(braking > 100, "{braking} braking steps");
 }

@@ -141,7 +141,7 @@ fn conventional(
         .and_then(|d| d.opt("dfco_enabled"))
         .and_then(|d| d.value.as_bool());
     notes.push(format!(
-        "FASTSim runs a conventional engine the whole cycle (deceleration fuel cut-off {}); here the running engine's fuel with no load is fc.pwr_idle_fuel_watts / LHV, and in light braking the wheels may carry part of the crank auxiliaries, which FASTSim always fuels.",
+        "FASTSim runs a conventional engine the whole cycle (deceleration fuel cut-off {}); here the running engine's fuel with no load is fc.pwr_idle_fuel_watts / LHV, and in light braking the wheels may carry part of the crank auxiliaries, which FASTSim always fuels (`--set braking_drives_auxiliaries=off` drives the car as FASTSim does).",
         match dfco {
             Some(true) => "enabled in this file",
             Some(false) | None => "disabled in this file",

@@ -269,11 +269,13 @@ pub enum Toggle {
     TransmissionLosses,
     /// Clutch slip at launch.
     ClutchSlip,
+    /// A conventional car's braking wheels drive its crank auxiliaries (off: FASTSim's way).
+    BrakingDrivesAuxiliaries,
 }
 
 impl Toggle {
     /// Every toggle, in the order `--help` lists them.
-    pub const ALL: [Toggle; 10] = [
+    pub const ALL: [Toggle; 11] = [
         Toggle::BatteryEfficiency,
         Toggle::MotorEfficiency,
         Toggle::EngineDrag,
@@ -284,6 +286,7 @@ impl Toggle {
         Toggle::EngineOffUnloaded,
         Toggle::TransmissionLosses,
         Toggle::ClutchSlip,
+        Toggle::BrakingDrivesAuxiliaries,
     ];
 
     /// The name `--set` and the settings record use (the field of [`Toggles`]).
@@ -299,6 +302,7 @@ impl Toggle {
             Toggle::EngineOffUnloaded => "engine_off_unloaded",
             Toggle::TransmissionLosses => "transmission_losses",
             Toggle::ClutchSlip => "clutch_slip",
+            Toggle::BrakingDrivesAuxiliaries => "braking_drives_auxiliaries",
         }
     }
 
@@ -315,6 +319,7 @@ impl Toggle {
             Toggle::EngineOffUnloaded => &mut t.engine_off_unloaded,
             Toggle::TransmissionLosses => &mut t.transmission_losses,
             Toggle::ClutchSlip => &mut t.clutch_slip,
+            Toggle::BrakingDrivesAuxiliaries => &mut t.braking_drives_auxiliaries,
         }
     }
 

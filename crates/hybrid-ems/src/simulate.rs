@@ -33,7 +33,8 @@ pub struct SimulateRequest {
     pub engine_off: bool,
     /// Toggles set on or off over the model's (`--set NAME=on|off`), with or without a
     /// controller: without one over model VII, the conventional car's (e.g.
-    /// `clutch_slip=off` for a launch without clutch losses, as FASTSim drives).
+    /// `clutch_slip=off` for a launch without clutch losses and `braking_drives_auxiliaries=off`
+    /// for an engine that fuels its auxiliaries while braking, as FASTSim drives).
     pub set: Vec<Override>,
     /// Under a controller: deliver what the car can where it cannot follow the trace.
     pub best_effort: bool,

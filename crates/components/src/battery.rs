@@ -102,12 +102,25 @@ pub struct BatteryModel {
     pub max_charge_power_w: f64,
     /// Nominal voltage.
     pub nominal_voltage_v: f64,
+    /// How internal and terminal power relate.
+    pub losses: BatteryLosses,
+}
+
+/// The loss model of a battery.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum BatteryLosses {
+    /// `V_oc` behind `R` (eq. 2.17-2.18): the curves `voc_v`, `r_charge_ohm`, `r_discharge_ohm`.
+    InternalResistance,
+    /// One efficiency each way, at any power and SOC (FASTSim's ReversibleEnergyStorage):
+    /// charging stores `η·P`, discharging draws `P/η`. The curves are unused.
+    ConstantEfficiency(f64),
 }
 
 impl BatteryModel {
     /// Internal power from terminal power (eq. 2.17 charging, 2.18 discharging).
     pub fn internal_from_terminal(&self, terminal_w: f64, soc: f64) -> Result<f64, BatteryLimit> {
         internal_from_terminal(
+            self.losses,
             terminal_w,
             soc,
             self.voc_v.eval(soc),
@@ -119,6 +132,7 @@ impl BatteryModel {
     /// Terminal power from internal power: `P_batt = P_s + R·(P_s/V_oc)²` either way.
     pub fn terminal_from_internal(&self, internal_w: f64, soc: f64) -> Result<f64, BatteryLimit> {
         terminal_from_internal(
+            self.losses,
             internal_w,
             soc,
             self.voc_v.eval(soc),
@@ -130,6 +144,7 @@ impl BatteryModel {
     /// The battery at one SOC, its voltage and resistances looked up once for many powers.
     pub fn at_soc(&self, soc: f64) -> BatteryAtSoc {
         BatteryAtSoc {
+            losses: self.losses,
             soc,
             v: self.voc_v.eval(soc),
             r_charge: self.r_charge_ohm.eval(soc),
@@ -145,6 +160,18 @@ impl BatteryModel {
         Ok(self.internal_from_terminal(terminal_w, soc)? / terminal_w)
     }
 
+    /// The most the cells can give at their terminals at a SOC, whatever the limits: `V²/4R`
+    /// behind a resistance, unbounded at a constant efficiency.
+    pub fn most_discharge_w(&self, soc: f64) -> f64 {
+        match self.losses {
+            BatteryLosses::InternalResistance => {
+                let v = self.voc_v.eval(soc);
+                v * v / (4.0 * self.r_discharge_ohm.eval(soc))
+            }
+            BatteryLosses::ConstantEfficiency(_) => f64::INFINITY,
+        }
+    }
+
     /// Internal power range that the terminal limits allow at a SOC: `(most discharge, most charge)`.
     pub fn internal_range_w(&self, soc: f64) -> Result<(f64, f64), BatteryLimit> {
         Ok((
@@ -158,6 +185,7 @@ impl BatteryModel {
 /// for bit, without looking the voltage and resistances up again for every power.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct BatteryAtSoc {
+    losses: BatteryLosses,
     soc: f64,
     v: f64,
     r_charge: f64,
@@ -169,6 +197,7 @@ impl BatteryAtSoc {
     #[inline]
     pub fn internal_from_terminal(&self, terminal_w: f64) -> Result<f64, BatteryLimit> {
         internal_from_terminal(
+            self.losses,
             terminal_w,
             self.soc,
             self.v,
@@ -181,6 +210,7 @@ impl BatteryAtSoc {
     #[inline]
     pub fn terminal_from_internal(&self, internal_w: f64) -> Result<f64, BatteryLimit> {
         terminal_from_internal(
+            self.losses,
             internal_w,
             self.soc,
             self.v,
@@ -194,12 +224,20 @@ impl BatteryAtSoc {
 /// only for the direction of the flow.
 #[inline]
 fn internal_from_terminal(
+    losses: BatteryLosses,
     terminal_w: f64,
     soc: f64,
     v: f64,
     r_charge: impl FnOnce() -> f64,
     r_discharge: impl FnOnce() -> f64,
 ) -> Result<f64, BatteryLimit> {
+    if let BatteryLosses::ConstantEfficiency(eta) = losses {
+        return Ok(if terminal_w >= 0.0 {
+            terminal_w * eta
+        } else {
+            terminal_w / eta
+        });
+    }
     if terminal_w >= 0.0 {
         let r = r_charge();
         let i = (-v + (v * v + 4.0 * r * terminal_w).sqrt()) / (2.0 * r);
@@ -223,12 +261,20 @@ fn internal_from_terminal(
 /// Terminal power from internal power at open-circuit voltage `v`.
 #[inline]
 fn terminal_from_internal(
+    losses: BatteryLosses,
     internal_w: f64,
     soc: f64,
     v: f64,
     r_charge: impl FnOnce() -> f64,
     r_discharge: impl FnOnce() -> f64,
 ) -> Result<f64, BatteryLimit> {
+    if let BatteryLosses::ConstantEfficiency(eta) = losses {
+        return Ok(if internal_w >= 0.0 {
+            internal_w / eta
+        } else {
+            internal_w * eta
+        });
+    }
     let i = internal_w / v;
     if internal_w >= 0.0 {
         Ok(internal_w + r_charge() * i * i)
@@ -389,6 +435,7 @@ impl Battery for InternalResistanceBattery {
             max_discharge_power_w: self.max_discharge_power_w,
             max_charge_power_w: self.max_charge_power_w,
             nominal_voltage_v: self.nominal_voltage_v,
+            losses: BatteryLosses::InternalResistance,
         };
         // The discharge limit must be reachable everywhere in the window (eq. 2.18).
         for s in [self.soc_min, self.soc_initial, self.soc_max] {

@@ -22,6 +22,7 @@
 
 mod battery;
 mod clutch;
+mod constant_efficiency_battery;
 mod engine;
 mod error;
 mod motor;
@@ -33,8 +34,11 @@ pub mod schema;
 mod table;
 mod transmission;
 
-pub use battery::{Battery, BatteryAtSoc, BatteryLimit, BatteryModel, InternalResistanceBattery};
+pub use battery::{
+    Battery, BatteryAtSoc, BatteryLimit, BatteryLosses, BatteryModel, InternalResistanceBattery,
+};
 pub use clutch::{Clutch, FrictionClutch};
+pub use constant_efficiency_battery::ConstantEfficiencyBattery;
 pub use engine::{
     AboveWot, BelowMap, Engine, EngineAtSpeed, EngineLimit, EngineMap, FuelBasis, Ool, OolPoint,
     PowerEfficiencyEngine, TabulatedEngine, WillansEngine,

@@ -191,3 +191,53 @@ fn preset_battery_against_nrels_insight_pack() {
     }
     assert!(worst_voc > 0.0, "the SOC window holds breakpoints");
 }
+
+/// FASTSim's battery: one efficiency each way at every power and SOC, round trips exact, the
+/// cells' own limit unbounded (only the declared power limits bind), bad fields named.
+#[test]
+fn a_constant_efficiency_battery_stores_eta_p_and_draws_p_over_eta() {
+    let b: Box<dyn Battery> = serde_json::from_value(common::prius_battery()).unwrap();
+    let m = b.model().unwrap();
+    let eta = 0.9848857801796105;
+    for soc in [0.25, 0.5, 0.95] {
+        for p in [-50_000.0, -700.0, 0.0, 300.0, 20_000.0] {
+            let internal = m.internal_from_terminal(p, soc).unwrap();
+            let want = if p >= 0.0 { p * eta } else { p / eta };
+            assert_relative_eq!(internal, want, max_relative = 1e-15);
+            assert_relative_eq!(
+                m.terminal_from_internal(internal, soc).unwrap(),
+                p,
+                max_relative = 1e-12
+            );
+            assert_eq!(
+                m.at_soc(soc).internal_from_terminal(p).unwrap(),
+                internal,
+                "at_soc is the model bit for bit"
+            );
+        }
+        assert_eq!(m.most_discharge_w(soc), f64::INFINITY);
+        let (lo, hi) = m.internal_range_w(soc).unwrap();
+        assert_relative_eq!(lo, -1e6 / eta, max_relative = 1e-15);
+        assert_relative_eq!(hi, 1e6 * eta, max_relative = 1e-15);
+    }
+    for (field, value, says) in [
+        ("efficiency", 98.5, "efficiency must be in (0, 1]"),
+        ("efficiency", 0.3, "plausible range [0.5, 1]"),
+        ("soc_initial", 0.1, "must be in [0.25, 0.95]"),
+        (
+            "energy_capacity_j",
+            2.7,
+            "plausible range [1000, 10000000000] J",
+        ),
+    ] {
+        let mut v = common::prius_battery();
+        v[field] = serde_json::json!(value);
+        let b: Box<dyn Battery> = serde_json::from_value(v).unwrap();
+        let e = b.validate().unwrap_err().to_string();
+        assert!(e.starts_with(field) && e.contains(says), "{field}: {e}");
+    }
+    let mut v = common::prius_battery();
+    v["capacity_ah"] = serde_json::json!(6.5);
+    let e = serde_json::from_value::<Box<dyn Battery>>(v).unwrap_err();
+    assert!(e.to_string().contains("capacity_ah"), "{e}");
+}

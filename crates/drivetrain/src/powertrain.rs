@@ -63,9 +63,7 @@ impl Parts {
             }
         }
         let p_motor = mm.max_power_w;
-        let v_lo = b.voc_v.eval(b.soc_min);
-        let r_lo = b.r_discharge_ohm.eval(b.soc_min);
-        let p_batt = b.max_discharge_power_w.min(v_lo * v_lo / (4.0 * r_lo));
+        let p_batt = b.max_discharge_power_w.min(b.most_discharge_w(b.soc_min));
         if p_motor.is_finite() && p_batt < p_motor * (1.0 - 1e-9) {
             return Err(FieldError::new(
                 "drivetrain.motor",

@@ -59,7 +59,7 @@ pub(crate) fn vehicle(root: &Found<'_>, file: &str) -> Result<Value, ImportError
         "HEV" => {
             return Err(refused(
                 "pt_type",
-                "`HEV` cannot be imported yet: its battery (res: constant efficiency eff_interp, energy_capacity_joules, min_soc/max_soc, pwr_out_max_watts) has no kind here, and approximating it by an internal-resistance battery would not be FASTSim's car",
+                "`HEV` cannot be imported yet: its battery (res) has a kind here (constant_efficiency_battery) and its machine (em) one too (power_efficiency_motor), but their mapping onto a layout of this project is not written; write the vehicle JSON by hand with those kinds",
             ))
         }
         "BEV" => {

@@ -136,8 +136,7 @@ fn window(
     };
     let (lo, hi) = layout.internal_range_w(soc).unwrap_or_else(|_| {
         // The discharge limit lies past what the cells can give (V²/4R): the cells' most.
-        let v = b.voc_v.eval(soc);
-        let most = v * v / (4.0 * b.r_discharge_ohm.eval(soc)) * (1.0 - 1e-6);
+        let most = b.most_discharge_w(soc) * (1.0 - 1e-6);
         (
             b.internal_from_terminal(-most, soc).unwrap_or(0.0),
             b.internal_from_terminal(b.max_charge_power_w, soc)

@@ -94,7 +94,27 @@ pub fn power_efficiency_examples() -> Vec<(String, Value)> {
     vec![
         ("engine".into(), fusion_engine()),
         ("motor".into(), prius_motor()),
+        ("battery".into(), prius_battery()),
     ]
+}
+
+/// FASTSim 3.1's 2016 Toyota Prius Two battery (`res.energy_capacity_joules`, `eff_interp`,
+/// `min_soc`, `max_soc`, `state.soc`, `pwr_out_max_watts`); the voltage is this test's
+/// assumption.
+#[allow(dead_code)]
+pub fn prius_battery() -> Value {
+    json!({
+        "type": "constant_efficiency_battery",
+        "source": "FASTSim 3.1.0 2016_TOYOTA_Prius_Two.yaml",
+        "energy_capacity_j": 2700000.0,
+        "efficiency": 0.9848857801796105,
+        "soc_min": 0.25,
+        "soc_max": 0.95,
+        "soc_initial": 0.5,
+        "max_discharge_power_w": 1000000.0,
+        "max_charge_power_w": 1000000.0,
+        "nominal_voltage_v": 201.6
+    })
 }
 
 /// FASTSim 3.1's 2016 Toyota Prius Two machine (`em.pwr_out_max_watts`,

@@ -4,6 +4,7 @@
 
 mod common;
 
+use approx::assert_abs_diff_eq;
 use common::{xtask, xtask_at, xtask_json};
 use serde_json::Value;
 use std::path::PathBuf;
@@ -44,6 +45,44 @@ fn the_imported_fusion_drives_nedc_udds_and_hwfet_sanely() {
         assert!((3.5..12.0).contains(&l), "{cycle}: {l} l/100km");
         assert_eq!(r["settings"]["vehicle"]["format"], "fastsim");
         assert_eq!(r["vehicle"], "2012 Ford Fusion (FASTSim 3.1)");
+    }
+}
+
+/// FASTSim's HEV on the `parallel` layout: its DP optimum runs on UDDS and HWFET, ends at its
+/// start SOC, and burns less than the same car driven with its battery idle (the hybrid's
+/// gain); each step's bound holds (the SOC inside FASTSim's window).
+#[test]
+fn the_imported_prius_two_has_a_dp_optimum_on_udds_and_hwfet() {
+    let prius = data("2016_TOYOTA_Prius_Two.yaml");
+    for cycle in ["udds", "hwfet"] {
+        let dp = xtask_json(&[
+            "optimize",
+            "--vehicle",
+            &prius,
+            "--cycle",
+            cycle,
+            "--grid-j",
+            "1000",
+            "--json",
+        ]);
+        let fuel = dp["fuel_g"].as_f64().unwrap();
+        assert_eq!(dp["soc_start"], 0.5, "FASTSim's res.state.soc");
+        assert_abs_diff_eq!(dp["soc_end"].as_f64().unwrap(), 0.5, epsilon = 1e-9);
+        let (lo, hi) = (
+            dp["soc_min_reached"].as_f64().unwrap(),
+            dp["soc_max_reached"].as_f64().unwrap(),
+        );
+        assert!(
+            lo >= 0.25 - 1e-9 && hi <= 0.95 + 1e-9,
+            "{cycle}: SOC {lo}-{hi}"
+        );
+        assert_eq!(dp["unmet_steps"], serde_json::json!([]), "{cycle}");
+        let idle = xtask_json(&["simulate", "--vehicle", &prius, "--cycle", cycle, "--json"]);
+        let without = idle["fuel_g"].as_f64().unwrap();
+        assert!(
+            fuel > 0.0 && fuel < without,
+            "{cycle}: DP {fuel} g, battery idle {without} g"
+        );
     }
 }
 

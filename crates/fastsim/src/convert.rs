@@ -56,12 +56,7 @@ pub(crate) fn vehicle(root: &Found<'_>, file: &str) -> Result<Value, ImportError
     )];
     let out = match pt {
         "Conv" => conventional(root, &pt_fields, &mut notes)?,
-        "HEV" => {
-            return Err(refused(
-                "pt_type",
-                "`HEV` cannot be imported yet: its battery (res) has a kind here (constant_efficiency_battery) and its machine (em) one too (power_efficiency_motor), but their mapping onto a layout of this project is not written; write the vehicle JSON by hand with those kinds",
-            ))
-        }
+        "HEV" => crate::hybrid::hybrid(root, &pt_fields, &mut notes)?,
         "BEV" => {
             return Err(refused(
                 "pt_type",
@@ -87,13 +82,13 @@ pub(crate) fn vehicle(root: &Found<'_>, file: &str) -> Result<Value, ImportError
     Ok(out)
 }
 
-fn refused(field: &str, why: &str) -> ImportError {
+pub(crate) fn refused(field: &str, why: &str) -> ImportError {
     ImportError::field(field, why)
 }
 
 /// `key` must be FASTSim's `None` (no thermal, cabin or HVAC model): such models change the
 /// fuel with temperature, which nothing here represents.
-fn refuse_model(at: &Found<'_>, key: &str) -> Result<(), ImportError> {
+pub(crate) fn refuse_model(at: &Found<'_>, key: &str) -> Result<(), ImportError> {
     let Some(v) = at.opt(key) else { return Ok(()) };
     match v.variant()? {
         ("None", None) => Ok(()),
@@ -156,7 +151,7 @@ fn conventional(
     }))
 }
 
-fn positive_fraction(at: &Found<'_>, x: f64) -> Result<(), ImportError> {
+pub(crate) fn positive_fraction(at: &Found<'_>, x: f64) -> Result<(), ImportError> {
     if x > 0.0 && x <= 1.0 {
         Ok(())
     } else {
@@ -169,7 +164,7 @@ fn positive_fraction(at: &Found<'_>, x: f64) -> Result<(), ImportError> {
 
 /// The body: FASTSim's mass, drag, rolling resistance, wheels and auxiliaries, with the air
 /// density and gravity of its equations.
-fn body(root: &Found<'_>, notes: &mut Vec<String>) -> Result<Value, ImportError> {
+pub(crate) fn body(root: &Found<'_>, notes: &mut Vec<String>) -> Result<Value, ImportError> {
     let ch = root.get("chassis")?;
     let mass = root.get("mass_kilograms").map_err(|_| {
         refused(
@@ -229,7 +224,7 @@ pub(crate) fn curve(interp: &Found<'_>) -> Result<(Vec<f64>, Vec<f64>), ImportEr
 }
 
 /// The engine (`fc`, with the fuel's heating value from `fs`) and the gearing it needs.
-fn engine(
+pub(crate) fn engine(
     fc: &Found<'_>,
     fs: &Found<'_>,
     notes: &mut Vec<String>,
@@ -280,7 +275,7 @@ fn engine(
 }
 
 /// FASTSim's transmission (one constant efficiency) as a 1-speed box of the chosen ratio.
-fn transmission(
+pub(crate) fn transmission(
     pt: &Found<'_>,
     gear: &Gearing,
     notes: &mut Vec<String>,
@@ -307,7 +302,7 @@ fn transmission(
 }
 
 /// A launch clutch that closes where the engine reaches its lowest speed.
-fn clutch(gear: &Gearing, notes: &mut Vec<String>) -> Value {
+pub(crate) fn clutch(gear: &Gearing, notes: &mut Vec<String>) -> Value {
     let engage = gear.min_speed_rad_s / gear.final_drive_ratio;
     notes.push(format!(
         "Clutch: closes at {engage} rad/s at the wheels, where the engine reaches its lowest speed (FASTSim has none: `--set clutch_slip=off` drops its slip loss)."

@@ -12,12 +12,15 @@
 //!   wheels and auxiliaries, with the air density and gravity FASTSim 3.1 uses in its
 //!   equations (1.17285 kg/m³ and 9.8 m/s², measured from its step histories; its history
 //!   column of air density says 1.2);
-//! - the transmission is the 1-speed box at FASTSim's constant efficiency.
+//! - the transmission is the 1-speed box at FASTSim's constant efficiency;
+//! - an HEV's battery becomes a `constant_efficiency_battery` and the car the `parallel`
+//!   layout, engine and machine on one shaft ahead of the box, as FASTSim adds their powers.
 //!
 //! A powertrain or a model that cannot be represented (a BEV, a thermal model, a cabin or
 //! HVAC model, an efficiency that is not a curve over power) is refused with the reason.
 
 mod convert;
+mod hybrid;
 mod yaml;
 
 pub use convert::{gearing, Gearing};

@@ -188,10 +188,57 @@ fn the_written_file_starts_with_its_name_and_each_part_with_its_kind() {
 }
 
 #[test]
-fn an_hev_is_refused_until_its_battery_can_be_represented() {
-    let e = error_of(&shipped("2016_TOYOTA_Prius_Two.yaml"));
+fn the_prius_two_keeps_fastsims_values_on_the_parallel_layout() {
+    let v = fastsim::vehicle_json(
+        &shipped("2016_TOYOTA_Prius_Two.yaml"),
+        "2016_TOYOTA_Prius_Two.yaml",
+    )
+    .unwrap();
+    assert_eq!(v["architecture"]["type"], "parallel");
+    assert_eq!(
+        v["body"]["aux_drive"], "bus",
+        "FASTSim's HEV feeds them from res"
+    );
+    assert_eq!(v["body"]["aux_power_w"], 1050.0);
+    assert_eq!(v["body"]["mass_kg"], 1635.0);
+    let b = &v["battery"];
+    assert_eq!(b["type"], "constant_efficiency_battery");
+    assert_eq!(b["energy_capacity_j"], 2700000.0);
+    assert_eq!(b["efficiency"], 0.9848857801796105);
+    assert_eq!((&b["soc_min"], &b["soc_max"]), (&0.25.into(), &0.95.into()));
+    assert_eq!(b["soc_initial"], 0.5);
+    assert_eq!(b["max_discharge_power_w"], 1000000.0);
+    assert_eq!(b["max_charge_power_w"], 1000000.0);
+    let m = &v["motor"];
+    assert_eq!(m["type"], "power_efficiency_motor");
+    assert_eq!(m["max_power_w"], 53000.0);
+    assert_eq!(m["rated_voltage_v"], b["nominal_voltage_v"]);
+    assert_eq!(v["engine"]["max_power_w"], 71000.0);
+    assert_eq!(v["transmission"]["gearbox_efficiency"], 0.98);
+    let notes: Vec<&str> = v["notes"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .filter_map(Value::as_str)
+        .collect();
+    for says in [
+        "Layout: FASTSim's HEV",
+        "pt_cntrl",
+        "201.6 V assumed",
+        "ber_fraction 1",
+    ] {
+        assert!(notes.iter().any(|n| n.contains(says)), "{says}: {notes:?}");
+    }
+}
+
+#[test]
+fn a_battery_efficiency_that_is_not_constant_is_refused() {
+    let text = shipped("2016_TOYOTA_Prius_Two.yaml");
+    let from = "      eff_interp:\n        Constant: 0.9848857801796105\n";
+    assert_eq!(text.matches(from).count(), 1);
+    let e = error_of(&text.replacen(from, "      eff_interp:\n        Interp1D: {}\n", 1));
     assert!(
-        e.starts_with("x.yaml: `pt_type` `HEV` cannot be imported yet") && e.contains("battery"),
+        e.contains("`pt_type.HEV.res.eff_interp`") && e.contains("must be `Constant`"),
         "{e}"
     );
 }

@@ -86,6 +86,45 @@ fn the_imported_prius_two_has_a_dp_optimum_on_udds_and_hwfet() {
     }
 }
 
+/// Issue 26's requirement: the Prius Two's DP optimum lies below FASTSim's own rule-based fuel
+/// on UDDS and HWFET (`studies/fastsim/fastsim_hev.json`, FASTSim's results). FASTSim ends
+/// where it started within 3e-5 SOC; the charge-sustaining optimum is charged for that
+/// difference at a fuel-to-battery efficiency of 0.1, a bound far below any engine's.
+#[test]
+fn the_prius_twos_optimum_is_below_fastsims_own_control() {
+    let root = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("..");
+    let fixture = std::fs::read_to_string(root.join("studies/fastsim/fastsim_hev.json")).unwrap();
+    let fixture: Value = serde_json::from_str(&fixture).unwrap();
+    let prius = data("2016_TOYOTA_Prius_Two.yaml");
+    let car: Value = serde_json::from_str(&xtask(&["import", "fastsim", &prius]).1).unwrap();
+    let (lhv, e_cap) = (
+        car["engine"]["lhv_j_g"].as_f64().unwrap(),
+        car["battery"]["energy_capacity_j"].as_f64().unwrap(),
+    );
+    let runs = fixture["runs"].as_array().unwrap();
+    assert_eq!(runs.len(), 2);
+    for run in runs {
+        let cycle = run["cycle"].as_str().unwrap();
+        let theirs_g = run["fuel_energy_j"].as_f64().unwrap() / lhv;
+        let d_soc = run["soc_end"].as_f64().unwrap() - run["soc_start"].as_f64().unwrap();
+        let dp = xtask_json(&[
+            "optimize",
+            "--vehicle",
+            &prius,
+            "--cycle",
+            cycle,
+            "--grid-j",
+            "1000",
+            "--json",
+        ]);
+        let ours_g = dp["fuel_g"].as_f64().unwrap() + (d_soc * e_cap).max(0.0) / (0.1 * lhv);
+        assert!(
+            ours_g < theirs_g,
+            "{cycle}: DP {ours_g} g, FASTSim {theirs_g} g"
+        );
+    }
+}
+
 #[test]
 fn import_then_load_the_json_gives_the_same_result_as_the_yaml() {
     let dir = test_support::TempDir::new("fastsim-round-trip");

@@ -122,6 +122,22 @@ impl Vehicle {
         )
     }
 
+    /// A vehicle from the text of a FASTSim 3.1 vehicle file (YAML), imported as
+    /// [`import_fastsim`] does; `name` labels it in messages and in the notes.
+    pub fn from_fastsim_yaml(yaml: &str, name: &str) -> Result<Self> {
+        let text = fastsim_json(yaml, name)?;
+        let source =
+            json!({"dict": name, "format": "fastsim", "sha256": settings::sha256(yaml.as_bytes())});
+        Self::assembled(
+            text,
+            name.to_owned(),
+            None,
+            name.to_owned(),
+            source,
+            Vec::new(),
+        )
+    }
+
     fn assembled(
         text: String,
         origin: String,

@@ -48,6 +48,21 @@ fn the_imported_fusion_drives_nedc_udds_and_hwfet_sanely() {
     }
 }
 
+/// The imported Prius Two's DP optimum on `cycle` (1000 J grid), as JSON.
+fn prius_dp(cycle: &str) -> Value {
+    let prius = data("2016_TOYOTA_Prius_Two.yaml");
+    xtask_json(&[
+        "optimize",
+        "--vehicle",
+        &prius,
+        "--cycle",
+        cycle,
+        "--grid-j",
+        "1000",
+        "--json",
+    ])
+}
+
 /// FASTSim's HEV on the `parallel` layout: its DP optimum runs on UDDS and HWFET, ends at its
 /// start SOC, and burns less than the same car driven with its battery idle (the hybrid's
 /// gain); each step's bound holds (the SOC inside FASTSim's window).
@@ -55,16 +70,7 @@ fn the_imported_fusion_drives_nedc_udds_and_hwfet_sanely() {
 fn the_imported_prius_two_has_a_dp_optimum_on_udds_and_hwfet() {
     let prius = data("2016_TOYOTA_Prius_Two.yaml");
     for cycle in ["udds", "hwfet"] {
-        let dp = xtask_json(&[
-            "optimize",
-            "--vehicle",
-            &prius,
-            "--cycle",
-            cycle,
-            "--grid-j",
-            "1000",
-            "--json",
-        ]);
+        let dp = prius_dp(cycle);
         let fuel = dp["fuel_g"].as_f64().unwrap();
         assert_eq!(dp["soc_start"], 0.5, "FASTSim's res.state.soc");
         assert_abs_diff_eq!(dp["soc_end"].as_f64().unwrap(), 0.5, epsilon = 1e-9);
@@ -107,16 +113,7 @@ fn the_prius_twos_optimum_is_below_fastsims_own_control() {
         let cycle = run["cycle"].as_str().unwrap();
         let theirs_g = run["fuel_energy_j"].as_f64().unwrap() / lhv;
         let d_soc = run["soc_end"].as_f64().unwrap() - run["soc_start"].as_f64().unwrap();
-        let dp = xtask_json(&[
-            "optimize",
-            "--vehicle",
-            &prius,
-            "--cycle",
-            cycle,
-            "--grid-j",
-            "1000",
-            "--json",
-        ]);
+        let dp = prius_dp(cycle);
         let ours_g = dp["fuel_g"].as_f64().unwrap() + (d_soc * e_cap).max(0.0) / (0.1 * lhv);
         assert!(
             ours_g < theirs_g,

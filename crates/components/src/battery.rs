@@ -326,6 +326,20 @@ impl InternalResistanceBattery {
     }
 }
 
+/// A battery's SOC window and start: `soc_min < soc_max` in [0, 1], `soc_initial` within.
+pub(crate) fn check_soc_window(min: f64, max: f64, initial: f64) -> Result<(), FieldError> {
+    check::within("soc_min", min, 0.0, 1.0)?;
+    check::within("soc_max", max, min, 1.0)?;
+    if max <= min {
+        return Err(FieldError::new(
+            "soc_max",
+            format!("must be above soc_min {min}"),
+            max,
+        ));
+    }
+    check::within("soc_initial", initial, min, max)
+}
+
 /// Largest terminal power (W) a battery may declare: beyond any car's (5 MW).
 pub const MAX_POWER_W: f64 = 5e6;
 
@@ -396,16 +410,7 @@ impl Battery for InternalResistanceBattery {
         if let Some(e) = self.energy_capacity_j {
             check::positive("energy_capacity_j", e)?;
         }
-        check::within("soc_min", self.soc_min, 0.0, 1.0)?;
-        check::within("soc_max", self.soc_max, self.soc_min, 1.0)?;
-        if self.soc_max <= self.soc_min {
-            return Err(FieldError::new(
-                "soc_max",
-                format!("must be above soc_min {}", self.soc_min),
-                self.soc_max,
-            ));
-        }
-        check::within("soc_initial", self.soc_initial, self.soc_min, self.soc_max)?;
+        check_soc_window(self.soc_min, self.soc_max, self.soc_initial)?;
         check::positive("max_discharge_power_w", self.max_discharge_power_w)?;
         check::positive("max_charge_power_w", self.max_charge_power_w)?;
         self.check_ranges()?;

@@ -2,7 +2,7 @@
 //! efficiency each way, at any power and SOC (FASTSim 3.1's ReversibleEnergyStorage with a
 //! constant `res.eff_interp`): charging stores `η·P`, discharging draws `P/η`.
 
-use crate::battery::{Battery, BatteryLosses, BatteryModel, MAX_POWER_W};
+use crate::battery::{check_soc_window, Battery, BatteryLosses, BatteryModel, MAX_POWER_W};
 use crate::error::{check, FieldError};
 use crate::registry::Kind;
 use crate::schema::{Bound as B, Field as F, Presence as P, Schema, Shape as S};
@@ -46,16 +46,7 @@ impl ConstantEfficiencyBattery {
         check::efficiency("efficiency", self.efficiency)?;
         // Below 0.5 a round trip loses three quarters: a share in percent or a typo.
         check::range("efficiency", self.efficiency, 0.5, 1.0, "")?;
-        check::within("soc_min", self.soc_min, 0.0, 1.0)?;
-        check::within("soc_max", self.soc_max, self.soc_min, 1.0)?;
-        if self.soc_max <= self.soc_min {
-            return Err(FieldError::new(
-                "soc_max",
-                format!("must be above soc_min {}", self.soc_min),
-                self.soc_max,
-            ));
-        }
-        check::within("soc_initial", self.soc_initial, self.soc_min, self.soc_max)?;
+        check_soc_window(self.soc_min, self.soc_max, self.soc_initial)?;
         for (name, p) in [
             ("max_discharge_power_w", self.max_discharge_power_w),
             ("max_charge_power_w", self.max_charge_power_w),

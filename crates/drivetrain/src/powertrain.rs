@@ -188,15 +188,13 @@ impl Powertrain {
     }
 
     /// Where the battery cannot feed the whole motor: the motor's peak power and the most
-    /// the battery delivers at its lowest SOC (the lesser of its power limit and V_oc²/4R
-    /// there), both in W, for a single-machine layout whose battery gives less than 99 % of
+    /// the battery delivers at its lowest SOC (the lesser of its power limit and what its
+    /// cells give there, V_oc²/4R behind a resistance), both in W, for a single-machine layout whose battery gives less than 99 % of
     /// its motor's peak. The car is valid; the machine is held, step by step, to the
     /// intersection of its own range and the battery's at the step's SOC.
     pub fn battery_limits_motor_w(&self) -> Option<(f64, f64)> {
         let (m, b) = (self.parts.motor.as_ref()?, self.parts.battery.as_ref()?);
-        let v_lo = b.voc_v.eval(b.soc_min);
-        let r_lo = b.r_discharge_ohm.eval(b.soc_min);
-        let p_batt = b.max_discharge_power_w.min(v_lo * v_lo / (4.0 * r_lo));
+        let p_batt = b.max_discharge_power_w.min(b.most_discharge_w(b.soc_min));
         // The motor's peak: its power limit, or where it has none (a measured map) the most
         // its torque curve gives at a node.
         let curve = &m.max_torque_nm;

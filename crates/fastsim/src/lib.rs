@@ -12,12 +12,15 @@
 //!   wheels and auxiliaries, with the air density and gravity FASTSim 3.1 uses in its
 //!   equations (1.17285 kg/m³ and 9.8 m/s², measured from its step histories; its history
 //!   column of air density says 1.2);
-//! - the transmission is the 1-speed box at FASTSim's constant efficiency.
+//! - the transmission is the 1-speed box at FASTSim's constant efficiency;
+//! - an HEV's battery becomes a `constant_efficiency_battery` and the car the `parallel`
+//!   layout, engine and machine on one shaft ahead of the box, as FASTSim adds their powers.
 //!
 //! A powertrain or a model that cannot be represented (a BEV, a thermal model, a cabin or
 //! HVAC model, an efficiency that is not a curve over power) is refused with the reason.
 
 mod convert;
+mod hybrid;
 mod yaml;
 
 pub use convert::{gearing, Gearing};
@@ -75,4 +78,69 @@ pub fn vehicle_json(yaml: &str, file: &str) -> Result<Value, ImportError> {
         )));
     }
     convert::vehicle(&yaml::Found::root(&root), file).map_err(named)
+}
+
+/// The vehicle file's text: [`vehicle_json`] pretty-printed with its keys in the order of the
+/// project's own files (`name`, a component's `type`, `source` and `notes` first, then the
+/// vehicle's parts from body to clutch, the rest alphabetical), so that a reader finds what
+/// the file is at its top instead of after `architecture` and `body`.
+pub fn vehicle_text(yaml: &str, file: &str) -> Result<String, ImportError> {
+    let value = vehicle_json(yaml, file)?;
+    let mut text = serde_json::to_string_pretty(&Ordered(&value)).map_err(|e| {
+        let mut err = ImportError::field("", &format!("could not be written as JSON: {e}"));
+        err.file = file.to_owned();
+        err
+    })?;
+    text.push('\n');
+    Ok(text)
+}
+
+/// Keys written first, in this order, where an object has them.
+const FIRST_KEYS: [&str; 12] = [
+    "name",
+    "type",
+    "source",
+    "notes",
+    "body",
+    "architecture",
+    "engine",
+    "motor",
+    "generator",
+    "battery",
+    "transmission",
+    "clutch",
+];
+
+/// A JSON value serialized with its objects' keys in [`FIRST_KEYS`] order (serde_json's map
+/// is sorted, and its `preserve_order` would change every other file the workspace writes).
+struct Ordered<'a>(&'a Value);
+
+impl serde::Serialize for Ordered<'_> {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        use serde::ser::{SerializeMap, SerializeSeq};
+        match self.0 {
+            Value::Object(m) => {
+                let first = FIRST_KEYS.iter().copied().filter(|k| m.contains_key(*k));
+                let rest = m
+                    .keys()
+                    .map(String::as_str)
+                    .filter(|k| !FIRST_KEYS.contains(k));
+                let mut out = s.serialize_map(Some(m.len()))?;
+                for k in first.chain(rest) {
+                    out.serialize_entry(k, &Ordered(&m[k]))?;
+                }
+                out.end()
+            }
+            Value::Array(a) => {
+                let mut out = s.serialize_seq(Some(a.len()))?;
+                for x in a {
+                    out.serialize_element(&Ordered(x))?;
+                }
+                out.end()
+            }
+            Value::Null | Value::Bool(_) | Value::Number(_) | Value::String(_) => {
+                self.0.serialize(s)
+            }
+        }
+    }
 }

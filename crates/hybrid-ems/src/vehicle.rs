@@ -122,6 +122,22 @@ impl Vehicle {
         )
     }
 
+    /// A vehicle from the text of a FASTSim 3.1 vehicle file (YAML), imported as
+    /// [`import_fastsim`] does; `name` labels it in messages and in the notes.
+    pub fn from_fastsim_yaml(yaml: &str, name: &str) -> Result<Self> {
+        let text = fastsim_json(yaml, name)?;
+        let source =
+            json!({"dict": name, "format": "fastsim", "sha256": settings::sha256(yaml.as_bytes())});
+        Self::assembled(
+            text,
+            name.to_owned(),
+            None,
+            name.to_owned(),
+            source,
+            Vec::new(),
+        )
+    }
+
     fn assembled(
         text: String,
         origin: String,
@@ -238,9 +254,5 @@ pub fn import_fastsim(path: &Path) -> Result<String> {
 }
 
 fn fastsim_json(yaml: &str, shown: &str) -> Result<String> {
-    let value = fastsim::vehicle_json(yaml, shown).map_err(|e| Error::Input(e.to_string()))?;
-    let mut text =
-        serde_json::to_string_pretty(&value).map_err(|e| Error::Input(format!("{shown}: {e}")))?;
-    text.push('\n');
-    Ok(text)
+    fastsim::vehicle_text(yaml, shown).map_err(|e| Error::Input(e.to_string()))
 }

@@ -135,7 +135,7 @@ pub(crate) fn car(
         out.push(Found {
             path: "battery".into(),
             message: format!(
-                "delivers at most {:.1} kW at SOC {} (its power limit or V_oc²/4R), less than the motor's {:.1} kW: the motor is held to what the battery gives",
+                "delivers at most {:.1} kW at SOC {} (its power limit or what its cells give), less than the motor's {:.1} kW: the motor is held to what the battery gives",
                 battery_w / 1e3,
                 car.battery().map_or(f64::NAN, |b| b.soc_min),
                 motor_w / 1e3

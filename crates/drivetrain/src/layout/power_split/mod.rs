@@ -149,8 +149,9 @@ fn build<'a, S: Storage + 'a, M: Machine + 'a>(
         ber_fraction: if t.ber { parts.body.ber_fraction } else { 0.0 },
         // As a conventional car's wheels drive its crank auxiliaries: without a battery the
         // braking power may feed the bus through EM2, whatever the BER toggle (nothing is
-        // stored), the friction brakes taking the rest.
-        brakes_to_bus: parts.battery.is_none(),
+        // stored), the friction brakes taking the rest; off as a shaft's
+        // `braking_drives_auxiliaries` is.
+        brakes_to_bus: parts.battery.is_none() && t.braking_drives_auxiliaries,
         idle_stop: t.idle_stop,
         charging: t.charging,
         engine_drag: t.engine_drag,

@@ -1,7 +1,7 @@
 //! The layouts refactor changed no result: every summary id of `cargo xtask study` as it was
 //! before (`tests/fixtures/summary_before_layouts.json`, written by the study at commit
 //! 7daf074) is reproduced to a relative 1e-9, timings aside, but for the ids a later fix
-//! moved on purpose ([`MOVED_BY_FIX`], with the fix and how much).
+//! moved on purpose (`studies/moves.json`, with the fix and the values before it).
 
 use std::process::Command;
 
@@ -21,41 +21,22 @@ const MOVED: [(&str, f64); 6] = [
     ("G.1/ima_cvt/combined", 1e-7),
 ];
 
-/// Ids a later fix moved on purpose, not compared here; the quick study's snapshot
-/// (`snapshot.rs`) pins their new values and the commit that moved them names them.
-///
-/// Issue 26's rounding fix (commit af6b0ac, "a rounding leftover no longer loads the
-/// engine"): a running engine left about 1e-13 W by the sums of a step burned the map's fuel
-/// at 1e-15 N·m instead of the unloaded engine's idle rate whenever the rounding came out
-/// positive. That moved the rule-based IMA runs (the power split of 6.1, the derived torque
-/// split of 6.2 and of the robustness rows) by 0.05–2.3 % (measured against this file's
-/// values by `cargo xtask study`; their gaps to the DP, differences of two close numbers,
-/// by more); no DP optimum moved.
-const MOVED_BY_FIX: [&str; 23] = [
-    "6.1/power_split/ftp",
-    "6.1/power_split/ftp_raw",
-    "6.1/power_split/nedc_corrected",
-    "6.1/power_split/nedc_cs",
-    "6.1/power_split/nedc_raw",
-    "6.1/power_split_cs/3x_nedc",
-    "6.1/power_split_cs/5x_nedc",
-    "6.2/torque_split/5x_nedc/soc_max",
-    "6.2/torque_split/5x_nedc/soc_min",
-    "6.2/torque_split/ftp",
-    "6.2/torque_split/ftp_raw",
-    "6.2/torque_split/ftp_vs_dp",
-    "6.2/torque_split/nedc",
-    "6.2/torque_split/nedc_corrected",
-    "6.2/torque_split/nedc_vs_dp",
-    "robustness/ftp75/torque_split",
-    "robustness/ftp75/torque_split_vs_dp",
-    "robustness/hwfet/torque_split",
-    "robustness/hwfet/torque_split_vs_dp",
-    "robustness/udds/torque_split",
-    "robustness/udds/torque_split_vs_dp",
-    "robustness/wltc_3b/torque_split",
-    "robustness/wltc_3b/torque_split_vs_dp",
-];
+/// Ids a later fix moved on purpose, not compared here: `studies/moves.json` lists each fix
+/// with the values it moved (REPORT.md's last section says how much each moved), the quick
+/// study's snapshot (`snapshot.rs`) pins their new values and the commit that moved them
+/// names them. Issue 26's rounding fix (af6b0ac) moved the rule-based IMA runs by 0.05–2.3 %;
+/// no DP optimum moved.
+fn moved_by_fix() -> Vec<String> {
+    let file = test_support::project_file("studies/moves.json");
+    let v: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(file).unwrap()).unwrap();
+    v["fixes"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .flat_map(|f| f["before"].as_object().unwrap().keys().cloned())
+        .collect()
+}
 
 fn by_id(text: &str) -> Vec<(String, Option<f64>)> {
     // The fixture is the old bare list of rows; summary.json is now `{settings, rows}`.
@@ -90,6 +71,7 @@ fn every_study_result_is_as_before_the_layouts_refactor() {
     let _ = std::fs::remove_dir_all(&out);
     assert!(non_finite.is_empty(), "{}", non_finite.join("\n"));
     every_strategy_row_is_there(&after);
+    let moved_by_fix = moved_by_fix();
     let (mut checked, mut skipped) = (0, 0);
     for (id, old) in before.iter().filter(|(id, _)| !id.ends_with("_seconds")) {
         let new = after
@@ -101,7 +83,7 @@ fn every_study_result_is_as_before_the_layouts_refactor() {
             assert_eq!(old.is_some(), new.is_some(), "{id}");
             continue;
         };
-        if MOVED_BY_FIX.contains(&id.as_str()) {
+        if moved_by_fix.contains(id) {
             assert!(new.is_finite(), "{id}");
             skipped += 1;
             continue;
@@ -112,7 +94,7 @@ fn every_study_result_is_as_before_the_layouts_refactor() {
     }
     // Every id the list names is one of the file's (no typo hides a comparison), and the
     // rest are compared (86 at the rounding fix).
-    assert_eq!(skipped, MOVED_BY_FIX.len());
+    assert_eq!(skipped, moved_by_fix.len());
     assert!(checked > 80, "{checked} ids compared");
 }
 

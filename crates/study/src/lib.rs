@@ -33,6 +33,7 @@ mod colour_map;
 mod contour;
 mod experiments;
 mod figures;
+mod moves;
 mod outdir;
 mod plots;
 mod report;

@@ -3,6 +3,7 @@
 //! output written beside the target and swapped in whole.
 
 use crate::experiments::{self, Ctx, Entry, UNCERTAINTY};
+use crate::moves;
 use crate::request::{Error, Event, StudyOutcome, StudyRequest};
 use crate::row::{Row, WALL_CLOCK_S};
 use crate::saved::{self, Saved};
@@ -244,7 +245,7 @@ fn write(
     let timings = serde_json::json!({ "total_seconds": total, "dp_kernel": hybrid_ems::dp_kernel_in_use(), "experiments": timings, "rows": timed });
     let timings = serde_json::to_string_pretty(&timings).map_err(|e| e.to_string())?;
     std::fs::write(tmp.path().join("timings.json"), timings).map_err(|e| e.to_string())?;
-    let md = report::markdown(&sections, run, results.len(), total);
+    let md = report::markdown(&sections, run, results.len(), total) + &moves::section(&sections)?;
     std::fs::write(tmp.path().join("REPORT.md"), md).map_err(|e| e.to_string())?;
     // The manifest lists every file now in the output, whoever among the experiments and
     // the report wrote it: exactly what a later run may replace.

@@ -24,7 +24,7 @@ fn the_battery_binds_the_motor_and_the_optimum_only_rises() {
     let mut rose = false;
     for max_w in [6000.0, 3000.0, 1500.0] {
         let weak = limited(max_w);
-        let (motor_w, battery_w) = weak.battery_limits_motor_w().expect("the battery binds");
+        let (motor_w, battery_w, _) = weak.battery_limits_motor_w().expect("the battery binds");
         approx::assert_relative_eq!(motor_w, 10_000.0);
         approx::assert_relative_eq!(battery_w, max_w);
         let run = problem::optimize(&weak, &cycle("ftp75"), &s).unwrap();

@@ -187,12 +187,13 @@ impl Powertrain {
         self.parts.battery.as_ref()
     }
 
-    /// Where the battery cannot feed the whole motor: the motor's peak power and the most
-    /// the battery delivers at its lowest SOC (the lesser of its power limit and what its
-    /// cells give there, V_oc²/4R behind a resistance), both in W, for a single-machine layout whose battery gives less than 99 % of
-    /// its motor's peak. The car is valid; the machine is held, step by step, to the
-    /// intersection of its own range and the battery's at the step's SOC.
-    pub fn battery_limits_motor_w(&self) -> Option<(f64, f64)> {
+    /// Where the battery cannot feed the whole motor (a single-machine layout whose battery
+    /// gives less than 99 % of its motor's peak): the motor's peak power (W), the most the
+    /// battery delivers at its lowest SOC (W: the lesser of its power limit and what its
+    /// cells give there, V_oc²/4R behind a resistance) and that SOC. The car is valid; the
+    /// machine is held, step by step, to the intersection of its own range and the
+    /// battery's at the step's SOC.
+    pub fn battery_limits_motor_w(&self) -> Option<(f64, f64, f64)> {
         let (m, b) = (self.parts.motor.as_ref()?, self.parts.battery.as_ref()?);
         let p_batt = b.max_discharge_power_w.min(b.most_discharge_w(b.soc_min));
         // The motor's peak: its power limit, or where it has none (a measured map) the most
@@ -206,7 +207,8 @@ impl Powertrain {
             .fold(0.0, f64::max);
         // A battery within 1 % of its motor feeds it for any practical purpose; a power
         // split's battery is not meant to feed the whole of EM2 (EM1 feeds it too).
-        (self.parts.generator.is_none() && p_batt < 0.99 * peak).then_some((peak, p_batt))
+        (self.parts.generator.is_none() && p_batt < 0.99 * peak)
+            .then_some((peak, p_batt, b.soc_min))
     }
 
     /// Gearbox and final drive.

@@ -175,7 +175,7 @@ fn assembly_cross_checks_name_the_slot() {
     // A battery weaker than its motor is a car, not an error (issue 29): the machine is
     // held to what the battery gives, and the car says by how much.
     let car = Powertrain::assemble(common::parse(&v)).expect("assembles");
-    assert_eq!(car.battery_limits_motor_w(), Some((10_000.0, 8000.0)));
+    assert_eq!(car.battery_limits_motor_w(), Some((10_000.0, 8000.0, 0.3)));
 
     let mut v = common::json("civic_ima_cvt");
     v["architecture"] = json!({"type": "parallel"});

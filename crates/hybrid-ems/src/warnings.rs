@@ -131,13 +131,13 @@ pub(crate) fn car(
                     .into(),
         });
     }
-    if let Some((motor_w, battery_w)) = car.battery_limits_motor_w() {
+    if let Some((motor_w, battery_w, soc)) = car.battery_limits_motor_w() {
         out.push(Found {
             path: "battery".into(),
             message: format!(
                 "delivers at most {:.1} kW at SOC {} (its power limit or what its cells give), less than the motor's {:.1} kW: the motor is held to what the battery gives",
                 battery_w / 1e3,
-                car.battery().map_or(f64::NAN, |b| b.soc_min),
+                soc,
                 motor_w / 1e3
             ),
         });

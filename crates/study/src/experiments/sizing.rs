@@ -178,10 +178,12 @@ pub fn sizing(ctx: &Ctx<'_>, plan: &Sizing) -> Result<Section, String> {
         format: |v| format!("{v:.2}"),
     }
     .with_levels(&[], "fuel [l/100 km]", |v| format!("{v:.2}"));
+    // A design's cell on the map: motor power in kW, modules.
+    let cell = |r: &hybrid_ems::Row| (key(r, &axes[0]) / 1e3, key(r, &axes[1]));
     let refused: Vec<(f64, f64)> = rows
         .iter()
         .filter(|r| r.status != hybrid_ems::Status::Ok)
-        .map(|r| (key(r, &axes[0]) / 1e3, key(r, &axes[1])))
+        .map(cell)
         .collect();
     let mark =
         Series::dots(&design, vec![(design_w / 1e3, design_n)]).labelled(vec!["thesis".into()]);
@@ -190,7 +192,7 @@ pub fn sizing(ctx: &Ctx<'_>, plan: &Sizing) -> Result<Section, String> {
     let bound: Vec<(f64, f64)> = ok
         .iter()
         .filter(|r| r.limits.battery_power_steps > 0)
-        .map(|r| (key(r, &axes[0]) / 1e3, key(r, &axes[1])))
+        .map(|r| cell(r))
         .collect();
     sec.rows.push(Row::other(
         "sizing/battery_bound_designs",
